@@ -1,0 +1,31 @@
+#pragma once
+// Write-then-rename: outputs appear whole or not at all. A temporary file beside the target
+// is renamed over it on commit(); it is removed if the writer fails, throws, or is interrupted
+// by SIGINT/SIGTERM (after install_signal_cleanup()).
+#include <string>
+
+namespace granflow {
+
+class AtomicFile {
+public:
+    /// Reserves a temporary path beside `target`. The target's directory must exist.
+    explicit AtomicFile(std::string target);
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+    ~AtomicFile();
+
+    const std::string& temp_path() const { return temp_; }
+    const std::string& target() const { return target_; }
+    /// Renames the finished temporary file onto the target.
+    void commit();
+
+private:
+    std::string target_, temp_;
+    int slot_ = -1;
+    bool committed_ = false;
+};
+
+/// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal.
+void install_signal_cleanup();
+
+}  // namespace granflow

@@ -1,0 +1,10 @@
+add_library(granflow_tablegen STATIC
+  src/GaussianAverage.cpp
+  src/PhiGrid.cpp
+  src/TableVerify.cpp
+  src/TableWriter.cpp)
+target_include_directories(granflow_tablegen PUBLIC include PRIVATE ${CUBATURE_INCLUDE_DIR})
+target_link_libraries(granflow_tablegen PUBLIC granflow_runtime Threads::Threads PRIVATE ${CUBATURE_LIBRARY})
+
+add_executable(tablegen src/main.cpp)
+target_link_libraries(tablegen PRIVATE granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)

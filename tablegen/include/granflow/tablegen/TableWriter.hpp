@@ -1,0 +1,45 @@
+#pragma once
+// Writes the coefficient table (schema: docs/table-format.md) atomically: a temporary file,
+// then a rename. A failed or interrupted run leaves no table behind.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "granflow/tablegen/GaussianAverage.hpp"
+
+namespace granflow::tablegen {
+
+inline constexpr std::int64_t kSchemaVersion = 1;
+/// Monte Carlo must agree with exact within this many standard errors.
+inline constexpr double kMonteCarloSigmas = 4.0;
+
+/// One phi of the table: the three independent methods.
+struct TableRow {
+    CoefficientEstimate cubature, montecarlo, exact;
+};
+
+/// The per-row verdicts of the cross-check.
+struct CrossCheck {
+    /// max over A, A_normal, B, D of |cubature - exact| / (cubature error + exact error); <= 1 passes.
+    double cubature_excess = 0;
+    /// max over A, A_normal, B, D of |montecarlo - exact| / standard error; <= 4 passes.
+    double montecarlo_z = 0;
+    bool cubature_ok() const { return cubature_excess <= 1.0; }
+    bool montecarlo_ok() const { return montecarlo_z <= kMonteCarloSigmas; }
+};
+CrossCheck cross_check(const TableRow& row);
+
+/// How the table was made: stored as provenance attributes.
+struct TableSettings {
+    std::string grid = "list";  ///< "uniform", "per-octave" or "list"
+    double grid_step = 0;       ///< uniform grids [deg]
+    std::int64_t grid_per_octave = 0;
+    CubatureOptions cubature;
+    MonteCarloOptions montecarlo;
+    unsigned threads = 1;
+    double elapsed_seconds = 0;
+};
+
+void write_table(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& settings);
+
+}  // namespace granflow::tablegen

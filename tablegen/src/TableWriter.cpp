@@ -1,0 +1,148 @@
+#include "granflow/tablegen/TableWriter.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <functional>
+
+#include "granflow/AtomicFile.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/Version.hpp"
+
+namespace granflow::tablegen {
+
+namespace {
+
+using Getter = std::function<double(const Coefficients&)>;
+const std::pair<const char*, Getter> kCoefficients[] = {
+    {"A", [](const Coefficients& c) { return c.A; }},
+    {"A_normal", [](const Coefficients& c) { return c.A_normal; }},
+    {"B", [](const Coefficients& c) { return c.B; }},
+    {"D", [](const Coefficients& c) { return c.D; }},
+};
+
+std::string utc_now() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+// Writes <prefix>A, ..., <prefix>stress_ratio and their errors (<suffix>), and the Jacobian.
+void write_method(Hdf5File& f, const std::vector<TableRow>& rows, const CoefficientEstimate TableRow::*which,
+                  const std::string& prefix, const std::string& suffix) {
+    const std::size_t n = rows.size();
+    std::vector<double> v(n), e(n);
+    for (const auto& [name, get] : kCoefficients) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto& r = rows[i].*which;
+            v[i] = get(r.value);
+            e[i] = get(r.error);
+        }
+        f.write(prefix + name, v);
+        f.write(prefix + name + suffix, e);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& r = rows[i].*which;
+        v[i] = r.value.zeta_over_mu();
+        e[i] = r.derived_error.zeta_over_mu;
+    }
+    f.write(prefix + "zeta_over_mu", v);
+    f.write(prefix + "zeta_over_mu" + suffix, e);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& r = rows[i].*which;
+        v[i] = r.value.stress_ratio();
+        e[i] = r.derived_error.stress_ratio;
+    }
+    f.write(prefix + "stress_ratio", v);
+    f.write(prefix + "stress_ratio" + suffix, e);
+    std::vector<double> J(9 * n), Je(9 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& r = rows[i].*which;
+        std::copy(r.jacobian.begin(), r.jacobian.end(), J.begin() + 9 * i);
+        std::copy(r.jacobian_error.begin(), r.jacobian_error.end(), Je.begin() + 9 * i);
+    }
+    f.write(prefix + "jacobian", J, {n, 3, 3});
+    f.write(prefix + "jacobian" + suffix, Je, {n, 3, 3});
+}
+
+}  // namespace
+
+CrossCheck cross_check(const TableRow& row) {
+    CrossCheck c;
+    for (const auto& [name, get] : kCoefficients) {
+        const double ex = get(row.exact.value);
+        const double dc = std::fabs(get(row.cubature.value) - ex);
+        const double allowed = get(row.cubature.error) + get(row.exact.error);
+        c.cubature_excess = std::max(c.cubature_excess, dc == 0 ? 0.0 : dc / allowed);
+        const double dm = std::fabs(get(row.montecarlo.value) - ex);
+        c.montecarlo_z = std::max(c.montecarlo_z, dm / get(row.montecarlo.error));
+    }
+    if (!row.cubature.converged) c.cubature_excess = std::max(c.cubature_excess, HUGE_VAL);
+    return c;
+}
+
+void write_table(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& s) {
+    if (rows.empty()) throw make_error("write_table: no rows to write to '", path, "'");
+    AtomicFile out(path);
+    {
+        Hdf5File f = Hdf5File::create(out.temp_path());
+        const std::size_t n = rows.size();
+        std::vector<double> phi(n), excess(n), z(n);
+        std::vector<std::int64_t> evals(n), conv(n), okc(n), okm(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            phi[i] = rows[i].exact.phi_deg;
+            const CrossCheck c = cross_check(rows[i]);
+            excess[i] = c.cubature_excess;
+            z[i] = c.montecarlo_z;
+            okc[i] = c.cubature_ok();
+            okm[i] = c.montecarlo_ok();
+            evals[i] = static_cast<std::int64_t>(rows[i].cubature.evaluations);
+            conv[i] = rows[i].cubature.converged;
+        }
+        f.write("phi_deg", phi);
+        write_method(f, rows, &TableRow::cubature, "", "_error");
+        f.write("evaluations", evals);
+        f.write("converged", conv);
+        write_method(f, rows, &TableRow::montecarlo, "mc_", "_stderr");
+        write_method(f, rows, &TableRow::exact, "exact_", "_error");
+        f.write("check_cubature", okc);
+        f.write("check_montecarlo", okm);
+        f.write("cubature_excess", excess);
+        f.write("montecarlo_max_z", z);
+
+        f.set_attribute("schema_version", kSchemaVersion);
+        f.set_attribute("generator", std::string("granflow tablegen"));
+        f.set_attribute("generator_version", std::string(kGitDescribe));
+        f.set_attribute("paper", std::string("Savage 1998, J. Fluid Mech. 377, 1-26, eqs. (2.29)-(2.39)"));
+        f.set_attribute("created_utc", utc_now());
+        f.set_attribute("method", std::string("cubature"));
+        f.set_attribute("cubature_scheme", to_string(s.cubature.scheme));
+        f.set_attribute("cubature_algorithm", to_string(s.cubature.algorithm));
+        f.set_attribute("rel_tol", s.cubature.rel_tol);
+        f.set_attribute("abs_tol", 0.0);
+        f.set_attribute("max_evaluations", static_cast<std::int64_t>(s.cubature.max_evaluations));
+        f.set_attribute("mc_method", std::string("pseudo-random: GSL mt19937, ziggurat Gaussian"));
+        f.set_attribute("mc_samples", static_cast<std::int64_t>(s.montecarlo.samples));
+        f.set_attribute("mc_seed", static_cast<std::int64_t>(s.montecarlo.seed));
+        f.set_attribute("mc_sigmas", kMonteCarloSigmas);
+        f.set_attribute("exact_method", std::string("Carlson R_D (GSL), docs/carlson-reduction.md"));
+        f.set_attribute("grid", s.grid);
+        f.set_attribute("grid_step", s.grid_step);
+        f.set_attribute("grid_per_octave", s.grid_per_octave);
+        f.set_attribute("phi_min", phi.front());
+        f.set_attribute("phi_max", phi.back());
+        f.set_attribute("n_phi", static_cast<std::int64_t>(n));
+        f.set_attribute("jacobian_layout", std::string("[phi][i][k] = d<sigma_i>/d<e_k>, i,k in (xx, yy, xy), units a/eps"));
+        f.set_attribute("threads", static_cast<std::int64_t>(s.threads));
+        f.set_attribute("elapsed_seconds", s.elapsed_seconds);
+        f.close();
+    }
+    out.commit();
+}
+
+}  // namespace granflow::tablegen
