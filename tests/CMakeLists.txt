@@ -1,1 +1,27 @@
+include(GoogleTest)
 
+# One binary per module; one file per concept.
+add_executable(test_runtime
+  runtime/test_atomic_file.cpp
+  runtime/test_exact_coefficients.cpp
+  runtime/test_friction_angle.cpp
+  runtime/test_hdf5_file.cpp)
+target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
+gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
+
+add_executable(test_tablegen
+  tablegen/test_cubature.cpp
+  tablegen/test_monte_carlo.cpp
+  tablegen/test_phi_grid.cpp
+  tablegen/test_plastic_law.cpp
+  tablegen/test_shipped_table.cpp
+  tablegen/test_table_writer.cpp
+  tablegen/test_tablegen_cli.cpp)
+target_link_libraries(test_tablegen PRIVATE granflow_tablegen GTest::gtest_main nlohmann_json::nlohmann_json GSL::gsl)
+target_compile_definitions(test_tablegen PRIVATE GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
+add_dependencies(test_tablegen tablegen)
+gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60)
+
+# The shipped table is readable outside the project: h5py from Debian's /usr/bin/python3.
+add_test(NAME h5py.reads_shipped_table
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-table-h5py ${GRANFLOW_DEFAULT_TABLE})

@@ -368,11 +368,13 @@ void validate(const CubatureOptions& o) {
         throw make_error("max_evaluations = ", o.max_evaluations, " is below the allowed minimum 1000");
 }
 
-void validate(const MonteCarloOptions& o) {
-    if (o.shifts < 2 || o.shifts > 1024)
+void validate(const MonteCarloOptions& o, Method m) {
+    const bool sobol = m == Method::Sobol;
+    if (sobol && (o.shifts < 2 || o.shifts > 1024))
         throw make_error("shifts = ", o.shifts, " is outside the allowed range [2, 1024]");
-    if (o.samples < 100 * o.shifts || o.samples > 10'000'000'000ull)
-        throw make_error("samples = ", o.samples, " is outside the allowed range [", 100 * o.shifts, ", 1e10]");
+    const std::size_t least = sobol ? 100 * o.shifts : 100;
+    if (o.samples < least || o.samples > 10'000'000'000ull)
+        throw make_error("samples = ", o.samples, " is outside the allowed range [", least, ", 1e10]");
 }
 
 std::uint64_t stream_seed(std::uint64_t seed, double phi_deg) {
@@ -383,7 +385,7 @@ std::vector<CoefficientEstimate> estimate(std::span<const double> phi_deg, Metho
                                           const EstimateOptions& options) {
     check_phi(phi_deg);
     if (method == Method::Cubature) validate(options.cubature);
-    if (method == Method::MonteCarlo || method == Method::Sobol) validate(options.montecarlo);
+    if (method == Method::MonteCarlo || method == Method::Sobol) validate(options.montecarlo, method);
     granflow::detail::ensure_gsl_errors_off();
 
     std::vector<CoefficientEstimate> out(phi_deg.size());

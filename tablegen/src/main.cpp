@@ -155,7 +155,7 @@ int run_table(TableArgs& a, EstimateOptions& o) {
     o.cubature.scheme = parse_scheme(a.scheme);
     o.cubature.algorithm = parse_algorithm(a.algorithm);
     validate(o.cubature);
-    validate(o.montecarlo);
+    validate(o.montecarlo, Method::MonteCarlo);
     if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
     AtomicFile probe(a.out);  // refuses a missing directory before any work
     install_signal_cleanup();

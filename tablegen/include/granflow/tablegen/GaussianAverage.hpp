@@ -79,7 +79,7 @@ std::vector<CoefficientEstimate> estimate(std::span<const double> phi_deg, Metho
 
 /// Checks tolerances, budgets and sample counts; an Error names the key, value and range.
 void validate(const CubatureOptions& o);
-void validate(const MonteCarloOptions& o);
+void validate(const MonteCarloOptions& o, Method m);
 
 /// The per-phi random stream seed derived from (seed, phi): a table row is reproducible alone.
 std::uint64_t stream_seed(std::uint64_t seed, double phi_deg);

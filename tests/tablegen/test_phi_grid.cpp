@@ -1,0 +1,58 @@
+// Grids of phi for tables: uniform, per-octave graded, and explicit lists, with their errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "granflow/Error.hpp"
+#include "granflow/tablegen/PhiGrid.hpp"
+
+using namespace granflow;
+using namespace granflow::tablegen;
+
+TEST(PhiGrid, UniformIncludesBothEnds) {
+    const auto g = uniform_grid(0.5, 90.0, 0.5);
+    ASSERT_EQ(g.size(), 180u);
+    EXPECT_EQ(g.front(), 0.5);
+    EXPECT_EQ(g.back(), 90.0);
+    for (std::size_t i = 1; i < g.size(); ++i) EXPECT_NEAR(g[i] - g[i - 1], 0.5, 1e-12);
+}
+
+TEST(PhiGrid, PerOctaveHasConstantRelativeSpacing) {
+    const auto g = per_octave_grid(0.01, 90.0, 32);
+    EXPECT_EQ(g.back(), 90.0);  // 90 = 64 (1 + 13/32)
+    EXPECT_GE(g.front(), 0.01);
+    EXPECT_LT(g.front(), 0.01 * (1 + 1.0 / 16));
+    for (std::size_t i = 1; i < g.size(); ++i) {
+        const double r = (g[i] - g[i - 1]) / g[i - 1];
+        EXPECT_GT(r, 1.0 / 64 - 1e-15);
+        EXPECT_LE(r, 1.0 / 32 + 1e-15);
+        // Every node is exactly 2^k (1 + j/32).
+        int k;
+        const double m = std::frexp(g[i], &k) * 2;  // in [1, 2)
+        EXPECT_EQ(std::fmod((m - 1) * 32, 1.0), 0.0);
+    }
+}
+
+TEST(PhiGrid, ListsMustBeNumbersInRangeAndIncreasing) {
+    EXPECT_EQ(parse_phi_list("1, 2.5,90").size(), 3u);
+    for (const char* bad : {"1,abc", "1,,2", "0,1", "5,3", "1,91", "nan", ""}) EXPECT_THROW(parse_phi_list(bad), Error) << bad;
+    try {
+        parse_phi_list("1,abc");
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--phi entry 'abc' is not a number"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PhiGrid, RefusesBadRanges) {
+    EXPECT_THROW(uniform_grid(10, 5, 1), Error);
+    EXPECT_THROW(uniform_grid(0, 5, 1), Error);
+    EXPECT_THROW(uniform_grid(1, 5, 0), Error);
+    EXPECT_THROW(uniform_grid(1, 5, -1), Error);
+    EXPECT_THROW(uniform_grid(1, 90, 1e-6), Error);
+    EXPECT_THROW(per_octave_grid(1, 90, 0), Error);
+    try {
+        per_octave_grid(1, 95, 8);
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--phi-max = 95"), std::string::npos) << e.what();
+    }
+}

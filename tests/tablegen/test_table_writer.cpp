@@ -1,0 +1,119 @@
+// The HDF5 table: schema, provenance, and atomic writes that leave nothing behind on failure.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+#include "granflow/Error.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/tablegen/TableVerify.hpp"
+#include "granflow/tablegen/TableWriter.hpp"
+
+using namespace granflow;
+using namespace granflow::tablegen;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        char tmpl[] = "/tmp/granflow-test-XXXXXX";
+        path = mkdtemp(tmpl);
+    }
+    ~TempDir() { fs::remove_all(path); }
+    std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
+};
+
+std::vector<TableRow> small_rows(const std::vector<double>& phi, TableSettings& s) {
+    EstimateOptions o;
+    o.cubature.rel_tol = 1e-9;
+    o.montecarlo.samples = 20000;
+    s.cubature = o.cubature;
+    s.montecarlo = o.montecarlo;
+    auto c = estimate(phi, Method::Cubature, o), m = estimate(phi, Method::MonteCarlo, o),
+         e = estimate(phi, Method::Exact, o);
+    std::vector<TableRow> rows;
+    for (std::size_t i = 0; i < phi.size(); ++i) rows.push_back({c[i], m[i], e[i]});
+    return rows;
+}
+
+}  // namespace
+
+TEST(TableWriter, WritesTheDocumentedSchema) {
+    TempDir d;
+    TableSettings s;
+    const std::vector<double> phi = {0.5, 20.0, 90.0};
+    const auto rows = small_rows(phi, s);
+    const std::string path = (d.path / "t.h5").string();
+    write_table(path, rows, s);
+    EXPECT_EQ(d.entries(), 1u);  // no temporary left
+    const Hdf5File f = Hdf5File::open_read(path);
+    EXPECT_EQ(f.attribute_int("schema_version"), kSchemaVersion);
+    for (const char* a : {"generator_version", "created_utc", "method", "cubature_scheme", "cubature_algorithm",
+                          "mc_method", "grid", "paper", "jacobian_layout"})
+        EXPECT_FALSE(f.attribute_string(a).empty()) << a;
+    EXPECT_EQ(f.attribute_double("rel_tol"), 1e-9);
+    EXPECT_EQ(f.attribute_int("mc_samples"), 20000);
+    EXPECT_EQ(f.attribute_int("n_phi"), 3);
+    for (const std::string q : {"A", "A_normal", "B", "D", "zeta_over_mu", "stress_ratio"}) {
+        for (const std::string& name : {q, q + "_error", "mc_" + q, "mc_" + q + "_stderr", "exact_" + q})
+            EXPECT_EQ(f.shape(name), (std::vector<std::size_t>{3})) << name;
+    }
+    EXPECT_EQ(f.shape("jacobian"), (std::vector<std::size_t>{3, 3, 3}));
+    EXPECT_EQ(f.shape("mc_jacobian_stderr"), (std::vector<std::size_t>{3, 3, 3}));
+    EXPECT_EQ(f.read_double("phi_deg"), phi);
+    EXPECT_EQ(f.read_double("A")[1], rows[1].cubature.value.A);
+    EXPECT_EQ(f.read_double("exact_D")[2], rows[2].exact.value.D);
+    const auto J = f.read_double("jacobian");
+    EXPECT_EQ(J[9 * 2 + 8], rows[2].cubature.jacobian[8]);  // [phi 2][xy][xy]
+    EXPECT_EQ(f.read_int("check_cubature"), (std::vector<std::int64_t>{1, 1, 1}));
+}
+
+TEST(TableWriter, VerifyPassesOnAGoodTableAndNamesTheSchema) {
+    TempDir d;
+    TableSettings s;
+    const std::string path = (d.path / "t.h5").string();
+    write_table(path, small_rows({1.0, 30.0}, s), s);
+    const auto rep = verify_table(path, 2, 1);
+    EXPECT_TRUE(rep.ok());
+    EXPECT_EQ(rep.regenerated.size(), 2u);
+    EXPECT_EQ(rep.cubature_failures, 0u);
+}
+
+TEST(TableWriter, AMissingDirectoryIsRefusedAndNothingIsWritten) {
+    TempDir d;
+    TableSettings s;
+    const auto rows = small_rows({20.0}, s);
+    try {
+        write_table((d.path / "no" / "t.h5").string(), rows, s);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(d.entries(), 0u);
+}
+
+TEST(TableWriter, InterruptedGenerationLeavesNoTable) {
+    // tablegen table, killed by SIGINT and by SIGTERM mid-run: no table and no temporary remain.
+    for (int sig : {SIGINT, SIGTERM}) {
+        TempDir d;
+        const std::string out = (d.path / "t.h5").string();
+        const pid_t pid = fork();
+        if (pid == 0) {
+            execl(GRANFLOW_TABLEGEN_EXE, "tablegen", "table", "--phi-min", "0.01", "--phi-max", "90", "--step", "0.05",
+                  "--mc-samples", "1000000", "--threads", "1", "-o", out.c_str(), static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        kill(pid, sig);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        EXPECT_TRUE(WIFSIGNALED(status)) << "signal " << sig;
+        EXPECT_EQ(d.entries(), 0u) << "signal " << sig;
+    }
+}
