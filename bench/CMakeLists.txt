@@ -1,1 +1,2 @@
-
+add_executable(bench_coefficients bench_coefficients.cpp)
+target_link_libraries(bench_coefficients PRIVATE granflow_tablegen benchmark::benchmark)

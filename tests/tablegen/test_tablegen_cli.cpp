@@ -13,8 +13,8 @@ struct Run {
     std::string out;
 };
 
-Run tablegen(const std::string& args) {
-    const std::string cmd = std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + " 2>&1";
+Run shell(const std::string& command) {
+    const std::string cmd = command + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;
     std::array<char, 4096> buf;
@@ -22,6 +22,8 @@ Run tablegen(const std::string& args) {
     const int st = pclose(p);
     return {WEXITSTATUS(st), out};
 }
+
+Run tablegen(const std::string& args) { return shell(std::string(GRANFLOW_TABLEGEN_EXE) + " " + args); }
 
 }  // namespace
 
@@ -60,4 +62,17 @@ TEST(TablegenCli, BadInputGetsAClearError) {
         EXPECT_NE(r.status, 0) << c.args;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
     }
+}
+
+TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
+    const std::string out = "/tmp/granflow-cli-progress.h5";
+    const std::string args = "table --phi 1,20,90 --rel-tol 1e-8 --mc-samples 10000 -o " + out;
+    const auto quiet = tablegen(args);
+    ASSERT_EQ(quiet.status, 0) << quiet.out;
+    EXPECT_EQ(quiet.out, "");
+    // util-linux `script` gives the command a pseudo-terminal.
+    const auto tty = shell("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null");
+    ASSERT_EQ(tty.status, 0) << tty.out;
+    EXPECT_NE(tty.out.find("[========================================] 6/6"), std::string::npos) << tty.out;
+    std::remove(out.c_str());
 }

@@ -1,0 +1,105 @@
+// Cost against accuracy of the coefficient methods (Savage 1998 §2.2). Every case reports its
+// true relative error against the exact Carlson evaluation, which is also the baseline timed
+// in the same run (BM_Exact); bench/report turns the JSON into ratios in docs/performance.md.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/tablegen/GaussianAverage.hpp"
+
+using namespace granflow;
+using namespace granflow::tablegen;
+
+namespace {
+
+const double kPhi[] = {0.01, 1.0, 20.0, 89.0, 90.0};
+const double kTol[] = {1e-6, 1e-9, 1e-12};
+
+CoefficientEstimate one(double phi, Method m, const EstimateOptions& o) {
+    return estimate(std::span<const double>(&phi, 1), m, o).front();
+}
+
+double true_error(const CoefficientEstimate& r) {
+    const auto e = one(r.phi_deg, Method::Exact, {}).value;
+    return std::max({std::fabs(r.value.A / e.A - 1), std::fabs(r.value.A_normal / e.A_normal - 1),
+                     std::fabs(r.value.B / e.B - 1), std::fabs(r.value.D / e.D - 1)});
+}
+
+double estimated_error(const CoefficientEstimate& r) {
+    return std::max({r.error.A / r.value.A, r.error.A_normal / r.value.A_normal, r.error.B / r.value.B,
+                     r.error.D / r.value.D});
+}
+
+void report(benchmark::State& state, const CoefficientEstimate& r) {
+    state.counters["phi_deg"] = r.phi_deg;
+    state.counters["evaluations"] = static_cast<double>(r.evaluations);
+    state.counters["true_rel_error"] = true_error(r);
+    state.counters["est_rel_error"] = estimated_error(r);
+    state.counters["converged"] = r.converged;
+}
+
+void BM_Exact(benchmark::State& state) {
+    const double phi = kPhi[state.range(0)];
+    CoefficientEstimate r;
+    for (auto _ : state) benchmark::DoNotOptimize(r = one(phi, Method::Exact, {}));
+    report(state, r);
+}
+BENCHMARK(BM_Exact)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
+
+// args: phi index, tolerance index, scheme, algorithm
+void BM_Cubature(benchmark::State& state) {
+    EstimateOptions o;
+    o.cubature.rel_tol = kTol[state.range(1)];
+    o.cubature.scheme = static_cast<CubatureScheme>(state.range(2));
+    o.cubature.algorithm = static_cast<CubatureAlgorithm>(state.range(3));
+    o.cubature.max_evaluations = o.cubature.scheme == CubatureScheme::R3 ? 4'000'000 : 20'000'000;
+    const double phi = kPhi[state.range(0)];
+    CoefficientEstimate r;
+    for (auto _ : state) benchmark::DoNotOptimize(r = one(phi, Method::Cubature, o));
+    report(state, r);
+    state.SetLabel(to_string(o.cubature.scheme) + "/" + to_string(o.cubature.algorithm));
+}
+void cubature_cases(benchmark::internal::Benchmark* b) {
+    using S = CubatureScheme;
+    using A = CubatureAlgorithm;
+    for (int p = 0; p < 5; ++p)
+        for (int t = 0; t < 3; ++t) {
+            b->Args({p, t, int(S::SphereBulkGraded), int(A::P)});
+            b->Args({p, t, int(S::SphereBulkGraded), int(A::H)});
+            b->Args({p, t, int(S::SphereBulkAxis), int(A::P)});
+            b->Args({p, t, int(S::SphereShearAxis), int(A::H)});
+        }
+    // The full 3-D integral over R^3 (h only: see validate()), within a 4e6 budget.
+    for (int p : {0, 2, 4}) b->Args({p, 0, int(S::R3), int(A::H)});
+}
+BENCHMARK(BM_Cubature)->Apply(cubature_cases)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+
+// args: phi index, log2 of samples
+void BM_MonteCarlo(benchmark::State& state, Method m) {
+    EstimateOptions o;
+    o.montecarlo.samples = std::size_t{1} << state.range(1);
+    const double phi = kPhi[state.range(0)];
+    CoefficientEstimate r;
+    for (auto _ : state) benchmark::DoNotOptimize(r = one(phi, m, o));
+    report(state, r);
+}
+void mc_cases(benchmark::internal::Benchmark* b) {
+    for (int p : {0, 2, 4})
+        for (int n = 12; n <= 22; n += 2) b->Args({p, n});
+}
+BENCHMARK_CAPTURE(BM_MonteCarlo, montecarlo, Method::MonteCarlo)->Apply(mc_cases)->Unit(benchmark::kMillisecond)->MinTime(0.1);
+BENCHMARK_CAPTURE(BM_MonteCarlo, sobol, Method::Sobol)->Apply(mc_cases)->Unit(benchmark::kMillisecond)->MinTime(0.1);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // Warm the allocator and caches once, so the first case is not charged for it.
+    EstimateOptions o;
+    one(20.0, Method::Cubature, o);
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
