@@ -88,6 +88,12 @@ VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned t
     // Four coefficients per row, each beyond 4 sigma with probability 2 Q(4).
     rep.expected_outliers = static_cast<double>(n) * 4.0 * 2.0 * gsl_cdf_ugaussian_Q(kMonteCarloSigmas);
 
+    for (std::size_t i = 0; i < n; ++i)
+        for (double a : kSummaryAngles)
+            if (phi[i] == a) rep.summary.push_back({phi[i], cub.at(i), cube.at(i)});
+    if (rep.summary.empty())
+        for (std::size_t i : {std::size_t{0}, n - 1}) rep.summary.push_back({phi[i], cub.at(i), cube.at(i)});
+
     std::vector<double> pick;
     std::vector<std::size_t> idx;
     for (std::size_t k = 0; k < std::min(nrows, n); ++k) {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -181,6 +182,28 @@ int run_table(TableArgs& a, EstimateOptions& o) {
     return bad_c == 0 ? 0 : 3;
 }
 
+// The allowed range of each numeric option, for errors CLI11 raises before our own checks.
+const std::pair<const char*, const char*> kRanges[] = {
+    {"--phi", "angles in [0.01, 90] deg"}, {"--phi-min", "[0.01, 90] deg"}, {"--phi-max", "[0.01, 90] deg"},
+    {"--step", "(0, phi_max - phi_min] deg"}, {"--per-octave", "[1, 1024]"}, {"--rel-tol", "[1e-12, 0.1]"},
+    {"--max-evaluations", "[1000, 2^64)"}, {"--samples", "[100, 1e10]"}, {"--mc-samples", "[100, 1e10]"},
+    {"--seed", "[0, 2^64)"}, {"--shifts", "[2, 1024]"}, {"--threads", "[0, 2^32) (0: all cores)"},
+    {"--rows", "[0, 2^64)"}};
+
+int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
+    const std::string m = e.what();
+    const std::string tag = "Could not convert: ";
+    if (m.rfind(tag, 0) == 0) {
+        const std::string key = m.substr(tag.size(), m.find(' ', tag.size()) - tag.size());
+        for (const auto& [k, range] : kRanges)
+            if (key == k) {
+                std::cerr << "tablegen: error: " << m.substr(tag.size()) << " is not a number; allowed: " << range << "\n";
+                return 2;
+            }
+    }
+    return app.exit(e);
+}
+
 }  // namespace
 
 int run_verify(const std::string& path, std::size_t nrows, unsigned threads);
@@ -227,7 +250,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return report_parse_error(app, e);
     }
     try {
         if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
@@ -251,13 +274,19 @@ int run_verify(const std::string& path, std::size_t nrows, unsigned threads) {
                 r.max_rel_error_vs_exact, r.cubature_failures);
     std::printf("  Monte Carlo vs exact: max |z| %.2f, rows beyond %g sigma: %zu (chance alone: %.2f)\n",
                 r.max_montecarlo_z, kMonteCarloSigmas, r.montecarlo_outliers, r.expected_outliers);
-    std::printf("  regenerated rows (mismatch in units of the stored error; <= 1 passes):\n");
-    std::printf("    %10s %14s %14s %14s %14s %8s %9s %10s %10s\n", "phi [deg]", "A", "A_normal", "B", "D",
-                "zeta/mu", "(AD)^1/2", "cubature", "MC");
+    std::printf("  coefficients (stored cubature values; errors are bounds):\n");
+    std::printf("    %9s %14s %14s %12s %12s %12s %10s %9s\n", "phi [deg]", "A", "A_normal", "B", "D", "zeta/mu",
+                "(AD)^1/2", "max err");
+    for (const auto& g : r.summary) {
+        const auto& v = g.value;
+        const double rel = std::max({g.error.A / v.A, g.error.A_normal / v.A_normal, g.error.B / v.B, g.error.D / v.D});
+        std::printf("    %9g %14.8e %14.8e %12.10f %12.10f %12.6g %10.8f %9.1e\n", g.phi_deg, v.A, v.A_normal, v.B, v.D,
+                    v.zeta_over_mu(), v.stress_ratio(), rel);
+    }
+    std::printf("  regenerated rows (difference from the stored row, in units of its error; <= 1 passes):\n   ");
     for (const auto& g : r.regenerated)
-        std::printf("    %10.6g %14.8e %14.8e %14.8e %14.8e %8.4g %9.6f %10.2e %10.2e\n", g.phi_deg, g.cubature.A,
-                    g.cubature.A_normal, g.cubature.B, g.cubature.D, g.cubature.zeta_over_mu(),
-                    g.cubature.stress_ratio(), g.cubature_mismatch, g.montecarlo_mismatch);
+        std::printf(" %g deg: cubature %.1e, MC %.1e;", g.phi_deg, g.cubature_mismatch, g.montecarlo_mismatch);
+    std::printf("\n");
     std::printf("verify: %s\n", r.ok() ? "PASS" : "FAIL");
     return r.ok() ? 0 : 1;
 }

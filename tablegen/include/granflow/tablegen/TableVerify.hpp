@@ -18,6 +18,15 @@ struct RegeneratedRow {
     double montecarlo_mismatch = 0;
 };
 
+/// A stored row at one of the summary angles.
+struct SummaryRow {
+    double phi_deg = 0;
+    Coefficients value, error;
+};
+
+/// The angles the summary shows when the grid has them [deg].
+inline constexpr double kSummaryAngles[] = {0.01, 0.1, 0.5, 1, 5, 10, 20, 25, 30, 45, 60, 90};
+
 struct VerifyReport {
     std::string path, generator_version, created_utc, scheme;
     std::size_t n_phi = 0, mc_samples = 0;
@@ -28,6 +37,7 @@ struct VerifyReport {
     double max_rel_error_vs_exact = 0;    ///< cubature vs exact, over rows and A, A_normal, B, D
     double max_montecarlo_z = 0;
     std::vector<RegeneratedRow> regenerated;
+    std::vector<SummaryRow> summary;  ///< stored rows at kSummaryAngles (first and last if none)
     bool ok() const;
 };
 
