@@ -17,6 +17,8 @@ option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# errno from libm is never read: lets sqrt inline and common subexpressions merge.
+add_compile_options(-fno-math-errno)
 
 find_package(PkgConfig REQUIRED)
 find_package(GSL REQUIRED)

@@ -1,8 +1,12 @@
 add_library(granflow_runtime STATIC
+  src/CoefficientTable.cpp
   src/Coefficients.cpp
+  src/CoefficientSource.cpp
+  src/Closures.cpp
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
   src/Hdf5File.cpp
+  src/PhiInterpolant.cpp
   src/AtomicFile.cpp)
 add_dependencies(granflow_runtime granflow_version)
 target_include_directories(granflow_runtime PUBLIC include ${CMAKE_BINARY_DIR}/generated)

@@ -3,9 +3,12 @@ include(GoogleTest)
 # One binary per module; one file per concept.
 add_executable(test_runtime
   runtime/test_atomic_file.cpp
+  runtime/test_closures.cpp
+  runtime/test_coefficient_table.cpp
   runtime/test_exact_coefficients.cpp
   runtime/test_friction_angle.cpp
-  runtime/test_hdf5_file.cpp)
+  runtime/test_hdf5_file.cpp
+  runtime/test_phi_interpolant.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
 

@@ -1,6 +1,7 @@
 #pragma once
 // The one error type of granflow. Every message names the parameter (or file and dataset),
 // the offending value and what was allowed.
+#include <charconv>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,19 +14,28 @@ public:
 };
 
 namespace detail {
+inline void put(std::ostringstream& os, double v) {
+    // The shortest text that reads back as the same double: 0.7, not 0.69999999999999996.
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    os.write(buf, r.ptr - buf);
+}
+template <class T>
+void put(std::ostringstream& os, const T& v) {
+    os << v;
+}
 inline void append(std::ostringstream&) {}
 template <class T, class... R>
 void append(std::ostringstream& os, const T& first, const R&... rest) {
-    os << first;
+    put(os, first);
     append(os, rest...);
 }
 }  // namespace detail
 
-/// Builds an Error from streamable pieces, with doubles at full precision.
+/// Builds an Error from streamable pieces; doubles print exactly, in their shortest form.
 template <class... Parts>
 Error make_error(const Parts&... parts) {
     std::ostringstream os;
-    os.precision(17);
     detail::append(os, parts...);
     return Error(os.str());
 }

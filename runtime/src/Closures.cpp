@@ -1,0 +1,170 @@
+#include "granflow/Closures.hpp"
+
+#include <limits>
+
+#include "granflow/Error.hpp"
+#include "granflow/FrictionAngle.hpp"
+
+namespace granflow {
+
+namespace {
+
+void same_size(std::size_t n, std::size_t m, const char* name) {
+    if (m != n) throw make_error("Closures: ", name, ".size() = ", m, " but nu.size() = ", n, " is required");
+}
+
+}  // namespace
+
+void validate(const Material& m) {
+    check_phi(m.phi_deg, "material.phi_deg");
+    if (!(m.rho_s > 0 && std::isfinite(m.rho_s)))
+        throw make_error("material.rho_s = ", m.rho_s, " is outside the allowed range (0, inf) kg/m^3");
+    if (!(m.d > 0 && std::isfinite(m.d))) throw make_error("material.d = ", m.d, " is outside the allowed range (0, inf) m");
+    if (!(m.nu_inf > 0 && m.nu_inf <= 1))
+        throw make_error("material.nu_inf = ", m.nu_inf, " is outside the allowed range (0, 1]");
+    if (!(m.nu0 >= 0 && m.nu0 < m.nu_inf))
+        throw make_error("material.nu0 = ", m.nu0, " is outside the allowed range [0, nu_inf = ", m.nu_inf, ")");
+    if (!(m.a0 >= 0 && std::isfinite(m.a0)))
+        throw make_error("material.a0 = ", m.a0, " is outside the allowed range [0, inf) Pa");
+}
+
+void validate(const ModelOptions& o) {
+    if (o.beta_mode == ModelOptions::Beta::Constant && !(o.beta > 0 && std::isfinite(o.beta)))
+        throw make_error("model.beta = ", o.beta, " is outside the allowed range (0, inf)");
+    if (o.conductivity_mode == ModelOptions::Conductivity::Constant && !(o.kappa > 0 && std::isfinite(o.kappa)))
+        throw make_error("model.conductivity_ratio = ", o.kappa, " is outside the allowed range (0, inf)");
+}
+
+Closures::Closures(const Material& m, const ModelOptions& o, const CoefficientSource& source)
+    : m_(m), o_(o) {
+    validate(m);
+    validate(o);
+    c_ = source.at(m.phi_deg);
+    if (o.beta_mode == ModelOptions::Beta::Kinetic) need(c_.A, "A (for beta per (2.52))");
+}
+
+void Closures::need(double value, const char* name) const {
+    if (std::isnan(value))
+        throw make_error("Closures: coefficient ", name, " was not loaded from the table; load it to use this closure");
+}
+
+void Closures::check(std::span<const double> nu, std::span<const double> T) const {
+    for (std::size_t i = 0; i < nu.size(); ++i)
+        if (!(nu[i] >= m_.nu0 && nu[i] < m_.nu_inf))
+            throw make_error("nu[", i, "] = ", nu[i], " is outside the allowed range [nu0, nu_inf) = [", m_.nu0, ", ",
+                             m_.nu_inf, ")");
+    for (std::size_t i = 0; i < T.size(); ++i)
+        if (!(T[i] >= 0 && T[i] < std::numeric_limits<double>::infinity()))
+            throw make_error("T[", i, "] = ", T[i], " is outside the allowed range [0, inf) m^2/s^2");
+}
+
+void Closures::evaluate(std::span<const double> nu, std::span<const double> T, std::span<double> a,
+                        std::span<double> mu, std::span<double> k, std::span<double> gamma) const {
+    const std::size_t n = nu.size();
+    same_size(n, T.size(), "T");
+    for (auto [s, name] : {std::pair{a, "a"}, {mu, "mu"}, {k, "k"}, {gamma, "gamma"}})
+        if (!s.empty()) same_size(n, s.size(), name);
+    if (!mu.empty() || !k.empty()) need(c_.A, "A");
+    if (!gamma.empty()) need(c_.D, "D");
+    check(nu, T);
+    const double A = c_.A, D = c_.D, d = m_.d;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double G = G_of(nu[i]);
+        const double ai = closures::a(closures::a_v(nu[i], m_.nu0, m_.nu_inf, m_.a0), closures::a_T(nu[i], T[i], m_.rho_s, G));
+        const double beta = beta_of(G);
+        const double mui = closures::mu(ai, A, d, beta, T[i]);
+        if (!a.empty()) a[i] = ai;
+        if (!mu.empty()) mu[i] = mui;
+        if (!k.empty()) k[i] = closures::k(kappa_of(G), mui);
+        if (!gamma.empty()) gamma[i] = closures::gamma(ai, beta, T[i], D, d);
+    }
+}
+
+void Closures::G(std::span<const double> nu, std::span<double> out) const {
+    same_size(nu.size(), out.size(), "out");
+    check(nu);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = G_of(nu[i]);
+}
+
+void Closures::a_v(std::span<const double> nu, std::span<double> out) const {
+    same_size(nu.size(), out.size(), "out");
+    check(nu);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = closures::a_v(nu[i], m_.nu0, m_.nu_inf, m_.a0);
+}
+
+void Closures::a_T(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
+    same_size(nu.size(), T.size(), "T");
+    same_size(nu.size(), out.size(), "out");
+    check(nu, T);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = closures::a_T(nu[i], T[i], m_.rho_s, G_of(nu[i]));
+}
+
+void Closures::a(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
+    evaluate(nu, T, out, {}, {}, {});
+}
+
+void Closures::zeta(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
+    need(c_.B, "B");
+    std::vector<double> a(nu.size());
+    evaluate(nu, T, a, {}, {}, {});
+    same_size(nu.size(), out.size(), "out");
+    for (std::size_t i = 0; i < nu.size(); ++i)
+        out[i] = closures::zeta(a[i], c_.B, m_.d, beta_of(G_of(nu[i])), T[i]);
+}
+
+void Closures::beta(std::span<const double> nu, std::span<double> out) const {
+    same_size(nu.size(), out.size(), "out");
+    check(nu);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = beta_of(G_of(nu[i]));
+}
+
+void Closures::kappa(std::span<const double> nu, std::span<double> out) const {
+    same_size(nu.size(), out.size(), "out");
+    check(nu);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = kappa_of(G_of(nu[i]));
+}
+
+void Closures::a_derivatives(std::span<const double> nu, std::span<const double> T, std::span<double> a,
+                             std::span<double> da_dnu, std::span<double> da_dT) const {
+    const std::size_t n = nu.size();
+    same_size(n, T.size(), "T");
+    same_size(n, a.size(), "a");
+    same_size(n, da_dnu.size(), "da_dnu");
+    same_size(n, da_dT.size(), "da_dT");
+    check(nu, T);
+    const double s = o_.radial == ModelOptions::Radial::Savage ? 1.0 / m_.nu_inf : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = nu[i], G = G_of(x), r = 1.0 - s * x;
+        // dG/dnu of G = x (16 - 7x) / (16 r^2), r = 1 - s x.
+        const double dG = (16.0 - 14.0 * x) / (16.0 * r * r) + x * (16.0 - 7.0 * x) * 2.0 * s / (16.0 * r * r * r);
+        a[i] = closures::a(closures::a_v(x, m_.nu0, m_.nu_inf, m_.a0), closures::a_T(x, T[i], m_.rho_s, G));
+        da_dnu[i] = m_.a0 / (m_.nu_inf - x) + m_.rho_s * T[i] * (1.0 + 2.0 * G + 2.0 * x * dG);
+        da_dT[i] = m_.rho_s * x * (1.0 + 2.0 * G);
+    }
+}
+
+void Closures::mean_stress(std::span<const double> nu, std::span<const double> T, std::span<const double> exx,
+                           std::span<const double> eyy, std::span<const double> exy, std::span<double> sxx,
+                           std::span<double> syy, std::span<double> sxy, bool anisotropic) const {
+    const std::size_t n = nu.size();
+    for (auto [s, name] : {std::pair{exx, "exx"}, {eyy, "eyy"}, {exy, "exy"}}) same_size(n, s.size(), name);
+    for (auto [s, name] : {std::pair{sxx, "sxx"}, {syy, "syy"}, {sxy, "sxy"}}) same_size(n, s.size(), name);
+    need(c_.A, "A");
+    need(c_.B, "B");
+    if (anisotropic) need(c_.A_normal, "A_normal");
+    std::vector<double> a(n);
+    evaluate(nu, T, a, {}, {}, {});
+    for (std::size_t i = 0; i < n; ++i) {
+        const double beta = beta_of(G_of(nu[i]));
+        const double mu = closures::mu(a[i], c_.A, m_.d, beta, T[i]);
+        const double zeta = closures::zeta(a[i], c_.B, m_.d, beta, T[i]);
+        const double mun = anisotropic ? closures::mu(a[i], c_.A_normal, m_.d, beta, T[i]) : mu;
+        const double ekk = exx[i] + eyy[i], half = 0.5 * (exx[i] - eyy[i]);
+        // (2.36) split into its mean and difference: sigma_xx = -a + zeta e_kk + 2 mu_n (e_xx - e_yy)/2.
+        sxx[i] = -a[i] + zeta * ekk + 2.0 * mun * half;
+        syy[i] = -a[i] + zeta * ekk - 2.0 * mun * half;
+        sxy[i] = 2.0 * mu * exy[i];
+    }
+}
+
+}  // namespace granflow

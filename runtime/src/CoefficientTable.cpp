@@ -1,0 +1,160 @@
+#include "granflow/CoefficientTable.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "granflow/Error.hpp"
+#include "granflow/FrictionAngle.hpp"
+#include "granflow/Hdf5File.hpp"
+
+namespace granflow {
+
+namespace {
+
+const Quantity kOrder[4] = {kA, kANormal, kB, kD};
+const char* const kNames[4] = {"A", "A_normal", "B", "D"};
+
+int position(Quantity q) {
+    for (int i = 0; i < 4; ++i)
+        if (kOrder[i] == q) return i;
+    return -1;
+}
+
+template <class... P>
+[[noreturn]] void bad(const std::string& path, const P&... parts) {
+    throw make_error("coefficient table '", path, "': ", parts...);
+}
+
+double& field(Coefficients& c, int i) {
+    switch (i) {
+        case 0: return c.A;
+        case 1: return c.A_normal;
+        case 2: return c.B;
+        default: return c.D;
+    }
+}
+
+}  // namespace
+
+Quantity parse_quantity(const std::string& name) {
+    for (int i = 0; i < 4; ++i)
+        if (name == kNames[i]) return kOrder[i];
+    throw make_error("quantity = '", name, "' is not one of: A, A_normal, B, D");
+}
+
+const char* quantity_name(Quantity q) {
+    const int i = position(q);
+    return i < 0 ? "?" : kNames[i];
+}
+
+CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree) {
+    if (quantities == 0 || (quantities & ~unsigned{kAllQuantities}) != 0)
+        throw make_error("CoefficientTable::load: quantities = ", quantities,
+                         " must be a non-empty set of A, A_normal, B, D");
+    CoefficientTable t;
+    t.path_ = path;
+    const Hdf5File f = Hdf5File::open_read(path);
+
+    // Provenance: every attribute present, of its type; the schema version first.
+    if (!f.has_attribute("schema_version")) bad(path, "attribute 'schema_version' is missing; is this a granflow table?");
+    t.prov_.schema_version = f.attribute_int("schema_version");
+    if (t.prov_.schema_version != kTableSchemaVersion)
+        bad(path, "attribute 'schema_version' = ", t.prov_.schema_version, " but ", kTableSchemaVersion,
+            " is required (regenerate the table with this version's tablegen)");
+    t.prov_.generator_version = f.attribute_string("generator_version");
+    t.prov_.created_utc = f.attribute_string("created_utc");
+    t.prov_.method = f.attribute_string("method");
+    t.prov_.grid = f.attribute_string("grid");
+    t.prov_.rel_tol = f.attribute_double("rel_tol");
+    t.prov_.mc_samples = f.attribute_int("mc_samples");
+    t.prov_.mc_seed = f.attribute_int("mc_seed");
+    t.prov_.n_phi = f.attribute_int("n_phi");
+    if (!(t.prov_.rel_tol >= 1e-12 && t.prov_.rel_tol <= 0.1))
+        bad(path, "attribute 'rel_tol' = ", t.prov_.rel_tol, " is outside [1e-12, 0.1]");
+
+    // The grid.
+    const auto shape = f.shape("phi_deg");
+    if (shape.size() != 1) bad(path, "dataset 'phi_deg' has rank ", shape.size(), "; a 1-D array is required");
+    const std::vector<double> phi = f.read_double("phi_deg");
+    const std::size_t n = phi.size();
+    if (static_cast<std::int64_t>(n) != t.prov_.n_phi)
+        bad(path, "dataset 'phi_deg' has ", n, " values but attribute 'n_phi' = ", t.prov_.n_phi);
+    if (n < static_cast<std::size_t>(degree) + 1)
+        bad(path, "dataset 'phi_deg' has ", n, " values; degree ", degree, " needs at least ", degree + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(phi[i]) || phi[i] < kPhiMinDeg || phi[i] > kPhiMaxDeg)
+            bad(path, "dataset 'phi_deg'[", i, "] = ", phi[i], " is outside [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
+        if (i > 0 && !(phi[i] > phi[i - 1]))
+            bad(path, "dataset 'phi_deg' must be strictly increasing, but [", i, "] = ", phi[i], " follows ", phi[i - 1]);
+    }
+    const std::pair<const char*, double> ends[] = {{"phi_min", phi.front()}, {"phi_max", phi.back()}};
+    for (const auto& [name, want] : ends) {
+        const double v = f.attribute_double(name);
+        if (v != want) bad(path, "attribute '", name, "' = ", v, " but dataset 'phi_deg' gives ", want);
+    }
+
+    // The requested quantities only, with their error bounds.
+    std::vector<std::vector<double>> values, errors;
+    for (int i = 0; i < 4; ++i) {
+        if (!(quantities & kOrder[i])) continue;
+        for (const std::string& name : {std::string(kNames[i]), std::string(kNames[i]) + "_error"}) {
+            const auto s = f.shape(name);
+            if (s.size() != 1 || s[0] != n)
+                bad(path, "dataset '", name, "' has shape [", s.empty() ? 0 : s[0], s.size() > 1 ? ", ..." : "",
+                    "] but [", n, "] (one value per phi) is required");
+            auto v = f.read_double(name);
+            for (std::size_t k = 0; k < n; ++k)
+                if (!std::isfinite(v[k]) || v[k] < 0 || (name == kNames[i] && v[k] == 0))
+                    bad(path, "dataset '", name, "'[", k, "] = ", v[k], " at phi_deg = ", phi[k],
+                        " is not a finite positive value");
+            (name == kNames[i] ? values : errors).push_back(std::move(v));
+        }
+        t.slot_[i] = static_cast<int>(values.size()) - 1;
+    }
+    t.loaded_ = quantities;
+    t.interp_.emplace(phi, values, degree);
+    if (degree >= 3) t.lower_.emplace(phi, values, degree - 2);
+    t.err_.emplace(phi, errors, 1);
+    return t;
+}
+
+void CoefficientTable::evaluate(std::span<const double> phi, std::span<Coefficients> out) const {
+    if (out.size() != phi.size())
+        throw make_error("CoefficientTable::evaluate: out.size() = ", out.size(), " but phi_deg.size() = ",
+                         phi.size(), " is required");
+    const std::size_t nq = interp_->quantities();
+    std::vector<double> buf(phi.size() * nq);
+    interp_->evaluate(phi, buf);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < phi.size(); ++i)
+        for (int q = 0; q < 4; ++q) field(out[i], q) = slot_[q] < 0 ? nan : buf[i * nq + slot_[q]];
+}
+
+void CoefficientTable::evaluate(std::span<const double> phi, Quantity q, std::span<double> out) const {
+    const int p = position(q);
+    if (p < 0 || slot_[p] < 0)
+        throw make_error("coefficient table '", path_, "': quantity '", quantity_name(q),
+                         "' was not loaded; load it with the quantities it needs");
+    if (out.size() != phi.size())
+        throw make_error("CoefficientTable::evaluate: out.size() = ", out.size(), " but phi_deg.size() = ",
+                         phi.size(), " is required");
+    const std::size_t nq = interp_->quantities();
+    std::vector<double> buf(phi.size() * nq);
+    interp_->evaluate(phi, buf);
+    for (std::size_t i = 0; i < phi.size(); ++i) out[i] = buf[i * nq + slot_[p]];
+}
+
+Coefficients CoefficientTable::error_estimate(double phi) const {
+    const std::size_t nq = interp_->quantities();
+    std::vector<double> hi(nq), lo(nq), e(nq);
+    interp_->evaluate(std::span<const double>(&phi, 1), hi);
+    err_->evaluate(std::span<const double>(&phi, 1), e);
+    if (lower_) lower_->evaluate(std::span<const double>(&phi, 1), lo);
+    Coefficients c;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int q = 0; q < 4; ++q)
+        field(c, q) = slot_[q] < 0 ? nan : e[slot_[q]] + (lower_ ? std::fabs(hi[slot_[q]] - lo[slot_[q]]) : 0.0);
+    return c;
+}
+
+}  // namespace granflow

@@ -1,0 +1,238 @@
+// The table loader: accuracy of the interpolated coefficients against the exact Carlson values,
+// and a clear error (never a crash, never a wrong value) for every kind of bad file.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+
+#include "granflow/CoefficientSource.hpp"
+#include "granflow/CoefficientTable.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/Hdf5File.hpp"
+
+using namespace granflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+double worst_rel(const Coefficients& c, const Coefficients& e) {
+    return std::max({std::fabs(c.A / e.A - 1), std::fabs(c.A_normal / e.A_normal - 1), std::fabs(c.B / e.B - 1),
+                     std::fabs(c.D / e.D - 1)});
+}
+
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        char tmpl[] = "/tmp/granflow-table-XXXXXX";
+        path = mkdtemp(tmpl);
+    }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+// A small valid table from exact values. `tweak` may change a dataset (its values or shape) just
+// before it is written, or return false to leave it out; `edit` may change the file afterwards.
+struct Spec {
+    std::vector<double> phi{};
+    std::int64_t schema = 1;
+    std::function<bool(const std::string&, std::vector<double>&, std::vector<std::size_t>&)> tweak{};
+};
+std::string make_table(const fs::path& dir, const std::string& name, Spec s = {},
+                       const std::function<void(Hdf5File&)>& edit = {}) {
+    if (s.phi.empty())
+        for (int i = 0; i <= 40; ++i) s.phi.push_back(10.0 + i);
+    const std::size_t n = s.phi.size();
+    std::vector<double> v[4];
+    for (double p : s.phi) {
+        const auto e = exact_coefficients(p).value;
+        v[0].push_back(e.A), v[1].push_back(e.A_normal), v[2].push_back(e.B), v[3].push_back(e.D);
+    }
+    const std::string path = (dir / name).string();
+    Hdf5File f = Hdf5File::create(path);
+    auto put = [&](const std::string& ds, std::vector<double> data) {
+        std::vector<std::size_t> dims = {data.size()};
+        if (!s.tweak || s.tweak(ds, data, dims)) f.write(ds, data, dims);
+    };
+    put("phi_deg", s.phi);
+    const char* names[4] = {"A", "A_normal", "B", "D"};
+    for (int q = 0; q < 4; ++q) {
+        put(names[q], v[q]);
+        put(std::string(names[q]) + "_error", std::vector<double>(n, 1e-15));
+    }
+    f.set_attribute("schema_version", s.schema);
+    for (const char* a : {"generator_version", "created_utc", "method", "grid"}) f.set_attribute(a, std::string("test"));
+    f.set_attribute("rel_tol", 1e-12);
+    f.set_attribute("mc_samples", std::int64_t{1000});
+    f.set_attribute("mc_seed", std::int64_t{1});
+    f.set_attribute("n_phi", static_cast<std::int64_t>(n));
+    f.set_attribute("phi_min", s.phi.front());
+    f.set_attribute("phi_max", s.phi.back());
+    if (edit) edit(f);
+    f.close();
+    return path;
+}
+
+void expect_load_error(const std::string& path, const std::vector<std::string>& says, unsigned q = kAllQuantities) {
+    try {
+        CoefficientTable::load(path, q);
+        FAIL() << "loaded " << path;
+    } catch (const Error& e) {
+        for (const auto& s : says) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(CoefficientTable, ShippedTableInterpolatesToOneInTenToTheTen) {
+    const auto t = CoefficientTable::load(GRANFLOW_DEFAULT_TABLE);
+    EXPECT_TRUE(t.interpolant().per_octave());
+    double worst = 0, worst_low = 0;
+    std::vector<double> phi{};
+    for (int k = 0; k < 20000; ++k) phi.push_back(t.phi_min() * std::pow(90.0 / t.phi_min(), (k + 0.5) / 20000));
+    phi.push_back(90.0);
+    phi.push_back(t.phi_min());
+    std::vector<Coefficients> c(phi.size());
+    t.evaluate(phi, c);
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        const double r = worst_rel(c[i], exact_coefficients(phi[i]).value);
+        (phi[i] >= 0.5 ? worst : worst_low) = std::max(phi[i] >= 0.5 ? worst : worst_low, r);
+    }
+    EXPECT_LE(worst, 1e-10);      // the target on [0.5, 90] deg (measured: 2.8e-13)
+    EXPECT_LE(worst_low, 1e-12);  // below 0.5 deg, down to the grid's 0.0100098 (measured: 5e-14)
+}
+
+TEST(CoefficientTable, ErrorEstimateCoversTheTrueError) {
+    const auto t = CoefficientTable::load(GRANFLOW_DEFAULT_TABLE);
+    for (double phi = 0.013; phi < 90; phi *= 1.37) {
+        Coefficients c;
+        t.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&c, 1));
+        const auto e = exact_coefficients(phi).value, est = t.error_estimate(phi);
+        EXPECT_LE(std::fabs(c.A - e.A), est.A) << phi;
+        EXPECT_LE(std::fabs(c.D - e.D), est.D) << phi;
+    }
+}
+
+TEST(CoefficientTable, ReadsOnlyWhatItIsAskedFor) {
+    TempDir d;
+    const auto path = make_table(d.path, "noB.h5", Spec{.tweak = [](const std::string& n, auto&, auto&) {
+                                     return n != "B" && n != "B_error";
+                                 }});
+    const auto t = CoefficientTable::load(path, kA | kD);  // B is absent and never read
+    EXPECT_TRUE(t.has(kA));
+    EXPECT_FALSE(t.has(kB));
+    Coefficients c;
+    const double phi = 20.0;
+    t.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&c, 1));
+    EXPECT_NEAR(c.A, exact_coefficients(20.0).value.A, 1e-9);
+    EXPECT_TRUE(std::isnan(c.B));
+    double b;
+    EXPECT_THROW(t.evaluate(std::span<const double>(&phi, 1), kB, std::span<double>(&b, 1)), Error);
+    expect_load_error(path, {"noB.h5", "'B'", "dataset is missing"}, kA | kB);
+}
+
+TEST(CoefficientTable, BadFilesGetClearErrors) {
+    TempDir d;
+    expect_load_error((d.path / "missing.h5").string(), {"missing.h5", "does not exist"});
+    const auto junk = (d.path / "junk.h5").string();
+    {
+        std::ofstream o(junk, std::ios::binary);
+        std::mt19937 g(9);
+        for (int i = 0; i < 20000; ++i) o.put(static_cast<char>(g()));
+    }
+    expect_load_error(junk, {"junk.h5", "not an HDF5 file"});
+    const auto cut = (d.path / "cut.h5").string();
+    fs::copy_file(GRANFLOW_DEFAULT_TABLE, cut);
+    fs::resize_file(cut, fs::file_size(cut) / 3);
+    expect_load_error(cut, {"cut.h5"});
+    // Random bytes written over the middle of a good table: an error or a table that still
+    // checks out, never a crash or a silently wrong value.
+    const auto hit = (d.path / "hit.h5").string();
+    fs::copy_file(GRANFLOW_DEFAULT_TABLE, hit);
+    {
+        std::fstream o(hit, std::ios::binary | std::ios::in | std::ios::out);
+        o.seekp(static_cast<std::streamoff>(fs::file_size(hit) / 2));
+        std::mt19937 g(4);
+        for (int i = 0; i < 4096; ++i) o.put(static_cast<char>(g()));
+    }
+    try {
+        const auto t = CoefficientTable::load(hit);
+        const double phi = 20;
+        Coefficients c;
+        t.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&c, 1));
+        EXPECT_NEAR(worst_rel(c, exact_coefficients(phi).value), 0.0, 1e-10) << "a corrupted value got through";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("hit.h5"), std::string::npos) << e.what();
+    }
+}
+
+TEST(CoefficientTable, SchemaShapeGridAndProvenanceAreChecked) {
+    TempDir d;
+    expect_load_error(make_table(d.path, "v2.h5", Spec{.schema = 2}),
+                      {"v2.h5", "'schema_version' = 2 but 1 is required"});
+    EXPECT_NO_THROW(CoefficientTable::load(make_table(d.path, "good.h5")));  // the control
+    {
+        Hdf5File f = Hdf5File::create((d.path / "other.h5").string());
+        f.write("phi_deg", std::vector<double>{1, 2, 3});
+        f.close();
+    }
+    expect_load_error((d.path / "other.h5").string(), {"other.h5", "'schema_version' is missing"});
+    expect_load_error(make_table(d.path, "nonincr.h5", Spec{.phi = {10, 11, 12, 12, 13, 14, 15, 16, 17, 18}}),
+                      {"nonincr.h5", "'phi_deg' must be strictly increasing"});
+    expect_load_error(make_table(d.path, "range.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
+                                     if (n == "phi_deg") v[40] = 92;
+                                     return true;
+                                 }}),
+                      {"range.h5", "'phi_deg'[40] = 92 is outside [0.01, 90] deg"});
+    expect_load_error(make_table(d.path, "nphi.h5", {}, [](Hdf5File& f) { f.set_attribute("n_phi", std::int64_t{3}); }),
+                      {"nphi.h5", "attribute 'n_phi' = 3"});
+    expect_load_error(make_table(d.path, "few.h5", Spec{.phi = {10, 20, 30}}), {"few.h5", "degree 7 needs at least 8"});
+    expect_load_error(make_table(d.path, "nogen.h5", Spec{},
+                                 [](Hdf5File& f) { f.set_attribute("generator_version", 3.0); }),
+                      {"nogen.h5", "attribute 'generator_version': expected a string"});
+}
+
+TEST(CoefficientTable, WrongShapesAndValuesAreRefused) {
+    TempDir d;
+    expect_load_error(make_table(d.path, "lenA.h5", Spec{.tweak = [](const std::string& n, auto& v, auto& dims) {
+                                     if (n == "A") v.pop_back(), dims = {v.size()};
+                                     return true;
+                                 }}),
+                      {"lenA.h5", "dataset 'A' has shape [40] but [41] (one value per phi) is required"});
+    expect_load_error(make_table(d.path, "rank.h5", Spec{.tweak = [](const std::string& n, auto& v, auto& dims) {
+                                     if (n == "D") dims = {v.size(), 1};
+                                     return true;
+                                 }}),
+                      {"rank.h5", "dataset 'D' has shape [41, ...] but [41]"});
+    // A NaN in B is refused when B is read, and cannot matter when it is not.
+    const auto nan = make_table(d.path, "nanB.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
+                                    if (n == "B") v[5] = NAN;
+                                    return true;
+                                }});
+    expect_load_error(nan, {"nanB.h5", "dataset 'B'[5] = nan at phi_deg = 15 is not a finite positive value"});
+    EXPECT_NO_THROW(CoefficientTable::load(nan, kA | kD));
+    expect_load_error(make_table(d.path, "negD.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
+                                     if (n == "D_error") v[0] = -1;
+                                     return true;
+                                 }}),
+                      {"negD.h5", "dataset 'D_error'[0] = -1"});
+}
+
+TEST(CoefficientSource, TableAndExactAgree) {
+    const auto table = CoefficientSource::table();
+    const auto exact = CoefficientSource::exact();
+    const std::vector<double> phi = {0.5, 20, 25, 90};
+    std::vector<Coefficients> a(4), b(4), ea(4), eb(4);
+    table.evaluate(phi, a, ea);
+    exact.evaluate(phi, b, eb);
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_LE(worst_rel(a[i], b[i]), 1e-10);
+        EXPECT_LE(std::fabs(a[i].A - b[i].A), ea[i].A + eb[i].A);
+    }
+    EXPECT_EQ(CoefficientSource::parse_kind("exact"), CoefficientSource::Kind::Exact);
+    EXPECT_THROW(CoefficientSource::parse_kind("tabel"), Error);
+    EXPECT_THROW(table.at(0.001), Error);  // below the grid: never extrapolated
+}
