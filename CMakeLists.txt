@@ -42,6 +42,7 @@ set(GRANFLOW_DEFAULT_TABLE ${CMAKE_SOURCE_DIR}/tables/savage1998.h5)
 
 add_subdirectory(runtime)
 add_subdirectory(tablegen)
+add_subdirectory(solvers)
 
 if(GRANFLOW_BUILD_TESTS)
   enable_testing()

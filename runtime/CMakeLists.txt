@@ -11,5 +11,5 @@ add_library(granflow_runtime STATIC
 add_dependencies(granflow_runtime granflow_version)
 target_include_directories(granflow_runtime PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(granflow_runtime PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granflow_runtime PUBLIC GSL::gsl PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(granflow_runtime PUBLIC GSL::gsl nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})
 target_compile_definitions(granflow_runtime PUBLIC GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}")

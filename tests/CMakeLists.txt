@@ -14,6 +14,7 @@ gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
 
 add_executable(test_tablegen
   tablegen/test_cubature.cpp
+  tablegen/test_first_order.cpp
   tablegen/test_monte_carlo.cpp
   tablegen/test_phi_grid.cpp
   tablegen/test_plastic_law.cpp

@@ -1,5 +1,6 @@
 #include "granflow/AtomicFile.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -41,6 +42,10 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
                     std::to_string(g_counter.fetch_add(1))))
                 .string();
     if (temp_.size() + 1 > kPathMax) throw make_error("output '", target_, "': path is too long");
+    // Create the temporary now: an unwritable destination fails before any work is done.
+    const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd < 0) throw make_error("output '", target_, "': cannot create '", temp_, "': ", std::strerror(errno));
+    ::close(fd);
     for (int i = 0; i < kSlots; ++i) {
         bool expected = false;
         if (g_used[i].compare_exchange_strong(expected, true)) {
@@ -57,6 +62,14 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::commit() {
+    // Data on disk before the name: a crash after the rename never shows a short file.
+    const int fd = ::open(temp_.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        const int err = errno;
+        if (fd >= 0) ::close(fd);
+        throw make_error("output '", target_, "': cannot flush '", temp_, "': ", std::strerror(err));
+    }
+    ::close(fd);
     if (std::rename(temp_.c_str(), target_.c_str()) != 0)
         throw make_error("output '", target_, "': cannot rename '", temp_, "' onto it: ", std::strerror(errno));
     committed_ = true;

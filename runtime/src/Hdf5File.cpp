@@ -186,16 +186,16 @@ void Hdf5File::set_attribute(const std::string& name, std::int64_t value) {
     impl_->set_scalar_attr(name, H5T_NATIVE_INT64, value);
 }
 void Hdf5File::set_attribute(const std::string& name, const std::string& value) {
+    // Variable-length UTF-8: h5py reads it as str, not bytes.
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), value.size() + 1);
-    H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+    H5Tset_size(type.get(), H5T_VARIABLE);
     H5Tset_cset(type.get(), H5T_CSET_UTF8);
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
     hid_t f = impl_->file;
     if (H5Aexists(f, name.c_str()) > 0) H5Adelete(f, name.c_str());
     Id attr(H5Acreate2(f, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!attr.ok() || H5Awrite(attr.get(), type.get(), value.c_str()) < 0)
-        impl_->fail("cannot write attribute", name);
+    const char* text = value.c_str();
+    if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) impl_->fail("cannot write attribute", name);
 }
 
 bool Hdf5File::has_dataset(const std::string& name) const { return impl_->exists(name); }

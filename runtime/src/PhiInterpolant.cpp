@@ -1,6 +1,7 @@
 #include "granflow/PhiInterpolant.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "granflow/Error.hpp"
 
@@ -8,22 +9,38 @@ namespace granflow {
 
 namespace {
 
-// Detects a complete per-octave grid: consecutive nodes 2^k (1 + j/M). Returns M, or 0.
-int detect_per_octave(std::span<const double> x, long& first) {
+// The lattice code e M + j of a node 2^e (1 + j/M); none when x is not on the lattice.
+std::optional<long> lattice_code(double x, int M) {
+    int e;
+    const double m = 2.0 * std::frexp(x, &e);  // x = m 2^(e-1), m in [1, 2)
+    const double j = (m - 1.0) * M;
+    if (j != std::floor(j) || std::ldexp(1.0 + j / M, e - 1) != x) return std::nullopt;
+    return static_cast<long>(e - 1) * M + static_cast<long>(j);
+}
+
+// Detects a per-octave grid: interior nodes on consecutive lattice points 2^k (1 + j/M); the
+// first and last nodes on the lattice too, or inside the lattice interval next to them (a grid
+// that starts or ends at a round angle). Returns M and the code of the second node, or 0.
+int detect_per_octave(std::span<const double> x, long& second) {
+    const std::size_t n = x.size();
+    if (n < 3) return 0;
     for (int M : {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 3, 5, 6, 10, 12, 20, 24, 48, 96}) {
         bool ok = true;
-        long prev = 0;
-        for (std::size_t i = 0; i < x.size() && ok; ++i) {
-            int e;
-            const double m = 2.0 * std::frexp(x[i], &e);  // x = m 2^(e-1), m in [1, 2)
-            const double j = (m - 1.0) * M;
-            ok = j == std::floor(j) && std::ldexp(1.0 + j / M, e - 1) == x[i];
-            const long code = static_cast<long>(e - 1) * M + static_cast<long>(j);
-            if (i == 0) first = code;
-            else ok = ok && code == prev + 1;
-            prev = code;
+        for (std::size_t i = 1; i + 1 < n && ok; ++i) {
+            const auto c = lattice_code(x[i], M);
+            ok = c && (i == 1 || *c == *lattice_code(x[i - 1], M) + 1);
         }
-        if (ok) return M;
+        if (!ok) continue;
+        const long c1 = *lattice_code(x[1], M), cl = *lattice_code(x[n - 2], M);
+        // The neighbours of the end nodes on the lattice: 2^e (1 + j/M) for codes c1 - 1 and cl + 1.
+        auto node = [M](long code) {
+            const long e = code >= 0 ? code / M : -((-code + M - 1) / M);
+            return std::ldexp(1.0 + static_cast<double>(code - e * M) / M, static_cast<int>(e));
+        };
+        if (!(x[0] >= node(c1 - 1) && x[0] < x[1])) continue;
+        if (!(x[n - 1] > x[n - 2] && x[n - 1] <= node(cl + 1))) continue;
+        second = c1;
+        return M;
     }
     return 0;
 }
@@ -97,9 +114,9 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
                 coef_[i * stride_ + static_cast<std::size_t>(degree - k) * nq_ + q] = static_cast<double>(poly[k]);
         }
     }
-    long first = 0;
-    octave_m_ = detect_per_octave(phi, first);
-    octave_first_ = first;
+    long second = 0;
+    octave_m_ = detect_per_octave(phi, second);
+    octave_first_ = second - 1;  // phi in the lattice interval before node 1 belongs to interval 0
 }
 
 std::size_t PhiInterpolant::search(double phi) const {

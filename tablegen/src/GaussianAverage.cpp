@@ -54,6 +54,17 @@ void integrand(double inv_e2, const double* x, std::size_t n, double* f) {
     }
 }
 
+// An estimate from the integrated components (values and errors of kA ... kJ + 8).
+CoefficientEstimate from_components(double phi, Method m, const double* val, const double* err) {
+    CoefficientEstimate r;
+    r.phi_deg = phi;
+    r.method = m;
+    r.value = {val[kA], val[kAn], val[kB], val[kD]};
+    r.error = {err[kA], err[kAn], err[kB], err[kD]};
+    for (std::size_t k = 0; k < 9; ++k) r.jacobian[k] = val[kJ + k], r.jacobian_error[k] = err[kJ + k];
+    return r;
+}
+
 // ---------------------------------------------------------------- cubature
 
 // Mean of the chi distribution with 3 degrees of freedom: <|z|> = 2 sqrt(2/pi).
@@ -66,7 +77,7 @@ constexpr double kInvSqrt2 = 0.70710678118654752440;
 constexpr Axes kShearAxes{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};  // (2.35)
 constexpr Axes kBulkAxes{{kInvSqrt2, kInvSqrt2, 0}, {kInvSqrt2, -kInvSqrt2, 0}, {0, 0, 1}};
 
-// Rounding of the cubature's sums, relative, per sqrt(evaluation) (measured: docs/performance.md).
+// Rounding of the cubature's sums, relative, per sqrt(evaluation).
 constexpr double kRoundoff = std::numeric_limits<double>::epsilon();
 
 struct CubatureWork {
@@ -148,28 +159,27 @@ CoefficientEstimate cubature_one(double phi, const CubatureOptions& o) {
     }
     double val[kNc], err[kNc];
     const auto rule = o.algorithm == CubatureAlgorithm::P ? pcubature_v : hcubature_v;
-    const int status = rule(kNc, cubature_integrand, &W, dim, lo, hi, o.max_evaluations, 0.0,
-                                   o.rel_tol, ERROR_INDIVIDUAL, val, err);
-    if (status != 0) throw make_error("cubature: hcubature failed at phi_deg = ", phi);
-    CoefficientEstimate r;
-    r.phi_deg = phi;
-    r.method = Method::Cubature;
-    r.evaluations = W.evaluations;
+    const int status = rule(kNc, cubature_integrand, &W, dim, lo, hi, o.max_evaluations, o.abs_tol, o.rel_tol,
+                            ERROR_INDIVIDUAL, val, err);
+    if (status != 0)
+        throw make_error("cubature: ", o.algorithm == CubatureAlgorithm::P ? "pcubature" : "hcubature",
+                         " returned status ", status, " at phi_deg = ", phi, " (out of memory?)");
     // The rules stop before the budget only on convergence; at the budget, the tolerance decides.
     bool met = true;
-    for (unsigned c = 0; c < kNc; ++c) met = met && err[c] <= o.rel_tol * std::fabs(val[c]);
-    r.converged = met || W.evaluations < o.max_evaluations;
+    for (unsigned c = 0; c < kNc; ++c) met = met && err[c] <= std::max(o.abs_tol, o.rel_tol * std::fabs(val[c]));
     for (unsigned c = 0; c < kNc; ++c) {
-        // hcubature's estimate is of truncation only; add a bound on the rounding of its sums.
+        // The rules estimate truncation only. Rounding in their sums is modelled as a random walk,
+        // eps sqrt(N) |value| for N evaluations: a model, not a bound, checked against the exact
+        // values at every row of the shipped table (docs/performance.md).
         err[c] += kRoundoff * std::sqrt(static_cast<double>(W.evaluations)) * std::fabs(val[c]);
     }
     for (int z = 0; z < 6; ++z) {
         val[kJ + kOff[z]] -= val[kJ + kDiag[z]];
         err[kJ + kOff[z]] += err[kJ + kDiag[z]];
     }
-    r.value = {val[kA], val[kAn], val[kB], val[kD]};
-    r.error = {err[kA], err[kAn], err[kB], err[kD]};
-    for (std::size_t k = 0; k < 9; ++k) r.jacobian[k] = val[kJ + k], r.jacobian_error[k] = err[kJ + k];
+    CoefficientEstimate r = from_components(phi, Method::Cubature, val, err);
+    r.evaluations = W.evaluations;
+    r.converged = met || W.evaluations < o.max_evaluations;
     r.derived_error = propagate_bound(r.value, r.error);
     return r;
 }
@@ -192,16 +202,6 @@ struct Moments {
     double var_mean(unsigned c) const { return (ss[c] / n - mean(c) * mean(c)) / (n - 1); }
     double cov_mean(double sab, unsigned a, unsigned b) const { return (sab / n - mean(a) * mean(b)) / (n - 1); }
 };
-
-CoefficientEstimate from_components(double phi, Method m, const double* val, const double* err) {
-    CoefficientEstimate r;
-    r.phi_deg = phi;
-    r.method = m;
-    r.value = {val[kA], val[kAn], val[kB], val[kD]};
-    r.error = {err[kA], err[kAn], err[kB], err[kD]};
-    for (std::size_t k = 0; k < 9; ++k) r.jacobian[k] = val[kJ + k], r.jacobian_error[k] = err[kJ + k];
-    return r;
-}
 
 // SplitMix64 finaliser: decorrelates the streams of neighbouring (seed, phi).
 std::uint64_t mix(std::uint64_t z) {
@@ -317,6 +317,81 @@ CoefficientEstimate exact_one(double phi) {
 
 }  // namespace
 
+namespace {
+
+// Running mean and variance of the three stress components, for the full-average estimators.
+struct StressSums {
+    double n = 0, s[3] = {}, ss[3] = {};
+    void add(const double v[3]) {
+        for (int c = 0; c < 3; ++c) s[c] += v[c], ss[c] += v[c] * v[c];
+        n += 1;
+    }
+    StressAverage result() const {
+        double m[3], e[3];
+        for (int c = 0; c < 3; ++c) {
+            m[c] = s[c] / n;
+            e[c] = std::sqrt(std::max(0.0, (ss[c] / n - m[c] * m[c]) / (n - 1)));
+        }
+        return {m[0], m[1], m[2], e[0], e[1], e[2], static_cast<std::size_t>(n)};
+    }
+};
+
+void stress_at(double inv_e2, double xx, double yy, double xy, double out[3]) {
+    const StrainRate e{xx, yy, xy};
+    if (plastic_delta(e, inv_e2) == 0.0) {
+        out[0] = out[1] = -1.0, out[2] = 0.0;
+        return;
+    }
+    const PlasticStress p = plastic_stress(e, inv_e2);
+    out[0] = p.xx(), out[1] = p.yy(), out[2] = p.shear;
+}
+
+}  // namespace
+
+std::vector<StressAverage> mean_stress_average(double phi, std::span<const double> mxx, std::span<const double> myy,
+                                               std::span<const double> mxy, const MonteCarloOptions& o) {
+    check_phi(phi);
+    validate(o, Method::MonteCarlo);
+    if (mxx.size() != myy.size() || mxx.size() != mxy.size())
+        throw make_error("mean_stress_average: mean_xx, mean_yy and mean_xy must have one size, not ", mxx.size(),
+                         ", ", myy.size(), ", ", mxy.size());
+    granflow::detail::ensure_gsl_errors_off();
+    const double inv_e2 = sin2_phi(phi);
+    auto rng = make_rng(stream_seed(o.seed, phi));
+    std::vector<StressSums> sums(mxx.size());
+    for (std::size_t k = 0; k < o.samples; ++k) {
+        double z[3];
+        for (double& v : z) v = gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
+        for (std::size_t i = 0; i < mxx.size(); ++i) {
+            double v[3];
+            stress_at(inv_e2, z[0] + mxx[i], z[1] + myy[i], z[2] + mxy[i], v);
+            sums[i].add(v);
+        }
+    }
+    std::vector<StressAverage> out;
+    for (const auto& s : sums) out.push_back(s.result());
+    return out;
+}
+
+StressAverage mean_stress_slope(double phi, const double dir[3], double delta, const MonteCarloOptions& o) {
+    check_phi(phi);
+    validate(o, Method::MonteCarlo);
+    if (!(delta > 0 && delta < 1)) throw make_error("delta = ", delta, " is outside the allowed range (0, 1)");
+    granflow::detail::ensure_gsl_errors_off();
+    const double inv_e2 = sin2_phi(phi);
+    auto rng = make_rng(stream_seed(o.seed, phi));
+    StressSums sums;
+    for (std::size_t k = 0; k < o.samples; ++k) {
+        double z[3], hi[3], lo[3], g[3];
+        for (double& v : z) v = gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
+        stress_at(inv_e2, z[0] + delta * dir[0], z[1] + delta * dir[1], z[2] + delta * dir[2], hi);
+        stress_at(inv_e2, z[0] - delta * dir[0], z[1] - delta * dir[1], z[2] - delta * dir[2], lo);
+        for (int c = 0; c < 3; ++c) g[c] = (hi[c] - lo[c]) / (2 * delta);
+        sums.add(g);
+    }
+    return sums.result();
+}
+
 std::string to_string(Method m) {
     switch (m) {
         case Method::Exact: return "exact";
@@ -361,6 +436,8 @@ CubatureAlgorithm parse_algorithm(const std::string& s) {
 void validate(const CubatureOptions& o) {
     if (!(o.rel_tol >= 1e-12 && o.rel_tol <= 0.1))
         throw make_error("rel_tol = ", o.rel_tol, " is outside the allowed range [1e-12, 0.1]");
+    if (!(o.abs_tol >= 0 && o.abs_tol < 1))
+        throw make_error("abs_tol = ", o.abs_tol, " is outside the allowed range [0, 1)");
     if (o.scheme == CubatureScheme::R3 && o.algorithm == CubatureAlgorithm::P)
         throw make_error("algorithm = 'p' with scheme = 'r3' is refused: the first Clenshaw-Curtis levels of the "
                          "R^3 map sample only the axes, where the integrand vanishes, and stop at 0 +- 0; use 'h'");

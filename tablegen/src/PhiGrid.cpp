@@ -22,25 +22,30 @@ void check_range(double lo, double hi) {
 
 std::vector<double> uniform_grid(double lo, double hi, double step) {
     check_range(lo, hi);
-    if (!(std::isfinite(step) && step > 0))
+    if (!(std::isfinite(step) && step > 0 && step <= hi - lo))
         throw make_error("--step = ", step, " is outside the allowed range (0, ", hi - lo, "] deg");
-    const double n = std::floor((hi - lo) / step * (1 + 1e-12));
+    const double steps = (hi - lo) / step, n = std::round(steps);
+    if (std::fabs(steps - n) > 1e-9 * steps)
+        throw make_error("--step = ", step, " does not divide [", lo, ", ", hi, "] into whole steps (", steps,
+                         "); --phi-max would be missed. Choose a step that does, or give --phi LIST");
     if (n + 1 > kMaxPoints)
         throw make_error("--step = ", step, " gives ", n + 1, " points; at most ", kMaxPoints, " are allowed");
     std::vector<double> g;
-    for (std::size_t i = 0; i <= static_cast<std::size_t>(n); ++i) g.push_back(std::min(hi, lo + i * step));
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) g.push_back(lo + static_cast<double>(i) * step);
+    g.push_back(hi);
     return g;
 }
 
 std::vector<double> per_octave_grid(double lo, double hi, int m) {
     check_range(lo, hi);
     if (m < 1 || m > 1024) throw make_error("--per-octave = ", m, " is outside the allowed range [1, 1024]");
-    std::vector<double> g;
+    std::vector<double> g{lo};
     for (int k = static_cast<int>(std::floor(std::log2(lo))); std::ldexp(1.0, k) <= hi; ++k)
         for (int j = 0; j < m; ++j) {
             const double v = std::ldexp(1.0 + static_cast<double>(j) / m, k);
-            if (v >= lo && v <= hi) g.push_back(v);
+            if (v > lo && v < hi) g.push_back(v);
         }
+    g.push_back(hi);
     return g;
 }
 

@@ -63,7 +63,15 @@ VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned t
                              i, " = ", phi[i]);
     rep.phi_min = phi.front();
     rep.phi_max = phi.back();
+    auto refuse = [&](const char* attr, auto stored, auto data) {
+        if (stored != data)
+            throw make_error("table '", path, "': attribute '", attr, "' = ", stored, " but the data give ", data);
+    };
+    refuse("n_phi", f.attribute_int("n_phi"), static_cast<std::int64_t>(phi.size()));
+    refuse("phi_min", f.attribute_double("phi_min"), phi.front());
+    refuse("phi_max", f.attribute_double("phi_max"), phi.back());
     rep.generator_version = f.attribute_string("generator_version");
+    if (rep.generator_version.empty()) throw make_error("table '", path, "': attribute 'generator_version' is empty");
     rep.created_utc = f.attribute_string("created_utc");
     rep.scheme = f.attribute_string("cubature_scheme");
     rep.rel_tol = f.attribute_double("rel_tol");
@@ -74,15 +82,22 @@ VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned t
     const std::size_t n = phi.size();
     const Stored cub = read_set(f, "", "", n), cube = read_set(f, "", "_error", n);
     const Stored mc = read_set(f, "mc_", "", n), mce = read_set(f, "mc_", "_stderr", n);
-    const Stored ex = read_set(f, "exact_", "", n);
-    const auto okc = f.read_int("check_cubature");
-    const auto z = f.read_double("montecarlo_max_z");
-    if (okc.size() != n || z.size() != n)
-        throw make_error("table '", path, "': 'check_cubature' and 'montecarlo_max_z' must have ", n, " values");
+    const Stored ex = read_set(f, "exact_", "", n), exe = read_set(f, "exact_", "_error", n);
+    const auto okc = f.read_int("check_cubature"), okm = f.read_int("check_montecarlo");
+    const auto conv = f.read_int("converged"), evals = f.read_int("evaluations");
+    for (const auto* v : {&okc, &okm, &conv, &evals})
+        if (v->size() != n)
+            throw make_error("table '", path, "': the verdict datasets must have ", n, " values, one per phi");
+    // The verdicts are recomputed from the stored numbers; the stored flags must agree with them.
     for (std::size_t i = 0; i < n; ++i) {
-        rep.cubature_failures += okc[i] != 1;
-        rep.montecarlo_outliers += z[i] > kMonteCarloSigmas;
-        rep.max_montecarlo_z = std::max(rep.max_montecarlo_z, z[i]);
+        const CrossCheck c = cross_check(cub.at(i), cube.at(i), conv[i] == 1 && evals[i] > 0, mc.at(i), mce.at(i),
+                                         ex.at(i), exe.at(i));
+        if (okc[i] != c.cubature_ok() || okm[i] != c.montecarlo_ok())
+            throw make_error("table '", path, "': stored verdicts at phi_deg = ", phi[i], " (check_cubature = ", okc[i],
+                             ", check_montecarlo = ", okm[i], ") disagree with its stored values");
+        rep.cubature_failures += !c.cubature_ok();
+        rep.montecarlo_outliers += !c.montecarlo_ok();
+        rep.max_montecarlo_z = std::max(rep.max_montecarlo_z, c.montecarlo_z);
         rep.max_rel_error_vs_exact = std::max(rep.max_rel_error_vs_exact, worst(cub.at(i), ex.at(i), ex.at(i)));
     }
     // Four coefficients per row, each beyond 4 sigma with probability 2 Q(4).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <ctime>
 #include <functional>
+#include <tuple>
 
 #include "granflow/AtomicFile.hpp"
 #include "granflow/Error.hpp"
@@ -36,30 +37,22 @@ std::string utc_now() {
 void write_method(Hdf5File& f, const std::vector<TableRow>& rows, const CoefficientEstimate TableRow::*which,
                   const std::string& prefix, const std::string& suffix) {
     const std::size_t n = rows.size();
+    using Pick = std::function<std::pair<double, double>(const CoefficientEstimate&)>;
+    std::vector<std::pair<std::string, Pick>> columns;
+    for (const auto& [name, get] : kCoefficients)
+        columns.emplace_back(name, [get](const CoefficientEstimate& r) { return std::pair{get(r.value), get(r.error)}; });
+    columns.emplace_back("zeta_over_mu", [](const CoefficientEstimate& r) {
+        return std::pair{r.value.zeta_over_mu(), r.derived_error.zeta_over_mu};
+    });
+    columns.emplace_back("stress_ratio", [](const CoefficientEstimate& r) {
+        return std::pair{r.value.stress_ratio(), r.derived_error.stress_ratio};
+    });
     std::vector<double> v(n), e(n);
-    for (const auto& [name, get] : kCoefficients) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const auto& r = rows[i].*which;
-            v[i] = get(r.value);
-            e[i] = get(r.error);
-        }
+    for (const auto& [name, pick] : columns) {
+        for (std::size_t i = 0; i < n; ++i) std::tie(v[i], e[i]) = pick(rows[i].*which);
         f.write(prefix + name, v);
         f.write(prefix + name + suffix, e);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto& r = rows[i].*which;
-        v[i] = r.value.zeta_over_mu();
-        e[i] = r.derived_error.zeta_over_mu;
-    }
-    f.write(prefix + "zeta_over_mu", v);
-    f.write(prefix + "zeta_over_mu" + suffix, e);
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto& r = rows[i].*which;
-        v[i] = r.value.stress_ratio();
-        e[i] = r.derived_error.stress_ratio;
-    }
-    f.write(prefix + "stress_ratio", v);
-    f.write(prefix + "stress_ratio" + suffix, e);
     std::vector<double> J(9 * n), Je(9 * n);
     for (std::size_t i = 0; i < n; ++i) {
         const auto& r = rows[i].*which;
@@ -72,25 +65,34 @@ void write_method(Hdf5File& f, const std::vector<TableRow>& rows, const Coeffici
 
 }  // namespace
 
-CrossCheck cross_check(const TableRow& row) {
+CrossCheck cross_check(const Coefficients& cub, const Coefficients& cub_err, bool converged, const Coefficients& mc,
+                       const Coefficients& mc_err, const Coefficients& ex, const Coefficients& ex_err) {
     CrossCheck c;
     for (const auto& [name, get] : kCoefficients) {
-        const double ex = get(row.exact.value);
-        const double dc = std::fabs(get(row.cubature.value) - ex);
-        const double allowed = get(row.cubature.error) + get(row.exact.error);
-        c.cubature_excess = std::max(c.cubature_excess, dc == 0 ? 0.0 : dc / allowed);
-        const double dm = std::fabs(get(row.montecarlo.value) - ex);
-        c.montecarlo_z = std::max(c.montecarlo_z, dm / get(row.montecarlo.error));
+        const double dc = std::fabs(get(cub) - get(ex));
+        c.cubature_excess = std::max(c.cubature_excess, dc == 0 ? 0.0 : dc / (get(cub_err) + get(ex_err)));
+        c.montecarlo_z = std::max(c.montecarlo_z, std::fabs(get(mc) - get(ex)) / get(mc_err));
     }
-    if (!row.cubature.converged) c.cubature_excess = std::max(c.cubature_excess, HUGE_VAL);
+    if (!converged) c.cubature_excess = HUGE_VAL;
     return c;
+}
+
+CrossCheck cross_check(const TableRow& r) {
+    return cross_check(r.cubature.value, r.cubature.error, r.cubature.converged, r.montecarlo.value, r.montecarlo.error,
+                       r.exact.value, r.exact.error);
 }
 
 void write_table(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& s) {
     if (rows.empty()) throw make_error("write_table: no rows to write to '", path, "'");
     AtomicFile out(path);
+    write_table_file(out.temp_path(), rows, s);
+    out.commit();
+}
+
+void write_table_file(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& s) {
+    if (rows.empty()) throw make_error("write_table: no rows to write to '", path, "'");
     {
-        Hdf5File f = Hdf5File::create(out.temp_path());
+        Hdf5File f = Hdf5File::create(path);
         const std::size_t n = rows.size();
         std::vector<double> phi(n), excess(n), z(n);
         std::vector<std::int64_t> evals(n), conv(n), okc(n), okm(n);
@@ -124,7 +126,7 @@ void write_table(const std::string& path, const std::vector<TableRow>& rows, con
         f.set_attribute("cubature_scheme", to_string(s.cubature.scheme));
         f.set_attribute("cubature_algorithm", to_string(s.cubature.algorithm));
         f.set_attribute("rel_tol", s.cubature.rel_tol);
-        f.set_attribute("abs_tol", 0.0);
+        f.set_attribute("abs_tol", s.cubature.abs_tol);
         f.set_attribute("max_evaluations", static_cast<std::int64_t>(s.cubature.max_evaluations));
         f.set_attribute("mc_method", std::string("pseudo-random: GSL mt19937, ziggurat Gaussian"));
         f.set_attribute("mc_samples", static_cast<std::int64_t>(s.montecarlo.samples));
@@ -142,7 +144,6 @@ void write_table(const std::string& path, const std::vector<TableRow>& rows, con
         f.set_attribute("elapsed_seconds", s.elapsed_seconds);
         f.close();
     }
-    out.commit();
 }
 
 }  // namespace granflow::tablegen

@@ -8,12 +8,14 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "granflow/AtomicFile.hpp"
+#include "granflow/CoefficientsJson.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Hdf5File.hpp"
@@ -29,25 +31,10 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-json coefficients_json(const Coefficients& c, const DerivedErrors* d) {
-    json j;
-    j["A"] = c.A;
-    j["A_normal"] = c.A_normal;
-    j["B"] = c.B;
-    j["D"] = c.D;
-    j["zeta_over_mu"] = d ? d->zeta_over_mu : c.zeta_over_mu();
-    j["stress_ratio"] = d ? d->stress_ratio : c.stress_ratio();
-    return j;
-}
-
 json point_json(const CoefficientEstimate& r, const EstimateOptions& o) {
-    json j = {{"phi_deg", r.phi_deg}, {"method", to_string(r.method)}};
-    json v = coefficients_json(r.value, nullptr);
-    j.update(v);
-    j["error"] = coefficients_json(r.error, &r.derived_error);
+    json j = coefficients_json(r.phi_deg, to_string(r.method), r.value, r.error, r.derived_error, r.evaluations);
     j["error_kind"] = (r.method == Method::MonteCarlo || r.method == Method::Sobol) ? "standard error"
                                                                                       : "absolute error bound";
-    j["evaluations"] = r.evaluations;
     j["converged"] = r.converged;
     j["jacobian"] = json::array();
     j["jacobian_error"] = json::array();
@@ -89,20 +76,75 @@ private:
     clock::time_point t0_;
 };
 
-void add_cubature_options(CLI::App* c, CubatureOptions& o, std::string& scheme, std::string& algorithm) {
-    c->add_option("--rel-tol", o.rel_tol, "cubature relative tolerance, [1e-12, 0.1]")->capture_default_str();
-    c->add_option("--max-evaluations", o.max_evaluations, "cubature evaluation budget per phi")->capture_default_str();
-    c->add_option("--scheme", scheme, "cubature scheme: r3, sphere-shear-axis, sphere-bulk-axis, sphere-bulk-graded")
-        ->capture_default_str();
-    c->add_option("--algorithm", algorithm, "cubature rule: p (pcubature) or h (hcubature)")->capture_default_str();
+// Options as the user typed them; integers stay signed so that "-5" is refused, not wrapped.
+struct Args {
+    std::string phi, method, scheme = to_string(CubatureScheme::SphereBulkGraded);
+    std::string algorithm = to_string(CubatureAlgorithm::P);
+    double rel_tol = 1e-12, abs_tol = 0;
+    long long max_evaluations = 20000000, samples = 1000000, seed = 1998, shifts = 16, threads = 0, rows = 7;
+    double phi_min = NAN, phi_max = NAN, step = NAN;
+    long long per_octave = 0;
+    std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
+};
+
+std::size_t count_in(long long v, const char* key, long long lo, long long hi) {
+    if (v < lo || v > hi) throw make_error(key, " = ", v, " is outside the allowed range [", lo, ", ", hi, "]");
+    return static_cast<std::size_t>(v);
 }
 
-std::vector<TableRow> compute_rows(const std::vector<double>& phi, EstimateOptions o, bool progress) {
+double number(const std::string& text, const char* key, const char* allowed) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end == text.c_str() || *end != '\0')
+        throw make_error(key, " = '", text, "' is not a number; allowed: ", allowed);
+    return v;
+}
+
+// Library errors name fields (rel_tol = ...); the command names its options (--rel-tol = ...).
+[[noreturn]] void rethrow_with_options(const Error& e, const std::vector<std::pair<std::string, std::string>>& names) {
+    std::string m = e.what();
+    for (const auto& [field, option] : names)
+        if (m.rfind(field + " = ", 0) == 0) throw Error(option + m.substr(field.size()));
+    throw e;
+}
+
+EstimateOptions options_from(const Args& a, const CLI::App* cmd) {
+    EstimateOptions o;
+    o.cubature.rel_tol = a.rel_tol;
+    o.cubature.abs_tol = a.abs_tol;
+    o.cubature.max_evaluations = count_in(a.max_evaluations, "--max-evaluations", 1000, 1'000'000'000'000LL);
+    o.cubature.scheme = parse_scheme(a.scheme);
+    o.cubature.algorithm = parse_algorithm(a.algorithm);
+    o.montecarlo.samples = count_in(a.samples, cmd->get_name() == "table" ? "--mc-samples" : "--samples", 100,
+                                    10'000'000'000LL);
+    o.montecarlo.seed = count_in(a.seed, "--seed", 0, std::numeric_limits<long long>::max());
+    o.montecarlo.shifts = count_in(a.shifts, "--shifts", 2, 1024);
+    o.threads = static_cast<unsigned>(count_in(a.threads, "--threads", 0, 1024));
+    if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
+    try {
+        validate(o.cubature);
+    } catch (const Error& e) {
+        rethrow_with_options(e, {{"rel_tol", "--rel-tol"}, {"abs_tol", "--abs-tol"}, {"algorithm", "--algorithm"}});
+    }
+    return o;
+}
+
+void add_cubature_options(CLI::App* c, Args& a) {
+    c->add_option("--rel-tol", a.rel_tol, "cubature relative tolerance, [1e-12, 0.1]")->capture_default_str();
+    c->add_option("--abs-tol", a.abs_tol, "cubature absolute tolerance, [0, 1); 0: relative only")->capture_default_str();
+    c->add_option("--max-evaluations", a.max_evaluations, "cubature evaluation budget per phi, [1000, 1e12]")
+        ->capture_default_str();
+    c->add_option("--scheme", a.scheme, "cubature scheme: r3, sphere-shear-axis, sphere-bulk-axis, sphere-bulk-graded")
+        ->capture_default_str();
+    c->add_option("--algorithm", a.algorithm, "cubature rule: p (pcubature) or h (hcubature)")->capture_default_str();
+}
+
+std::vector<TableRow> compute_rows(const std::vector<double>& phi, EstimateOptions o) {
     Progress bar("tablegen");
     const std::size_t n = phi.size();
-    // One progress count over the three methods: cubature and Monte Carlo dominate.
+    // One progress count over the two costly methods.
     std::size_t offset = 0;
-    if (progress) o.progress = [&](std::size_t d, std::size_t) { bar(offset + d, 2 * n); };
+    o.progress = [&](std::size_t d, std::size_t) { bar(offset + d, 2 * n); };
     auto cub = estimate(phi, Method::Cubature, o);
     offset = n;
     auto mc = estimate(phi, Method::MonteCarlo, o);
@@ -113,82 +155,109 @@ std::vector<TableRow> compute_rows(const std::vector<double>& phi, EstimateOptio
     return rows;
 }
 
-int run_point(double phi, const std::string& method, EstimateOptions& o, const std::string& scheme,
-              const std::string& algorithm) {
-    o.cubature.scheme = parse_scheme(scheme);
-    o.cubature.algorithm = parse_algorithm(algorithm);
-    const Method m = parse_method(method);
+int run_point(const Args& a, const CLI::App* cmd) {
+    const double phi = number(a.phi, "--phi", "[0.01, 90] deg");
+    check_phi(phi, "--phi");
+    const Method m = parse_method(a.method);
+    // Options of another method are an error, not silently ignored.
+    const bool cub = m == Method::Cubature, mc = m == Method::MonteCarlo || m == Method::Sobol;
+    for (const char* opt : {"--rel-tol", "--abs-tol", "--max-evaluations", "--scheme", "--algorithm"})
+        if (!cub && cmd->count(opt)) throw make_error(opt, " does not apply to --method ", a.method);
+    for (const char* opt : {"--samples", "--seed"})
+        if (!mc && cmd->count(opt)) throw make_error(opt, " does not apply to --method ", a.method);
+    if (m != Method::Sobol && cmd->count("--shifts")) throw make_error("--shifts applies to --method sobol only");
+    EstimateOptions o = options_from(a, cmd);
+    try {
+        if (mc) validate(o.montecarlo, m);
+    } catch (const Error& e) {
+        rethrow_with_options(e, {{"samples", "--samples"}, {"shifts", "--shifts"}});
+    }
     const auto r = estimate(std::span<const double>(&phi, 1), m, o).front();
-    std::cout << point_json(r, o).dump(2) << "\n";
+    json j = point_json(r, o);
+    if (!r.converged) {
+        j["error_kind"] = "estimate only: the cubature did not converge within --max-evaluations; not a bound";
+        std::cout << j.dump(2) << "\n";
+        std::cerr << "tablegen: warning: cubature did not reach --rel-tol " << a.rel_tol << " within "
+                  << a.max_evaluations << " evaluations; its error is not a bound\n";
+        return 3;
+    }
+    std::cout << j.dump(2) << "\n";
     return 0;
 }
 
-struct TableArgs {
-    double phi_min = NAN, phi_max = NAN, step = NAN;
-    int per_octave = 0;
-    std::string phi_list, out, scheme = to_string(CubatureScheme::SphereBulkGraded);
-    std::string algorithm = to_string(CubatureAlgorithm::P);
-};
-
-int run_table(TableArgs& a, EstimateOptions& o) {
+int run_table(const Args& a, const CLI::App* cmd) {
     TableSettings s;
     std::vector<double> phi;
-    const bool range = !std::isnan(a.phi_min) || !std::isnan(a.phi_max);
-    if (!a.phi_list.empty()) {
-        if (range || !std::isnan(a.step) || a.per_octave)
+    const bool range = cmd->count("--phi-min") || cmd->count("--phi-max");
+    const bool step = cmd->count("--step") > 0, octave = cmd->count("--per-octave") > 0;
+    if (cmd->count("--phi")) {
+        if (range || step || octave)
             throw make_error("--phi cannot be combined with --phi-min, --phi-max, --step or --per-octave");
         phi = parse_phi_list(a.phi_list);
+        s.grid = "list";
     } else {
-        if (std::isnan(a.phi_min) || std::isnan(a.phi_max))
+        if (!cmd->count("--phi-min") || !cmd->count("--phi-max"))
             throw make_error("a grid needs --phi-min and --phi-max (with --step or --per-octave), or --phi LIST");
-        if (std::isnan(a.step) == (a.per_octave == 0))
-            throw make_error("give exactly one of --step S and --per-octave M with --phi-min/--phi-max");
-        if (a.per_octave) {
-            phi = per_octave_grid(a.phi_min, a.phi_max, a.per_octave);
+        if (step == octave) throw make_error("give exactly one of --step S and --per-octave M with --phi-min/--phi-max");
+        if (octave) {
+            const int m = static_cast<int>(count_in(a.per_octave, "--per-octave", 1, 1024));
+            phi = per_octave_grid(a.phi_min, a.phi_max, m);
             s.grid = "per-octave";
-            s.grid_per_octave = a.per_octave;
+            s.grid_per_octave = m;
         } else {
             phi = uniform_grid(a.phi_min, a.phi_max, a.step);
             s.grid = "uniform";
             s.grid_step = a.step;
         }
     }
-    o.cubature.scheme = parse_scheme(a.scheme);
-    o.cubature.algorithm = parse_algorithm(a.algorithm);
-    validate(o.cubature);
-    validate(o.montecarlo, Method::MonteCarlo);
-    if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
-    AtomicFile probe(a.out);  // refuses a missing directory before any work
+    EstimateOptions o = options_from(a, cmd);
+    try {
+        validate(o.montecarlo, Method::MonteCarlo);
+    } catch (const Error& e) {
+        rethrow_with_options(e, {{"samples", "--mc-samples"}});
+    }
+    // The temporary exists from here on: an unwritable destination fails now, and an interrupted
+    // run removes it.
     install_signal_cleanup();
+    AtomicFile out(a.out);
     const auto t0 = std::chrono::steady_clock::now();
-    auto rows = compute_rows(phi, o, true);
+    const auto rows = compute_rows(phi, o);
     s.cubature = o.cubature;
     s.montecarlo = o.montecarlo;
     s.threads = o.threads;
     s.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_table(a.out, rows, s);
-    std::size_t bad_c = 0, bad_m = 0;
+    std::size_t bad_m = 0;
+    std::vector<double> bad_c;
     for (const auto& r : rows) {
         const auto c = cross_check(r);
-        bad_c += !c.cubature_ok();
+        if (!c.cubature_ok()) bad_c.push_back(r.exact.phi_deg);
         bad_m += !c.montecarlo_ok();
     }
-    // Quiet unless on a terminal; a failed cross-check is always reported.
-    if (::isatty(2) || bad_c > 0)
-        std::fprintf(stderr, "tablegen: wrote %s: %zu angles in [%g, %g] deg, %.1f s on %u threads; "
-                     "cross-check failures: cubature %zu, Monte Carlo (>%g sigma) %zu\n",
-                     a.out.c_str(), phi.size(), phi.front(), phi.back(), s.elapsed_seconds, o.threads, bad_c,
+    if (!bad_c.empty()) {
+        // A table whose cubature disagrees with the exact values is not written at all.
+        std::cerr << "tablegen: error: at " << bad_c.size() << " angle(s), first phi_deg = " << bad_c.front()
+                  << ", the cubature disagrees with the exact value beyond its error estimate or did not converge "
+                     "(raise --max-evaluations or --rel-tol); no table written\n";
+        return 3;
+    }
+    write_table_file(out.temp_path(), rows, s);
+    out.commit();
+    if (::isatty(2))
+        std::fprintf(stderr,
+                     "tablegen: wrote %s: %zu angles in [%g, %g] deg, %.1f s on %u threads; Monte Carlo rows beyond "
+                     "%g sigma: %zu\n",
+                     a.out.c_str(), phi.size(), phi.front(), phi.back(), s.elapsed_seconds, o.threads,
                      kMonteCarloSigmas, bad_m);
-    return bad_c == 0 ? 0 : 3;
+    return 0;
 }
 
-// The allowed range of each numeric option, for errors CLI11 raises before our own checks.
+// The allowed range of each numeric option, for the conversion errors CLI11 raises itself.
 const std::pair<const char*, const char*> kRanges[] = {
-    {"--phi", "angles in [0.01, 90] deg"}, {"--phi-min", "[0.01, 90] deg"}, {"--phi-max", "[0.01, 90] deg"},
-    {"--step", "(0, phi_max - phi_min] deg"}, {"--per-octave", "[1, 1024]"}, {"--rel-tol", "[1e-12, 0.1]"},
-    {"--max-evaluations", "[1000, 2^64)"}, {"--samples", "[100, 1e10]"}, {"--mc-samples", "[100, 1e10]"},
-    {"--seed", "[0, 2^64)"}, {"--shifts", "[2, 1024]"}, {"--threads", "[0, 2^32) (0: all cores)"},
-    {"--rows", "[0, 2^64)"}};
+    {"--phi-min", "[0.01, 90] deg"}, {"--phi-max", "[0.01, 90] deg"}, {"--step", "(0, phi_max - phi_min] deg"},
+    {"--per-octave", "[1, 1024]"}, {"--rel-tol", "[1e-12, 0.1]"}, {"--abs-tol", "[0, 1)"},
+    {"--max-evaluations", "[1000, 1e12]"}, {"--samples", "[100, 1e10]"}, {"--mc-samples", "[100, 1e10]"},
+    {"--seed", "[0, 2^63)"}, {"--shifts", "[2, 1024]"}, {"--threads", "[0, 1024] (0: all cores)"},
+    {"--rows", "[0, 100000]"}};
 
 int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
     const std::string m = e.what();
@@ -204,48 +273,40 @@ int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
     return app.exit(e);
 }
 
-}  // namespace
+int run_verify(const Args& a);
 
-int run_verify(const std::string& path, std::size_t nrows, unsigned threads);
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"tablegen: coefficient tables of Savage (1998) by cubature, Monte Carlo and Carlson's integrals"};
     app.set_version_flag("--version", std::string(kGitDescribe));
     app.require_subcommand(1);
-
-    EstimateOptions o;
-    o.threads = 0;
+    Args a;
 
     auto* point = app.add_subcommand("point", "one phi by one method; prints one JSON object");
-    double phi = NAN;
-    std::string method, pscheme = to_string(CubatureScheme::SphereBulkGraded);
-    std::string palgorithm = to_string(CubatureAlgorithm::P);
-    point->add_option("--phi", phi, "critical-state friction angle [deg], [0.01, 90]")->required();
-    point->add_option("--method", method, "exact | cubature | montecarlo | sobol")->required();
-    add_cubature_options(point, o.cubature, pscheme, palgorithm);
-    point->add_option("--samples", o.montecarlo.samples, "Monte Carlo / Sobol samples")->capture_default_str();
-    point->add_option("--seed", o.montecarlo.seed, "random seed")->capture_default_str();
-    point->add_option("--shifts", o.montecarlo.shifts, "Sobol random shifts")->capture_default_str();
+    point->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
+    point->add_option("--method", a.method, "exact | cubature | montecarlo | sobol")->required();
+    add_cubature_options(point, a);
+    point->add_option("--samples", a.samples, "Monte Carlo / Sobol samples, [100, 1e10]")->capture_default_str();
+    point->add_option("--seed", a.seed, "random seed, [0, 2^63)")->capture_default_str();
+    point->add_option("--shifts", a.shifts, "Sobol random shifts, [2, 1024]")->capture_default_str();
 
     auto* table = app.add_subcommand("table", "a table over a phi grid, written atomically to HDF5");
-    TableArgs ta;
-    table->add_option("--phi-min", ta.phi_min, "grid start [deg]");
-    table->add_option("--phi-max", ta.phi_max, "grid end [deg]");
-    table->add_option("--step", ta.step, "uniform grid step [deg]");
-    table->add_option("--per-octave", ta.per_octave, "graded grid: points 2^k (1 + j/M) per octave");
-    table->add_option("--phi", ta.phi_list, "comma-separated list of angles [deg]");
-    add_cubature_options(table, o.cubature, ta.scheme, ta.algorithm);
-    table->add_option("--mc-samples", o.montecarlo.samples, "Monte Carlo samples per phi")->capture_default_str();
-    table->add_option("--seed", o.montecarlo.seed, "Monte Carlo base seed")->capture_default_str();
-    table->add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
-    table->add_option("-o,--output", ta.out, "output file (.h5)")->required();
+    table->add_option("--phi-min", a.phi_min, "grid start [deg]");
+    table->add_option("--phi-max", a.phi_max, "grid end [deg]");
+    table->add_option("--step", a.step, "uniform grid step [deg]");
+    table->add_option("--per-octave", a.per_octave, "graded grid: phi_min, 2^k (1 + j/M) between, phi_max");
+    table->add_option("--phi", a.phi_list, "comma-separated, strictly increasing angles [deg]");
+    add_cubature_options(table, a);
+    table->add_option("--mc-samples", a.samples, "Monte Carlo samples per phi, [100, 1e10]")->capture_default_str();
+    table->add_option("--seed", a.seed, "Monte Carlo base seed, [0, 2^63)")->capture_default_str();
+    table->add_option("--threads", a.threads, "worker threads, [0, 1024] (0: all cores)")->capture_default_str();
+    table->add_option("-o,--output", a.out, "output file (.h5)")->required();
 
     auto* verify = app.add_subcommand("verify", "check a table and regenerate some of its rows; prints a summary");
-    std::string vpath = GRANFLOW_DEFAULT_TABLE;
-    std::size_t vrows = 5;
-    verify->add_option("table", vpath, "table file")->capture_default_str();
-    verify->add_option("--rows", vrows, "rows to regenerate and compare")->capture_default_str();
-    verify->add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
+    verify->add_option("table", a.table, "table file")->capture_default_str();
+    verify->add_option("--rows", a.rows, "rows to regenerate and compare, [0, 100000]")->capture_default_str();
+    verify->add_option("--threads", a.threads, "worker threads, [0, 1024] (0: all cores)")->capture_default_str();
 
     try {
         app.parse(argc, argv);
@@ -253,10 +314,9 @@ int main(int argc, char** argv) {
         return report_parse_error(app, e);
     }
     try {
-        if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
-        if (*point) return run_point(phi, method, o, pscheme, palgorithm);
-        if (*table) return run_table(ta, o);
-        if (*verify) return run_verify(vpath, vrows, o.threads);
+        if (*point) return run_point(a, point);
+        if (*table) return run_table(a, table);
+        if (*verify) return run_verify(a);
     } catch (const std::exception& e) {
         std::cerr << "tablegen: error: " << e.what() << "\n";
         return 2;
@@ -264,8 +324,12 @@ int main(int argc, char** argv) {
     return 0;
 }
 
-int run_verify(const std::string& path, std::size_t nrows, unsigned threads) {
-    const VerifyReport r = verify_table(path, nrows, threads);
+namespace {
+
+int run_verify(const Args& a) {
+    const unsigned threads = static_cast<unsigned>(count_in(a.threads, "--threads", 0, 1024));
+    const VerifyReport r = verify_table(a.table, count_in(a.rows, "--rows", 0, 100000),
+                                        threads ? threads : std::max(1u, std::thread::hardware_concurrency()));
     std::printf("table %s\n  generator %s, created %s\n", r.path.c_str(), r.generator_version.c_str(),
                 r.created_utc.c_str());
     std::printf("  %zu angles in [%g, %g] deg; cubature %s at rel_tol %g; Monte Carlo %zu samples\n", r.n_phi,
@@ -290,3 +354,4 @@ int run_verify(const std::string& path, std::size_t nrows, unsigned threads) {
     std::printf("verify: %s\n", r.ok() ? "PASS" : "FAIL");
     return r.ok() ? 0 : 1;
 }
+}  // namespace

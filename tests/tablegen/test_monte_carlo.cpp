@@ -74,13 +74,18 @@ TEST(MonteCarlo, StandardErrorIsHonest) {
     EXPECT_LT(sd, 1.3);
 }
 
-TEST(MonteCarlo, StandardErrorFallsAsOneOverRootN) {
-    std::vector<double> n, se;
-    for (std::size_t N = 1000; N <= 1024000; N *= 4) {
+TEST(MonteCarlo, TrueErrorFallsAsOneOverRootN) {
+    // The root-mean-square of the true error over 24 seeds, not the estimated standard error.
+    const double phi = 20.0;
+    const double ex = estimate(std::span<const double>(&phi, 1), Method::Exact).front().value.D;
+    std::vector<double> n, rms;
+    for (std::size_t N = 1000; N <= 64000; N *= 4) {
+        double ss = 0;
+        for (int seed = 1; seed <= 24; ++seed) ss += std::pow(run(Method::MonteCarlo, phi, N, seed).value.D - ex, 2);
         n.push_back(static_cast<double>(N));
-        se.push_back(run(Method::MonteCarlo, 20.0, N).error.D);
+        rms.push_back(std::sqrt(ss / 24));
     }
-    EXPECT_NEAR(loglog_slope(n, se), -0.5, 0.05);
+    EXPECT_NEAR(loglog_slope(n, rms), -0.5, 0.15);
 }
 
 TEST(Sobol, AgreesWithExactWithinFourStandardErrors) {

@@ -20,9 +20,9 @@ TEST(PhiGrid, UniformIncludesBothEnds) {
 TEST(PhiGrid, PerOctaveHasConstantRelativeSpacing) {
     const auto g = per_octave_grid(0.01, 90.0, 32);
     EXPECT_EQ(g.back(), 90.0);  // 90 = 64 (1 + 13/32)
-    EXPECT_GE(g.front(), 0.01);
-    EXPECT_LT(g.front(), 0.01 * (1 + 1.0 / 16));
-    for (std::size_t i = 1; i < g.size(); ++i) {
+    EXPECT_EQ(g.front(), 0.01);  // the ends are the requested angles
+    EXPECT_EQ(g[1], 0.0078125 * (1 + 9.0 / 32));
+    for (std::size_t i = 2; i + 1 < g.size(); ++i) {
         const double r = (g[i] - g[i - 1]) / g[i - 1];
         EXPECT_GT(r, 1.0 / 64 - 1e-15);
         EXPECT_LE(r, 1.0 / 32 + 1e-15);
@@ -38,6 +38,7 @@ TEST(PhiGrid, ListsMustBeNumbersInRangeAndIncreasing) {
     for (const char* bad : {"1,abc", "1,,2", "0,1", "5,3", "1,91", "nan", ""}) EXPECT_THROW(parse_phi_list(bad), Error) << bad;
     try {
         parse_phi_list("1,abc");
+        FAIL() << "accepted";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("--phi entry 'abc' is not a number"), std::string::npos) << e.what();
     }
@@ -49,9 +50,13 @@ TEST(PhiGrid, RefusesBadRanges) {
     EXPECT_THROW(uniform_grid(1, 5, 0), Error);
     EXPECT_THROW(uniform_grid(1, 5, -1), Error);
     EXPECT_THROW(uniform_grid(1, 90, 1e-6), Error);
+    EXPECT_THROW(uniform_grid(1, 2, 5), Error);    // larger than the range
+    EXPECT_THROW(uniform_grid(1, 2, 0.3), Error);  // would miss phi_max
+    EXPECT_THROW(uniform_grid(1, 2, NAN), Error);
     EXPECT_THROW(per_octave_grid(1, 90, 0), Error);
     try {
         per_octave_grid(1, 95, 8);
+        FAIL() << "accepted";
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("--phi-max = 95"), std::string::npos) << e.what();
     }

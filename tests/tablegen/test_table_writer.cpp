@@ -105,11 +105,18 @@ TEST(TableWriter, InterruptedGenerationLeavesNoTable) {
         const std::string out = (d.path / "t.h5").string();
         const pid_t pid = fork();
         if (pid == 0) {
-            execl(GRANFLOW_TABLEGEN_EXE, "tablegen", "table", "--phi-min", "0.01", "--phi-max", "90", "--step", "0.05",
+            execl(GRANFLOW_TABLEGEN_EXE, "tablegen", "table", "--phi-min", "0.05", "--phi-max", "90", "--step", "0.05",
                   "--mc-samples", "1000000", "--threads", "1", "-o", out.c_str(), static_cast<char*>(nullptr));
             _exit(127);
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        // Wait until the temporary exists (it is made before any work), then interrupt.
+        bool seen = false;
+        for (int i = 0; i < 2000 && !seen; ++i) {
+            seen = d.entries() > 0;
+            if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        ASSERT_TRUE(seen) << "no temporary file appeared";
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
         kill(pid, sig);
         int status = 0;
         waitpid(pid, &status, 0);

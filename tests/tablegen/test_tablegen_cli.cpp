@@ -1,6 +1,8 @@
 // The tablegen command line as a user runs it: JSON keys, and clear errors for bad input.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -29,7 +31,11 @@ Run tablegen(const std::string& args) { return shell(std::string(GRANFLOW_TABLEG
 
 TEST(TablegenCli, PointPrintsTheDocumentedKeys) {
     for (const char* m : {"exact", "cubature", "montecarlo", "sobol"}) {
-        const auto r = tablegen(std::string("point --phi 25 --method ") + m + " --samples 20000 --rel-tol 1e-8");
+        const std::string method(m);
+        const std::string extra = method == "cubature" ? " --rel-tol 1e-8"
+                                  : method == "exact"  ? ""
+                                                       : " --samples 20000";
+        const auto r = tablegen("point --phi 25 --method " + method + extra);
         ASSERT_EQ(r.status, 0) << r.out;
         const auto j = nlohmann::json::parse(r.out);
         EXPECT_EQ(j["method"], m);
@@ -39,7 +45,8 @@ TEST(TablegenCli, PointPrintsTheDocumentedKeys) {
             EXPECT_TRUE(j["error"][k].is_number()) << k;
         }
         EXPECT_GT(j["evaluations"].get<long>(), 0);
-        EXPECT_NEAR(j["stress_ratio"].get<double>(), 0.4049, 0.01);  // (A D)^(1/2) at 25 deg, Fig. 7
+        // (A D)^(1/2) at 25 deg from the exact reduction (0.404918), within each method's accuracy here.
+        EXPECT_NEAR(j["stress_ratio"].get<double>(), 0.404918, 0.01);
     }
 }
 
@@ -48,18 +55,31 @@ TEST(TablegenCli, BadInputGetsAClearError) {
         const char* args;
         const char* says;
     };
-    for (const Case& c : {Case{"point --phi 0 --method exact", "phi_deg = 0 is outside the allowed range [0.01, 90]"},
-                          Case{"point --phi -3 --method exact", "outside the allowed range"},
-                          Case{"point --phi 90.5 --method exact", "phi_deg = 90.5"},
-                          Case{"point --phi nan --method exact", "outside the allowed range"},
-                          Case{"point --phi abc --method exact", "--phi = abc is not a number; allowed: angles in [0.01, 90] deg"},
-                          Case{"point --phi 20 --method cubature --rel-tol x", "--rel-tol = x is not a number; allowed: [1e-12, 0.1]"},
-                          Case{"point --phi 1e400 --method exact", "outside the allowed range"},
-                          Case{"point --phi 20 --method simpson", "is not one of: exact, cubature, montecarlo, sobol"},
-                          Case{"point --phi 20 --method cubature --rel-tol 1e-14", "rel_tol = 1e-14"},
-                          Case{"table --phi 1,2 --step 1 -o /tmp/x.h5", "cannot be combined"},
-                          Case{"table --phi-min 1 --phi-max 2 -o /tmp/x.h5", "exactly one of --step"},
-                          Case{"table --phi 1,2 -o /nonexistent/dir/x.h5", "does not exist"}}) {
+    for (const Case& c :
+         {Case{"point --phi 0 --method exact", "--phi = 0 is outside the allowed range [0.01, 90] deg"},
+          Case{"point --phi -3 --method exact", "--phi = -3 is outside the allowed range"},
+          Case{"point --phi 90.5 --method exact", "--phi = 90.5"},
+          Case{"point --phi nan --method exact", "--phi = nan is outside the allowed range"},
+          Case{"point --phi 1e400 --method exact", "--phi = inf is outside the allowed range"},
+          Case{"point --phi abc --method exact", "--phi = 'abc' is not a number; allowed: [0.01, 90] deg"},
+          Case{"point --phi '' --method exact", "--phi = '' is not a number"},
+          Case{"point --phi 20 --method simpson", "is not one of: exact, cubature, montecarlo, sobol"},
+          Case{"point --phi 20 --method cubature --rel-tol 1e-14", "--rel-tol = 1e-14 is outside the allowed range [1e-12, 0.1]"},
+          Case{"point --phi 20 --method cubature --rel-tol x", "--rel-tol = x is not a number; allowed: [1e-12, 0.1]"},
+          Case{"point --phi 20 --method montecarlo --samples -5", "--samples = -5 is outside the allowed range [100,"},
+          Case{"point --phi 20 --method montecarlo --seed -1", "--seed = -1 is outside the allowed range [0,"},
+          Case{"point --phi 20 --method exact --samples 500", "--samples does not apply to --method exact"},
+          Case{"point --phi 20 --method montecarlo --rel-tol 1e-6", "--rel-tol does not apply to --method montecarlo"},
+          Case{"point --phi 20 --method cubature --scheme r3 --algorithm p", "algorithm = 'p' with scheme = 'r3'"},
+          Case{"table --phi 1,2 --step 1 -o /tmp/x.h5", "cannot be combined"},
+          Case{"table --phi-min 1 --phi-max 2 -o /tmp/x.h5", "exactly one of --step"},
+          Case{"table --phi-min 1 --phi-max 2 --step 0.3 -o /tmp/x.h5", "--step = 0.3 does not divide [1, 2]"},
+          Case{"table --phi-min 1 --phi-max 2 --per-octave 0 -o /tmp/x.h5", "--per-octave = 0 is outside"},
+          Case{"table --phi '' -o /tmp/x.h5", "--phi = '' holds no angle"},
+          Case{"table --phi 1,2 --mc-samples 5 -o /tmp/x.h5", "--mc-samples = 5 is outside the allowed range"},
+          Case{"table --phi 1,2 --threads -1 -o /tmp/x.h5", "--threads = -1 is outside the allowed range [0, 1024]"},
+          Case{"table --phi 1,2 -o /nonexistent/dir/x.h5", "does not exist"},
+          Case{"table --phi 1,2 -o /proc/x.h5", "cannot create"}}) {
         const auto r = tablegen(c.args);
         EXPECT_NE(r.status, 0) << c.args;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
@@ -73,8 +93,26 @@ TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
     ASSERT_EQ(quiet.status, 0) << quiet.out;
     EXPECT_EQ(quiet.out, "");
     // util-linux `script` gives the command a pseudo-terminal.
-    const auto tty = shell("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null");
+    // script loses its output when standard input is closed, as under CI: give it /dev/null.
+    const auto tty =
+        shell("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null </dev/null");
     ASSERT_EQ(tty.status, 0) << tty.out;
     EXPECT_NE(tty.out.find("[========================================] 6/6"), std::string::npos) << tty.out;
     std::remove(out.c_str());
+}
+
+TEST(TablegenCli, AFailedRunWritesNoTable) {
+    // A budget too small to converge: the cross-check fails, the exit status says so, no file.
+    const std::string out = "/tmp/granflow-cli-failed.h5";
+    std::remove(out.c_str());
+    const auto r = tablegen("table --phi 1,2,3 --max-evaluations 1000 --mc-samples 1000 -o " + out);
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_NE(r.out.find("no table written"), std::string::npos) << r.out;
+    EXPECT_NE(access(out.c_str(), F_OK), 0);
+}
+
+TEST(TablegenCli, AnUnconvergedPointSaysItsErrorIsNoBound) {
+    const auto r = tablegen("point --phi 0.01 --method cubature --scheme r3 --algorithm h --max-evaluations 1000");
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_NE(r.out.find("not a bound"), std::string::npos) << r.out;
 }

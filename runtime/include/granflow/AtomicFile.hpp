@@ -8,7 +8,8 @@ namespace granflow {
 
 class AtomicFile {
 public:
-    /// Reserves a temporary path beside `target`. The target's directory must exist.
+    /// Creates an empty temporary file beside `target` (so an unwritable destination fails at
+    /// once). The target's directory must exist.
     explicit AtomicFile(std::string target);
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
@@ -16,7 +17,7 @@ public:
 
     const std::string& temp_path() const { return temp_; }
     const std::string& target() const { return target_; }
-    /// Renames the finished temporary file onto the target.
+    /// Flushes the finished temporary file to disk and renames it onto the target.
     void commit();
 
 private:

@@ -5,8 +5,9 @@
 //
 // The coefficients depend on phi only through sin^2(phi), so they are even about 90 deg; a grid
 // ending at 90 is continued by its mirror image, and the last intervals keep centred stencils.
-// On a per-octave grid (nodes 2^k (1 + j/M), PhiGrid.hpp) the interval of a phi comes from the
-// bits of the double; on any other grid, from a binary search.
+// On a per-octave grid (nodes 2^k (1 + j/M), PhiGrid.hpp, whose first and last nodes may sit
+// between lattice points) the interval of a phi comes from the bits of the double; on any other
+// grid, from a binary search.
 #include <algorithm>
 #include <bit>
 #include <cstddef>

@@ -9,6 +9,7 @@
 //   D = <p_xx z_xx + p_yy z_yy + 2 p_xy z_xy>        (2.39), xy and yx both counted (NOTES 5).
 #include <cstddef>
 #include <cstdint>
+#include <array>
 #include <functional>
 #include <span>
 #include <string>
@@ -41,6 +42,7 @@ CubatureAlgorithm parse_algorithm(const std::string& s);
 
 struct CubatureOptions {
     double rel_tol = 1e-12;                  ///< requested relative tolerance, [1e-12, 0.1]
+    double abs_tol = 0;                      ///< requested absolute tolerance, [0, 1); 0: relative only
     std::size_t max_evaluations = 20000000;  ///< evaluation budget per phi
     CubatureScheme scheme = CubatureScheme::SphereBulkGraded;
     CubatureAlgorithm algorithm = CubatureAlgorithm::P;
@@ -76,6 +78,25 @@ struct EstimateOptions {
 /// Batch: one estimate per phi [deg] in [0.01, 90], in the order given. Runs in parallel over phi.
 std::vector<CoefficientEstimate> estimate(std::span<const double> phi_deg, Method method,
                                           const EstimateOptions& options = {});
+
+/// The mean stress <sigma>/a of (2.32) at a finite mean strain rate, by Monte Carlo.
+struct StressAverage {
+    double sxx = 0, syy = 0, sxy = 0;           ///< <sigma_ij>/a
+    double sxx_err = 0, syy_err = 0, sxy_err = 0;  ///< one standard error each
+    std::size_t samples = 0;
+};
+
+/// (2.32) in full, not only to first order: <sigma>/a at mean strain rates m (in units of eps),
+/// one estimate per mean, all from the same samples (common random numbers).
+std::vector<StressAverage> mean_stress_average(double phi_deg, std::span<const double> mean_xx,
+                                               std::span<const double> mean_yy, std::span<const double> mean_xy,
+                                               const MonteCarloOptions& o);
+
+/// d<sigma>/a / d(delta) along a direction of the mean, (<sigma>(+delta dir) - <sigma>(-delta dir))/(2 delta),
+/// from paired samples, so that its standard error is that of the difference. An independent
+/// check of the first-order response (units a/eps), which the other methods get by
+/// differentiating the Gaussian weight.
+StressAverage mean_stress_slope(double phi_deg, const double direction[3], double delta, const MonteCarloOptions& o);
 
 /// Checks tolerances, budgets and sample counts; an Error names the key, value and range.
 void validate(const CubatureOptions& o);

@@ -8,8 +8,8 @@ namespace granflow::tablegen {
 /// phi_min, phi_min + step, ..., up to phi_max (included when it falls on the grid).
 std::vector<double> uniform_grid(double phi_min, double phi_max, double step);
 
-/// Every 2^k (1 + j/M), j = 0..M-1, within [phi_min, phi_max]: M points per octave, the same
-/// relative spacing at every scale. A(phi) ~ phi^2 log(1/phi) near 0 needs that grading; the
+/// phi_min, every 2^k (1 + j/M) (j = 0..M-1) strictly between, and phi_max: M points per octave,
+/// the same relative spacing at every scale. A(phi) ~ phi^2 log(1/phi) near 0 needs that grading; the
 /// runtime finds the interval of a phi from its binary exponent and mantissa alone.
 std::vector<double> per_octave_grid(double phi_min, double phi_max, int per_octave);
 

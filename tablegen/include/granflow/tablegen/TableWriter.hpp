@@ -28,6 +28,10 @@ struct CrossCheck {
     bool montecarlo_ok() const { return montecarlo_z <= kMonteCarloSigmas; }
 };
 CrossCheck cross_check(const TableRow& row);
+/// The same verdicts from the numbers alone (as stored in a table).
+CrossCheck cross_check(const Coefficients& cubature, const Coefficients& cubature_error, bool converged,
+                       const Coefficients& montecarlo, const Coefficients& montecarlo_stderr,
+                       const Coefficients& exact, const Coefficients& exact_error);
 
 /// How the table was made: stored as provenance attributes.
 struct TableSettings {
@@ -40,6 +44,9 @@ struct TableSettings {
     double elapsed_seconds = 0;
 };
 
+/// Writes the table to `path` atomically (temporary file, then rename).
 void write_table(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& settings);
+/// Writes the table into an open-for-writing file path as is (the caller owns atomicity).
+void write_table_file(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& settings);
 
 }  // namespace granflow::tablegen
