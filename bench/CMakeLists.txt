@@ -1,2 +1,4 @@
 add_executable(bench_coefficients bench_coefficients.cpp)
 target_link_libraries(bench_coefficients PRIVATE granflow_tablegen benchmark::benchmark)
+add_executable(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE granflow_runtime benchmark::benchmark)

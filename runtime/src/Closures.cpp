@@ -49,13 +49,42 @@ void Closures::need(double value, const char* name) const {
 }
 
 void Closures::check(std::span<const double> nu, std::span<const double> T) const {
+    // One branch-free pass (it vectorises); the offending index is looked for only on failure.
+    const double lo = m_.nu0, hi = m_.nu_inf, inf = std::numeric_limits<double>::infinity();
+    bool bad = false;
+    for (std::size_t i = 0; i < nu.size(); ++i) bad |= !(nu[i] >= lo) | !(nu[i] < hi);
+    for (std::size_t i = 0; i < T.size(); ++i) bad |= !(T[i] >= 0) | !(T[i] < inf);
+    if (!bad) return;
     for (std::size_t i = 0; i < nu.size(); ++i)
-        if (!(nu[i] >= m_.nu0 && nu[i] < m_.nu_inf))
-            throw make_error("nu[", i, "] = ", nu[i], " is outside the allowed range [nu0, nu_inf) = [", m_.nu0, ", ",
-                             m_.nu_inf, ")");
+        if (!(nu[i] >= lo && nu[i] < hi))
+            throw make_error("nu[", i, "] = ", nu[i], " is outside the allowed range [nu0, nu_inf) = [", lo, ", ", hi,
+                             ")");
     for (std::size_t i = 0; i < T.size(); ++i)
-        if (!(T[i] >= 0 && T[i] < std::numeric_limits<double>::infinity()))
+        if (!(T[i] >= 0 && T[i] < inf))
             throw make_error("T[", i, "] = ", T[i], " is outside the allowed range [0, inf) m^2/s^2");
+}
+
+template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
+bool Closures::kernel(std::span<const double> nu, std::span<const double> T, double* a, double* mu, double* k,
+                      double* gamma) const {
+    const double A = c_.A, D = c_.D, d = m_.d, nu0 = m_.nu0, ninf = m_.nu_inf, a0 = m_.a0, rho = m_.rho_s;
+    const double beta0 = o_.beta, kappa0 = o_.kappa, A_for_beta = c_.A;
+    const double inf = std::numeric_limits<double>::infinity();
+    bool bad = false;
+    for (std::size_t i = 0; i < nu.size(); ++i) {
+        const double x = nu[i], t = T[i];
+        // The domain check rides along, branch-free, on values already in registers.
+        bad |= !(x >= nu0) | !(x < ninf) | !(t >= 0) | !(t < inf);
+        const double G = kSavage ? closures::G_savage(x, ninf) : closures::G_jenkins(x);
+        const double ai = closures::a(closures::a_v(x, nu0, ninf, a0), closures::a_T(x, t, rho, G));
+        const double beta = kBetaConstant ? beta0 : closures::beta_kinetic(G, A_for_beta);
+        const double mui = closures::mu(ai, A, d, beta, t);
+        a[i] = ai;
+        mu[i] = mui;
+        k[i] = closures::k(kKappaConstant ? kappa0 : closures::kappa_kinetic(G), mui);
+        gamma[i] = closures::gamma(ai, beta, t, D, d);
+    }
+    return bad;
 }
 
 void Closures::evaluate(std::span<const double> nu, std::span<const double> T, std::span<double> a,
@@ -66,18 +95,27 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
         if (!s.empty()) same_size(n, s.size(), name);
     if (!mu.empty() || !k.empty()) need(c_.A, "A");
     if (!gamma.empty()) need(c_.D, "D");
-    check(nu, T);
-    const double A = c_.A, D = c_.D, d = m_.d;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double G = G_of(nu[i]);
-        const double ai = closures::a(closures::a_v(nu[i], m_.nu0, m_.nu_inf, m_.a0), closures::a_T(nu[i], T[i], m_.rho_s, G));
-        const double beta = beta_of(G);
-        const double mui = closures::mu(ai, A, d, beta, T[i]);
-        if (!a.empty()) a[i] = ai;
-        if (!mu.empty()) mu[i] = mui;
-        if (!k.empty()) k[i] = closures::k(kappa_of(G), mui);
-        if (!gamma.empty()) gamma[i] = closures::gamma(ai, beta, T[i], D, d);
-    }
+    // Outputs the caller skipped go to scratch, so that the kernel has no branch per point.
+    std::vector<double> scratch;
+    auto out = [&](std::span<double> s) -> double* {
+        if (!s.empty()) return s.data();
+        if (scratch.empty()) scratch.resize(n);
+        return scratch.data();
+    };
+    double *pa = out(a), *pm = out(mu), *pk = out(k), *pg = out(gamma);
+    const bool bc = o_.beta_mode == ModelOptions::Beta::Constant;
+    const bool kc = o_.conductivity_mode == ModelOptions::Conductivity::Constant;
+    const bool sv = o_.radial == ModelOptions::Radial::Savage;
+    bool bad;
+    if (bc && kc && sv) bad = kernel<true, true, true>(nu, T, pa, pm, pk, pg);
+    else if (bc && kc) bad = kernel<true, true, false>(nu, T, pa, pm, pk, pg);
+    else if (bc && sv) bad = kernel<true, false, true>(nu, T, pa, pm, pk, pg);
+    else if (bc) bad = kernel<true, false, false>(nu, T, pa, pm, pk, pg);
+    else if (kc && sv) bad = kernel<false, true, true>(nu, T, pa, pm, pk, pg);
+    else if (kc) bad = kernel<false, true, false>(nu, T, pa, pm, pk, pg);
+    else if (sv) bad = kernel<false, false, true>(nu, T, pa, pm, pk, pg);
+    else bad = kernel<false, false, false>(nu, T, pa, pm, pk, pg);
+    if (bad) check(nu, T);  // names the first offending point; the outputs are then unspecified
 }
 
 void Closures::G(std::span<const double> nu, std::span<double> out) const {

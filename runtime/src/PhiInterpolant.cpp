@@ -51,7 +51,8 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
                                int degree)
     : nq_(values.size()), degree_(degree) {
     const std::size_t n = phi.size();
-    if (nq_ == 0) throw make_error("PhiInterpolant: no quantity to interpolate");
+    if (nq_ == 0 || nq_ > kLanes)
+        throw make_error("PhiInterpolant: ", nq_, " quantities given; 1 to ", kLanes, " are allowed");
     if (degree < 1 || degree > 9)
         throw make_error("PhiInterpolant: degree = ", degree, " is outside the allowed range [1, 9]");
     if (n < static_cast<std::size_t>(degree) + 1)
@@ -78,7 +79,7 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
         }
     const long N = static_cast<long>(X.size());
 
-    stride_ = nq_ * static_cast<std::size_t>(degree + 1);
+    stride_ = kLanes * static_cast<std::size_t>(degree + 1);
     x_.resize(n_);
     inv_h_.resize(n_);
     coef_.assign(n_ * stride_, 0.0);
@@ -111,7 +112,7 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
                 for (int k = 0; k <= degree; ++k) poly[k] += w * basis[k];
             }
             for (int k = 0; k <= degree; ++k)
-                coef_[i * stride_ + static_cast<std::size_t>(degree - k) * nq_ + q] = static_cast<double>(poly[k]);
+                coef_[i * stride_ + static_cast<std::size_t>(degree - k) * kLanes + q] = static_cast<double>(poly[k]);
         }
     }
     long second = 0;

@@ -89,9 +89,9 @@ TEST(Closures, LimitsAsNuApproachesClosestPacking) {
     for (double gap : {1e-4, 1e-6, 1e-8}) {
         const double nu = ninf - gap;
         // G (1 - nu/nu_inf)^2 -> nu_inf (16 - 7 nu_inf)/16, and (2.45) behaves the same at 1.
-        const double r = 1 - nu / ninf;
+        const double r = (ninf - nu) / ninf;  // ninf - nu is exact here (Sterbenz)
         // The difference is x(16 - 7x)/16 between nu and nu_inf, whose slope is below 0.25.
-        EXPECT_NEAR(closures::G_savage(nu, ninf) * r * r, ninf * (16 - 7 * ninf) / 16, 0.25 * gap);
+        EXPECT_NEAR(closures::G_savage(nu, ninf) * r * r, ninf * (16 - 7 * ninf) / 16, 0.25 * gap + 1e-15);
         // a_v = a0 [log(nu_inf - nu0) - log(nu_inf - nu)]: its slope in log(1/gap) is a0. The gap
         // itself is only known to the rounding of nu_inf - gap, eps nu_inf / gap relative.
         const double eps = std::numeric_limits<double>::epsilon();

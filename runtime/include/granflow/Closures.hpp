@@ -27,15 +27,15 @@ namespace closures {
 
 /// (2.46) Savage 1998: G = nu g(nu) = nu (16 - 7 nu) / (16 (1 - nu/nu_inf)^2) [-].
 inline double G_savage(double nu, double nu_inf) {
-    const double r = 1.0 - nu / nu_inf;
-    return nu * (16.0 - 7.0 * nu) / (16.0 * r * r);
+    const double r = nu_inf - nu;  // (1 - nu/nu_inf) nu_inf, one division in all
+    return nu * (16.0 - 7.0 * nu) * (nu_inf * nu_inf) / (16.0 * r * r);
 }
 /// (2.45) Jenkins 1987a: G = nu (16 - 7 nu) / (16 (1 - nu)^2) [-].
 inline double G_jenkins(double nu) { return G_savage(nu, 1.0); }
 
 /// (2.43): a_v = a0 log((nu_inf - nu0)/(nu_inf - nu)) [Pa].
 inline double a_v(double nu, double nu0, double nu_inf, double a0) {
-    return a0 * std::log((nu_inf - nu0) / (nu_inf - nu));
+    return a0 * (std::log(nu_inf - nu0) - std::log(nu_inf - nu));  // the first log is loop-invariant
 }
 /// (2.44): a_T = rho_s nu (1 + 2G) T [Pa].
 inline double a_T(double nu, double T, double rho_s, double G) { return rho_s * nu * (1.0 + 2.0 * G) * T; }
@@ -45,13 +45,13 @@ inline double a(double a_v, double a_T) { return a_v + a_T; }
 /// (2.48): strain-rate fluctuation eps = beta sqrt(T)/d [1/s].
 inline double eps(double beta, double T, double d) { return beta * std::sqrt(T) / d; }
 /// (2.49): mu = a A d / (beta sqrt(T)) [Pa s].
-inline double mu(double a, double A, double d, double beta, double T) { return a * A * d / (beta * std::sqrt(T)); }
+inline double mu(double a, double A, double d, double beta, double T) { return a * (A * d) / (beta * std::sqrt(T)); }
 /// (2.37) with (2.48): zeta = a B d / (beta sqrt(T)) [Pa s].
 inline double zeta(double a, double B, double d, double beta, double T) { return mu(a, B, d, beta, T); }
 /// k = kappa mu [Pa s] (§2.2, after (2.53)).
 inline double k(double kappa, double mu) { return kappa * mu; }
 /// (2.54): gamma = a beta sqrt(T) D / d [W/m^3].
-inline double gamma(double a, double beta, double T, double D, double d) { return a * beta * std::sqrt(T) * D / d; }
+inline double gamma(double a, double beta, double T, double D, double d) { return a * beta * std::sqrt(T) * (D / d); }
 
 /// The bracket 1 + (pi/8)(G^-2 + 2 G^-1 + 1) of (2.50) and (2.52).
 inline double viscosity_bracket(double G) {
@@ -110,6 +110,7 @@ public:
     void check(std::span<const double> nu, std::span<const double> T = {}) const;
 
     /// a, mu, k and gamma together, the set a solver needs; any output may be empty to skip it.
+    /// Inputs outside the domain are an Error (the outputs are then unspecified).
     void evaluate(std::span<const double> nu, std::span<const double> T, std::span<double> a, std::span<double> mu,
                   std::span<double> k, std::span<double> gamma) const;
 
@@ -142,6 +143,9 @@ private:
         return o_.conductivity_mode == ModelOptions::Conductivity::Constant ? o_.kappa : closures::kappa_kinetic(G);
     }
     void need(double value, const char* name) const;
+    template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
+    bool kernel(std::span<const double> nu, std::span<const double> T, double* a, double* mu, double* k,
+                double* gamma) const;
 
     Material m_;
     ModelOptions o_;

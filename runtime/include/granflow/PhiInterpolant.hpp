@@ -34,19 +34,54 @@ public:
     /// [phi_min, phi_max]; one outside is an Error naming its index and value (never extrapolated).
     void evaluate(std::span<const double> phi, std::span<double> out) const;
 
-    /// The hot path behind evaluate(), for a phi already known to lie in [phi_min, phi_max].
+    /// The hot path behind evaluate(), for a phi already known to lie in [phi_min, phi_max]:
+    /// writes quantities() values to out.
     void evaluate_in_range(double phi, double* out) const {
         const std::size_t i = interval(phi);
         const double t = (phi - x_[i]) * inv_h_[i];
-        const double* c = &coef_[i * stride_];  // highest power first
-        for (std::size_t q = 0; q < nq_; ++q) out[q] = c[q];
+        const double* c = &coef_[i * stride_];
+        double r[kLanes];
+        switch (degree_) {
+            case 1: horner<1>(c, t, r); break;
+            case 3: horner<3>(c, t, r); break;
+            case 5: horner<5>(c, t, r); break;
+            case 7: estrin7(c, t, r); break;
+            case 9: horner<9>(c, t, r); break;
+            default: horner_any(c, t, r); break;
+        }
+        for (std::size_t q = 0; q < nq_; ++q) out[q] = r[q];
+    }
+
+    /// At most this many quantities share one interpolant (A, A_normal, B, D).
+    static constexpr std::size_t kLanes = 4;
+
+private:
+    // Horner in t for all lanes at once; the coefficients are [power, highest first][lane].
+    template <int P>
+    static void horner(const double* c, double t, double* r) {
+        for (std::size_t q = 0; q < kLanes; ++q) r[q] = c[q];
+        for (int k = 1; k <= P; ++k) {
+            c += kLanes;
+            for (std::size_t q = 0; q < kLanes; ++q) r[q] = r[q] * t + c[q];
+        }
+    }
+    // Degree 7 by Estrin's scheme: depth 3 instead of 7, for the default degree.
+    static void estrin7(const double* c, double t, double* r) {
+        const double t2 = t * t, t4 = t2 * t2;
+        for (std::size_t q = 0; q < kLanes; ++q) {
+            auto k = [&](int power) { return c[(7 - power) * kLanes + q]; };
+            const double p01 = k(0) + k(1) * t, p23 = k(2) + k(3) * t, p45 = k(4) + k(5) * t, p67 = k(6) + k(7) * t;
+            r[q] = (p01 + p23 * t2) + (p45 + p67 * t2) * t4;
+        }
+    }
+    void horner_any(const double* c, double t, double* r) const {
+        for (std::size_t q = 0; q < kLanes; ++q) r[q] = c[q];
         for (int k = 1; k <= degree_; ++k) {
-            c += nq_;
-            for (std::size_t q = 0; q < nq_; ++q) out[q] = out[q] * t + c[q];
+            c += kLanes;
+            for (std::size_t q = 0; q < kLanes; ++q) r[q] = r[q] * t + c[q];
         }
     }
 
-private:
     std::size_t interval(double phi) const {
         if (octave_m_ > 0) {
             const std::uint64_t b = std::bit_cast<std::uint64_t>(phi);
@@ -64,7 +99,7 @@ private:
     int degree_ = 0;
     double lo_ = 0, hi_ = 0;
     std::vector<double> x_, inv_h_;  // interval starts and 1/widths
-    std::vector<double> coef_;       // [interval][power, highest first][quantity]
+    std::vector<double> coef_;       // [interval][power, highest first][lane], lanes >= quantities zero
     // Per-octave lookup: phi = 2^e (1 + j/M + ...) lies in interval e M + j - first.
     int octave_m_ = 0;
     long octave_first_ = 0;

@@ -1,0 +1,159 @@
+// The runtime's hot paths against baselines measured in the same run:
+//   lookup of (A, B, D) by interpolation, per degree and table density, against the exact
+//   Carlson evaluation; the batch closures a, mu, k, gamma against a naive scalar loop and the
+//   bare cost of one log and one sqrt per point.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "granflow/Closures.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/PhiInterpolant.hpp"
+
+using namespace granflow;
+
+namespace {
+
+// Log-uniform random angles in [0.5, 90] deg, the interpolation target's range.
+std::vector<double> random_phi(std::size_t n, unsigned seed) {
+    std::mt19937_64 g(seed);
+    std::uniform_real_distribution<double> u(std::log(0.5), std::log(90.0));
+    std::vector<double> p(n);
+    for (auto& x : p) x = std::exp(u(g));
+    return p;
+}
+
+// Nodes: phi_min, 2^k (1 + j/M) between, 90 (the tablegen per-octave grid); or, for the
+// binary-search variant, the same nodes nudged off the lattice.
+std::vector<double> grid(int M, double lo, bool lattice) {
+    std::vector<double> g{lo};
+    for (int k = -8; k < 7; ++k)
+        for (int j = 0; j < M; ++j) {
+            const double v = std::ldexp(1.0 + double(j) / M, k);
+            if (v > lo && v < 90.0) g.push_back(lattice ? v : std::nextafter(v, 0.0));
+        }
+    g.push_back(90.0);
+    return g;
+}
+
+struct Case {
+    PhiInterpolant interp;
+    double max_error;
+};
+
+// An interpolant of (A, B, D) from exact values on the grid, and its measured maximum relative
+// error over [0.5, 90] deg against the exact values.
+Case make_case(int degree, int M, bool lattice) {
+    const auto g = grid(M, 0.4, lattice);
+    std::vector<std::vector<double>> v(3);
+    for (double p : g) {
+        const auto e = exact_coefficients(p).value;
+        v[0].push_back(e.A), v[1].push_back(e.B), v[2].push_back(e.D);
+    }
+    PhiInterpolant f(g, v, degree);
+    double worst = 0;
+    for (double p : random_phi(20000, 99)) {
+        double out[3];
+        f.evaluate_in_range(p, out);
+        const auto e = exact_coefficients(p).value;
+        worst = std::max({worst, std::fabs(out[0] / e.A - 1), std::fabs(out[1] / e.B - 1), std::fabs(out[2] / e.D - 1)});
+    }
+    return {std::move(f), worst};
+}
+
+constexpr std::size_t kLookups = 4096;
+
+void BM_LookupExact(benchmark::State& state) {
+    const auto phi = random_phi(kLookups, 1);
+    for (auto _ : state)
+        for (double p : phi) benchmark::DoNotOptimize(exact_coefficients(p));
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kLookups));
+}
+BENCHMARK(BM_LookupExact);
+
+// args: degree, points per octave, 1 = per-octave index / 0 = binary search
+void BM_Lookup(benchmark::State& state) {
+    const Case c = make_case(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) == 1);
+    const auto phi = random_phi(kLookups, 1);
+    double out[3];
+    for (auto _ : state)
+        for (double p : phi) {
+            c.interp.evaluate_in_range(p, out);
+            benchmark::DoNotOptimize(out);
+        }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kLookups));
+    state.counters["max_rel_error"] = c.max_error;
+    state.counters["bytes"] = static_cast<double>(c.interp.bytes());
+    state.counters["nodes"] =
+        static_cast<double>(c.interp.bytes() / (sizeof(double) * (PhiInterpolant::kLanes * (c.interp.degree() + 1) + 2)) + 1);
+}
+void lookup_cases(benchmark::internal::Benchmark* b) {
+    for (int deg : {1, 3, 5, 7, 9})
+        for (int M : {8, 16, 32, 64}) b->Args({deg, M, 1});
+    for (int M : {16, 32}) b->Args({7, M, 0});
+}
+BENCHMARK(BM_Lookup)->Apply(lookup_cases);
+
+struct Points {
+    std::vector<double> nu, T, a, mu, k, g;
+    explicit Points(std::size_t n) : nu(n), T(n), a(n), mu(n), k(n), g(n) {
+        std::mt19937_64 r(5);
+        std::uniform_real_distribution<double> un(0.75, 0.899), ut(-8, 0);
+        for (std::size_t i = 0; i < n; ++i) nu[i] = un(r), T[i] = std::pow(10.0, ut(r));
+    }
+};
+
+const Closures& closures_paper() {
+    static const Closures c(Material{.a0 = 10.0}, ModelOptions{}, CoefficientSource::exact());
+    return c;
+}
+
+void BM_Closures(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    const Closures& c = closures_paper();
+    for (auto _ : state) {
+        c.evaluate(p.nu, p.T, p.a, p.mu, p.k, p.g);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_Closures)->RangeMultiplier(10)->Range(100, 10'000'000)->Complexity(benchmark::oN);
+
+// Baseline: one closure at a time, one point at a time, each recomputing what it needs.
+void BM_ClosuresNaiveScalar(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    const Closures& c = closures_paper();
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < p.nu.size(); ++i) {
+            const std::span<const double> nu(&p.nu[i], 1), T(&p.T[i], 1);
+            c.evaluate(nu, T, std::span<double>(&p.a[i], 1), {}, {}, {});
+            c.evaluate(nu, T, {}, std::span<double>(&p.mu[i], 1), {}, {});
+            c.evaluate(nu, T, {}, {}, std::span<double>(&p.k[i], 1), {});
+            c.evaluate(nu, T, {}, {}, {}, std::span<double>(&p.g[i], 1));
+        }
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_ClosuresNaiveScalar)->RangeMultiplier(10)->Range(100, 1'000'000)->Complexity(benchmark::oN);
+
+// Baseline: the bare cost of one log and one sqrt per point, reading two inputs and writing one.
+void BM_BareLogSqrt(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < p.nu.size(); ++i) p.a[i] = std::log(0.9 - p.nu[i]) + std::sqrt(p.T[i]);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_BareLogSqrt)->RangeMultiplier(10)->Range(100, 10'000'000)->Complexity(benchmark::oN);
+
+}  // namespace
+
+BENCHMARK_MAIN();
