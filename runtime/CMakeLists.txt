@@ -13,3 +13,6 @@ target_include_directories(granflow_runtime PUBLIC include ${CMAKE_BINARY_DIR}/g
 target_include_directories(granflow_runtime PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granflow_runtime PUBLIC GSL::gsl nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})
 target_compile_definitions(granflow_runtime PUBLIC GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}")
+# The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.
+set_source_files_properties(src/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+target_link_libraries(granflow_runtime PUBLIC mvec)

@@ -1,3 +1,9 @@
+// glibc's vector math library (libmvec) has SIMD variants of log; declaring them lets the
+// closure kernel vectorise without -ffast-math, whose finite-math assumption would break the
+// NaN checks. libmvec's log is within 4 ulp of the scalar one.
+#include <cmath>
+extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
+
 #include "granflow/Closures.hpp"
 
 #include <limits>
@@ -65,16 +71,20 @@ void Closures::check(std::span<const double> nu, std::span<const double> T) cons
 }
 
 template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
-bool Closures::kernel(std::span<const double> nu, std::span<const double> T, double* a, double* mu, double* k,
-                      double* gamma) const {
+bool Closures::kernel(std::span<const double> nu_in, std::span<const double> T_in, double* __restrict a,
+                      double* __restrict mu, double* __restrict k, double* __restrict gamma) const {
+    const double* __restrict nu = nu_in.data();
+    const double* __restrict T = T_in.data();
+    const std::size_t n = nu_in.size();
     const double A = c_.A, D = c_.D, d = m_.d, nu0 = m_.nu0, ninf = m_.nu_inf, a0 = m_.a0, rho = m_.rho_s;
     const double beta0 = o_.beta, kappa0 = o_.kappa, A_for_beta = c_.A;
     const double inf = std::numeric_limits<double>::infinity();
-    bool bad = false;
-    for (std::size_t i = 0; i < nu.size(); ++i) {
+    double bad = 0;  // a double, so that the loop has one vector type
+#pragma omp simd reduction(+ : bad)
+    for (std::size_t i = 0; i < n; ++i) {
         const double x = nu[i], t = T[i];
         // The domain check rides along, branch-free, on values already in registers.
-        bad |= !(x >= nu0) | !(x < ninf) | !(t >= 0) | !(t < inf);
+        bad += (x >= nu0 && x < ninf && t >= 0 && t < inf) ? 0.0 : 1.0;
         const double G = kSavage ? closures::G_savage(x, ninf) : closures::G_jenkins(x);
         const double ai = closures::a(closures::a_v(x, nu0, ninf, a0), closures::a_T(x, t, rho, G));
         const double beta = kBetaConstant ? beta0 : closures::beta_kinetic(G, A_for_beta);
@@ -84,7 +94,7 @@ bool Closures::kernel(std::span<const double> nu, std::span<const double> T, dou
         k[i] = closures::k(kKappaConstant ? kappa0 : closures::kappa_kinetic(G), mui);
         gamma[i] = closures::gamma(ai, beta, t, D, d);
     }
-    return bad;
+    return bad != 0.0;
 }
 
 void Closures::evaluate(std::span<const double> nu, std::span<const double> T, std::span<double> a,
@@ -103,18 +113,36 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
         return scratch.data();
     };
     double *pa = out(a), *pm = out(mu), *pk = out(k), *pg = out(gamma);
+    // The scratch is shared by skipped outputs: each is written, none read.
     const bool bc = o_.beta_mode == ModelOptions::Beta::Constant;
     const bool kc = o_.conductivity_mode == ModelOptions::Conductivity::Constant;
     const bool sv = o_.radial == ModelOptions::Radial::Savage;
-    bool bad;
-    if (bc && kc && sv) bad = kernel<true, true, true>(nu, T, pa, pm, pk, pg);
-    else if (bc && kc) bad = kernel<true, true, false>(nu, T, pa, pm, pk, pg);
-    else if (bc && sv) bad = kernel<true, false, true>(nu, T, pa, pm, pk, pg);
-    else if (bc) bad = kernel<true, false, false>(nu, T, pa, pm, pk, pg);
-    else if (kc && sv) bad = kernel<false, true, true>(nu, T, pa, pm, pk, pg);
-    else if (kc) bad = kernel<false, true, false>(nu, T, pa, pm, pk, pg);
-    else if (sv) bad = kernel<false, false, true>(nu, T, pa, pm, pk, pg);
-    else bad = kernel<false, false, false>(nu, T, pa, pm, pk, pg);
+    auto run = [&](std::span<const double> x, std::span<const double> t, double* a1, double* m1, double* k1, double* g1) {
+        if (bc && kc && sv) return kernel<true, true, true>(x, t, a1, m1, k1, g1);
+        if (bc && kc) return kernel<true, true, false>(x, t, a1, m1, k1, g1);
+        if (bc && sv) return kernel<true, false, true>(x, t, a1, m1, k1, g1);
+        if (bc) return kernel<true, false, false>(x, t, a1, m1, k1, g1);
+        if (kc && sv) return kernel<false, true, true>(x, t, a1, m1, k1, g1);
+        if (kc) return kernel<false, true, false>(x, t, a1, m1, k1, g1);
+        if (sv) return kernel<false, false, true>(x, t, a1, m1, k1, g1);
+        return kernel<false, false, false>(x, t, a1, m1, k1, g1);
+    };
+    // Whole blocks of kPad points, then the rest padded to a block: every point takes the vector
+    // path, so a result never depends on its place in the batch, and the batch of one is exact.
+    constexpr std::size_t kPad = 8;
+    const std::size_t main = n - n % kPad;
+    bool bad = run(nu.first(main), T.first(main), pa, pm, pk, pg);
+    if (main < n) {
+        double x[kPad], t[kPad], r[4][kPad];
+        for (std::size_t j = 0; j < kPad; ++j) {
+            const std::size_t i = std::min(main + j, n - 1);
+            x[j] = nu[i], t[j] = T[i];
+        }
+        bad |= run(x, t, r[0], r[1], r[2], r[3]);
+        for (std::size_t i = main; i < n; ++i) {
+            pa[i] = r[0][i - main], pm[i] = r[1][i - main], pk[i] = r[2][i - main], pg[i] = r[3][i - main];
+        }
+    }
     if (bad) check(nu, T);  // names the first offending point; the outputs are then unspecified
 }
 
@@ -169,13 +197,12 @@ void Closures::a_derivatives(std::span<const double> nu, std::span<const double>
     same_size(n, a.size(), "a");
     same_size(n, da_dnu.size(), "da_dnu");
     same_size(n, da_dT.size(), "da_dT");
-    check(nu, T);
+    evaluate(nu, T, a, {}, {}, {});  // a from the one kernel; it checks the inputs too
     const double s = o_.radial == ModelOptions::Radial::Savage ? 1.0 / m_.nu_inf : 1.0;
     for (std::size_t i = 0; i < n; ++i) {
         const double x = nu[i], G = G_of(x), r = 1.0 - s * x;
         // dG/dnu of G = x (16 - 7x) / (16 r^2), r = 1 - s x.
         const double dG = (16.0 - 14.0 * x) / (16.0 * r * r) + x * (16.0 - 7.0 * x) * 2.0 * s / (16.0 * r * r * r);
-        a[i] = closures::a(closures::a_v(x, m_.nu0, m_.nu_inf, m_.a0), closures::a_T(x, T[i], m_.rho_s, G));
         da_dnu[i] = m_.a0 / (m_.nu_inf - x) + m_.rho_s * T[i] * (1.0 + 2.0 * G + 2.0 * x * dG);
         da_dT[i] = m_.rho_s * x * (1.0 + 2.0 * G);
     }

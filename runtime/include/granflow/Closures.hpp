@@ -144,8 +144,8 @@ private:
     }
     void need(double value, const char* name) const;
     template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
-    bool kernel(std::span<const double> nu, std::span<const double> T, double* a, double* mu, double* k,
-                double* gamma) const;
+    bool kernel(std::span<const double> nu, std::span<const double> T, double* __restrict a, double* __restrict mu,
+                double* __restrict k, double* __restrict gamma) const;
 
     Material m_;
     ModelOptions o_;
