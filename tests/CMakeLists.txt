@@ -29,3 +29,10 @@ gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60)
 # The shipped table is readable outside the project: h5py from Debian's /usr/bin/python3.
 add_test(NAME h5py.reads_shipped_table
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-table-h5py ${GRANFLOW_DEFAULT_TABLE})
+
+add_executable(test_solvers solvers/test_granflow_cli.cpp)
+target_link_libraries(test_solvers PRIVATE granflow_runtime GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:granflow>"
+                                                GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
+add_dependencies(test_solvers granflow tablegen)
+gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,78 @@
+// The granflow command as a user runs it: `granflow coefficients` from the shipped table and
+// from the exact source, the same keys as `tablegen point`, and clear errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "granflow/ExactCoefficients.hpp"
+
+namespace {
+
+struct Run {
+    int status;
+    std::string out;
+};
+
+Run run_granflow(const std::string& args) {
+    const std::string cmd = std::string(GRANFLOW_EXE) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    const int st = pclose(p);
+    return {WEXITSTATUS(st), out};
+}
+
+}  // namespace
+
+TEST(GranflowCli, CoefficientsFromTheShippedTableWithoutAnyFlag) {
+    const auto r = run_granflow("coefficients --phi 25");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["method"], "table");
+    const auto e = granflow::exact_coefficients(25.0).value;
+    EXPECT_NEAR(j["A"].get<double>(), e.A, 1e-10 * e.A);
+    EXPECT_NEAR(j["D"].get<double>(), e.D, 1e-10 * e.D);
+    EXPECT_NEAR(j["stress_ratio"].get<double>(), std::sqrt(e.A * e.D), 1e-10);
+    for (const char* k : {"A", "A_normal", "B", "D", "zeta_over_mu", "stress_ratio"}) {
+        EXPECT_TRUE(j["error"][k].is_number()) << k;
+        EXPECT_LT(j["error"][k].get<double>(), 1e-10 * std::fabs(j[k].get<double>())) << k;
+    }
+}
+
+TEST(GranflowCli, ExactSourceAndTheSameKeysAsTablegen) {
+    const auto g = run_granflow("coefficients --phi 20 --source exact");
+    ASSERT_EQ(g.status, 0) << g.out;
+    const auto jg = nlohmann::json::parse(g.out);
+    const std::string tg_cmd = std::string(GRANFLOW_TABLEGEN_EXE) + " point --phi 20 --method exact";
+    FILE* p = popen(tg_cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    pclose(p);
+    const auto jt = nlohmann::json::parse(out);
+    for (const char* k : {"phi_deg", "method", "A", "A_normal", "B", "D", "zeta_over_mu", "stress_ratio", "evaluations"})
+        EXPECT_EQ(jg[k], jt[k]) << k;
+    EXPECT_EQ(jg["error"].size(), jt["error"].size());
+}
+
+TEST(GranflowCli, BadInputGetsAClearError) {
+    struct Case {
+        const char* args;
+        const char* says;
+    };
+    for (const Case& c :
+         {Case{"coefficients --phi 0", "--phi = 0 is outside the allowed range [0.01, 90] deg"},
+          Case{"coefficients --phi abc", "--phi = 'abc' is not a number"},
+          Case{"coefficients --phi 20 --source tabel", "coefficients = 'tabel' is not one of: table, exact"},
+          Case{"coefficients --phi 20 --table /nonexistent.h5", "'/nonexistent.h5': does not exist"},
+          Case{"coefficients --phi 20 --table /etc/hostname", "not an HDF5 file"}}) {
+        const auto r = run_granflow(c.args);
+        EXPECT_NE(r.status, 0) << c.args;
+        EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
+    }
+}
