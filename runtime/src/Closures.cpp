@@ -105,15 +105,18 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
         if (!s.empty()) same_size(n, s.size(), name);
     if (!mu.empty() || !k.empty()) need(c_.A, "A");
     if (!gamma.empty()) need(c_.D, "D");
-    // Outputs the caller skipped go to scratch, so that the kernel has no branch per point.
+    // Whole blocks of kPad points run in place; the rest is padded to one block on the stack. Every
+    // point takes the vector path, so a result never depends on its place in the batch and the
+    // batch of one is exact. Outputs the caller skipped go to scratch (whole blocks only).
+    constexpr std::size_t kPad = 4;  // a multiple of the vector width (2 with SSE2, 4 with AVX2)
+    const std::size_t main = n - n % kPad;
     std::vector<double> scratch;
     auto out = [&](std::span<double> s) -> double* {
         if (!s.empty()) return s.data();
-        if (scratch.empty()) scratch.resize(n);
+        if (scratch.size() < main) scratch.resize(main);
         return scratch.data();
     };
     double *pa = out(a), *pm = out(mu), *pk = out(k), *pg = out(gamma);
-    // The scratch is shared by skipped outputs: each is written, none read.
     const bool bc = o_.beta_mode == ModelOptions::Beta::Constant;
     const bool kc = o_.conductivity_mode == ModelOptions::Conductivity::Constant;
     const bool sv = o_.radial == ModelOptions::Radial::Savage;
@@ -127,11 +130,7 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
         if (sv) return kernel<false, false, true>(x, t, a1, m1, k1, g1);
         return kernel<false, false, false>(x, t, a1, m1, k1, g1);
     };
-    // Whole blocks of kPad points, then the rest padded to a block: every point takes the vector
-    // path, so a result never depends on its place in the batch, and the batch of one is exact.
-    constexpr std::size_t kPad = 8;
-    const std::size_t main = n - n % kPad;
-    bool bad = run(nu.first(main), T.first(main), pa, pm, pk, pg);
+    bool bad = main > 0 && run(nu.first(main), T.first(main), pa, pm, pk, pg);
     if (main < n) {
         double x[kPad], t[kPad], r[4][kPad];
         for (std::size_t j = 0; j < kPad; ++j) {
@@ -139,9 +138,10 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
             x[j] = nu[i], t[j] = T[i];
         }
         bad |= run(x, t, r[0], r[1], r[2], r[3]);
-        for (std::size_t i = main; i < n; ++i) {
-            pa[i] = r[0][i - main], pm[i] = r[1][i - main], pk[i] = r[2][i - main], pg[i] = r[3][i - main];
-        }
+        const std::span<double> outs[4] = {a, mu, k, gamma};
+        for (int q = 0; q < 4; ++q)
+            if (!outs[q].empty())
+                for (std::size_t i = main; i < n; ++i) outs[q][i] = r[q][i - main];
     }
     if (bad) check(nu, T);  // names the first offending point; the outputs are then unspecified
 }
