@@ -138,10 +138,9 @@ void CoefficientTable::evaluate(std::span<const double> phi, Quantity q, std::sp
     if (out.size() != phi.size())
         throw make_error("CoefficientTable::evaluate: out.size() = ", out.size(), " but phi_deg.size() = ",
                          phi.size(), " is required");
-    const std::size_t nq = interp_->quantities();
-    std::vector<double> buf(phi.size() * nq);
-    interp_->evaluate(phi, buf);
-    for (std::size_t i = 0; i < phi.size(); ++i) out[i] = buf[i * nq + slot_[p]];
+    std::vector<Coefficients> all(phi.size());
+    evaluate(phi, all);
+    for (std::size_t i = 0; i < phi.size(); ++i) out[i] = field(all[i], p);
 }
 
 Coefficients CoefficientTable::error_estimate(double phi) const {

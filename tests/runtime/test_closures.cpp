@@ -10,6 +10,7 @@
 
 #include "granflow/Closures.hpp"
 #include "granflow/Error.hpp"
+#include "../common/TestSupport.hpp"
 
 using namespace granflow;
 
@@ -29,14 +30,7 @@ double one(const Closures& c, double nu, double T, int which) {
     return which == 0 ? a : which == 1 ? mu : which == 2 ? k : g;
 }
 
-void expect_error(const std::function<void()>& f, const std::string& says) {
-    try {
-        f();
-        FAIL() << "no error; expected " << says;
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
-    }
-}
+using test::expect_error;
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "../common/TestSupport.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;
@@ -25,14 +26,7 @@ double worst_rel(const Coefficients& c, const Coefficients& e) {
                      std::fabs(c.D / e.D - 1)});
 }
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char tmpl[] = "/tmp/granflow-table-XXXXXX";
-        path = mkdtemp(tmpl);
-    }
-    ~TempDir() { fs::remove_all(path); }
-};
+using test::TempDir;
 
 // A small valid table from exact values. `tweak` may change a dataset (its values or shape) just
 // before it is written, or return false to leave it out; `edit` may change the file afterwards.

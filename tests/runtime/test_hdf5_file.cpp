@@ -8,28 +8,14 @@
 
 #include "granflow/Error.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "../common/TestSupport.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char tmpl[] = "/tmp/granflow-h5-XXXXXX";
-        path = mkdtemp(tmpl);
-    }
-    ~TempDir() { fs::remove_all(path); }
-};
-
-void expect_error(const std::function<void()>& f, const std::string& says) {
-    try {
-        f();
-        FAIL() << "no error; expected: " << says;
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
-    }
-}
+using test::expect_error;
+using test::TempDir;
 
 std::string write_sample(const fs::path& dir) {
     const std::string p = (dir / "s.h5").string();

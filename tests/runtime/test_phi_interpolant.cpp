@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../common/TestSupport.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/PhiInterpolant.hpp"
 
@@ -22,15 +23,6 @@ std::vector<double> octave_grid(double lo, double hi, int m) {
     return g;
 }
 
-double slope(const std::vector<double>& h, const std::vector<double>& e) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double n = double(h.size());
-    for (std::size_t i = 0; i < h.size(); ++i) {
-        const double a = std::log(h[i]), b = std::log(e[i]);
-        sx += a, sy += b, sxx += a * a, sxy += a * b;
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 }  // namespace
 
@@ -66,7 +58,7 @@ TEST(PhiInterpolant, ConvergesAtTheDesignedOrder) {
             hs.push_back(20.0 / n);
             es.push_back(worst);
         }
-        EXPECT_NEAR(slope(hs, es), p + 1.0, 0.5) << "degree " << p;
+        EXPECT_NEAR(test::loglog_slope(hs, es), p + 1.0, 0.5) << "degree " << p;
     }
 }
 

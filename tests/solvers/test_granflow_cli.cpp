@@ -8,23 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../common/TestSupport.hpp"
 #include "granflow/ExactCoefficients.hpp"
+
+using namespace granflow;
 
 namespace {
 
-struct Run {
-    int status;
-    std::string out;
-};
-
-Run run_granflow(const std::string& args) {
-    const std::string cmd = std::string(GRANFLOW_EXE) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int st = pclose(p);
-    return {WEXITSTATUS(st), out};
+test::CommandResult run_granflow(const std::string& args) {
+    return test::run_command(std::string(GRANFLOW_EXE) + " " + args);
 }
 
 }  // namespace
@@ -48,13 +40,9 @@ TEST(GranflowCli, ExactSourceAndTheSameKeysAsTablegen) {
     const auto g = run_granflow("coefficients --phi 20 --source exact");
     ASSERT_EQ(g.status, 0) << g.out;
     const auto jg = nlohmann::json::parse(g.out);
-    const std::string tg_cmd = std::string(GRANFLOW_TABLEGEN_EXE) + " point --phi 20 --method exact";
-    FILE* p = popen(tg_cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    pclose(p);
-    const auto jt = nlohmann::json::parse(out);
+    const auto t = test::run_command(std::string(GRANFLOW_TABLEGEN_EXE) + " point --phi 20 --method exact");
+    ASSERT_EQ(t.status, 0) << t.out;
+    const auto jt = nlohmann::json::parse(t.out);
     for (const char* k : {"phi_deg", "method", "A", "A_normal", "B", "D", "zeta_over_mu", "stress_ratio", "evaluations"})
         EXPECT_EQ(jg[k], jt[k]) << k;
     EXPECT_EQ(jg["error"].size(), jt["error"].size());

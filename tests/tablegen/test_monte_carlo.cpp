@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "closed_forms.hpp"
+#include "../common/TestSupport.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 
@@ -34,16 +35,6 @@ void expect_within_sigmas(const CoefficientEstimate& r, double sigmas) {
         EXPECT_LE(std::fabs(r.jacobian[k]), sigmas * r.jacobian_error[k]) << "zero entry " << k;
 }
 
-// Least-squares slope of log(y) against log(x).
-double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double n = static_cast<double>(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        const double a = std::log(x[i]), b = std::log(y[i]);
-        sx += a, sy += b, sxx += a * a, sxy += a * b;
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 }  // namespace
 
@@ -85,7 +76,7 @@ TEST(MonteCarlo, TrueErrorFallsAsOneOverRootN) {
         n.push_back(static_cast<double>(N));
         rms.push_back(std::sqrt(ss / 24));
     }
-    EXPECT_NEAR(loglog_slope(n, rms), -0.5, 0.15);
+    EXPECT_NEAR(test::loglog_slope(n, rms), -0.5, 0.15);
 }
 
 TEST(Sobol, AgreesWithExactWithinFourStandardErrors) {
@@ -98,7 +89,7 @@ TEST(Sobol, ConvergesFasterThanMonteCarlo) {
         n.push_back(static_cast<double>(N));
         se.push_back(run(Method::Sobol, 20.0, N).error.A);
     }
-    EXPECT_LT(loglog_slope(n, se), -0.75);
+    EXPECT_LT(test::loglog_slope(n, se), -0.75);
     const auto mc = run(Method::MonteCarlo, 20.0, 1 << 20), qmc = run(Method::Sobol, 20.0, 1 << 20);
     EXPECT_LT(qmc.error.A * 10, mc.error.A);
 }

@@ -12,6 +12,7 @@
 #include "granflow/Hdf5File.hpp"
 #include "granflow/tablegen/TableVerify.hpp"
 #include "granflow/tablegen/TableWriter.hpp"
+#include "../common/TestSupport.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;
@@ -19,15 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char tmpl[] = "/tmp/granflow-test-XXXXXX";
-        path = mkdtemp(tmpl);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
-};
+using test::TempDir;
 
 std::vector<TableRow> small_rows(const std::vector<double>& phi, TableSettings& s) {
     EstimateOptions o;

@@ -8,24 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../common/TestSupport.hpp"
+
+using namespace granflow;
+
 namespace {
 
-struct Run {
-    int status;
-    std::string out;
-};
+using test::run_command;
+using Run = test::CommandResult;
 
-Run shell(const std::string& command) {
-    const std::string cmd = command + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int st = pclose(p);
-    return {WEXITSTATUS(st), out};
-}
-
-Run tablegen(const std::string& args) { return shell(std::string(GRANFLOW_TABLEGEN_EXE) + " " + args); }
+Run tablegen(const std::string& args) { return run_command(std::string(GRANFLOW_TABLEGEN_EXE) + " " + args); }
 
 }  // namespace
 
@@ -95,7 +87,7 @@ TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
     // util-linux `script` gives the command a pseudo-terminal.
     // script loses its output when standard input is closed, as under CI: give it /dev/null.
     const auto tty =
-        shell("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null </dev/null");
+        run_command("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null </dev/null");
     ASSERT_EQ(tty.status, 0) << tty.out;
     EXPECT_NE(tty.out.find("[========================================] 6/6"), std::string::npos) << tty.out;
     std::remove(out.c_str());
