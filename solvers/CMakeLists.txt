@@ -1,3 +1,9 @@
-# The `granflow` command: coefficient queries now; the solvers of §3 and §4 join it.
+# The solvers (§3 simple shear, §4 vertical chute) and the `granflow` command.
+find_package(tomlplusplus REQUIRED)
+add_library(granflow_solvers STATIC src/Scene.cpp src/SimpleShear.cpp)
+target_include_directories(granflow_solvers PUBLIC include)
+target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus)
+
 add_executable(granflow src/main.cpp)
-target_link_libraries(granflow PRIVATE granflow_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(granflow PRIVATE granflow_solvers CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

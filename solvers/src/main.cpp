@@ -1,7 +1,10 @@
 // granflow: the user's command.
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
+//   granflow shear --scene FILE [--set section.key=value ...] [--out DIR]
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "granflow/CoefficientSource.hpp"
@@ -10,6 +13,8 @@
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
+#include "granflow/solvers/Scene.hpp"
+#include "granflow/solvers/SimpleShear.hpp"
 
 using namespace granflow;
 
@@ -43,6 +48,37 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     return 0;
 }
 
+int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out) {
+    const auto s = solvers::load_scene(scene, sets);
+    const auto r = solvers::run_shear(s, out);
+    const auto& st = r.state;
+    std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients)\n", s.material.phi_deg, st.nu,
+                st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table");
+    std::printf("  T = %.6g m^2/s^2   |sigma_xy| = %.6g Pa   a = sigma_yy = %.6g Pa   ratio = %.6f   <e_xy>/eps = %.4f\n",
+                st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
+    if (s.shear.restitution)
+        std::printf("  kinetic theory at e_r = %g: ratio = %.6f\n", *s.shear.restitution, st.kinetic_stress_ratio);
+    // Figures from the data just written, with Debian's matplotlib.
+    bool plots = false;
+    for (const auto& f : r.files) plots = plots || f.ends_with(".csv");
+    if (plots) {
+        const auto& m = s.material;
+        const std::string caption = make_error("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
+                                               " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
+                                               " Pa, beta = ", s.model.beta, "; scene ", s.source)
+                                        .what();
+        const std::string cmd = "/usr/bin/python3 '" GRANFLOW_SOURCE_DIR "/scripts/plot-shear' '" + out + "' '" +
+                                caption + "' >/dev/null";
+        if (std::system(cmd.c_str()) != 0)
+            throw make_error("the data are in '", out, "', but plotting them failed: ", cmd);
+    }
+    std::printf("wrote %s (summary.json", out.c_str());
+    for (const auto& f : r.files)
+        if (!f.ends_with("summary.json")) std::printf(", %s", std::filesystem::path(f).filename().c_str());
+    std::printf("%s)\n", plots ? ", and the PNG figures" : "");
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,6 +92,13 @@ int main(int argc, char** argv) {
     coef->add_option("--source", source, "table (interpolated) or exact (Carlson)")->capture_default_str();
     coef->add_option("--table", table, "coefficient table (HDF5)")->capture_default_str();
 
+    auto* shear = app.add_subcommand("shear", "steady simple shear (§3): one state, sweeps, Figure 7");
+    std::string scene, out = "granflow-out/shear";
+    std::vector<std::string> sets;
+    shear->add_option("--scene", scene, "scene file (TOML, docs/scenes.md)")->required();
+    shear->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
+    shear->add_option("--out", out, "output directory (created if missing)")->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -63,6 +106,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (*coef) return run_coefficients(phi, source, table);
+        if (*shear) return run_shear_command(scene, sets, out);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 2;

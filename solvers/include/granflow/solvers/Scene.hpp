@@ -1,0 +1,58 @@
+#pragma once
+// Scenes: TOML files (scenes/*.toml, docs/scenes.md) that say which material, which model
+// options and which problem. Every key has a default; an unknown key, a value of the wrong type
+// or out of range is an Error naming the key, the value and the allowed range.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/Closures.hpp"
+#include "granflow/CoefficientSource.hpp"
+
+namespace granflow::solvers {
+
+/// A sweep: `points` values from `min` to `max`, linear (nu) or logarithmic (shear rate).
+struct Sweep {
+    double min = 0, max = 0;
+    int points = 0;
+    std::vector<double> values(bool logarithmic) const;
+};
+
+struct ShearScene {
+    double nu = 0.8;                         ///< solids fraction [-], [nu0, nu_inf)
+    double shear_rate = 10.0;                ///< du/dy [1/s], (0, 1e8]
+    std::optional<double> restitution;       ///< e_r for the kinetic-theory comparison, (0, 1]
+    std::optional<Sweep> sweep_nu;           ///< [min, max, points] of nu at shear_rate
+    std::optional<Sweep> sweep_shear_rate;   ///< [min, max, points] of du/dy at nu, log-spaced
+    std::vector<double> compare_phi_deg;     ///< Figure 7: (3.5) at these phi over sweep_nu
+    std::vector<double> compare_restitution; ///< Figure 7: kinetic theory at these e_r over sweep_nu
+};
+
+struct ChuteScene {
+    double half_width_d = 10.0;        ///< b/d [-]
+    double wall_friction_deg = 18.88;  ///< delta [deg]
+    double nu_wall = 0.86;             ///< [-]
+    double nu_center = 0.89;           ///< nu_c [-]
+    double g = 9.81;                   ///< [m/s^2]
+};
+
+struct Scene {
+    std::string source;  ///< the file (or "<text>") it came from
+    Material material;
+    ModelOptions model;
+    CoefficientSource::Kind coefficients = CoefficientSource::Kind::Table;
+    std::string table = GRANFLOW_DEFAULT_TABLE;  ///< [model] table: the coefficient table file
+    ShearScene shear;
+    ChuteScene chute;
+};
+
+/// Reads a scene file, then applies overrides "section.key=value" in order.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The same from TOML text; `source` names it in messages.
+Scene parse_scene(const std::string& toml_text, const std::string& source,
+                  const std::vector<std::string>& overrides = {});
+
+/// Every key a scene accepts, "section.key", for documentation and tests.
+std::vector<std::string> scene_keys();
+
+}  // namespace granflow::solvers

@@ -1,0 +1,56 @@
+#pragma once
+// Steady simple shear, Savage (1998) §3: du/dy and nu uniform, the energy balance (3.1)
+// mu (du/dy)^2 = gamma fixes T (3.2), and with it the stresses (3.3)-(3.4) and their ratio (3.5).
+#include <cmath>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "granflow/Closures.hpp"
+#include "granflow/solvers/Scene.hpp"
+
+namespace granflow::solvers {
+
+struct ShearState {
+    double nu = 0, shear_rate = 0;  ///< [-], [1/s]
+    double T = 0;                   ///< (3.2) [m^2/s^2]
+    double a = 0;                   ///< (2.47) = sigma_xx = sigma_yy magnitude (3.4) [Pa]
+    double shear_stress = 0;        ///< |sigma_xy| = mu du/dy (3.3) [Pa]
+    double stress_ratio = 0;        ///< |sigma_xy| / a (3.5)
+    double exy_over_eps = 0;        ///< <e_xy>/eps = (du/dy/2) d/(beta sqrt T) = (D/A)^(1/2)/2 (NOTES 8)
+    double energy_residual = 0;     ///< (mu (du/dy)^2 - gamma)/gamma on the solution
+    double kinetic_stress_ratio = NAN;  ///< Jenkins' nearly elastic disks at the restitution given
+};
+
+/// Kinetic theory of nearly elastic disks (Jenkins & Richman 1985; Jenkins 1987a; NOTES §3),
+/// from p = rho_s nu (1 + 2G) T, mu (2.50) and gamma = (8/sqrt(pi))(1 - e_r) rho_s nu G T^(3/2)/d
+/// balanced as mu (du/dy)^2 = gamma:
+///   tau/p = sqrt(8 (1 - e_r)/pi) G sqrt(1 + (pi/8)(1 + 1/G)^2) / (1 + 2G).
+/// Dense, G -> inf: sqrt(2 (1 - e_r)(1 + pi/8)/pi); dilute, G -> 0: sqrt(1 - e_r) (by hand in the tests).
+double kinetic_stress_ratio(double G, double restitution);
+
+/// Batch: one state per (nu[i], shear_rate[i]). Every state is checked against the energy
+/// balance (3.1) before it is returned; one that fails is an Error.
+std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const double> nu,
+                                           std::span<const double> shear_rate,
+                                           std::optional<double> restitution = std::nullopt);
+
+/// The ranges of the [material], [model] and [shear] keys the shear problem uses.
+void validate_shear(const Scene& s);
+
+/// The closures for a shear scene, reading only A and D from a table.
+Closures shear_closures(const Scene& s);
+
+/// What `granflow shear` wrote.
+struct ShearOutputs {
+    ShearState state;
+    std::vector<std::string> files;
+};
+
+/// Solves the scene's state and sweeps and writes them into `dir` (created if missing):
+/// summary.json; shear-sweep-nu.{csv,h5}, shear-sweep-rate.{csv,h5}; fig07-stress-ratio.csv.
+/// Every file is written atomically.
+ShearOutputs run_shear(const Scene& s, const std::string& dir);
+
+}  // namespace granflow::solvers

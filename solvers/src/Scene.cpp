@@ -1,0 +1,221 @@
+#include "granflow/solvers/Scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "granflow/Error.hpp"
+#include "granflow/FrictionAngle.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+std::string text_of(const toml::node& n) {
+    std::ostringstream os;
+    if (auto s = n.as_string()) os << '"' << s->get() << '"';
+    else if (auto a = n.as_array()) os << *a;
+    else if (auto t = n.as_table()) os << "{...}";
+    else if (auto i = n.as_integer()) os << i->get();
+    else if (auto f = n.as_floating_point()) os << f->get();
+    else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
+    else os << "(a " << n.type() << ")";
+    return os.str();
+}
+
+[[noreturn]] void wrong(const std::string& key, const toml::node& n, const std::string& wanted) {
+    throw make_error(key, " = ", text_of(n), " is not ", wanted);
+}
+
+double number(const std::string& key, const toml::node& n, const std::string& range) {
+    if (auto i = n.as_integer()) return static_cast<double>(i->get());
+    if (auto f = n.as_floating_point()) return f->get();
+    wrong(key, n, "a number; allowed: " + range);
+}
+
+std::string word(const std::string& key, const toml::node& n, const std::string& allowed) {
+    if (auto s = n.as_string()) return s->get();
+    wrong(key, n, "a string; allowed: " + allowed);
+}
+
+std::vector<double> numbers(const std::string& key, const toml::node& n, const std::string& range) {
+    auto a = n.as_array();
+    if (!a) wrong(key, n, "an array of numbers; allowed: " + range);
+    std::vector<double> v;
+    for (const auto& e : *a) v.push_back(number(key, e, range));
+    return v;
+}
+
+Sweep sweep(const std::string& key, const toml::node& n, const std::string& range) {
+    const auto v = numbers(key, n, range);
+    if (v.size() != 3 || v[2] != std::floor(v[2]))
+        wrong(key, n, "[min, max, points] with an integer number of points; allowed: " + range);
+    return {v[0], v[1], static_cast<int>(v[2])};
+}
+
+// The scene's keys: section, name, and how a TOML value sets it (type checked here; ranges are
+// checked once the whole scene is known, because some depend on others).
+struct Key {
+    const char* section;
+    const char* name;
+    std::function<void(Scene&, const std::string&, const toml::node&)> set;
+};
+
+const std::vector<Key>& keys() {
+    static const std::vector<Key> k = {
+        {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},
+        {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, inf) kg/m^3"); }},
+        {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, inf) m"); }},
+        {"material", "nu0", [](Scene& s, auto& key, auto& n) { s.material.nu0 = number(key, n, "[0, nu_inf)"); }},
+        {"material", "nu_inf", [](Scene& s, auto& key, auto& n) { s.material.nu_inf = number(key, n, "(nu0, 1]"); }},
+        {"material", "a0", [](Scene& s, auto& key, auto& n) { s.material.a0 = number(key, n, "[0, inf) Pa"); }},
+        {"model", "coefficients",
+         [](Scene& s, auto& key, auto& n) {
+             const auto w = word(key, n, "\"table\" or \"exact\"");
+             if (w != "table" && w != "exact") wrong(key, n, "one of \"table\", \"exact\"");
+             s.coefficients = CoefficientSource::parse_kind(w);
+         }},
+        {"model", "table", [](Scene& s, auto& key, auto& n) { s.table = word(key, n, "a path to a coefficient table"); }},
+        {"model", "beta",
+         [](Scene& s, auto& key, auto& n) {
+             if (auto w = n.as_string()) {
+                 if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" (2.52)");
+                 s.model.beta_mode = ModelOptions::Beta::Kinetic;
+             } else {
+                 s.model.beta_mode = ModelOptions::Beta::Constant;
+                 s.model.beta = number(key, n, "(0, inf) or \"kinetic\" (2.52)");
+             }
+         }},
+        {"model", "conductivity_ratio",
+         [](Scene& s, auto& key, auto& n) {
+             if (auto w = n.as_string()) {
+                 if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" (2.53)");
+                 s.model.conductivity_mode = ModelOptions::Conductivity::Kinetic;
+             } else {
+                 s.model.conductivity_mode = ModelOptions::Conductivity::Constant;
+                 s.model.kappa = number(key, n, "(0, inf) or \"kinetic\" (2.53)");
+             }
+         }},
+        {"model", "radial_distribution",
+         [](Scene& s, auto& key, auto& n) {
+             const auto w = word(key, n, "\"savage\" (2.46) or \"jenkins\" (2.45)");
+             if (w == "savage") s.model.radial = ModelOptions::Radial::Savage;
+             else if (w == "jenkins") s.model.radial = ModelOptions::Radial::Jenkins;
+             else wrong(key, n, "one of \"savage\" (2.46), \"jenkins\" (2.45)");
+         }},
+        {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
+        {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "(0, 1e8] 1/s"); }},
+        {"shear", "restitution", [](Scene& s, auto& key, auto& n) { s.shear.restitution = number(key, n, "(0, 1]"); }},
+        {"shear", "sweep_nu", [](Scene& s, auto& key, auto& n) { s.shear.sweep_nu = sweep(key, n, "nu in [nu0, nu_inf), 2 to 10000 points"); }},
+        {"shear", "sweep_shear_rate",
+         [](Scene& s, auto& key, auto& n) {
+             s.shear.sweep_shear_rate = sweep(key, n, "rates in (0, 1e8] 1/s, 2 to 10000 points");
+         }},
+        {"shear", "compare_phi_deg",
+         [](Scene& s, auto& key, auto& n) { s.shear.compare_phi_deg = numbers(key, n, "angles in [0.01, 90] deg"); }},
+        {"shear", "compare_restitution",
+         [](Scene& s, auto& key, auto& n) { s.shear.compare_restitution = numbers(key, n, "values in (0, 1]"); }},
+        {"chute", "half_width_d", [](Scene& s, auto& key, auto& n) { s.chute.half_width_d = number(key, n, "(0, 1e5]"); }},
+        {"chute", "wall_friction_deg",
+         [](Scene& s, auto& key, auto& n) { s.chute.wall_friction_deg = number(key, n, "(0, arctan(sin phi)] deg"); }},
+        {"chute", "nu_wall", [](Scene& s, auto& key, auto& n) { s.chute.nu_wall = number(key, n, "(nu0, nu_center)"); }},
+        {"chute", "nu_center", [](Scene& s, auto& key, auto& n) { s.chute.nu_center = number(key, n, "(nu_wall, nu_inf)"); }},
+        {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, inf) m/s^2"); }},
+    };
+    return k;
+}
+
+std::string known_keys(const std::string& section) {
+    std::string out;
+    for (const auto& k : keys())
+        if (section == k.section) out += (out.empty() ? "" : ", ") + std::string(k.name);
+    return out;
+}
+
+void set_key(Scene& s, const std::string& section, const std::string& name, const toml::node& value,
+             const std::string& where) {
+    for (const auto& k : keys())
+        if (section == k.section && name == k.name) {
+            try {
+                k.set(s, section + "." + name, value);
+            } catch (const Error& e) {
+                throw make_error("scene '", where, "': ", e.what());
+            }
+            return;
+        }
+    const std::string known = known_keys(section);
+    if (known.empty())
+        throw make_error("scene '", where, "': unknown section [", section, "]; the sections are [material], [model], "
+                         "[shear], [chute]");
+    throw make_error("scene '", where, "': unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known);
+}
+
+void apply_table(Scene& s, const toml::table& root, const std::string& where) {
+    for (const auto& [section, node] : root) {
+        const std::string sec(section.str());
+        auto t = node.as_table();
+        if (!t) throw make_error("scene '", where, "': '", sec, "' must be a section ([", sec, "]), not a value");
+        for (const auto& [key, value] : *t) set_key(s, sec, std::string(key.str()), value, where);
+    }
+}
+
+void apply_override(Scene& s, const std::string& o) {
+    const auto eq = o.find('='), dot = o.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+        throw make_error("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85");
+    const std::string section = o.substr(0, dot), name = o.substr(dot + 1, eq - dot - 1), value = o.substr(eq + 1);
+    // The value as TOML (numbers, arrays, quoted strings), else as a bare string.
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+        parsed = toml::table{{"v", value}};
+    }
+    set_key(s, section, name, *parsed.get("v"), "--set " + o);
+}
+
+}  // namespace
+
+std::vector<double> Sweep::values(bool logarithmic) const {
+    std::vector<double> v;
+    for (int i = 0; i < points; ++i) {
+        const double f = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
+        v.push_back(logarithmic ? min * std::pow(max / min, f) : min + f * (max - min));
+    }
+    if (points > 1) v.back() = max;
+    return v;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+    Scene s;
+    s.source = source;
+    toml::table root;
+    try {
+        root = toml::parse(text, source);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream os;
+        os << e.description() << " (line " << e.source().begin.line << ", column " << e.source().begin.column << ")";
+        throw make_error("scene '", source, "' is not valid TOML: ", os.str());
+    }
+    apply_table(s, root, source);
+    for (const auto& o : overrides) apply_override(s, o);
+    return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path);
+    if (!in) throw make_error("scene '", path, "': cannot be read (missing or unreadable)");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_scene(ss.str(), path, overrides);
+}
+
+std::vector<std::string> scene_keys() {
+    std::vector<std::string> out;
+    for (const auto& k : keys()) out.push_back(std::string(k.section) + "." + k.name);
+    return out;
+}
+
+}  // namespace granflow::solvers
