@@ -14,15 +14,17 @@ namespace granflow::solvers {
 namespace {
 
 std::string text_of(const toml::node& n) {
-    std::ostringstream os;
-    if (auto s = n.as_string()) os << '"' << s->get() << '"';
-    else if (auto a = n.as_array()) os << *a;
-    else if (auto t = n.as_table()) os << "{...}";
-    else if (auto i = n.as_integer()) os << i->get();
-    else if (auto f = n.as_floating_point()) os << f->get();
-    else if (auto b = n.as_boolean()) os << (b->get() ? "true" : "false");
-    else os << "(a " << n.type() << ")";
-    return os.str();
+    if (auto s = n.as_string()) return concat('"', s->get(), '"');
+    if (auto a = n.as_array()) {
+        std::string out = "[";
+        for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + text_of(*a->get(i));
+        return out + "]";
+    }
+    if (n.as_table()) return "{...}";
+    if (auto i = n.as_integer()) return concat(i->get());
+    if (auto f = n.as_floating_point()) return concat(f->get());
+    if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+    return concat("(a ", n.type(), ")");
 }
 
 [[noreturn]] void wrong(const std::string& key, const toml::node& n, const std::string& wanted) {

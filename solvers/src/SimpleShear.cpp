@@ -44,13 +44,6 @@ std::string interval(double lo, double hi) {
     return os.str();
 }
 
-// The shortest decimal that reads back as v (0.7, not 0.69999999999999996).
-std::string shortest(double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-
 // Writes text atomically.
 void write_text(const std::string& path, const std::string& text) {
     AtomicFile f(path);
@@ -210,8 +203,8 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
                                 : CoefficientSource::table(s.table, kA | kD);
         std::ostringstream csv;
         csv << std::setprecision(17) << "nu";
-        for (double p : s.shear.compare_phi_deg) csv << ",savage_phi" << shortest(p);
-        for (double e : s.shear.compare_restitution) csv << ",kinetic_e" << shortest(e);
+        for (double p : s.shear.compare_phi_deg) csv << concat(",savage_phi", p);
+        for (double e : s.shear.compare_restitution) csv << concat(",kinetic_e", e);
         csv << "\n";
         std::vector<double> ratio;
         for (double p : s.shear.compare_phi_deg) {

@@ -63,10 +63,9 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     for (const auto& f : r.files) plots = plots || f.ends_with(".csv");
     if (plots) {
         const auto& m = s.material;
-        const std::string caption = make_error("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
-                                               " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
-                                               " Pa, beta = ", s.model.beta, "; scene ", s.source)
-                                        .what();
+        const std::string caption = concat("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
+                                           " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
+                                           " Pa, beta = ", s.model.beta, "; scene ", s.source);
         const std::string cmd = "/usr/bin/python3 '" GRANFLOW_SOURCE_DIR "/scripts/plot-shear' '" + out + "' '" +
                                 caption + "' >/dev/null";
         if (std::system(cmd.c_str()) != 0)

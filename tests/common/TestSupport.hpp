@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/Hdf5File.hpp"
 
 namespace granflow::test {
 
@@ -64,6 +66,49 @@ inline double loglog_slope(const std::vector<double>& x, const std::vector<doubl
         sx += a, sy += b, sxx += a * a, sxy += a * b;
     }
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/// A coefficient table in the schema of docs/table-format.md, with exact values; `tweak` may
+/// change a dataset (values or shape) just before it is written, or return false to leave it
+/// out; `edit` may change the file afterwards.
+struct Spec {
+    std::vector<double> phi{};
+    std::int64_t schema = 1;
+    std::function<bool(const std::string&, std::vector<double>&, std::vector<std::size_t>&)> tweak{};
+};
+inline std::string make_table(const std::filesystem::path& dir, const std::string& name, Spec s = {},
+                       const std::function<void(Hdf5File&)>& edit = {}) {
+    if (s.phi.empty())
+        for (int i = 0; i <= 40; ++i) s.phi.push_back(10.0 + i);
+    const std::size_t n = s.phi.size();
+    std::vector<double> v[4];
+    for (double p : s.phi) {
+        const auto e = exact_coefficients(p).value;
+        v[0].push_back(e.A), v[1].push_back(e.A_normal), v[2].push_back(e.B), v[3].push_back(e.D);
+    }
+    const std::string path = (dir / name).string();
+    Hdf5File f = Hdf5File::create(path);
+    auto put = [&](const std::string& ds, std::vector<double> data) {
+        std::vector<std::size_t> dims = {data.size()};
+        if (!s.tweak || s.tweak(ds, data, dims)) f.write(ds, data, dims);
+    };
+    put("phi_deg", s.phi);
+    const char* names[4] = {"A", "A_normal", "B", "D"};
+    for (int q = 0; q < 4; ++q) {
+        put(names[q], v[q]);
+        put(std::string(names[q]) + "_error", std::vector<double>(n, 1e-15));
+    }
+    f.set_attribute("schema_version", s.schema);
+    for (const char* a : {"generator_version", "created_utc", "method", "grid"}) f.set_attribute(a, std::string("test"));
+    f.set_attribute("rel_tol", 1e-12);
+    f.set_attribute("mc_samples", std::int64_t{1000});
+    f.set_attribute("mc_seed", std::int64_t{1});
+    f.set_attribute("n_phi", static_cast<std::int64_t>(n));
+    f.set_attribute("phi_min", s.phi.front());
+    f.set_attribute("phi_max", s.phi.back());
+    if (edit) edit(f);
+    f.close();
+    return path;
 }
 
 }  // namespace granflow::test

@@ -32,12 +32,18 @@ void append(std::ostringstream& os, const T& first, const R&... rest) {
 }
 }  // namespace detail
 
-/// Builds an Error from streamable pieces; doubles print exactly, in their shortest form.
+/// Concatenates streamable pieces; doubles print exactly, in their shortest form.
 template <class... Parts>
-Error make_error(const Parts&... parts) {
+std::string concat(const Parts&... parts) {
     std::ostringstream os;
     detail::append(os, parts...);
-    return Error(os.str());
+    return os.str();
+}
+
+/// Builds an Error from streamable pieces, as concat().
+template <class... Parts>
+Error make_error(const Parts&... parts) {
+    return Error(concat(parts...));
 }
 
 }  // namespace granflow

@@ -1,0 +1,137 @@
+// Simple shear (§3): the energy balance (3.1) on the solution, the ratio (3.5) at every nu and
+// shear rate, the stresses of (3.3) written out by hand, the kinetic theory's limits, and the
+// command line with its outputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <limits>
+#include <numbers>
+
+#include "../common/TestSupport.hpp"
+#include "granflow/solvers/SimpleShear.hpp"
+
+using namespace granflow;
+using namespace granflow::solvers;
+
+namespace {
+Scene paper(const std::vector<std::string>& sets = {}) {
+    return parse_scene("[material]\na0 = 10.0\n", "t.toml", sets);
+}
+}  // namespace
+
+TEST(SimpleShear, EnergyBalanceAndRatioAtEveryState) {
+    for (const char* beta : {"model.beta=0.25", "model.beta=kinetic"}) {
+        const Scene s = paper({beta});
+        const Closures c = shear_closures(s);
+        const double A = c.coefficients().A, D = c.coefficients().D;
+        std::vector<double> nu, rate;
+        for (double x = 0.75; x < 0.9; x += 0.01)
+            for (double r = 1e-6; r <= 1e4; r *= 10) nu.push_back(x), rate.push_back(r);
+        const auto st = solve_simple_shear(c, nu, rate);
+        for (std::size_t i = 0; i < st.size(); ++i) {
+            // (3.1) from mu and gamma recomputed by the closures at the solved T.
+            double a, mu, g;
+            c.evaluate(std::span<const double>(&nu[i], 1), std::span<const double>(&st[i].T, 1), std::span<double>(&a, 1),
+                       std::span<double>(&mu, 1), {}, std::span<double>(&g, 1));
+            // Equal to rounding: the two sides differ by about ten roundings of the same factors.
+            EXPECT_NEAR(mu * rate[i] * rate[i], g, 16 * std::numeric_limits<double>::epsilon() * g) << nu[i];
+            // (3.5): |sigma_xy| / sigma_yy = (A D)^(1/2), whatever nu and du/dy.
+            EXPECT_NEAR(st[i].stress_ratio, std::sqrt(A * D), 1e-15);
+            // <e_xy>/eps = (D/A)^(1/2)/2 from (3.2) and (2.48): the expansion parameter (NOTES 8).
+            EXPECT_NEAR(st[i].exy_over_eps, 0.5 * std::sqrt(D / A), 1e-14);
+        }
+    }
+}
+
+TEST(SimpleShear, StressesAsWrittenInThreeThree) {
+    const Scene s = paper();
+    const Closures c = shear_closures(s);
+    const double A = c.coefficients().A, D = c.coefficients().D, beta = 0.25, d = 0.005;
+    const double nu = 0.85, rate = 20.0;
+    const auto st = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1)).front();
+    const double K = (A / D) / (beta * beta);                                   // after (3.2)
+    EXPECT_NEAR(st.T, d * d * K * rate * rate, 1e-15 * st.T);                    // (3.2)
+    const double G = 0.85 * (16 - 7 * 0.85) / (16 * std::pow(1 - 0.85 / 0.9, 2));  // (2.46)
+    const double sxy = std::sqrt(A * D) * (10.0 * std::log(0.15 / 0.05) + 1000 * nu * (1 + 2 * G) * d * d * K * rate * rate);
+    EXPECT_NEAR(st.shear_stress, sxy, 1e-13 * sxy);  // (3.3)
+    // Quasi-static plateau and Bagnold regime: stress -> (AD)^(1/2) a0 log(...) as du/dy -> 0,
+    // and grows like (du/dy)^2 when a_T dominates.
+    const double slow = 1e-6, fast1 = 1e3, fast2 = 1e4;
+    const auto p = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&slow, 1)).front();
+    EXPECT_NEAR(p.shear_stress, std::sqrt(A * D) * 10.0 * std::log(3.0), 1e-9);
+    const auto f1 = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&fast1, 1)).front();
+    const auto f2 = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&fast2, 1)).front();
+    EXPECT_NEAR(std::log10(f2.shear_stress / f1.shear_stress), 2.0, 1e-6);
+}
+
+TEST(SimpleShear, KineticRatioLimits) {
+    // tau/p = sqrt(8(1-e)/pi) G sqrt(1 + (pi/8)(1 + 1/G)^2)/(1 + 2G).
+    // Dense, G -> inf: G/(1 + 2G) -> 1/2 and (1 + 1/G)^2 -> 1, so tau/p -> sqrt(2(1 - e)(1 + pi/8)/pi).
+    // Dilute, G -> 0: G sqrt((pi/8)/G^2) = sqrt(pi/8) and 1 + 2G -> 1, so tau/p -> sqrt(1 - e).
+    const double pi = std::numbers::pi;
+    for (double e : {0.7, 0.8, 0.95}) {
+        EXPECT_NEAR(kinetic_stress_ratio(1e12, e), std::sqrt(2 * (1 - e) * (1 + pi / 8) / pi), 1e-10);
+        EXPECT_NEAR(kinetic_stress_ratio(1e-12, e), std::sqrt(1 - e), 1e-10);
+    }
+    EXPECT_EQ(kinetic_stress_ratio(5.0, 1.0), 0.0);  // elastic disks dissipate nothing: no stress ratio
+}
+
+TEST(SimpleShear, ReadsOnlyAAndDFromTheTable) {
+    test::TempDir d;
+    const auto table = test::make_table(d.path, "AD.h5", test::Spec{.tweak = [](const std::string& n, auto&, auto&) {
+                                            return n.rfind("B", 0) != 0 && n.rfind("A_normal", 0) != 0;
+                                        }});
+    const Scene s = paper({"model.table=" + table});
+    const Closures c = shear_closures(s);
+    EXPECT_TRUE(std::isnan(c.coefficients().B));
+    const double nu = 0.8, rate = 1.0;
+    EXPECT_NO_THROW(solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1)));
+}
+
+TEST(SimpleShear, CommandWritesTheSummaryAndRefusesBadScenes) {
+    test::TempDir d;
+    const std::string exe = GRANFLOW_EXE;
+    const auto r = test::run_command(exe + " shear --scene " + GRANFLOW_SOURCE_DIR +
+                                     "/scenes/simple-shear.toml --set shear.nu=0.86 --out " + d.path.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::ifstream in(d.path / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    for (const char* k : {"T", "shear_stress_Pa", "normal_stress_Pa", "stress_ratio", "exy_over_eps", "kinetic_stress_ratio"})
+        EXPECT_TRUE(j[k].is_number()) << k;
+    EXPECT_EQ(j["nu"], 0.86);
+    for (const char* f : {"shear-sweep-rate.csv", "shear-sweep-rate.h5", "shear-stress-vs-rate.png"})
+        EXPECT_TRUE(std::filesystem::exists(d.path / f)) << f;
+    // A bad value: the error names it, and nothing is written.
+    test::TempDir e;
+    const auto bad = test::run_command(exe + " shear --scene " + GRANFLOW_SOURCE_DIR +
+                                       "/scenes/simple-shear.toml --set shear.nu=0.95 --out " + e.path.string());
+    EXPECT_NE(bad.status, 0);
+    EXPECT_NE(bad.out.find("shear.nu = 0.95 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)"), std::string::npos)
+        << bad.out;
+    EXPECT_EQ(e.entries(), 0u);
+}
+
+TEST(SimpleShear, FigureSevenSceneReproducesThePaper) {
+    test::TempDir d;
+    const auto r = test::run_command(std::string(GRANFLOW_EXE) + " shear --scene " + GRANFLOW_SOURCE_DIR +
+                                     "/scenes/paper-fig7.toml --out " + d.path.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(d.path / "fig07-stress-ratio.png"));
+    std::ifstream in(d.path / "fig07-stress-ratio.csv");
+    std::string header, row;
+    std::getline(in, header);
+    EXPECT_EQ(header, "nu,savage_phi20,savage_phi25,kinetic_e0.7,kinetic_e0.8");
+    std::getline(in, row);
+    // (3.5) at 20 and 25 deg: 0.3378 and 0.4049 (exact reduction); kinetic ratios of the same size,
+    // the paper's point: "the ratios ... given by these two analyses are quite similar".
+    double nu, r20, r25, k7, k8;
+    char c;
+    std::stringstream(row) >> nu >> c >> r20 >> c >> r25 >> c >> k7 >> c >> k8;
+    EXPECT_NEAR(r20, 0.337836, 1e-6);
+    EXPECT_NEAR(r25, 0.404918, 1e-6);
+    EXPECT_GT(k7, k8);  // more dissipative, larger ratio
+    EXPECT_NEAR(k8 / r25, 1.0, 0.1);
+}
