@@ -2,6 +2,7 @@
 //   tablegen point  --phi DEG --method exact|cubature|montecarlo|sobol ...   one JSON object
 //   tablegen table  (--phi-min A --phi-max B (--step S | --per-octave M) | --phi LIST) -o FILE.h5
 //   tablegen verify FILE.h5                                                  checks, summary
+//   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X]          (2.32) at finite <e>/eps
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -275,6 +276,33 @@ int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
 
 int run_verify(const Args& a);
 
+// (2.32) in full at a finite mean strain rate, by Monte Carlo, beside its first-order value.
+int run_average(const Args& a, const double mean[3]) {
+    const double phi = number(a.phi, "--phi", "[0.01, 90] deg");
+    check_phi(phi, "--phi");
+    MonteCarloOptions o;
+    o.samples = count_in(a.samples, "--samples", 100, 10'000'000'000LL);
+    o.seed = count_in(a.seed, "--seed", 0, std::numeric_limits<long long>::max());
+    for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(mean[k]) || std::fabs(mean[k]) > 1e6)
+            throw make_error(k == 0 ? "--mean-xx" : k == 1 ? "--mean-yy" : "--mean-xy", " = ", mean[k],
+                             " is outside the allowed range [-1e6, 1e6] (units of eps)");
+    const auto r = mean_stress_average(phi, std::span<const double>(&mean[0], 1), std::span<const double>(&mean[1], 1),
+                                       std::span<const double>(&mean[2], 1), o)
+                       .front();
+    const auto c = estimate(std::span<const double>(&phi, 1), Method::Exact).front().value;
+    // First order, (2.36) with the full response: sigma/a = -delta + J <e>/eps.
+    const double ekk = mean[0] + mean[1], dif = mean[0] - mean[1];
+    json j = {{"phi_deg", phi}, {"mean_over_eps", {mean[0], mean[1], mean[2]}}, {"samples", o.samples}};
+    j["sigma_over_a"] = {{"xx", r.sxx}, {"yy", r.syy}, {"xy", r.sxy}};
+    j["stderr"] = {{"xx", r.sxx_err}, {"yy", r.syy_err}, {"xy", r.sxy_err}};
+    j["first_order"] = {{"xx", -1 + c.B * ekk + c.A_normal * dif},
+                        {"yy", -1 + c.B * ekk - c.A_normal * dif},
+                        {"xy", 2 * c.A * mean[2]}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -308,6 +336,15 @@ int main(int argc, char** argv) {
     verify->add_option("--rows", a.rows, "rows to regenerate and compare, [0, 100000]")->capture_default_str();
     verify->add_option("--threads", a.threads, "worker threads, [0, 1024] (0: all cores)")->capture_default_str();
 
+    auto* average = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate, by Monte Carlo");
+    double mean[3] = {0, 0, 0};
+    average->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
+    average->add_option("--mean-xx", mean[0], "<e_xx>/eps")->capture_default_str();
+    average->add_option("--mean-yy", mean[1], "<e_yy>/eps")->capture_default_str();
+    average->add_option("--mean-xy", mean[2], "<e_xy>/eps")->capture_default_str();
+    average->add_option("--samples", a.samples, "Monte Carlo samples, [100, 1e10]")->capture_default_str();
+    average->add_option("--seed", a.seed, "random seed, [0, 2^63)")->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -317,6 +354,7 @@ int main(int argc, char** argv) {
         if (*point) return run_point(a, point);
         if (*table) return run_table(a, table);
         if (*verify) return run_verify(a);
+        if (*average) return run_average(a, mean);
     } catch (const std::exception& e) {
         std::cerr << "tablegen: error: " << e.what() << "\n";
         return 2;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -107,4 +108,18 @@ TEST(TablegenCli, AnUnconvergedPointSaysItsErrorIsNoBound) {
     const auto r = tablegen("point --phi 0.01 --method cubature --scheme r3 --algorithm h --max-evaluations 1000");
     EXPECT_EQ(r.status, 3) << r.out;
     EXPECT_NE(r.out.find("not a bound"), std::string::npos) << r.out;
+}
+
+TEST(TablegenCli, AverageAtFiniteMeanStrainRate) {
+    // Near zero it is the first-order response; far out, the plastic law itself (sin phi, (2.24)).
+    const auto small = tablegen("average --phi 20 --mean-xy 0.05 --samples 400000");
+    ASSERT_EQ(small.status, 0) << small.out;
+    const auto js = nlohmann::json::parse(small.out);
+    EXPECT_NEAR(js["sigma_over_a"]["xy"].get<double>(), js["first_order"]["xy"].get<double>(),
+                4 * js["stderr"]["xy"].get<double>() + 0.01 * js["first_order"]["xy"].get<double>());
+    const auto far = tablegen("average --phi 20 --mean-xy 10000 --samples 1000");
+    ASSERT_EQ(far.status, 0) << far.out;
+    EXPECT_NEAR(nlohmann::json::parse(far.out)["sigma_over_a"]["xy"].get<double>(), std::sin(20 * M_PI / 180), 1e-6);
+    const auto bad = tablegen("average --phi 20 --mean-xy 1e7");
+    EXPECT_NE(bad.out.find("--mean-xy = 1e+07 is outside the allowed range [-1e6, 1e6]"), std::string::npos) << bad.out;
 }
