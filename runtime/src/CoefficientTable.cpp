@@ -1,5 +1,6 @@
 #include "granflow/CoefficientTable.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <vector>
 
@@ -71,6 +72,18 @@ CoefficientTable CoefficientTable::load(const std::string& path, unsigned quanti
     t.prov_.n_phi = f.attribute_int("n_phi");
     if (!(t.prov_.rel_tol >= 1e-12 && t.prov_.rel_tol <= 0.1))
         bad(path, "attribute 'rel_tol' = ", t.prov_.rel_tol, " is outside [1e-12, 0.1]");
+    if (t.prov_.method != "cubature") bad(path, "attribute 'method' = '", t.prov_.method, "' but 'cubature' is required");
+    if (t.prov_.grid != "per-octave" && t.prov_.grid != "uniform" && t.prov_.grid != "list")
+        bad(path, "attribute 'grid' = '", t.prov_.grid, "' is not one of: per-octave, uniform, list");
+    if (t.prov_.mc_samples < 100) bad(path, "attribute 'mc_samples' = ", t.prov_.mc_samples, " is below 100");
+    if (t.prov_.mc_seed < 0) bad(path, "attribute 'mc_seed' = ", t.prov_.mc_seed, " is negative");
+    {
+        // ISO 8601 UTC, as tablegen writes it: YYYY-MM-DDTHH:MM:SSZ.
+        const auto& c = t.prov_.created_utc;
+        bool iso = c.size() == 20 && c[4] == '-' && c[7] == '-' && c[10] == 'T' && c[13] == ':' && c[16] == ':' && c[19] == 'Z';
+        for (int k : {0, 1, 2, 3, 5, 6, 8, 9, 11, 12, 14, 15, 17, 18}) iso = iso && std::isdigit(static_cast<unsigned char>(c[k]));
+        if (!iso) bad(path, "attribute 'created_utc' = '", c, "' is not an ISO 8601 UTC time (YYYY-MM-DDTHH:MM:SSZ)");
+    }
 
     // The grid.
     const auto shape = f.shape("phi_deg");
@@ -109,6 +122,19 @@ CoefficientTable CoefficientTable::load(const std::string& path, unsigned quanti
                         " is not a finite positive value");
             (name == kNames[i] ? values : errors).push_back(std::move(v));
         }
+        // The table's own cross-check, repeated at load: a value that disagrees with the stored exact
+        // one beyond both error bounds is refused (a checksum catches damage; this catches the rest).
+        const std::string xn = std::string("exact_") + kNames[i];
+        const auto xs = f.shape(xn);
+        if (xs.size() != 1 || xs[0] != n) bad(path, "dataset '", xn, "' must have shape [", n, "]");
+        const auto ex = f.read_double(xn), exe = f.read_double(xn + "_error");
+        if (exe.size() != n) bad(path, "dataset '", xn, "_error' must have shape [", n, "]");
+        const auto& v = values.back();
+        const auto& e = errors.back();
+        for (std::size_t k = 0; k < n; ++k)
+            if (!(std::fabs(v[k] - ex[k]) <= e[k] + exe[k]))
+                bad(path, "dataset '", kNames[i], "'[", k, "] = ", v[k], " at phi_deg = ", phi[k], " differs from '", xn,
+                    "' = ", ex[k], " by more than the error bounds (", e[k] + exe[k], ")");
         t.slot_[i] = static_cast<int>(values.size()) - 1;
     }
     t.loaded_ = quantities;
@@ -122,12 +148,17 @@ void CoefficientTable::evaluate(std::span<const double> phi, std::span<Coefficie
     if (out.size() != phi.size())
         throw make_error("CoefficientTable::evaluate: out.size() = ", out.size(), " but phi_deg.size() = ",
                          phi.size(), " is required");
-    const std::size_t nq = interp_->quantities();
-    std::vector<double> buf(phi.size() * nq);
-    interp_->evaluate(phi, buf);
-    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double lo = interp_->phi_min(), hi = interp_->phi_max();
     for (std::size_t i = 0; i < phi.size(); ++i)
-        for (int q = 0; q < 4; ++q) field(out[i], q) = slot_[q] < 0 ? nan : buf[i * nq + slot_[q]];
+        if (!(phi[i] >= lo && phi[i] <= hi))
+            throw make_error("phi_deg[", i, "] = ", phi[i], " is outside the grid [", lo, ", ", hi, "] deg of table '",
+                             path_, "'; tables are never extrapolated (use the exact source)");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        double r[PhiInterpolant::kLanes];
+        interp_->evaluate_in_range(phi[i], r);
+        for (int q = 0; q < 4; ++q) field(out[i], q) = slot_[q] < 0 ? nan : r[slot_[q]];
+    }
 }
 
 void CoefficientTable::evaluate(std::span<const double> phi, Quantity q, std::span<double> out) const {

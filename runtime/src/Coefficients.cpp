@@ -17,4 +17,9 @@ Jacobian jacobian_from(const Coefficients& c) {
             0.0, 0.0, 2.0 * c.A};
 }
 
+Jacobian jacobian_error_from(const Coefficients& e) {
+    const double mix = e.A_normal + e.B;  // A_n + B and B - A_n alike
+    return {mix, mix, 0.0, mix, mix, 0.0, 0.0, 0.0, 2.0 * e.A};
+}
+
 }  // namespace granflow

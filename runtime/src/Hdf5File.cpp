@@ -75,7 +75,13 @@ struct Hdf5File::Impl {
                              " values but ", data.size(), " were given");
         Id space(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), H5Sclose);
         if (!space.ok()) fail("cannot create dataspace", name);
-        Id set(H5Dcreate2(file, name.c_str(), filetype, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+        // One chunk with a Fletcher-32 checksum: a damaged byte fails the read, it is not served.
+        Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+        if (!plist.ok() || (count > 0 && (H5Pset_chunk(plist.get(), static_cast<int>(h.size()), h.data()) < 0 ||
+                                          H5Pset_fletcher32(plist.get()) < 0)))
+            fail("cannot set up checksummed storage", name);
+        Id set(H5Dcreate2(file, name.c_str(), filetype, space.get(), H5P_DEFAULT, count > 0 ? plist.get() : H5P_DEFAULT,
+                          H5P_DEFAULT),
                H5Dclose);
         if (!set.ok()) fail("cannot create dataset", name);
         if (H5Dwrite(set.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
@@ -88,8 +94,10 @@ struct Hdf5File::Impl {
         Id set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
         if (!set.ok()) fail("cannot open dataset", name);
         Id type(H5Dget_type(set.get()), H5Tclose);
-        if (!type.ok() || H5Tget_class(type.get()) != want)
-            throw make_error("HDF5 file '", path, "', dataset '", name, "': expected ", kind, " data");
+        if (!type.ok() || H5Tget_class(type.get()) != want || H5Tget_size(type.get()) != sizeof(T))
+            throw make_error("HDF5 file '", path, "', dataset '", name, "': expected ", kind, " data of ",
+                             8 * sizeof(T), " bits, found class ", static_cast<int>(H5Tget_class(type.get())), " of ",
+                             8 * H5Tget_size(type.get()), " bits");
         const auto n = static_cast<std::size_t>(count(set.get(), name));
         std::vector<T> out(n);
         if (n > 0 && H5Dread(set.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)

@@ -20,7 +20,22 @@ using namespace granflow;
 
 namespace {
 
-int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table) {
+// The keys `tablegen point` prints beyond the coefficient set: the kind of error, convergence,
+// and the first-order response with its error.
+void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coefficients& e, const char* kind) {
+    j["error_kind"] = kind;
+    j["converged"] = true;
+    const Jacobian J = jacobian_from(v), E = jacobian_error_from(e);
+    j["jacobian"] = nlohmann::ordered_json::array();
+    j["jacobian_error"] = nlohmann::ordered_json::array();
+    for (int i = 0; i < 3; ++i) {
+        j["jacobian"].push_back({J[jidx(i, 0)], J[jidx(i, 1)], J[jidx(i, 2)]});
+        j["jacobian_error"].push_back({E[jidx(i, 0)], E[jidx(i, 1)], E[jidx(i, 2)]});
+    }
+}
+
+int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table,
+                     bool table_given) {
     char* end = nullptr;
     const double phi = std::strtod(phi_text.c_str(), &end);
     if (end == phi_text.c_str() || *end != '\0')
@@ -29,8 +44,10 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     const auto kind = CoefficientSource::parse_kind(source);
     nlohmann::ordered_json j;
     if (kind == CoefficientSource::Kind::Exact) {
+        if (table_given) throw make_error("--table does not apply to --source exact");
         const auto e = exact_coefficients(phi);
         j = coefficients_json(phi, "exact", e.value, e.error, propagate_bound(e.value, e.error), e.evaluations);
+        add_response(j, e.value, e.error, "absolute error bound");
     } else {
         const auto s = CoefficientSource::table(table);
         const auto& t = *s.table_or_null();
@@ -40,6 +57,7 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
         Coefficients v, e;
         s.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&v, 1), std::span<Coefficients>(&e, 1));
         j = coefficients_json(phi, "table", v, e, propagate_bound(v, e), 1);
+        add_response(j, v, e, "estimate: table error bound plus interpolation estimate");
         j["table"] = t.path();
         j["table_generator_version"] = t.provenance().generator_version;
         j["interpolation_degree"] = t.interpolant().degree();
@@ -104,7 +122,7 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     try {
-        if (*coef) return run_coefficients(phi, source, table);
+        if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";

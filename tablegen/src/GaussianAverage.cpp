@@ -308,9 +308,7 @@ CoefficientEstimate exact_one(double phi) {
     r.error = e.error;
     r.derived_error = propagate_bound(e.value, e.error);
     r.jacobian = jacobian_from(e.value);
-    r.jacobian_error = jacobian_from(e.error);
-    for (std::size_t z : kZero) r.jacobian_error[z] = 0.0;  // zero by symmetry, exactly
-    r.jacobian_error[jidx(0, 1)] = r.jacobian_error[jidx(1, 0)] = e.error.A_normal + e.error.B;
+    r.jacobian_error = jacobian_error_from(e.error);
     r.evaluations = e.evaluations;
     return r;
 }

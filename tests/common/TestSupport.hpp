@@ -97,9 +97,14 @@ inline std::string make_table(const std::filesystem::path& dir, const std::strin
     for (int q = 0; q < 4; ++q) {
         put(names[q], v[q]);
         put(std::string(names[q]) + "_error", std::vector<double>(n, 1e-15));
+        put(std::string("exact_") + names[q], v[q]);
+        put(std::string("exact_") + names[q] + "_error", std::vector<double>(n, 1e-16));
     }
     f.set_attribute("schema_version", s.schema);
-    for (const char* a : {"generator_version", "created_utc", "method", "grid"}) f.set_attribute(a, std::string("test"));
+    f.set_attribute("generator_version", std::string("test"));
+    f.set_attribute("created_utc", std::string("2026-12-14T00:00:00Z"));
+    f.set_attribute("method", std::string("cubature"));
+    f.set_attribute("grid", std::string("list"));
     f.set_attribute("rel_tol", 1e-12);
     f.set_attribute("mc_samples", std::int64_t{1000});
     f.set_attribute("mc_seed", std::int64_t{1});

@@ -191,3 +191,53 @@ TEST(CoefficientSource, TableAndExactAgree) {
     EXPECT_THROW(CoefficientSource::parse_kind("tabel"), Error);
     EXPECT_THROW(table.at(0.001), Error);  // below the grid: never extrapolated
 }
+
+TEST(CoefficientTable, DamagedValuesAreNeverServed) {
+    TempDir d;
+    // A value nudged by 1e-9 relative, far beyond its stored error bound of 1e-15: the load-time
+    // cross-check with the stored exact values refuses it.
+    expect_load_error(make_table(d.path, "nudged.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
+                                     if (n == "A") v[12] *= 1 + 1e-9;
+                                     return true;
+                                 }}),
+                      {"nudged.h5", "dataset 'A'[12]", "differs from 'exact_A'"});
+    // One flipped bit in the stored bytes of a value: the Fletcher-32 checksum refuses the read.
+    const auto path = make_table(d.path, "flipped.h5");
+    const double target = exact_coefficients(25.0).value.A;  // phi = 25 is node 15 of the grid
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::string pattern(reinterpret_cast<const char*>(&target), sizeof target);
+    const auto at = bytes.find(pattern);
+    ASSERT_NE(at, std::string::npos);
+    bytes[at + 1] ^= 0x10;
+    {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out << bytes;
+    }
+    expect_load_error(path, {"flipped.h5", "'A'"});
+}
+
+TEST(CoefficientTable, TypesAndProvenanceValuesAreChecked) {
+    TempDir d;
+    {
+        // A in single precision (written by h5py): refused by type, not silently rounded.
+        const std::string p = make_table(d.path, "f32.h5", Spec{.tweak = [](const std::string& n, auto&, auto&) {
+                                              return n != "A";
+                                          }});
+        const auto r = test::run_command("/usr/bin/python3 -c \"import h5py, numpy; f = h5py.File('" + p +
+                                         "', 'a'); f['A'] = numpy.asarray(f['exact_A'][:], dtype='float32')\"");
+        ASSERT_EQ(r.status, 0) << r.out;
+        expect_load_error(p, {"f32.h5", "dataset 'A': expected floating-point data of 64 bits", "of 32 bits"});
+    }
+    expect_load_error(make_table(d.path, "method.h5", {}, [](Hdf5File& f) { f.set_attribute("method", std::string("montecarlo")); }),
+                      {"method.h5", "attribute 'method' = 'montecarlo' but 'cubature' is required"});
+    expect_load_error(make_table(d.path, "grid.h5", {}, [](Hdf5File& f) { f.set_attribute("grid", std::string("fine")); }),
+                      {"grid.h5", "attribute 'grid' = 'fine' is not one of"});
+    expect_load_error(make_table(d.path, "time.h5", {}, [](Hdf5File& f) { f.set_attribute("created_utc", std::string("yesterday")); }),
+                      {"time.h5", "attribute 'created_utc' = 'yesterday' is not an ISO 8601 UTC time"});
+    expect_load_error(make_table(d.path, "mc.h5", {}, [](Hdf5File& f) { f.set_attribute("mc_samples", std::int64_t{-5}); }),
+                      {"mc.h5", "attribute 'mc_samples' = -5 is below 100"});
+}

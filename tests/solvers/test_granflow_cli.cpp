@@ -43,9 +43,12 @@ TEST(GranflowCli, ExactSourceAndTheSameKeysAsTablegen) {
     const auto t = test::run_command(std::string(GRANFLOW_TABLEGEN_EXE) + " point --phi 20 --method exact");
     ASSERT_EQ(t.status, 0) << t.out;
     const auto jt = nlohmann::json::parse(t.out);
-    for (const char* k : {"phi_deg", "method", "A", "A_normal", "B", "D", "zeta_over_mu", "stress_ratio", "evaluations"})
-        EXPECT_EQ(jg[k], jt[k]) << k;
-    EXPECT_EQ(jg["error"].size(), jt["error"].size());
+    // Every key of tablegen point, with equal values.
+    for (const auto& [k, v] : jt.items()) {
+        ASSERT_TRUE(jg.contains(k)) << k;
+        EXPECT_EQ(jg[k], v) << k;
+    }
+
 }
 
 TEST(GranflowCli, BadInputGetsAClearError) {
@@ -58,7 +61,9 @@ TEST(GranflowCli, BadInputGetsAClearError) {
           Case{"coefficients --phi abc", "--phi = 'abc' is not a number"},
           Case{"coefficients --phi 20 --source tabel", "coefficients = 'tabel' is not one of: table, exact"},
           Case{"coefficients --phi 20 --table /nonexistent.h5", "'/nonexistent.h5': does not exist"},
-          Case{"coefficients --phi 20 --table /etc/hostname", "not an HDF5 file"}}) {
+          Case{"coefficients --phi 20 --table /etc/hostname", "not an HDF5 file"},
+          Case{"coefficients --phi 20 --source exact --table /tmp/x.h5", "--table does not apply to --source exact"},
+          Case{"coefficients --phi 0.005 --source table", "--phi = 0.005 is outside the allowed range"}}) {
         const auto r = run_granflow(c.args);
         EXPECT_NE(r.status, 0) << c.args;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;

@@ -33,6 +33,8 @@ DerivedErrors propagate_bound(const Coefficients& value, const Coefficients& err
 /// in units of a/eps. In the model it is [[A_n+B, B-A_n, 0], [B-A_n, A_n+B, 0], [0, 0, 2A]].
 using Jacobian = std::array<double, 9>;
 Jacobian jacobian_from(const Coefficients& c);
+/// The error bound of jacobian_from() given the coefficients' error bounds (zero entries exact).
+Jacobian jacobian_error_from(const Coefficients& error);
 
 /// Index of (i,k) in a row-major Jacobian.
 constexpr std::size_t jidx(std::size_t i, std::size_t k) { return 3 * i + k; }
