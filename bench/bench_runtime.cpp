@@ -2,6 +2,11 @@
 //   lookup of (A, B, D) by interpolation, per degree and table density, against the exact
 //   Carlson evaluation; the batch closures a, mu, k, gamma against a naive scalar loop and the
 //   bare cost of one log and one sqrt per point.
+#include <cmath>
+// The same vector log the closure kernel uses (runtime/src/Closures.cpp), so that the bare
+// baseline is vectorised alike and the ratio is fair.
+extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
+
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,6 +15,7 @@
 #include <vector>
 
 #include "granflow/Closures.hpp"
+#include "granflow/CoefficientTable.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/PhiInterpolant.hpp"
 
@@ -97,6 +103,24 @@ void lookup_cases(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_Lookup)->Apply(lookup_cases);
 
+// The public API on the shipped table: a batch of (A, A_normal, B, D), and the batch of one.
+void BM_TableEvaluate(benchmark::State& state) {
+    const auto t = CoefficientTable::load(GRANFLOW_DEFAULT_TABLE);
+    const auto phi = random_phi(kLookups, 1);
+    std::vector<Coefficients> out(phi.size());
+    const bool scalar = state.range(0) == 1;
+    for (auto _ : state) {
+        if (scalar)
+            for (std::size_t i = 0; i < phi.size(); ++i) t.evaluate(std::span(&phi[i], 1), std::span(&out[i], 1));
+        else
+            t.evaluate(phi, out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kLookups));
+    state.SetLabel(scalar ? "one phi per call" : "batch of 4096");
+}
+BENCHMARK(BM_TableEvaluate)->Arg(0)->Arg(1);
+
 struct Points {
     std::vector<double> nu, T, a, mu, k, g;
     explicit Points(std::size_t n) : nu(n), T(n), a(n), mu(n), k(n), g(n) {
@@ -145,8 +169,13 @@ BENCHMARK(BM_ClosuresNaiveScalar)->RangeMultiplier(10)->Range(100, 1'000'000)->C
 // Baseline: the bare cost of one log and one sqrt per point, reading two inputs and writing one.
 void BM_BareLogSqrt(benchmark::State& state) {
     Points p(static_cast<std::size_t>(state.range(0)));
+    const double* nu = p.nu.data();
+    const double* T = p.T.data();
+    double* a = p.a.data();
+    const std::size_t n = p.nu.size();
     for (auto _ : state) {
-        for (std::size_t i = 0; i < p.nu.size(); ++i) p.a[i] = std::log(0.9 - p.nu[i]) + std::sqrt(p.T[i]);
+#pragma omp simd
+        for (std::size_t i = 0; i < n; ++i) a[i] = std::log(0.9 - nu[i]) + std::sqrt(T[i]);
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));

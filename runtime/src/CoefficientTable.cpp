@@ -153,10 +153,19 @@ void CoefficientTable::evaluate(std::span<const double> phi, std::span<Coefficie
         if (!(phi[i] >= lo && phi[i] <= hi))
             throw make_error("phi_deg[", i, "] = ", phi[i], " is outside the grid [", lo, ", ", hi, "] deg of table '",
                              path_, "'; tables are never extrapolated (use the exact source)");
+    const PhiInterpolant& f = *interp_;
+    if (loaded_ == kAllQuantities) {  // the lanes are A, A_normal, B, D in order
+        for (std::size_t i = 0; i < phi.size(); ++i) {
+            double r[PhiInterpolant::kLanes];
+            f.evaluate_in_range(phi[i], r);
+            out[i] = {r[0], r[1], r[2], r[3]};
+        }
+        return;
+    }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < phi.size(); ++i) {
         double r[PhiInterpolant::kLanes];
-        interp_->evaluate_in_range(phi[i], r);
+        f.evaluate_in_range(phi[i], r);
         for (int q = 0; q < 4; ++q) field(out[i], q) = slot_[q] < 0 ? nan : r[slot_[q]];
     }
 }

@@ -45,8 +45,10 @@ TEST(Closures, ViscosityTendsToKineticTheoryAtLargeT) {
         const Closures c(m, o, exact());
         for (double nu : {0.76, 0.8, 0.85, 0.89}) {
             const double T = 1e6;
-            const double G = closures::G_savage(nu, m.nu_inf);
-            const double kinetic = closures::mu_kinetic(nu, G, m.rho_s, m.d, T);
+            // (2.50) written out here, so that a slip in the code's shared bracket cannot cancel.
+            const double G = nu * (16 - 7 * nu) / (16 * std::pow(1 - nu / m.nu_inf, 2));
+            const double kinetic = (1 + M_PI / 8 * (1 / (G * G) + 2 / G + 1)) * m.rho_s * m.d * nu * G * std::sqrt(T) /
+                                   std::sqrt(M_PI);
             // a_v / a_T ~ 1e-7 here: the two viscosities agree to that order.
             EXPECT_NEAR(one(c, nu, T, 1) / kinetic, 1.0, 1e-6) << "phi " << phi << " nu " << nu;
         }
