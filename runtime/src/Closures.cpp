@@ -23,9 +23,9 @@ void same_size(std::size_t n, std::size_t m, const char* name) {
 
 void validate(const Material& m) {
     check_phi(m.phi_deg, "material.phi_deg");
-    if (!(m.rho_s > 0 && std::isfinite(m.rho_s)))
-        throw make_error("material.rho_s = ", m.rho_s, " is outside the allowed range (0, inf) kg/m^3");
-    if (!(m.d > 0 && std::isfinite(m.d))) throw make_error("material.d = ", m.d, " is outside the allowed range (0, inf) m");
+    if (!(m.rho_s > 0 && m.rho_s <= 1e6))
+        throw make_error("material.rho_s = ", m.rho_s, " is outside the allowed range (0, 1e6] kg/m^3");
+    if (!(m.d > 0 && m.d <= 10)) throw make_error("material.d = ", m.d, " is outside the allowed range (0, 10] m");
     if (!(m.nu_inf > 0 && m.nu_inf <= 1))
         throw make_error("material.nu_inf = ", m.nu_inf, " is outside the allowed range (0, 1]");
     if (!(m.nu0 >= 0 && m.nu0 < m.nu_inf))

@@ -1,6 +1,7 @@
 #include "granflow/solvers/Scene.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -52,8 +53,9 @@ std::vector<double> numbers(const std::string& key, const toml::node& n, const s
 
 Sweep sweep(const std::string& key, const toml::node& n, const std::string& range) {
     const auto v = numbers(key, n, range);
-    if (v.size() != 3 || v[2] != std::floor(v[2]))
-        wrong(key, n, "[min, max, points] with an integer number of points; allowed: " + range);
+    if (v.size() != 3 || v[2] != std::floor(v[2]) || !(v[2] >= 2 && v[2] <= 10000) || !(v[0] < v[1]))
+        wrong(key, n, "[min, max, points] with min < max and an integer number of points in [2, 10000]; allowed: " +
+                          range);
     return {v[0], v[1], static_cast<int>(v[2])};
 }
 
@@ -68,8 +70,8 @@ struct Key {
 const std::vector<Key>& keys() {
     static const std::vector<Key> k = {
         {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},
-        {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, inf) kg/m^3"); }},
-        {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, inf) m"); }},
+        {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, 1e6] kg/m^3"); }},
+        {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, 10] m"); }},
         {"material", "nu0", [](Scene& s, auto& key, auto& n) { s.material.nu0 = number(key, n, "[0, nu_inf)"); }},
         {"material", "nu_inf", [](Scene& s, auto& key, auto& n) { s.material.nu_inf = number(key, n, "(nu0, 1]"); }},
         {"material", "a0", [](Scene& s, auto& key, auto& n) { s.material.a0 = number(key, n, "[0, inf) Pa"); }},
@@ -79,7 +81,16 @@ const std::vector<Key>& keys() {
              if (w != "table" && w != "exact") wrong(key, n, "one of \"table\", \"exact\"");
              s.coefficients = CoefficientSource::parse_kind(w);
          }},
-        {"model", "table", [](Scene& s, auto& key, auto& n) { s.table = word(key, n, "a path to a coefficient table"); }},
+        {"model", "table",
+         [](Scene& s, auto& key, auto& n) {
+             s.table = word(key, n, "a path to a coefficient table");
+             // A relative path in a scene file is relative to that file's folder.
+             const auto& o = s.origin[key];
+             if (!s.table.empty() && s.table[0] != '/' && o.rfind("scene '", 0) == 0) {
+                 const std::filesystem::path f(o.substr(7, o.size() - 8));
+                 if (f.has_parent_path()) s.table = (f.parent_path() / s.table).string();
+             }
+         }},
         {"model", "beta",
          [](Scene& s, auto& key, auto& n) {
              if (auto w = n.as_string()) {
@@ -108,12 +119,12 @@ const std::vector<Key>& keys() {
              else wrong(key, n, "one of \"savage\" (2.46), \"jenkins\" (2.45)");
          }},
         {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
-        {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "(0, 1e8] 1/s"); }},
+        {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "[1e-9, 1e8] 1/s"); }},
         {"shear", "restitution", [](Scene& s, auto& key, auto& n) { s.shear.restitution = number(key, n, "(0, 1]"); }},
         {"shear", "sweep_nu", [](Scene& s, auto& key, auto& n) { s.shear.sweep_nu = sweep(key, n, "nu in [nu0, nu_inf), 2 to 10000 points"); }},
         {"shear", "sweep_shear_rate",
          [](Scene& s, auto& key, auto& n) {
-             s.shear.sweep_shear_rate = sweep(key, n, "rates in (0, 1e8] 1/s, 2 to 10000 points");
+             s.shear.sweep_shear_rate = sweep(key, n, "rates in [1e-9, 1e8] 1/s, 2 to 10000 points");
          }},
         {"shear", "compare_phi_deg",
          [](Scene& s, auto& key, auto& n) { s.shear.compare_phi_deg = numbers(key, n, "angles in [0.01, 90] deg"); }},
@@ -136,22 +147,24 @@ std::string known_keys(const std::string& section) {
     return out;
 }
 
+// origin: "scene 'file'" or "--set key=value", the start of every message about this key.
 void set_key(Scene& s, const std::string& section, const std::string& name, const toml::node& value,
-             const std::string& where) {
+             const std::string& origin) {
     for (const auto& k : keys())
         if (section == k.section && name == k.name) {
+            const std::string key = section + "." + name;
+            s.origin[key] = origin;
             try {
-                k.set(s, section + "." + name, value);
+                k.set(s, key, value);
             } catch (const Error& e) {
-                throw make_error("scene '", where, "': ", e.what());
+                throw make_error(origin, ": ", e.what());
             }
             return;
         }
     const std::string known = known_keys(section);
     if (known.empty())
-        throw make_error("scene '", where, "': unknown section [", section, "]; the sections are [material], [model], "
-                         "[shear], [chute]");
-    throw make_error("scene '", where, "': unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known);
+        throw make_error(origin, ": unknown section [", section, "]; the sections are [material], [model], [shear], [chute]");
+    throw make_error(origin, ": unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known);
 }
 
 void apply_table(Scene& s, const toml::table& root, const std::string& where) {
@@ -159,7 +172,7 @@ void apply_table(Scene& s, const toml::table& root, const std::string& where) {
         const std::string sec(section.str());
         auto t = node.as_table();
         if (!t) throw make_error("scene '", where, "': '", sec, "' must be a section ([", sec, "]), not a value");
-        for (const auto& [key, value] : *t) set_key(s, sec, std::string(key.str()), value, where);
+        for (const auto& [key, value] : *t) set_key(s, sec, std::string(key.str()), value, "scene '" + where + "'");
     }
 }
 
@@ -176,6 +189,31 @@ void apply_override(Scene& s, const std::string& o) {
         parsed = toml::table{{"v", value}};
     }
     set_key(s, section, name, *parsed.get("v"), "--set " + o);
+}
+
+[[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
+    throw make_error(s.where(key), ": ", key, " = ", v, " is outside the allowed range ", range);
+}
+
+// The ranges each key has on its own; ranges that depend on other keys are the problem's.
+void validate_intrinsic(const Scene& s) {
+    const Material& m = s.material;
+    try {
+        validate(m);
+        validate(s.model);
+    } catch (const Error& e) {
+        const std::string msg = e.what();
+        const std::string key = msg.substr(0, msg.find(' '));
+        throw make_error(s.where(key), ": ", msg);
+    }
+    const auto& c = s.chute;
+    if (!(c.half_width_d > 0 && c.half_width_d <= 1e5)) out_of_range(s, "chute.half_width_d", c.half_width_d, "(0, 1e5]");
+    if (!(c.wall_friction_deg > 0 && c.wall_friction_deg < 90))
+        out_of_range(s, "chute.wall_friction_deg", c.wall_friction_deg, "(0, 90) deg (and at most arctan(sin phi))");
+    if (!(c.nu_wall > 0 && c.nu_wall < 1)) out_of_range(s, "chute.nu_wall", c.nu_wall, "(0, 1) (and (nu0, nu_center))");
+    if (!(c.nu_center > 0 && c.nu_center < 1))
+        out_of_range(s, "chute.nu_center", c.nu_center, "(0, 1) (and (nu_wall, nu_inf))");
+    if (!(c.g > 0 && c.g <= 1e4)) out_of_range(s, "chute.g", c.g, "(0, 1e4] m/s^2");
 }
 
 }  // namespace
@@ -203,7 +241,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     }
     apply_table(s, root, source);
     for (const auto& o : overrides) apply_override(s, o);
+    validate_intrinsic(s);
     return s;
+}
+
+std::string Scene::where(const std::string& key) const {
+    const auto it = origin.find(key);
+    return it != origin.end() ? it->second : "scene '" + source + "'";
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -19,29 +19,20 @@ namespace granflow::solvers {
 
 namespace {
 
-constexpr double kMaxRate = 1e8;
+constexpr double kMinRate = 1e-9, kMaxRate = 1e8;
 constexpr int kMaxPoints = 10000;
 // The balance (3.1) holds to rounding on a verified solution: a few ulp of mu (du/dy)^2.
 constexpr double kEnergyTolerance = 1e-12;
 
 [[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
-    throw make_error("scene '", s.source, "': ", key, " = ", v, " is outside the allowed range ", range);
+    throw make_error(s.where(key), ": ", key, " = ", v, " is outside the allowed range ", range);
 }
 
-void check_sweep(const Scene& s, const char* key, const Sweep& w, double lo, double hi, bool lo_open,
-                 const std::string& range) {
-    const bool lo_ok = lo_open ? w.min > lo : w.min >= lo;
-    if (!(lo_ok && w.min < hi)) out_of_range(s, std::string(key) + "[0]", w.min, range);
-    if (!(w.max > w.min && w.max <= hi) || (hi == s.material.nu_inf && !(w.max < hi)))
-        out_of_range(s, std::string(key) + "[1]", w.max, "(" + std::to_string(w.min) + ", " + range.substr(range.find(',') + 2));
-    if (w.points < 2 || w.points > kMaxPoints)
-        out_of_range(s, std::string(key) + "[2]", w.points, "[2, " + std::to_string(kMaxPoints) + "] points");
-}
+std::string interval(double lo, double hi) { return concat("[", lo, ", ", hi, ")"); }
 
-std::string interval(double lo, double hi) {
-    std::ostringstream os;
-    os << "[" << lo << ", " << hi << ")";
-    return os.str();
+void check_sweep(const Scene& s, const char* key, const Sweep& w, double lo, double hi, const std::string& range) {
+    if (!(w.min >= lo && w.max < hi) && !(hi == kMaxRate && w.min >= lo && w.max <= hi))
+        throw make_error(s.where(key), ": ", key, " = [", w.min, ", ", w.max, ", ", w.points, "] must lie in ", range);
 }
 
 // Writes text atomically.
@@ -87,6 +78,14 @@ void write_sweep(const std::string& stem, const std::vector<ShearState>& v, bool
         for (int c = 0; c < nc; ++c) f.write(c < 8 ? kColumns[c] : "kinetic_stress_ratio", column(v, c));
         f.set_attribute("scene", s.source);
         f.set_attribute("phi_deg", s.material.phi_deg);
+        f.set_attribute("rho_s_kg_m3", s.material.rho_s);
+        f.set_attribute("d_m", s.material.d);
+        f.set_attribute("nu0", s.material.nu0);
+        f.set_attribute("nu_inf", s.material.nu_inf);
+        f.set_attribute("a0_Pa", s.material.a0);
+        f.set_attribute("beta", s.model.beta_mode == ModelOptions::Beta::Kinetic ? std::string("kinetic (2.52)")
+                                                                                  : concat(s.model.beta));
+        f.set_attribute("units", std::string("shear_rate 1/s, T m^2/s^2, stresses Pa, the rest dimensionless"));
         f.set_attribute("paper", std::string("Savage 1998 §3, (3.2)-(3.5)"));
         f.close();
     }
@@ -103,33 +102,43 @@ double kinetic_stress_ratio(double G, double e) {
 }
 
 void validate_shear(const Scene& s) {
-    try {
-        validate(s.material);
-        validate(s.model);
-    } catch (const Error& e) {
-        throw make_error("scene '", s.source, "': ", e.what());
-    }
     const double lo = s.material.nu0, hi = s.material.nu_inf;
     if (!(s.shear.nu >= lo && s.shear.nu < hi)) out_of_range(s, "shear.nu", s.shear.nu, "[nu0, nu_inf) = " + interval(lo, hi));
-    if (!(s.shear.shear_rate > 0 && s.shear.shear_rate <= kMaxRate))
-        out_of_range(s, "shear.shear_rate", s.shear.shear_rate, "(0, 1e8] 1/s");
+    if (!(s.shear.shear_rate >= kMinRate && s.shear.shear_rate <= kMaxRate))
+        out_of_range(s, "shear.shear_rate", s.shear.shear_rate, "[1e-9, 1e8] 1/s");
     if (s.shear.restitution && !(*s.shear.restitution > 0 && *s.shear.restitution <= 1))
         out_of_range(s, "shear.restitution", *s.shear.restitution, "(0, 1]");
-    if (s.shear.sweep_nu) check_sweep(s, "shear.sweep_nu", *s.shear.sweep_nu, lo, hi, false, "[nu0, nu_inf) = " + interval(lo, hi));
+    if (s.shear.sweep_nu) check_sweep(s, "shear.sweep_nu", *s.shear.sweep_nu, lo, hi, "[nu0, nu_inf) = " + interval(lo, hi));
     if (s.shear.sweep_shear_rate)
-        check_sweep(s, "shear.sweep_shear_rate", *s.shear.sweep_shear_rate, 0, kMaxRate, true, "(0, 1e8] 1/s");
+        check_sweep(s, "shear.sweep_shear_rate", *s.shear.sweep_shear_rate, kMinRate, kMaxRate, "[1e-9, 1e8] 1/s");
     for (double p : s.shear.compare_phi_deg)
         if (!(p >= kPhiMinDeg && p <= kPhiMaxDeg)) out_of_range(s, "shear.compare_phi_deg", p, "[0.01, 90] deg");
     for (double e : s.shear.compare_restitution)
         if (!(e > 0 && e <= 1)) out_of_range(s, "shear.compare_restitution", e, "(0, 1]");
     if ((!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) && !s.shear.sweep_nu)
-        throw make_error("scene '", s.source, "': shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
+        throw make_error(s.where(s.shear.compare_phi_deg.empty() ? "shear.compare_restitution" : "shear.compare_phi_deg"),
+                         ": shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
 }
 
+namespace {
+// The coefficient source of a scene, reading only A and D; errors name the keys involved.
+CoefficientSource shear_source(const Scene& s) {
+    if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
+    try {
+        return CoefficientSource::table(s.table, kA | kD);
+    } catch (const Error& e) {
+        throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
+    }
+}
+}  // namespace
+
 Closures shear_closures(const Scene& s) {
-    const auto source = s.coefficients == CoefficientSource::Kind::Exact ? CoefficientSource::exact()
-                                                                          : CoefficientSource::table(s.table, kA | kD);
-    return Closures(s.material, s.model, source);
+    const auto source = shear_source(s);
+    try {
+        return Closures(s.material, s.model, source);
+    } catch (const Error& e) {
+        throw make_error(s.where("material.phi_deg"), ": material.phi_deg = ", s.material.phi_deg, ": ", e.what());
+    }
 }
 
 std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const double> nu,
@@ -138,8 +147,8 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const do
     if (rate.size() != n)
         throw make_error("solve_simple_shear: shear_rate.size() = ", rate.size(), " but nu.size() = ", n, " is required");
     for (std::size_t i = 0; i < n; ++i)
-        if (!(rate[i] > 0 && rate[i] <= kMaxRate))
-            throw make_error("shear_rate[", i, "] = ", rate[i], " is outside the allowed range (0, 1e8] 1/s");
+        if (!(rate[i] >= kMinRate && rate[i] <= kMaxRate))
+            throw make_error("shear_rate[", i, "] = ", rate[i], " is outside the allowed range [1e-9, 1e8] 1/s");
     const double A = c.coefficients().A, D = c.coefficients().D, d = c.material().d;
     std::vector<double> beta(n), G(n), T(n), a(n), mu(n), k(n), gamma(n);
     c.beta(nu, beta);
@@ -148,6 +157,9 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const do
     for (std::size_t i = 0; i < n; ++i) {
         const double s = d / beta[i] * std::sqrt(A / D) * rate[i];
         T[i] = s * s;
+        if (!(std::isfinite(T[i]) && T[i] > 0))
+            throw make_error("simple shear at nu = ", nu[i], ", shear_rate = ", rate[i], " 1/s: T = ", T[i],
+                             " m^2/s^2 from (3.2) is not a positive finite number (d = ", d, " m, beta = ", beta[i], ")");
     }
     c.evaluate(nu, T, a, mu, k, gamma);
     std::vector<ShearState> out(n);
@@ -171,36 +183,27 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const do
 
 ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     validate_shear(s);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir))
-        throw make_error("--out '", dir, "': cannot create the output directory (", ec.message(), ")");
+    // Everything is solved and verified first; only then is anything written, so a failed run
+    // leaves the output directory as it was.
     const Closures c = shear_closures(s);
-    const auto base = std::filesystem::path(dir);
     ShearOutputs out;
     const double nu = s.shear.nu, rate = s.shear.shear_rate;
-    out.state = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1),
-                                   s.shear.restitution)
-                    .front();
-
+    const auto& rest = s.shear.restitution;
+    out.state = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1), rest).front();
+    std::vector<ShearState> by_nu, by_rate;
     if (s.shear.sweep_nu) {
         const auto v = s.shear.sweep_nu->values(false);
-        const std::vector<double> r(v.size(), rate);
-        write_sweep((base / "shear-sweep-nu").string(), solve_simple_shear(c, v, r, s.shear.restitution),
-                    s.shear.restitution.has_value(), s, out.files);
+        by_nu = solve_simple_shear(c, v, std::vector<double>(v.size(), rate), rest);
     }
     if (s.shear.sweep_shear_rate) {
         const auto r = s.shear.sweep_shear_rate->values(true);
-        const std::vector<double> v(r.size(), nu);
-        write_sweep((base / "shear-sweep-rate").string(), solve_simple_shear(c, v, r, s.shear.restitution),
-                    s.shear.restitution.has_value(), s, out.files);
+        by_rate = solve_simple_shear(c, std::vector<double>(r.size(), nu), r, rest);
     }
+    std::string fig7;
     if (!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) {
         // Figure 7: (3.5) at each phi (flat in nu), and the kinetic theory at each e_r, over sweep_nu.
         const auto v = s.shear.sweep_nu->values(false);
-        const auto source = s.coefficients == CoefficientSource::Kind::Exact
-                                ? CoefficientSource::exact()
-                                : CoefficientSource::table(s.table, kA | kD);
+        const auto source = shear_source(s);
         std::ostringstream csv;
         csv << std::setprecision(17) << "nu";
         for (double p : s.shear.compare_phi_deg) csv << concat(",savage_phi", p);
@@ -211,8 +214,7 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
             Material m = s.material;
             m.phi_deg = p;
             const Closures cp(m, s.model, source);
-            const std::vector<double> r(v.size(), rate);
-            ratio.push_back(solve_simple_shear(cp, v, r).front().stress_ratio);
+            ratio.push_back(solve_simple_shear(cp, v, std::vector<double>(v.size(), rate)).front().stress_ratio);
         }
         std::vector<double> G(v.size());
         c.G(v, G);
@@ -222,15 +224,32 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
             for (double e : s.shear.compare_restitution) csv << "," << kinetic_stress_ratio(G[i], e);
             csv << "\n";
         }
-        write_text((base / "fig07-stress-ratio.csv").string(), csv.str());
+        fig7 = csv.str();
+    }
+
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir))
+        throw make_error("--out '", dir, "': cannot create the output directory (", ec.message(), ")");
+    const auto base = std::filesystem::path(dir);
+    if (!by_nu.empty()) write_sweep((base / "shear-sweep-nu").string(), by_nu, rest.has_value(), s, out.files);
+    if (!by_rate.empty()) write_sweep((base / "shear-sweep-rate").string(), by_rate, rest.has_value(), s, out.files);
+    if (!fig7.empty()) {
+        write_text((base / "fig07-stress-ratio.csv").string(), fig7);
         out.files.push_back((base / "fig07-stress-ratio.csv").string());
     }
 
     nlohmann::ordered_json j;
     const auto& st = out.state;
+    const auto& m = s.material;
     j["scene"] = s.source;
-    j["phi_deg"] = s.material.phi_deg;
-    j["coefficients"] = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
+    j["material"] = {{"phi_deg", m.phi_deg}, {"rho_s", m.rho_s}, {"d", m.d}, {"nu0", m.nu0}, {"nu_inf", m.nu_inf},
+                     {"a0", m.a0}};
+    j["model"] = {{"coefficients", s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table"},
+                  {"beta", s.model.beta_mode == ModelOptions::Beta::Kinetic ? nlohmann::ordered_json("kinetic")
+                                                                             : nlohmann::ordered_json(s.model.beta)},
+                  {"radial_distribution", s.model.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
+    if (s.coefficients == CoefficientSource::Kind::Table) j["model"]["table"] = s.table;
     j["A"] = c.coefficients().A;
     j["D"] = c.coefficients().D;
     j["nu"] = st.nu;
@@ -241,8 +260,8 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     j["stress_ratio"] = st.stress_ratio;
     j["exy_over_eps"] = st.exy_over_eps;
     j["energy_residual"] = st.energy_residual;
-    if (s.shear.restitution) {
-        j["restitution"] = *s.shear.restitution;
+    if (rest) {
+        j["restitution"] = *rest;
         j["kinetic_stress_ratio"] = st.kinetic_stress_ratio;
     }
     j["files"] = out.files;

@@ -2,6 +2,10 @@
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR]
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +19,8 @@
 #include "granflow/Version.hpp"
 #include "granflow/solvers/Scene.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
+
+extern char** environ;
 
 using namespace granflow;
 
@@ -76,18 +82,31 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
                 st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
     if (s.shear.restitution)
         std::printf("  kinetic theory at e_r = %g: ratio = %.6f\n", *s.shear.restitution, st.kinetic_stress_ratio);
-    // Figures from the data just written, with Debian's matplotlib.
-    bool plots = false;
-    for (const auto& f : r.files) plots = plots || f.ends_with(".csv");
+    // Figures from the data just written (only those), with Debian's matplotlib; no shell.
+    std::vector<std::string> csvs;
+    for (const auto& f : r.files)
+        if (f.ends_with(".csv")) csvs.push_back(f);
+    const bool plots = !csvs.empty();
     if (plots) {
         const auto& m = s.material;
+        const std::string beta = s.model.beta_mode == ModelOptions::Beta::Kinetic ? "kinetic (2.52)" : concat(s.model.beta);
         const std::string caption = concat("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
                                            " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
-                                           " Pa, beta = ", s.model.beta, "; scene ", s.source);
-        const std::string cmd = "/usr/bin/python3 '" GRANFLOW_SOURCE_DIR "/scripts/plot-shear' '" + out + "' '" +
-                                caption + "' >/dev/null";
-        if (std::system(cmd.c_str()) != 0)
-            throw make_error("the data are in '", out, "', but plotting them failed: ", cmd);
+                                           " Pa, beta = ", beta, "; scene ", s.source);
+        std::vector<std::string> args = {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/plot-shear", "--caption", caption};
+        args.insert(args.end(), csvs.begin(), csvs.end());
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        pid_t pid;
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+        int status = 0;
+        const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+        posix_spawn_file_actions_destroy(&fa);
+        if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+            throw make_error("the data are in '", out, "', but plotting them with ", args[1], " failed");
     }
     std::printf("wrote %s (summary.json", out.c_str());
     for (const auto& f : r.files)

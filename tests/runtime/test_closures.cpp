@@ -159,7 +159,7 @@ TEST(Closures, MaterialAndOptionsAreValidated) {
     };
     Material m = paper();
     m.rho_s = 0;
-    bad(m, "material.rho_s = 0 is outside the allowed range (0, inf) kg/m^3");
+    bad(m, "material.rho_s = 0 is outside the allowed range (0, 1e6] kg/m^3");
     m = paper();
     m.d = -1;
     bad(m, "material.d = -1");

@@ -73,35 +73,61 @@ TEST(Scene, UnknownKeysAndWrongTypesAreErrors) {
     expect_error([] { parse("[solver]\nx = 1\n"); }, "unknown section [solver]");
     expect_error([] { parse("nu = 0.8\n"); }, "'nu' must be a section ([nu]), not a value");
     expect_error([] { parse("[material]\nrho_s = \"heavy\"\n"); },
-                 "material.rho_s = \"heavy\" is not a number; allowed: (0, inf) kg/m^3");
+                 "material.rho_s = \"heavy\" is not a number; allowed: (0, 1e6] kg/m^3");
     expect_error([] { parse("[model]\nbeta = \"big\"\n"); }, "model.beta = \"big\" is not a number in (0, inf) or \"kinetic\"");
     expect_error([] { parse("[model]\ncoefficients = \"tabel\"\n"); }, "model.coefficients = \"tabel\" is not one of");
     expect_error([] { parse("[model]\nradial_distribution = 2\n"); }, "model.radial_distribution = 2 is not a string");
     expect_error([] { parse("[shear]\nsweep_nu = [0.76, 0.89]\n"); }, "shear.sweep_nu = [0.76, 0.89] is not [min, max, points]");
     expect_error([] { parse("[shear\nnu = 1\n"); }, "scene 't.toml' is not valid TOML");
     expect_error([] { parse("", {"shear.nu"}); }, "--set 'shear.nu' must be section.key=value");
-    expect_error([] { parse("", {"shear.speed=3"}); }, "scene '--set shear.speed=3': unknown key 'shear.speed'");
+    expect_error([] { parse("", {"shear.speed=3"}); }, "--set shear.speed=3: unknown key 'shear.speed'");
     expect_error([] { load_scene("/nonexistent.toml"); }, "scene '/nonexistent.toml': cannot be read");
 }
 
 TEST(Scene, RangesAreCheckedForTheProblemRun) {
+    // Errors name where the value came from: the --set, or the scene file.
     auto bad = [](const std::string& set, const std::string& says) {
-        expect_error([&] { validate_shear(parse("", {set})); }, says);
+        expect_error([&] { validate_shear(parse("", {set})); }, "--set " + set + ": " + says);
     };
-    bad("material.rho_s=0", "scene 't.toml': material.rho_s = 0 is outside the allowed range (0, inf) kg/m^3");
-    bad("material.d=-1", "material.d = -1 is outside");
+    bad("material.rho_s=0", "material.rho_s = 0 is outside the allowed range (0, 1e6] kg/m^3");
+    bad("material.d=-1", "material.d = -1 is outside the allowed range (0, 10] m");
+    bad("material.d=1e300", "material.d = 1e+300 is outside");
     bad("material.phi_deg=95", "material.phi_deg = 95 is outside the allowed range [0.01, 90] deg");
     bad("material.nu0=0.95", "material.nu0 = 0.95 is outside the allowed range [0, nu_inf = 0.9)");
+    bad("material.nu_inf=1.5", "material.nu_inf = 1.5 is outside the allowed range (0, 1]");
+    bad("material.a0=-2", "material.a0 = -2 is outside the allowed range [0, inf) Pa");
     bad("model.beta=-1", "model.beta = -1 is outside the allowed range (0, inf)");
+    bad("model.conductivity_ratio=0", "model.conductivity_ratio = 0 is outside the allowed range (0, inf)");
     bad("shear.nu=0.95", "shear.nu = 0.95 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)");
-    bad("shear.shear_rate=0", "shear.shear_rate = 0 is outside the allowed range (0, 1e8] 1/s");
+    bad("shear.shear_rate=0", "shear.shear_rate = 0 is outside the allowed range [1e-9, 1e8] 1/s");
+    bad("shear.shear_rate=1e-300", "shear.shear_rate = 1e-300 is outside the allowed range [1e-9, 1e8] 1/s");
     bad("shear.restitution=1.5", "shear.restitution = 1.5 is outside the allowed range (0, 1]");
-    bad("shear.sweep_nu=[0.7, 0.8, 10]", "shear.sweep_nu[0] = 0.7 is outside the allowed range [nu0, nu_inf)");
-    bad("shear.sweep_nu=[0.8, 0.9, 10]", "shear.sweep_nu[1] = 0.9 is outside");
-    bad("shear.sweep_nu=[0.8, 0.85, 1]", "shear.sweep_nu[2] = 1 is outside the allowed range [2, 10000] points");
-    bad("shear.sweep_shear_rate=[0, 10, 5]", "shear.sweep_shear_rate[0] = 0 is outside the allowed range (0, 1e8] 1/s");
+    bad("shear.sweep_nu=[0.7, 0.8, 10]", "shear.sweep_nu = [0.7, 0.8, 10] must lie in [nu0, nu_inf) = [0.75, 0.9)");
+    bad("shear.sweep_nu=[0.8, 0.9, 10]", "shear.sweep_nu = [0.8, 0.9, 10] must lie in");
+    bad("shear.sweep_shear_rate=[1e-12, 10, 5]", "shear.sweep_shear_rate = [1e-12, 10, 5] must lie in [1e-9, 1e8] 1/s");
+    bad("shear.sweep_shear_rate=[1, 1e9, 5]", "shear.sweep_shear_rate = [1, 1e+09, 5] must lie in [1e-9, 1e8] 1/s");
     bad("shear.compare_phi_deg=[20, 100]", "shear.compare_phi_deg = 100 is outside the allowed range [0.01, 90] deg");
-    bad("shear.compare_restitution=[0.8]", "need shear.sweep_nu");
-    // The chute section is not the shear problem's business: an out-of-range wall friction is fine here.
+    bad("shear.compare_restitution=[0.8]", "shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
+    bad("chute.g=-5", "chute.g = -5 is outside the allowed range (0, 1e4] m/s^2");
+    bad("chute.nu_wall=2", "chute.nu_wall = 2 is outside the allowed range (0, 1)");
+    bad("chute.half_width_d=0", "chute.half_width_d = 0 is outside the allowed range (0, 1e5]");
+    expect_error([] { validate_shear(parse("", {"shear.sweep_nu=[0.8, 0.85, 10]", "shear.compare_restitution=[0, 0.8]"})); },
+                 "shear.compare_restitution = 0 is outside the allowed range (0, 1]");
+    // A point count that is not a whole number in [2, 10000], or a sweep the wrong way round.
+    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 1e20]"}); }, "an integer number of points in [2, 10000]");
+    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 2.5]"}); }, "an integer number of points");
+    expect_error([] { parse("", {"shear.sweep_nu=[0.89, 0.76, 10]"}); }, "with min < max");
+    // From a file, the file is named.
+    expect_error([] { validate_shear(parse("[shear]\nnu = 0.95\n")); }, "scene 't.toml': shear.nu = 0.95 is outside");
+    // The chute's cross-checks are the chute's business: a wall friction above arctan(sin phi) is fine here.
     EXPECT_NO_THROW(validate_shear(parse("", {"chute.wall_friction_deg=80"})));
+}
+
+TEST(Scene, TableProblemsNameTheKey) {
+    expect_error([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); },
+                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5': HDF5 file '/nonexistent.h5': does not exist");
+    expect_error([] { shear_closures(parse("", {"material.phi_deg=0.005"})); }, "material.phi_deg = 0.005 is outside");
+    // A relative table path in a scene file is relative to the file's folder.
+    const Scene s = parse_scene("[model]\ntable = \"t.h5\"\n", "/some/where/scene.toml");
+    EXPECT_EQ(s.table, "/some/where/t.h5");
 }

@@ -135,3 +135,19 @@ TEST(SimpleShear, FigureSevenSceneReproducesThePaper) {
     EXPECT_GT(k7, k8);  // more dissipative, larger ratio
     EXPECT_NEAR(k8 / r25, 1.0, 0.1);
 }
+
+TEST(SimpleShear, AFailedRunLeavesTheOutputDirectoryAsItWas) {
+    test::TempDir d;
+    {
+        std::ofstream(d.path / "summary.json") << "old";
+    }
+    const auto r = test::run_command(std::string(GRANFLOW_EXE) + " shear --scene " + GRANFLOW_SOURCE_DIR +
+                                     "/scenes/simple-shear.toml --set model.table=/nonexistent.h5 --out " + d.path.string());
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.out.find("model.table = '/nonexistent.h5'"), std::string::npos) << r.out;
+    EXPECT_EQ(d.entries(), 1u);
+    std::ifstream in(d.path / "summary.json");
+    std::string text;
+    in >> text;
+    EXPECT_EQ(text, "old");
+}

@@ -77,11 +77,11 @@ inline double kappa_kinetic(double G) {
 /// A granular material: (phi, rho_s, d, nu0, nu_inf, a0).
 struct Material {
     double phi_deg = 20.0;  ///< critical-state friction angle [deg], [0.01, 90]
-    double rho_s = 1000.0;  ///< particle density [kg/m^3], > 0
-    double d = 0.005;       ///< particle diameter [m], > 0
+    double rho_s = 1000.0;  ///< particle density [kg/m^3], (0, 1e6]
+    double d = 0.005;       ///< particle diameter [m], (0, 10]
     double nu0 = 0.75;      ///< minimum solids fraction [-], [0, nu_inf)
     double nu_inf = 0.9;    ///< closest-packing solids fraction [-], (nu0, 1]
-    double a0 = 1.0;        ///< reference yield size of (2.43) [Pa], >= 0
+    double a0 = 10.0;       ///< reference yield size of (2.43) [Pa], >= 0
 };
 
 struct ModelOptions {

@@ -2,6 +2,7 @@
 // Scenes: TOML files (scenes/*.toml, docs/scenes.md) that say which material, which model
 // options and which problem. Every key has a default; an unknown key, a value of the wrong type
 // or out of range is an Error naming the key, the value and the allowed range.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ struct ChuteScene {
 
 struct Scene {
     std::string source;  ///< the file (or "<text>") it came from
+    /// Where each key that was set came from: "scene 'file'" or "--set key=value".
+    std::map<std::string, std::string> origin;
+    /// The origin of a key, for messages: its --set, or the scene file (defaults included).
+    std::string where(const std::string& key) const;
     Material material;
     ModelOptions model;
     CoefficientSource::Kind coefficients = CoefficientSource::Kind::Table;
