@@ -51,6 +51,15 @@ std::vector<double> numbers(const std::string& key, const toml::node& n, const s
     return v;
 }
 
+// A number, or "kinetic" (none) for the kinetic-theory form `equation`.
+std::optional<double> number_or_kinetic(const std::string& key, const toml::node& n, const std::string& equation) {
+    if (auto w = n.as_string()) {
+        if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" " + equation);
+        return std::nullopt;
+    }
+    return number(key, n, "(0, inf) or \"kinetic\" " + equation);
+}
+
 Sweep sweep(const std::string& key, const toml::node& n, const std::string& range) {
     const auto v = numbers(key, n, range);
     if (v.size() != 3 || v[2] != std::floor(v[2]) || !(v[2] >= 2 && v[2] <= 10000) || !(v[0] < v[1]))
@@ -93,23 +102,15 @@ const std::vector<Key>& keys() {
          }},
         {"model", "beta",
          [](Scene& s, auto& key, auto& n) {
-             if (auto w = n.as_string()) {
-                 if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" (2.52)");
-                 s.model.beta_mode = ModelOptions::Beta::Kinetic;
-             } else {
-                 s.model.beta_mode = ModelOptions::Beta::Constant;
-                 s.model.beta = number(key, n, "(0, inf) or \"kinetic\" (2.52)");
-             }
+             const auto v = number_or_kinetic(key, n, "(2.52)");
+             s.model.beta_mode = v ? ModelOptions::Beta::Constant : ModelOptions::Beta::Kinetic;
+             if (v) s.model.beta = *v;
          }},
         {"model", "conductivity_ratio",
          [](Scene& s, auto& key, auto& n) {
-             if (auto w = n.as_string()) {
-                 if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" (2.53)");
-                 s.model.conductivity_mode = ModelOptions::Conductivity::Kinetic;
-             } else {
-                 s.model.conductivity_mode = ModelOptions::Conductivity::Constant;
-                 s.model.kappa = number(key, n, "(0, inf) or \"kinetic\" (2.53)");
-             }
+             const auto v = number_or_kinetic(key, n, "(2.53)");
+             s.model.conductivity_mode = v ? ModelOptions::Conductivity::Constant : ModelOptions::Conductivity::Kinetic;
+             if (v) s.model.kappa = *v;
          }},
         {"model", "radial_distribution",
          [](Scene& s, auto& key, auto& n) {

@@ -32,8 +32,6 @@ constexpr unsigned kA = 0, kAn = 1, kB = 2, kD = 3, kJ = 4, kNc = 13;
 // by relative tolerance is far from zero, then subtracts the diagonal again.
 constexpr std::size_t kOff[6] = {jidx(0, 1), jidx(0, 2), jidx(1, 0), jidx(1, 2), jidx(2, 0), jidx(2, 1)};
 constexpr std::size_t kDiag[6] = {jidx(0, 0), jidx(0, 0), jidx(1, 1), jidx(1, 1), jidx(2, 2), jidx(2, 2)};
-// Structurally zero entries (the exact response has them exactly 0).
-constexpr std::size_t kZero[4] = {jidx(0, 2), jidx(1, 2), jidx(2, 0), jidx(2, 1)};
 
 // The integrands at n strain rates x (3 per point, in units of eps): f has kNc values per point.
 void integrand(double inv_e2, const double* x, std::size_t n, double* f) {
