@@ -94,8 +94,10 @@ BENCHMARK_CAPTURE(BM_MonteCarlo, sobol, Method::Sobol)->Apply(mc_cases)->Unit(be
 }  // namespace
 
 int main(int argc, char** argv) {
-    // Warm the allocator and caches once, so the first case is not charged for it.
+    // Warm the allocator and caches once, with the largest cubature buffers of the run (0.01 deg at
+    // 1e-12), so the first case is not charged for page faults.
     EstimateOptions o;
+    one(0.01, Method::Cubature, o);
     one(20.0, Method::Cubature, o);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
