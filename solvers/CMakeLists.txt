@@ -1,8 +1,8 @@
 # The solvers (§3 simple shear, §4 vertical chute) and the `granflow` command.
 find_package(tomlplusplus REQUIRED)
-add_library(granflow_solvers STATIC src/Scene.cpp src/SimpleShear.cpp)
+add_library(granflow_solvers STATIC src/ChuteSolver.cpp src/Scene.cpp src/SimpleShear.cpp)
 target_include_directories(granflow_solvers PUBLIC include)
-target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen)
 
 add_executable(granflow src/main.cpp)
 target_link_libraries(granflow PRIVATE granflow_solvers CLI11::CLI11 nlohmann_json::nlohmann_json)

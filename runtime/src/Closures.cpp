@@ -198,11 +198,9 @@ void Closures::a_derivatives(std::span<const double> nu, std::span<const double>
     same_size(n, da_dnu.size(), "da_dnu");
     same_size(n, da_dT.size(), "da_dT");
     evaluate(nu, T, a, {}, {}, {});  // a from the one kernel; it checks the inputs too
-    const double s = o_.radial == ModelOptions::Radial::Savage ? 1.0 / m_.nu_inf : 1.0;
+    const double ninf = o_.radial == ModelOptions::Radial::Savage ? m_.nu_inf : 1.0;
     for (std::size_t i = 0; i < n; ++i) {
-        const double x = nu[i], G = G_of(x), r = 1.0 - s * x;
-        // dG/dnu of G = x (16 - 7x) / (16 r^2), r = 1 - s x.
-        const double dG = (16.0 - 14.0 * x) / (16.0 * r * r) + x * (16.0 - 7.0 * x) * 2.0 * s / (16.0 * r * r * r);
+        const double x = nu[i], G = G_of(x), dG = closures::dG_savage_dnu(x, ninf);
         da_dnu[i] = m_.a0 / (m_.nu_inf - x) + m_.rho_s * T[i] * (1.0 + 2.0 * G + 2.0 * x * dG);
         da_dT[i] = m_.rho_s * x * (1.0 + 2.0 * G);
     }

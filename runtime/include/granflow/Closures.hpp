@@ -30,6 +30,11 @@ inline double G_savage(double nu, double nu_inf) {
     const double r = nu_inf - nu;  // (1 - nu/nu_inf) nu_inf, one division in all
     return nu * (16.0 - 7.0 * nu) * (nu_inf * nu_inf) / (16.0 * r * r);
 }
+/// dG/dnu of (2.46) [-].
+inline double dG_savage_dnu(double nu, double nu_inf) {
+    const double r = 1.0 - nu / nu_inf;
+    return (16.0 - 14.0 * nu) / (16.0 * r * r) + nu * (16.0 - 7.0 * nu) * 2.0 / (nu_inf * 16.0 * r * r * r);
+}
 /// (2.45) Jenkins 1987a: G = nu (16 - 7 nu) / (16 (1 - nu)^2) [-].
 inline double G_jenkins(double nu) { return G_savage(nu, 1.0); }
 
