@@ -1,6 +1,7 @@
 // granflow: the user's command.
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR]
+//   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N]
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <spawn.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <iostream>
 
 #include "granflow/CoefficientSource.hpp"
@@ -17,6 +19,7 @@
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
+#include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/Scene.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
 
@@ -72,6 +75,23 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     return 0;
 }
 
+// Runs a plotting script of the source tree with Debian's python, without a shell.
+void plot(const std::string& script, std::vector<std::string> args, const std::string& out) {
+    args.insert(args.begin(), {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/" + script});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    int status = 0;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw make_error("the data are in '", out, "', but plotting them with ", args[1], " failed");
+}
+
 int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out) {
     const auto s = solvers::load_scene(scene, sets);
     const auto r = solvers::run_shear(s, out);
@@ -93,25 +113,54 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
         const std::string caption = concat("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
                                            " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
                                            " Pa, beta = ", beta, "; scene ", s.source);
-        std::vector<std::string> args = {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/plot-shear", "--caption", caption};
+        std::vector<std::string> args = {"--caption", caption};
         args.insert(args.end(), csvs.begin(), csvs.end());
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        pid_t pid;
-        posix_spawn_file_actions_t fa;
-        posix_spawn_file_actions_init(&fa);
-        posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-        int status = 0;
-        const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-        posix_spawn_file_actions_destroy(&fa);
-        if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-            throw make_error("the data are in '", out, "', but plotting them with ", args[1], " failed");
+        plot("plot-shear", args, out);
     }
     std::printf("wrote %s (summary.json", out.c_str());
     for (const auto& f : r.files)
         if (!f.ends_with("summary.json")) std::printf(", %s", std::filesystem::path(f).filename().c_str());
     std::printf("%s)\n", plots ? ", and the PNG figures" : "");
+    return 0;
+}
+
+std::vector<double> parse_eta(const std::string& list) {
+    std::vector<double> v;
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || end == item.c_str() || *end != '\0')
+            throw make_error("--sample-eta entry '", item, "' is not a number; a comma-separated list of eta/d in [0, b/d] is required");
+        v.push_back(x);
+    }
+    return v;
+}
+
+int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
+                      const std::string& eta, long long points) {
+    if (points < 16 || points > 200000)
+        throw make_error("--points = ", points, " is outside the allowed range [16, 200000]");
+    const auto s = solvers::load_scene(scene, sets);
+    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_eta(eta), static_cast<int>(points));
+    const auto& sol = r.solution;
+    const double d = s.material.d;
+    std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g\n", s.material.phi_deg,
+                s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center);
+    std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
+                sol.nu_mean, sol.T_wall, sol.dudy_wall);
+    std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d   (%zu points, error %.1e, %d Newton)\n",
+                sol.u_minus_us.front(), r.layers.u / d, r.layers.nu / d, r.layers.T / d, sol.y.size(), r.error_estimate,
+                sol.iterations);
+    const auto& m = s.material;
+    plot("plot-chute", {"--caption", concat("phi = ", m.phi_deg, " deg, delta = ", s.chute.wall_friction_deg, " deg, b = ",
+                                            s.chute.half_width_d, " d, d = ", m.d, " m, rho_s = ", m.rho_s, " kg/m^3, nu0 = ",
+                                            m.nu0, ", nu_inf = ", m.nu_inf, ", nu_w = ", s.chute.nu_wall, ", nu_c = ",
+                                            s.chute.nu_center, ", beta = ", s.model.beta, ", k/mu = ", s.model.kappa),
+                        r.files.front()},
+         out);
+    std::printf("wrote %s (summary.json, profile.csv, result.h5, chute-profiles.png)\n", out.c_str());
     return 0;
 }
 
@@ -135,6 +184,16 @@ int main(int argc, char** argv) {
     shear->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
     shear->add_option("--out", out, "output directory (created if missing)")->capture_default_str();
 
+    auto* chute = app.add_subcommand("chute", "steady flow down a rough vertical channel (§4)");
+    std::string cscene, cout_dir = "granflow-out/chute", eta;
+    std::vector<std::string> csets;
+    long long points = 401;
+    chute->add_option("--scene", cscene, "scene file (TOML, docs/scenes.md)")->required();
+    chute->add_option("--set", csets, "override a scene key: section.key=value (repeatable)");
+    chute->add_option("--out", cout_dir, "output directory (created if missing)")->capture_default_str();
+    chute->add_option("--sample-eta", eta, "comma-separated distances from the wall, eta/d, to sample the profiles at");
+    chute->add_option("--points", points, "grid points across the half-width, [16, 200000]")->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -143,6 +202,7 @@ int main(int argc, char** argv) {
     try {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out);
+        if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 2;

@@ -1,0 +1,197 @@
+#include "granflow/solvers/Chute.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "granflow/AtomicFile.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/Hdf5File.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+[[noreturn]] void refuse(const Scene& s, const std::string& key, double v, const std::string& range) {
+    throw make_error(s.where(key), ": ", key, " = ", v, " is outside the allowed range ", range);
+}
+
+// The first distance from the wall where f(eta) crosses `level`, linearly between nodes.
+double crossing(const ChuteSolution& s, const std::vector<double>& f, double level) {
+    const double b = s.y.back();
+    for (std::size_t i = s.y.size() - 1; i-- > 0;) {
+        const double f1 = f[i + 1], f0 = f[i];
+        if ((f1 - level) * (f0 - level) <= 0 && f0 != f1) {
+            const double y = s.y[i + 1] + (level - f1) / (f0 - f1) * (s.y[i] - s.y[i + 1]);
+            return b - y;
+        }
+    }
+    return b;  // never crosses inside the half-width: the layer fills it
+}
+
+double interp(const std::vector<double>& y, const std::vector<double>& f, double at) {
+    const auto it = std::upper_bound(y.begin(), y.end(), at);
+    const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - y.begin() - 1, 0), y.size() - 2);
+    const double t = (at - y[i]) / (y[i + 1] - y[i]);
+    return f[i] + t * (f[i + 1] - f[i]);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+    AtomicFile f(path);
+    {
+        std::ofstream o(f.temp_path());
+        o << text;
+        if (!o) throw make_error("output '", path, "': write failed");
+    }
+    f.commit();
+}
+
+}  // namespace
+
+ChuteProblem chute_problem(const Scene& s) {
+    const auto& c = s.chute;
+    const auto& m = s.material;
+    const double dmax = std::atan(std::sin(m.phi_deg * std::numbers::pi / 180)) * 180 / std::numbers::pi;
+    if (!(c.wall_friction_deg <= dmax + 1e-12))
+        refuse(s, "chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"));
+    if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
+        refuse(s, "chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
+    if (!(c.nu_center < m.nu_inf))
+        refuse(s, "chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
+    if (s.model.beta_mode != ModelOptions::Beta::Constant)
+        throw make_error(s.where("model.beta"), ": model.beta = \"kinetic\" is not supported by the chute solver yet; "
+                         "give a number (the paper's 0.25)");
+    if (s.model.conductivity_mode != ModelOptions::Conductivity::Constant)
+        throw make_error(s.where("model.conductivity_ratio"), ": model.conductivity_ratio = \"kinetic\" is not "
+                         "supported by the chute solver yet; give a number (the paper's 4)");
+    if (s.model.radial != ModelOptions::Radial::Savage)
+        throw make_error(s.where("model.radial_distribution"), ": the chute solver uses G per (2.46) only, for now");
+    ChuteProblem p;
+    p.phi_deg = m.phi_deg;
+    CoefficientSource source = CoefficientSource::exact();
+    if (s.coefficients == CoefficientSource::Kind::Table) {
+        try {
+            source = CoefficientSource::table(s.table, kA | kD);
+        } catch (const Error& e) {
+            throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
+        }
+    }
+    try {
+        p.coefficients = source.at(m.phi_deg);
+    } catch (const Error& e) {
+        throw make_error(s.where("material.phi_deg"), ": material.phi_deg = ", m.phi_deg, ": ", e.what());
+    }
+    p.rho_s = m.rho_s, p.d = m.d, p.nu0 = m.nu0, p.nu_inf = m.nu_inf;
+    p.half_width_d = c.half_width_d, p.wall_friction_deg = c.wall_friction_deg;
+    p.nu_wall = c.nu_wall, p.nu_center = c.nu_center, p.g = c.g;
+    p.beta = s.model.beta, p.kappa = s.model.kappa;
+    return p;
+}
+
+BoundaryLayers boundary_layers(const ChuteSolution& s) {
+    const double uc = s.u_minus_us.front(), nuw = s.nu.back(), nuc = s.nu.front();
+    return {crossing(s, s.u_minus_us, 0.99 * uc), crossing(s, s.nu, nuw + 0.99 * (nuc - nuw)),
+            crossing(s, s.T, 0.01 * s.T_wall)};
+}
+
+std::vector<ChuteSample> sample(const ChuteSolution& s, const std::vector<double>& eta) {
+    const double b = s.y.back();
+    std::vector<ChuteSample> out;
+    for (double e : eta) {
+        if (!(e >= 0 && e <= b))
+            throw make_error("--sample-eta: eta = ", e, " m is outside the channel [0, ", b, "] m (0 is the wall)");
+        const double y = b - e;
+        out.push_back({e, interp(s.y, s.u_minus_us, y), interp(s.y, s.T, y), interp(s.y, s.nu, y)});
+    }
+    return out;
+}
+
+ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points) {
+    const ChuteProblem p = chute_problem(s);
+    for (double e : sample_eta_d)
+        if (!(e >= 0 && e <= p.half_width_d))
+            throw make_error("--sample-eta: ", e, " is outside the allowed range [0, b/d = ", p.half_width_d, "]");
+    ChuteRun r;
+    r.solution = solve_chute(p, points);
+    const ChuteSolution fine = solve_chute(p, 2 * points - 1);
+    // Richardson for a second-order method: the coarse error is about |coarse - fine| * 4/3.
+    auto rel = [](double c, double f) { return std::fabs(c - f) / std::fabs(f) * 4.0 / 3.0; };
+    r.error_estimate = std::max({rel(r.solution.u_minus_us.front(), fine.u_minus_us.front()),
+                                 rel(r.solution.a, fine.a), rel(r.solution.nu_mean, fine.nu_mean),
+                                 rel(r.solution.T_wall, fine.T_wall)});
+    r.layers = boundary_layers(r.solution);
+    std::vector<double> eta;
+    for (double e : sample_eta_d) eta.push_back(e * p.d);
+    const auto samples = sample(r.solution, eta);
+
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir))
+        throw make_error("--out '", dir, "': cannot create the output directory (", ec.message(), ")");
+    const auto base = std::filesystem::path(dir);
+    const auto& sol = r.solution;
+    const double b = sol.y.back();
+    std::ostringstream csv;
+    csv << std::setprecision(17) << "eta_over_d,y_over_d,u_minus_us,T,nu\n";
+    for (std::size_t i = sol.y.size(); i-- > 0;)
+        csv << (b - sol.y[i]) / p.d << "," << sol.y[i] / p.d << "," << sol.u_minus_us[i] << "," << sol.T[i] << ","
+            << sol.nu[i] << "\n";
+    write_text((base / "profile.csv").string(), csv.str());
+    r.files.push_back((base / "profile.csv").string());
+    {
+        AtomicFile h((base / "result.h5").string());
+        {
+            Hdf5File f = Hdf5File::create(h.temp_path());
+            std::vector<double> eta_d;
+            for (double y : sol.y) eta_d.push_back((b - y) / p.d);
+            f.write("y_m", sol.y);
+            f.write("eta_over_d", eta_d);
+            f.write("u_minus_us_m_s", sol.u_minus_us);
+            f.write("T_m2_s2", sol.T);
+            f.write("nu", sol.nu);
+            f.write("sigma_xy_Pa", sol.S);
+            f.set_attribute("scene", s.source);
+            f.set_attribute("a_Pa", sol.a);
+            f.set_attribute("a0_Pa", sol.a0);
+            f.set_attribute("error_estimate", r.error_estimate);
+            f.set_attribute("paper", std::string("Savage 1998 §4, (4.4)-(4.11)"));
+            f.close();
+        }
+        h.commit();
+        r.files.push_back((base / "result.h5").string());
+    }
+    nlohmann::ordered_json j;
+    j["scene"] = s.source;
+    j["phi_deg"] = p.phi_deg;
+    j["half_width_d"] = p.half_width_d;
+    j["A"] = p.coefficients.A;
+    j["D"] = p.coefficients.D;
+    j["a_Pa"] = sol.a;
+    j["a0_Pa"] = sol.a0;
+    j["nu_mean"] = sol.nu_mean;
+    j["T_wall"] = sol.T_wall;
+    j["nu_wall"] = sol.nu.back();
+    j["dudy_wall"] = sol.dudy_wall;
+    j["u_center_minus_us"] = sol.u_minus_us.front();
+    j["delta_u_d"] = r.layers.u / p.d;
+    j["delta_nu_d"] = r.layers.nu / p.d;
+    j["delta_T_d"] = r.layers.T / p.d;
+    j["grid_points"] = sol.y.size();
+    j["error_estimate"] = r.error_estimate;
+    j["iterations"] = sol.iterations;
+    if (!samples.empty()) {
+        j["samples"] = nlohmann::ordered_json::array();
+        for (const auto& x : samples)
+            j["samples"].push_back({{"eta_over_d", x.eta / p.d}, {"u_minus_us", x.u_minus_us}, {"T", x.T}, {"nu", x.nu}});
+    }
+    j["files"] = r.files;
+    write_text((base / "summary.json").string(), j.dump(2) + "\n");
+    r.files.push_back((base / "summary.json").string());
+    return r;
+}
+
+}  // namespace granflow::solvers
