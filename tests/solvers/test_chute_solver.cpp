@@ -5,6 +5,11 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <numbers>
 
@@ -116,3 +121,92 @@ TEST(ChuteSolver, CentrelineWallAndUniformYieldSize) {
 }
 
 TEST(ChuteSolver, RefusesTooFewPoints) { EXPECT_THROW(solve_chute(paper(10), 5), Error); }
+
+TEST(ChuteSolver, MomentumAndEnergyBalancesHoldOnTheSolution) {
+    // Checked with the closures (mu, k, gamma at the solved nu and T) and finite differences of
+    // the profiles, not with the solver's own s-form: both residuals are O(h^2), small against
+    // the terms they balance.
+    const ChuteProblem p = paper(20);
+    const auto s = solve_chute(p, 1601);
+    Material m;
+    m.phi_deg = 20, m.rho_s = p.rho_s, m.d = p.d, m.nu0 = p.nu0, m.nu_inf = p.nu_inf, m.a0 = s.a0;
+    const Closures c(m, ModelOptions{}, CoefficientSource::exact());
+    std::vector<double> a(s.y.size()), mu(s.y.size()), k(s.y.size()), g(s.y.size());
+    std::vector<double> nu = s.nu, T = s.T;
+    for (auto& x : nu) x = std::clamp(x, p.nu0, std::nextafter(p.nu_inf, 0.0));
+    c.evaluate(nu, T, a, mu, k, g);
+    double worst_mom = 0, worst_en = 0;
+    for (std::size_t i = 1; i + 1 < s.y.size(); ++i) {
+        if (s.T[i] < 1e-6 * s.T_wall) continue;  // the plug: mu -> infinity, both sides -> 0
+        EXPECT_NEAR(a[i], s.a, 1e-9 * s.a);       // (4.8): a uniform
+        const double hm = s.y[i] - s.y[i - 1], hp = s.y[i + 1] - s.y[i];
+        const double du = (s.u_minus_us[i + 1] - s.u_minus_us[i - 1]) / (hm + hp);
+        worst_mom = std::max(worst_mom, std::fabs(mu[i] * du + s.S[i]) / s.S.back());  // (4.7)
+        const double qp = 0.5 * (k[i] + k[i + 1]) * (s.T[i + 1] - s.T[i]) / hp;
+        const double qm = 0.5 * (k[i] + k[i - 1]) * (s.T[i] - s.T[i - 1]) / hm;
+        const double div = 2 * (qp - qm) / (hm + hp);
+        worst_en = std::max(worst_en, std::fabs(div + mu[i] * du * du - g[i]) / g.back());  // (4.6)
+    }
+    EXPECT_LT(worst_mom, 1e-4);
+    EXPECT_LT(worst_en, 1e-3);
+}
+
+TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
+    test::TempDir d;
+    const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
+                                     "/scenes/paper-fig9.toml --sample-eta 0,2.5,10 --out " + d.path.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::ifstream in(d.path / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    for (const char* k : {"a_Pa", "a0_Pa", "nu_mean", "T_wall", "nu_wall", "dudy_wall", "u_center_minus_us",
+                          "delta_u_d", "delta_nu_d", "delta_T_d", "grid_points", "error_estimate", "iterations"})
+        EXPECT_TRUE(j.contains(k)) << k;
+    ASSERT_EQ(j["samples"].size(), 3u);
+    EXPECT_EQ(j["samples"][0]["u_minus_us"], 0.0);  // at the wall, u = u_s
+    EXPECT_NEAR(j["samples"][0]["nu"].get<double>(), 0.86, 1e-9);
+    EXPECT_NEAR(j["samples"][2]["u_minus_us"].get<double>(), j["u_center_minus_us"].get<double>(), 1e-12);
+    EXPECT_LT(j["error_estimate"].get<double>(), 1e-4);
+    std::ifstream csv(d.path / "profile.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "eta_over_d,y_over_d,u_minus_us,T,nu");
+    EXPECT_TRUE(std::filesystem::exists(d.path / "result.h5"));
+    EXPECT_TRUE(std::filesystem::exists(d.path / "chute-profiles.png"));
+}
+
+TEST(GranflowChute, BadInputGetsAClearErrorAndNoOutput) {
+    struct Case {
+        const char* set;
+        const char* says;
+    };
+    for (const Case& c :
+         {Case{"chute.nu_wall=0.89", "chute.nu_wall = 0.89 is outside the allowed range (nu0, nu_center) = (0.75, 0.89)"},
+          Case{"chute.nu_wall=0.75", "chute.nu_wall = 0.75 is outside the allowed range (nu0, nu_center)"},
+          Case{"chute.nu_center=0.9", "chute.nu_center = 0.9 is outside the allowed range (nu_wall, nu_inf) = (0.86, 0.9)"},
+          Case{"chute.wall_friction_deg=19", "chute.wall_friction_deg = 19 is outside the allowed range (0, arctan(sin phi)]"},
+          Case{"chute.half_width_d=0", "chute.half_width_d = 0 is outside the allowed range (0, 1e5]"},
+          Case{"material.d=0", "material.d = 0 is outside the allowed range (0, 10] m"},
+          Case{"material.rho_s=-1", "material.rho_s = -1 is outside the allowed range (0, 1e6] kg/m^3"},
+          Case{"material.phi_deg=0", "material.phi_deg = 0 is outside the allowed range [0.01, 90] deg"},
+          Case{"chute.width=3", "unknown key 'chute.width'"},
+          Case{"chute.g=\"strong\"", "chute.g = \"strong\" is not a number"},
+          Case{"model.beta=kinetic", "is not supported by the chute solver yet"}}) {
+        test::TempDir d;
+        const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
+                                         "/scenes/paper-fig9.toml --set '" + c.set + "' --out " + d.path.string());
+        EXPECT_NE(r.status, 0) << c.set;
+        EXPECT_NE(r.out.find(c.says), std::string::npos) << c.set << "\n" << r.out;
+        EXPECT_EQ(d.entries(), 0u) << c.set;
+    }
+}
+
+TEST(ChuteSolver, StaysRobustAtTheExtremes) {
+    // b from 2d to 1000d; nu_w just above nu0; nu_c just below nu_inf.
+    for (double b : {2.0, 1000.0}) EXPECT_NO_THROW(solve_chute(paper(b), 401)) << b;
+    ChuteProblem p = paper(20);
+    p.nu_wall = p.nu0 + 1e-6;
+    EXPECT_NO_THROW(solve_chute(p, 401));
+    p = paper(20);
+    p.nu_center = p.nu_inf - 1e-6;
+    EXPECT_NO_THROW(solve_chute(p, 401));
+}
