@@ -62,14 +62,6 @@ ChuteProblem chute_problem(const Scene& s) {
         refuse(s, "chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
     if (!(c.nu_center < m.nu_inf))
         refuse(s, "chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
-    if (s.model.beta_mode != ModelOptions::Beta::Constant)
-        throw make_error(s.where("model.beta"), ": model.beta = \"kinetic\" is not supported by the chute solver yet; "
-                         "give a number (the paper's 0.25)");
-    if (s.model.conductivity_mode != ModelOptions::Conductivity::Constant)
-        throw make_error(s.where("model.conductivity_ratio"), ": model.conductivity_ratio = \"kinetic\" is not "
-                         "supported by the chute solver yet; give a number (the paper's 4)");
-    if (s.model.radial != ModelOptions::Radial::Savage)
-        throw make_error(s.where("model.radial_distribution"), ": the chute solver uses G per (2.46) only, for now");
     ChuteProblem p;
     p.phi_deg = m.phi_deg;
     CoefficientSource source = CoefficientSource::exact();
@@ -89,6 +81,9 @@ ChuteProblem chute_problem(const Scene& s) {
     p.half_width_d = c.half_width_d, p.wall_friction_deg = c.wall_friction_deg;
     p.nu_wall = c.nu_wall, p.nu_center = c.nu_center, p.g = c.g;
     p.beta = s.model.beta, p.kappa = s.model.kappa;
+    p.beta_kinetic = s.model.beta_mode == ModelOptions::Beta::Kinetic;
+    p.kappa_kinetic = s.model.conductivity_mode == ModelOptions::Conductivity::Kinetic;
+    p.jenkins = s.model.radial == ModelOptions::Radial::Jenkins;
     return p;
 }
 

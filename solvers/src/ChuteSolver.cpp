@@ -16,12 +16,40 @@ struct Nu {
     double nu, dnu_dT, dnu_da;
 };
 
+double G_of(const ChuteProblem& p, double nu) {
+    return p.jenkins ? closures::G_jenkins(nu) : closures::G_savage(nu, p.nu_inf);
+}
+double dG_of(const ChuteProblem& p, double nu) { return closures::dG_savage_dnu(nu, p.jenkins ? 1.0 : p.nu_inf); }
+
+// beta and w = kappa/beta at nu, with their nu-derivatives (central differences of the closures).
+struct Mode {
+    double beta, w, dbeta, dw;
+};
+Mode mode(const ChuteProblem& p, double nu) {
+    auto f = [&](double x, double& beta, double& w) {
+        const double G = G_of(p, x);
+        beta = p.beta_kinetic ? closures::beta_kinetic(G, p.coefficients.A) : p.beta;
+        w = (p.kappa_kinetic ? closures::kappa_kinetic(G) : p.kappa) / beta;
+    };
+    Mode m{};
+    f(nu, m.beta, m.w);
+    if (p.beta_kinetic || p.kappa_kinetic) {
+        const double h = 1e-7;
+        double bp, wp, bm, wm;
+        f(nu + h, bp, wp);
+        f(nu - h, bm, wm);
+        m.dbeta = (bp - bm) / (2 * h);
+        m.dw = (wp - wm) / (2 * h);
+    }
+    return m;
+}
+
 // nu from a(nu, T) = a (2.47) with a0 = a/L_c: F(nu) = (a/L_c) L(nu) + rho_s nu (1 + 2G) T - a,
 // increasing in nu, F(nu_c) >= 0 for T >= 0; safeguarded Newton on [nu0, nu_c].
 Nu solve_nu(const ChuteProblem& p, double a, double Lc, double T, double guess) {
     const double L0 = std::log(p.nu_inf - p.nu0);
     auto F = [&](double x, double& dF) {
-        const double G = closures::G_savage(x, p.nu_inf), dG = closures::dG_savage_dnu(x, p.nu_inf);
+        const double G = G_of(p, x), dG = dG_of(p, x);
         dF = a / Lc / (p.nu_inf - x) + p.rho_s * T * (1 + 2 * G + 2 * x * dG);
         return a / Lc * (L0 - std::log(p.nu_inf - x)) + p.rho_s * x * (1 + 2 * G) * T - a;
     };
@@ -43,7 +71,7 @@ Nu solve_nu(const ChuteProblem& p, double a, double Lc, double T, double guess) 
         x = next;
     }
     F(x, d);
-    const double G = closures::G_savage(x, p.nu_inf);
+    const double G = G_of(p, x);
     const double L = L0 - std::log(p.nu_inf - x);
     return {x, -p.rho_s * x * (1 + 2 * G) / d, -(L / Lc - 1) / d};
 }
@@ -57,8 +85,8 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
     const double tand = std::tan(p.wall_friction_deg * std::numbers::pi / 180);
     const double Lc = std::log((p.nu_inf - p.nu0) / (p.nu_inf - p.nu_center));
     const double Lw = std::log((p.nu_inf - p.nu0) / (p.nu_inf - p.nu_wall));
-    const double Gw = closures::G_savage(p.nu_wall, p.nu_inf);
-    const double K1 = p.beta * p.beta / (2 * p.kappa * A * p.d * p.d);
+    const double Gw = G_of(p, p.nu_wall);
+    const double K2 = 1.0 / (2 * A * p.d * p.d);
 
     // Mesh graded toward the wall: eta = b - y = b sinh(alpha (1 - t))/sinh(alpha); the wall
     // spacing is about d/4 at 100 points and halves with the point count.
@@ -99,10 +127,13 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
     X[ia] = a;
 
     std::vector<Nu> nu(N + 1);
+    std::vector<Mode> md(N + 1);
     auto residual = [&](const Eigen::VectorXd& Z, Eigen::VectorXd& R, std::vector<Eigen::Triplet<double>>* J) {
         const double aa = Z[ia];
-        for (int i = 0; i <= N; ++i)
+        for (int i = 0; i <= N; ++i) {
             nu[i] = solve_nu(p, aa, Lc, Z[i] * Z[i], nu[i].nu > 0 ? nu[i].nu : p.nu_center);
+            md[i] = mode(p, nu[i].nu);
+        }
         R.setZero(n);
         auto add = [&](int r, int c, double v) {
             if (J) J->emplace_back(r, c, v);
@@ -110,14 +141,25 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
         R[0] = Z[0];
         add(0, 0, 1);
         for (int i = 1; i < N; ++i) {
-            const double hm = h[i - 1], hp = h[i], w = 2 / (hm + hp);
-            const double S = Z[iS + i], c = K1 * (D - S * S / (aa * aa * A));
-            R[i] = w * ((Z[i + 1] - Z[i]) / hp - (Z[i] - Z[i - 1]) / hm) - c * Z[i];
-            add(i, i - 1, w / hm);
-            add(i, i + 1, w / hp);
-            add(i, i, -w / hp - w / hm - c);
-            add(i, iS + i, 2 * K1 * Z[i] * S / (aa * aa * A));
-            add(i, ia, -Z[i] * 2 * K1 * S * S / (aa * aa * aa * A));
+            // ((w s')')_i - beta_i s_i K2 (D - S_i^2/(a^2 A)), w at the half nodes by averaging.
+            const double hm = h[i - 1], hp = h[i], q = 2 / (hm + hp);
+            const double wp = 0.5 * (md[i].w + md[i + 1].w), wm = 0.5 * (md[i].w + md[i - 1].w);
+            const double gp = (Z[i + 1] - Z[i]) / hp, gm = (Z[i] - Z[i - 1]) / hm;
+            const double S = Z[iS + i], bracket = D - S * S / (aa * aa * A), c = md[i].beta * K2 * bracket;
+            R[i] = q * (wp * gp - wm * gm) - c * Z[i];
+            // Through nu(s^2, a): w at i-1, i, i+1 and beta at i.
+            auto dnu_ds = [&](int j) { return nu[j].dnu_dT * 2 * Z[j]; };
+            add(i, i - 1, q * wm / hm + q * (-0.5 * md[i - 1].dw * dnu_ds(i - 1) * gm));
+            add(i, i + 1, q * wp / hp + q * (0.5 * md[i + 1].dw * dnu_ds(i + 1) * gp));
+            add(i, i,
+                -q * wp / hp - q * wm / hm - c +
+                    q * 0.5 * md[i].dw * dnu_ds(i) * (gp - gm) - md[i].dbeta * dnu_ds(i) * K2 * bracket * Z[i]);
+            add(i, iS + i, md[i].beta * K2 * 2 * Z[i] * S / (aa * aa * A));
+            const double dw_da_p = 0.5 * (md[i].dw * nu[i].dnu_da + md[i + 1].dw * nu[i + 1].dnu_da);
+            const double dw_da_m = 0.5 * (md[i].dw * nu[i].dnu_da + md[i - 1].dw * nu[i - 1].dnu_da);
+            add(i, ia,
+                q * (dw_da_p * gp - dw_da_m * gm) - Z[i] * md[i].beta * K2 * 2 * S * S / (aa * aa * aa * A) -
+                    Z[i] * md[i].dbeta * nu[i].dnu_da * K2 * bracket);
         }
         const double sw = s_wall(aa, dsw);
         R[N] = Z[N] - sw;
@@ -201,7 +243,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
     out.nu_mean = mass / b;
     out.T_wall = out.T[N];
     // u' = -S beta s/(a A d); u - u_s from the wall inwards.
-    auto du = [&](int i) { return -out.S[i] * p.beta * out.s[i] / (out.a * A * p.d); };
+    auto du = [&](int i) { return -out.S[i] * md[i].beta * out.s[i] / (out.a * A * p.d); };
     for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1));
     out.dudy_wall = du(N);
     return out;

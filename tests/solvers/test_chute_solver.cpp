@@ -122,15 +122,25 @@ TEST(ChuteSolver, CentrelineWallAndUniformYieldSize) {
 
 TEST(ChuteSolver, RefusesTooFewPoints) { EXPECT_THROW(solve_chute(paper(10), 5), Error); }
 
-TEST(ChuteSolver, MomentumAndEnergyBalancesHoldOnTheSolution) {
+class ChuteBalances : public ::testing::TestWithParam<int> {};
+
+TEST_P(ChuteBalances, MomentumAndEnergyBalancesHoldOnTheSolution) {
     // Checked with the closures (mu, k, gamma at the solved nu and T) and finite differences of
     // the profiles, not with the solver's own s-form: both residuals are O(h^2), small against
-    // the terms they balance.
-    const ChuteProblem p = paper(20);
+    // the terms they balance. Parameter 1: beta (2.52), k/mu (2.53) and G (2.45) instead of the
+    // constants and (2.46).
+    ChuteProblem p = paper(20);
+    ModelOptions o;
+    if (GetParam() == 1) {
+        p.beta_kinetic = p.kappa_kinetic = p.jenkins = true;
+        o.beta_mode = ModelOptions::Beta::Kinetic;
+        o.conductivity_mode = ModelOptions::Conductivity::Kinetic;
+        o.radial = ModelOptions::Radial::Jenkins;
+    }
     const auto s = solve_chute(p, 1601);
     Material m;
     m.phi_deg = 20, m.rho_s = p.rho_s, m.d = p.d, m.nu0 = p.nu0, m.nu_inf = p.nu_inf, m.a0 = s.a0;
-    const Closures c(m, ModelOptions{}, CoefficientSource::exact());
+    const Closures c(m, o, CoefficientSource::exact());
     std::vector<double> a(s.y.size()), mu(s.y.size()), k(s.y.size()), g(s.y.size());
     std::vector<double> nu = s.nu, T = s.T;
     for (auto& x : nu) x = std::clamp(x, p.nu0, std::nextafter(p.nu_inf, 0.0));
@@ -149,7 +159,9 @@ TEST(ChuteSolver, MomentumAndEnergyBalancesHoldOnTheSolution) {
     }
     EXPECT_LT(worst_mom, 1e-4);
     EXPECT_LT(worst_en, 1e-3);
+    EXPECT_GT(worst_en, 0.0);  // the check ran
 }
+INSTANTIATE_TEST_SUITE_P(Options, ChuteBalances, ::testing::Values(0, 1));
 
 TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
     test::TempDir d;
@@ -190,7 +202,7 @@ TEST(GranflowChute, BadInputGetsAClearErrorAndNoOutput) {
           Case{"material.phi_deg=0", "material.phi_deg = 0 is outside the allowed range [0.01, 90] deg"},
           Case{"chute.width=3", "unknown key 'chute.width'"},
           Case{"chute.g=\"strong\"", "chute.g = \"strong\" is not a number"},
-          Case{"model.beta=kinetic", "is not supported by the chute solver yet"}}) {
+          Case{"chute.nu_center=0.95", "chute.nu_center = 0.95 is outside the allowed range (nu_wall, nu_inf)"}}) {
         test::TempDir d;
         const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
                                          "/scenes/paper-fig9.toml --set '" + c.set + "' --out " + d.path.string());

@@ -4,7 +4,8 @@
 //
 // With s = sqrt(T), k = kappa mu, mu = a A d/(beta s), gamma = a beta s D/d, a uniform (4.8) and
 // S(y) = g int_0^y rho dy (4.7), the energy equation (4.6) becomes (NOTES §4)
-//     s'' = beta^2 s (D - S^2/(a^2 A)) / (2 kappa A d^2),        S' = g rho_s nu,
+//     ((kappa/beta) s')' = beta s (D - S^2/(a^2 A)) / (2 A d^2),        S' = g rho_s nu,
+// which for constant beta and kappa is s'' = beta^2 s (D - S^2/(a^2 A))/(2 kappa A d^2);
 // on 0 <= y <= b (centre to wall), with nu(y) from a(nu, s^2) = a (2.47), and
 //     s(0) = 0 (T(0) = 0: then T'(0) = 0 too),  S(0) = 0,
 //     s(b) = sqrt(T_w), a(nu_w, T_w) = a,  a0 = a / log((nu_inf - nu0)/(nu_inf - nu_c)),
@@ -27,6 +28,9 @@ struct ChuteProblem {
     double nu_wall = 0.86, nu_center = 0.89;
     double g = 9.81;                ///< [m/s^2]
     double beta = 0.25, kappa = 4;  ///< constant beta and k/mu
+    bool beta_kinetic = false;      ///< beta per (2.52) instead of the constant
+    bool kappa_kinetic = false;     ///< k/mu per (2.53) instead of the constant
+    bool jenkins = false;           ///< G per (2.45) instead of (2.46)
 };
 
 struct ChuteSolution {
