@@ -3,3 +3,5 @@ target_link_libraries(bench_coefficients PRIVATE granflow_tablegen benchmark::be
 add_executable(bench_runtime bench_runtime.cpp)
 target_link_libraries(bench_runtime PRIVATE granflow_runtime benchmark::benchmark)
 set_source_files_properties(bench_runtime.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+add_executable(bench_solvers bench_solvers.cpp)
+target_link_libraries(bench_solvers PRIVATE granflow_solvers benchmark::benchmark)
