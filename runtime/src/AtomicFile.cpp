@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "granflow/Error.hpp"
 
@@ -73,6 +74,17 @@ void AtomicFile::commit() {
     if (std::rename(temp_.c_str(), target_.c_str()) != 0)
         throw make_error("output '", target_, "': cannot rename '", temp_, "' onto it: ", std::strerror(errno));
     committed_ = true;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+    AtomicFile f(path);
+    {
+        std::ofstream o(f.temp_path());
+        o << text;
+        o.close();
+        if (!o) throw make_error("output '", path, "': write failed");
+    }
+    f.commit();
 }
 
 void install_signal_cleanup() {

@@ -40,16 +40,6 @@ double interp(const std::vector<double>& y, const std::vector<double>& f, double
     return f[i] + t * (f[i + 1] - f[i]);
 }
 
-void write_text(const std::string& path, const std::string& text) {
-    AtomicFile f(path);
-    {
-        std::ofstream o(f.temp_path());
-        o << text;
-        if (!o) throw make_error("output '", path, "': write failed");
-    }
-    f.commit();
-}
-
 }  // namespace
 
 ChuteProblem chute_problem(const Scene& s) {
@@ -64,14 +54,7 @@ ChuteProblem chute_problem(const Scene& s) {
         refuse(s, "chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
     ChuteProblem p;
     p.phi_deg = m.phi_deg;
-    CoefficientSource source = CoefficientSource::exact();
-    if (s.coefficients == CoefficientSource::Kind::Table) {
-        try {
-            source = CoefficientSource::table(s.table, kA | kD);
-        } catch (const Error& e) {
-            throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
-        }
-    }
+    const CoefficientSource source = scene_source(s, kA | kD);
     try {
         p.coefficients = source.at(m.phi_deg);
     } catch (const Error& e) {
@@ -135,7 +118,7 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
     for (std::size_t i = sol.y.size(); i-- > 0;)
         csv << (b - sol.y[i]) / p.d << "," << sol.y[i] / p.d << "," << sol.u_minus_us[i] << "," << sol.T[i] << ","
             << sol.nu[i] << "\n";
-    write_text((base / "profile.csv").string(), csv.str());
+    write_text_atomically((base / "profile.csv").string(), csv.str());
     r.files.push_back((base / "profile.csv").string());
     {
         AtomicFile h((base / "result.h5").string());
@@ -184,7 +167,7 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
             j["samples"].push_back({{"eta_over_d", x.eta / p.d}, {"u_minus_us", x.u_minus_us}, {"T", x.T}, {"nu", x.nu}});
     }
     j["files"] = r.files;
-    write_text((base / "summary.json").string(), j.dump(2) + "\n");
+    write_text_atomically((base / "summary.json").string(), j.dump(2) + "\n");
     r.files.push_back((base / "summary.json").string());
     return r;
 }

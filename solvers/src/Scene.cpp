@@ -259,6 +259,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     return parse_scene(ss.str(), path, overrides);
 }
 
+CoefficientSource scene_source(const Scene& s, unsigned quantities) {
+    if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
+    try {
+        return CoefficientSource::table(s.table, quantities);
+    } catch (const Error& e) {
+        throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
+    }
+}
+
 std::vector<std::string> scene_keys() {
     std::vector<std::string> out;
     for (const auto& k : keys()) out.push_back(std::string(k.section) + "." + k.name);

@@ -35,17 +35,6 @@ void check_sweep(const Scene& s, const char* key, const Sweep& w, double lo, dou
         throw make_error(s.where(key), ": ", key, " = [", w.min, ", ", w.max, ", ", w.points, "] must lie in ", range);
 }
 
-// Writes text atomically.
-void write_text(const std::string& path, const std::string& text) {
-    AtomicFile f(path);
-    {
-        std::ofstream o(f.temp_path());
-        o << text;
-        if (!o) throw make_error("output '", path, "': write failed");
-    }
-    f.commit();
-}
-
 const char* const kColumns[] = {"nu",           "shear_rate", "T",           "a_Pa",
                                 "shear_stress_Pa", "normal_stress_Pa", "stress_ratio", "exy_over_eps"};
 
@@ -70,7 +59,7 @@ void write_sweep(const std::string& stem, const std::vector<ShearState>& v, bool
         for (int c = 0; c < nc; ++c) csv << (c ? "," : "") << column(v, c)[i];
         csv << "\n";
     }
-    write_text(stem + ".csv", csv.str());
+    write_text_atomically(stem + ".csv", csv.str());
     files.push_back(stem + ".csv");
     AtomicFile h(stem + ".h5");
     {
@@ -120,20 +109,8 @@ void validate_shear(const Scene& s) {
                          ": shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
 }
 
-namespace {
-// The coefficient source of a scene, reading only A and D; errors name the keys involved.
-CoefficientSource shear_source(const Scene& s) {
-    if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
-    try {
-        return CoefficientSource::table(s.table, kA | kD);
-    } catch (const Error& e) {
-        throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
-    }
-}
-}  // namespace
-
 Closures shear_closures(const Scene& s) {
-    const auto source = shear_source(s);
+    const auto source = scene_source(s, kA | kD);
     try {
         return Closures(s.material, s.model, source);
     } catch (const Error& e) {
@@ -203,7 +180,7 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     if (!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) {
         // Figure 7: (3.5) at each phi (flat in nu), and the kinetic theory at each e_r, over sweep_nu.
         const auto v = s.shear.sweep_nu->values(false);
-        const auto source = shear_source(s);
+        const auto source = scene_source(s, kA | kD);
         std::ostringstream csv;
         csv << std::setprecision(17) << "nu";
         for (double p : s.shear.compare_phi_deg) csv << concat(",savage_phi", p);
@@ -235,7 +212,7 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     if (!by_nu.empty()) write_sweep((base / "shear-sweep-nu").string(), by_nu, rest.has_value(), s, out.files);
     if (!by_rate.empty()) write_sweep((base / "shear-sweep-rate").string(), by_rate, rest.has_value(), s, out.files);
     if (!fig7.empty()) {
-        write_text((base / "fig07-stress-ratio.csv").string(), fig7);
+        write_text_atomically((base / "fig07-stress-ratio.csv").string(), fig7);
         out.files.push_back((base / "fig07-stress-ratio.csv").string());
     }
 
@@ -265,7 +242,7 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
         j["kinetic_stress_ratio"] = st.kinetic_stress_ratio;
     }
     j["files"] = out.files;
-    write_text((base / "summary.json").string(), j.dump(2) + "\n");
+    write_text_atomically((base / "summary.json").string(), j.dump(2) + "\n");
     out.files.push_back((base / "summary.json").string());
     return out;
 }

@@ -26,6 +26,9 @@ private:
     bool committed_ = false;
 };
 
+/// Writes `text` to `path` atomically.
+void write_text_atomically(const std::string& path, const std::string& text);
+
 /// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal.
 void install_signal_cleanup();
 

@@ -57,6 +57,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene parse_scene(const std::string& toml_text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
 
+/// The scene's coefficient source (table or exact), reading only `quantities` from a table;
+/// a table that cannot be read is an Error naming model.table and where it was set.
+CoefficientSource scene_source(const Scene& s, unsigned quantities);
+
 /// Every key a scene accepts, "section.key", for documentation and tests.
 std::vector<std::string> scene_keys();
 
