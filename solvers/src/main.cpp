@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
     auto* chute = app.add_subcommand("chute", "steady flow down a rough vertical channel (§4)");
     std::string cscene, cout_dir = "granflow-out/chute", eta;
     std::vector<std::string> csets;
-    long long points = 401;
+    long long points = 201;
     chute->add_option("--scene", cscene, "scene file (TOML, docs/scenes.md)")->required();
     chute->add_option("--set", csets, "override a scene key: section.key=value (repeatable)");
     chute->add_option("--out", cout_dir, "output directory (created if missing)")->capture_default_str();

@@ -16,6 +16,7 @@
 #include "../common/TestSupport.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
 
 using namespace granflow;
@@ -221,4 +222,17 @@ TEST(ChuteSolver, StaysRobustAtTheExtremes) {
     p = paper(20);
     p.nu_center = p.nu_inf - 1e-6;
     EXPECT_NO_THROW(solve_chute(p, 401));
+}
+
+TEST(GranflowChute, ExtrapolationIsFourthOrderAndTheEstimateBoundsIt) {
+    // run_chute combines N and 2N - 1 points: at 101 points the paper's case is good to ~4e-9,
+    // far inside its (deliberately conservative) estimate.
+    test::TempDir d;
+    const Scene s = parse_scene("", "t.toml");  // the defaults are the paper's Fig. 9 case
+    const double ref = solve_chute(chute_problem(s), 25601).u_minus_us.front();
+    const auto r = run_chute(s, d.path.string(), {}, 101);
+    const double err = std::fabs(r.solution.u_minus_us.front() / ref - 1);
+    EXPECT_LT(err, 1e-8);
+    EXPECT_LT(err, r.error_estimate);
+    EXPECT_NEAR(r.solution.a, solve_chute(chute_problem(s), 25601).a, 1e-8 * r.solution.a);
 }

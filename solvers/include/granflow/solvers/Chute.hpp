@@ -27,14 +27,14 @@ struct ChuteSample {
 std::vector<ChuteSample> sample(const ChuteSolution& s, const std::vector<double>& eta);
 
 struct ChuteRun {
-    ChuteSolution solution;
-    double error_estimate = 0;  ///< relative, from the solution on twice the points (Richardson)
+    ChuteSolution solution;     ///< Richardson-extrapolated from `points` and 2 points - 1 nodes
+    double error_estimate = 0;  ///< relative: |extrapolated - fine|, an upper bound (the fine solve's error)
     BoundaryLayers layers;
     std::vector<std::string> files;
 };
 
-/// Solves on `points` and 2 points - 1 nodes, estimates the error, writes summary.json,
-/// profile.csv and result.h5 into dir (atomically, after everything is verified).
-ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points = 401);
+/// Solves on `points` and 2 points - 1 nodes, extrapolates, estimates the error, writes
+/// summary.json, profile.csv and result.h5 into dir (atomically, after everything is verified).
+ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points = 201);
 
 }  // namespace granflow::solvers
