@@ -195,6 +195,9 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
     std::vector<Eigen::Triplet<double>> trip;
     double res = 0;
     int it = 0;
+    // The sparsity pattern never changes: order and analyse it once, factorise per iteration.
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    bool analysed = false;
     for (; it < 60; ++it) {
         trip.clear();
         residual(X, R, &trip);
@@ -202,8 +205,8 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points) {
         if (res < 1e-13) break;
         Eigen::SparseMatrix<double> Jm(n, n);
         Jm.setFromTriplets(trip.begin(), trip.end());
-        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-        lu.compute(Jm);
+        if (!analysed) lu.analyzePattern(Jm), analysed = true;
+        lu.factorize(Jm);
         if (lu.info() != Eigen::Success) throw make_error("chute: the Newton matrix is singular at iteration ", it);
         const Eigen::VectorXd dX = lu.solve(-R);
         // Damped step: halve until the scaled residual falls (and every nu stays in the domain).
