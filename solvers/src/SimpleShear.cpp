@@ -109,14 +109,17 @@ void validate_shear(const Scene& s) {
                          ": shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
 }
 
-Closures shear_closures(const Scene& s) {
-    const auto source = scene_source(s, kA | kD);
+namespace {
+Closures closures_from(const Scene& s, const CoefficientSource& source) {
     try {
         return Closures(s.material, s.model, source);
     } catch (const Error& e) {
         throw make_error(s.where("material.phi_deg"), ": material.phi_deg = ", s.material.phi_deg, ": ", e.what());
     }
 }
+}  // namespace
+
+Closures shear_closures(const Scene& s) { return closures_from(s, scene_source(s, kA | kD)); }
 
 std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const double> nu,
                                            std::span<const double> rate, std::optional<double> restitution) {
@@ -162,7 +165,9 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     validate_shear(s);
     // Everything is solved and verified first; only then is anything written, so a failed run
     // leaves the output directory as it was.
-    const Closures c = shear_closures(s);
+    // One source for the state, the sweeps and Figure 7: the table is read once.
+    const CoefficientSource source = scene_source(s, kA | kD);
+    const Closures c = closures_from(s, source);
     ShearOutputs out;
     const double nu = s.shear.nu, rate = s.shear.shear_rate;
     const auto& rest = s.shear.restitution;
@@ -180,7 +185,6 @@ ShearOutputs run_shear(const Scene& s, const std::string& dir) {
     if (!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) {
         // Figure 7: (3.5) at each phi (flat in nu), and the kinetic theory at each e_r, over sweep_nu.
         const auto v = s.shear.sweep_nu->values(false);
-        const auto source = scene_source(s, kA | kD);
         std::ostringstream csv;
         csv << std::setprecision(17) << "nu";
         for (double p : s.shear.compare_phi_deg) csv << concat(",savage_phi", p);
