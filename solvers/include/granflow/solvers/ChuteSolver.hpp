@@ -11,7 +11,8 @@
 //     s(b) = sqrt(T_w), a(nu_w, T_w) = a,  a0 = a / log((nu_inf - nu0)/(nu_inf - nu_c)),
 //     S(b) = rho_bar g b = a tan(delta)                                                  (4.9)-(4.10).
 // Finite differences on a mesh graded toward the wall, all unknowns (s, S at the nodes, and a)
-// solved together by Newton's method with a sparse LU.
+// solved together by Newton's method; the Newton matrix is bordered block tridiagonal (2x2
+// blocks per node, a column and a row for a) and is solved in O(N) by block elimination.
 #include <string>
 #include <vector>
 
@@ -37,11 +38,13 @@ struct ChuteSolution {
     std::vector<double> y;          ///< from the centre, [m]
     std::vector<double> s, T, nu, S, u_minus_us;  ///< sqrt(T) [m/s], T [m^2/s^2], nu, S [Pa], u - u_s [m/s]
     double a = 0, a0 = 0, T_wall = 0, nu_mean = 0, dudy_wall = 0;
-    int iterations = 0;
+    int iterations = 0;             ///< Newton iterations, including a continuation solve's
     double residual = 0;            ///< max-norm of the discrete equations, scaled
 };
 
 /// Solves on `points` nodes (>= 8) graded toward the wall. Errors name what failed to converge.
-ChuteSolution solve_chute(const ChuteProblem& p, int points);
+/// `start`, a solve of the same problem on another mesh, is the initial guess (interpolated);
+/// without one, more than 401 points start from a 201-point solve.
+ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start = nullptr);
 
 }  // namespace granflow::solvers
