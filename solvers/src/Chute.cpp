@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
-#include <tuple>
+#include <array>
 
 #include "granflow/AtomicFile.hpp"
 #include "granflow/Error.hpp"
@@ -89,43 +89,61 @@ std::vector<ChuteSample> sample(const ChuteSolution& s, const std::vector<double
     return out;
 }
 
+ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
+    if (points < 16) throw make_error("chute: points = ", points, " is below the allowed minimum 16");
+    ChuteRun r;
+    // Three solves, each starting from the one before: on M = ceil(P/2), P and 2P - 1 points,
+    // with N - 1 intervals each and the same grading, so h scales as 1/(N - 1) and the fine mesh
+    // halves every interval of the P mesh. The scheme is second order with an error expansion in
+    // even powers of h, so Richardson extrapolation of P and 2P - 1, (4 fine - P)/3 at the P
+    // nodes, is fourth order. Its error is estimated from the M-and-P extrapolation of the scalar
+    // results: for errors b h^4, E(h1, h2) = X - b h1^2 h2^2, so
+    //     X - E(P, F) = (E(M, P) - E(P, F)) h_F^2 / (h_M^2 - h_F^2)     (1/15 when M - 1 = (P - 1)/2).
+    // The fine solve's own error |E(P, F) - F| is reported beside it as a conservative bound.
+    const int P = points, M = (points + 1) / 2, F = 2 * points - 1;
+    const ChuteSolution lo = solve_chute(p, M);
+    const ChuteSolution coarse = solve_chute(p, P, &lo);
+    const ChuteSolution fine = solve_chute(p, F, &coarse);
+    const double hM = 1.0 / (M - 1), hP = 1.0 / (P - 1), hF = 1.0 / (F - 1);
+    auto rich = [](double c, double f, double hc, double hf) { return (hc * hc * f - hf * hf * c) / (hc * hc - hf * hf); };
+    ChuteSolution& x = r.solution;
+    x = coarse;
+    for (std::size_t i = 0; i < x.y.size(); ++i) {
+        const std::size_t j = 2 * i;
+        x.u_minus_us[i] = rich(coarse.u_minus_us[i], fine.u_minus_us[j], hP, hF);
+        x.T[i] = std::max(0.0, rich(coarse.T[i], fine.T[j], hP, hF));
+        x.s[i] = std::sqrt(x.T[i]);
+        x.nu[i] = rich(coarse.nu[i], fine.nu[j], hP, hF);
+        x.S[i] = rich(coarse.S[i], fine.S[j], hP, hF);
+    }
+    double est = 0, bound = 0;
+    auto scalars = [](const ChuteSolution& s) {
+        return std::array<double, 6>{s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
+    };
+    const auto cl = scalars(lo), cc = scalars(coarse), cf = scalars(fine);
+    std::array<double*, 6> dst{&x.a, &x.a0, &x.nu_mean, &x.T_wall, &x.dudy_wall, &x.u_minus_us.front()};
+    for (std::size_t k = 0; k < dst.size(); ++k) {
+        const double hi = rich(cc[k], cf[k], hP, hF), low = rich(cl[k], cc[k], hM, hP);
+        const double scale = std::max(std::fabs(hi), 1e-300);
+        est = std::max(est, std::fabs(low - hi) * hF * hF / (hM * hM - hF * hF) / scale);
+        bound = std::max(bound, std::fabs(hi - cf[k]) / scale);
+        *dst[k] = hi;
+    }
+    x.nu.back() = p.nu_wall;  // exact in every solve
+    x.iterations = lo.iterations + coarse.iterations + fine.iterations;
+    // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
+    r.error_estimate = std::max(est, 1e-13);
+    r.error_bound = bound;
+    r.layers = boundary_layers(r.solution);
+    return r;
+}
+
 ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points) {
     const ChuteProblem p = chute_problem(s);
     for (double e : sample_eta_d)
         if (!(e >= 0 && e <= p.half_width_d))
             throw make_error("--sample-eta: ", e, " is outside the allowed range [0, b/d = ", p.half_width_d, "]");
-    ChuteRun r;
-    // Two solves on nested meshes (the fine one halves every interval of the coarse), combined by
-    // Richardson extrapolation for a second-order method, (4 fine - coarse)/3 at the coarse nodes:
-    // fourth order (measured: 4e-9 relative at 101 + 201 points for b = 10d, against 2e-5 for the
-    // fine solve alone). The error estimate is |extrapolated - fine|, the fine solve's own error:
-    // an upper bound of the extrapolated one, not a tight estimate.
-    const ChuteSolution coarse = solve_chute(p, points);
-    const ChuteSolution fine = solve_chute(p, 2 * points - 1);
-    ChuteSolution& x = r.solution;
-    x = coarse;
-    auto rich = [](double c, double f) { return (4.0 * f - c) / 3.0; };
-    double est = 0;
-    auto track = [&](double e, double f) { est = std::max(est, std::fabs(e - f) / std::max(std::fabs(f), 1e-300)); };
-    for (std::size_t i = 0; i < x.y.size(); ++i) {
-        const std::size_t j = 2 * i;
-        x.u_minus_us[i] = rich(coarse.u_minus_us[i], fine.u_minus_us[j]);
-        x.T[i] = std::max(0.0, rich(coarse.T[i], fine.T[j]));
-        x.s[i] = std::sqrt(x.T[i]);
-        x.nu[i] = rich(coarse.nu[i], fine.nu[j]);
-        x.S[i] = rich(coarse.S[i], fine.S[j]);
-    }
-    for (auto [v, c, f] : {std::tuple{&x.a, coarse.a, fine.a}, {&x.a0, coarse.a0, fine.a0},
-                           {&x.nu_mean, coarse.nu_mean, fine.nu_mean}, {&x.T_wall, coarse.T_wall, fine.T_wall},
-                           {&x.dudy_wall, coarse.dudy_wall, fine.dudy_wall}}) {
-        *v = rich(c, f);
-        track(*v, f);
-    }
-    track(x.u_minus_us.front(), fine.u_minus_us.front());
-    x.nu.back() = p.nu_wall;  // exact in both solves
-    x.iterations = std::max(coarse.iterations, fine.iterations);
-    r.error_estimate = est;
-    r.layers = boundary_layers(r.solution);
+    ChuteRun r = solve_chute_extrapolated(p, points);
     std::vector<double> eta;
     for (double e : sample_eta_d) eta.push_back(e * p.d);
     const auto samples = sample(r.solution, eta);
@@ -160,6 +178,7 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
             f.set_attribute("a_Pa", sol.a);
             f.set_attribute("a0_Pa", sol.a0);
             f.set_attribute("error_estimate", r.error_estimate);
+            f.set_attribute("error_bound", r.error_bound);
             f.set_attribute("paper", std::string("Savage 1998 §4, (4.4)-(4.11)"));
             f.close();
         }
@@ -184,7 +203,9 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
     j["delta_T_d"] = r.layers.T / p.d;
     j["grid_points"] = sol.y.size();
     j["grid_points_fine"] = 2 * sol.y.size() - 1;
+    j["grid_points_estimate"] = (sol.y.size() + 1) / 2;
     j["error_estimate"] = r.error_estimate;
+    j["error_bound"] = r.error_bound;
     j["iterations"] = sol.iterations;
     if (!samples.empty()) {
         j["samples"] = nlohmann::ordered_json::array();

@@ -1,7 +1,7 @@
 // granflow: the user's command.
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
-//   granflow shear --scene FILE [--set section.key=value ...] [--out DIR]
-//   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N]
+//   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
+//   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--no-plot]
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <spawn.h>
@@ -92,7 +92,8 @@ void plot(const std::string& script, std::vector<std::string> args, const std::s
         throw make_error("the data are in '", out, "', but plotting them with ", args[1], " failed");
 }
 
-int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out) {
+int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
+                      bool no_plot) {
     const auto s = solvers::load_scene(scene, sets);
     const auto r = solvers::run_shear(s, out);
     const auto& st = r.state;
@@ -106,7 +107,7 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     std::vector<std::string> csvs;
     for (const auto& f : r.files)
         if (f.ends_with(".csv")) csvs.push_back(f);
-    const bool plots = !csvs.empty();
+    const bool plots = !csvs.empty() && !no_plot;
     if (plots) {
         const auto& m = s.material;
         const std::string beta = s.model.beta_mode == ModelOptions::Beta::Kinetic ? "kinetic (2.52)" : concat(s.model.beta);
@@ -139,7 +140,7 @@ std::vector<double> parse_eta(const std::string& list) {
 }
 
 int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
-                      const std::string& eta, long long points) {
+                      const std::string& eta, long long points, bool no_plot) {
     if (points < 16 || points > 200000)
         throw make_error("--points = ", points, " is outside the allowed range [16, 200000]");
     const auto s = solvers::load_scene(scene, sets);
@@ -150,9 +151,15 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
                 s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center);
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
-    std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d   (%zu points, error %.1e, %d Newton)\n",
-                sol.u_minus_us.front(), r.layers.u / d, r.layers.nu / d, r.layers.T / d, sol.y.size(), r.error_estimate,
+    std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),
+                r.layers.u / d, r.layers.nu / d, r.layers.T / d);
+    std::printf("  %zu points (and %zu, %zu): estimated relative error %.1e (bound %.1e), %d Newton iterations\n",
+                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.error_estimate, r.error_bound,
                 sol.iterations);
+    if (no_plot) {
+        std::printf("wrote %s (summary.json, profile.csv, result.h5)\n", out.c_str());
+        return 0;
+    }
     const auto& m = s.material;
     plot("plot-chute", {"--caption", concat("phi = ", m.phi_deg, " deg, delta = ", s.chute.wall_friction_deg, " deg, b = ",
                                             s.chute.half_width_d, " d, d = ", m.d, " m, rho_s = ", m.rho_s, " kg/m^3, nu0 = ",
@@ -183,6 +190,8 @@ int main(int argc, char** argv) {
     shear->add_option("--scene", scene, "scene file (TOML, docs/scenes.md)")->required();
     shear->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
     shear->add_option("--out", out, "output directory (created if missing)")->capture_default_str();
+    bool shear_no_plot = false;
+    shear->add_flag("--no-plot", shear_no_plot, "write the data only, without the PNG figures");
 
     auto* chute = app.add_subcommand("chute", "steady flow down a rough vertical channel (§4)");
     std::string cscene, cout_dir = "granflow-out/chute", eta;
@@ -193,6 +202,8 @@ int main(int argc, char** argv) {
     chute->add_option("--out", cout_dir, "output directory (created if missing)")->capture_default_str();
     chute->add_option("--sample-eta", eta, "comma-separated distances from the wall, eta/d, to sample the profiles at");
     chute->add_option("--points", points, "grid points across the half-width, [16, 200000]")->capture_default_str();
+    bool chute_no_plot = false;
+    chute->add_flag("--no-plot", chute_no_plot, "write the data only, without the PNG figure");
 
     try {
         app.parse(argc, argv);
@@ -201,8 +212,8 @@ int main(int argc, char** argv) {
     }
     try {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
-        if (*shear) return run_shear_command(scene, sets, out);
-        if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points);
+        if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
+        if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, chute_no_plot);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 2;

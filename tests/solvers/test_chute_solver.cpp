@@ -172,8 +172,9 @@ TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
     std::ifstream in(d.path / "summary.json");
     const auto j = nlohmann::json::parse(in);
     for (const char* k : {"a_Pa", "a0_Pa", "nu_mean", "T_wall", "nu_wall", "dudy_wall", "u_center_minus_us",
-                          "delta_u_d", "delta_nu_d", "delta_T_d", "grid_points", "error_estimate", "iterations"})
+                          "delta_u_d", "delta_nu_d", "delta_T_d", "grid_points", "error_estimate", "error_bound", "iterations"})
         EXPECT_TRUE(j.contains(k)) << k;
+    EXPECT_LE(j["error_estimate"].get<double>(), j["error_bound"].get<double>());
     ASSERT_EQ(j["samples"].size(), 3u);
     EXPECT_EQ(j["samples"][0]["u_minus_us"], 0.0);  // at the wall, u = u_s
     EXPECT_NEAR(j["samples"][0]["nu"].get<double>(), 0.86, 1e-9);
@@ -185,6 +186,16 @@ TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
     EXPECT_EQ(header, "eta_over_d,y_over_d,u_minus_us,T,nu");
     EXPECT_TRUE(std::filesystem::exists(d.path / "result.h5"));
     EXPECT_TRUE(std::filesystem::exists(d.path / "chute-profiles.png"));
+}
+
+TEST(GranflowChute, NoPlotWritesTheDataOnly) {
+    test::TempDir d;
+    const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
+                                     "/scenes/paper-fig9.toml --no-plot --out " + d.path.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    for (const char* f : {"summary.json", "profile.csv", "result.h5"}) EXPECT_TRUE(std::filesystem::exists(d.path / f)) << f;
+    EXPECT_FALSE(std::filesystem::exists(d.path / "chute-profiles.png"));
+    EXPECT_EQ(d.entries(), 3u);
 }
 
 TEST(GranflowChute, BadInputGetsAClearErrorAndNoOutput) {
@@ -224,15 +235,33 @@ TEST(ChuteSolver, StaysRobustAtTheExtremes) {
     EXPECT_NO_THROW(solve_chute(p, 401));
 }
 
-TEST(GranflowChute, ExtrapolationIsFourthOrderAndTheEstimateBoundsIt) {
-    // run_chute combines N and 2N - 1 points: at 101 points the paper's case is good to ~4e-9,
-    // far inside its (deliberately conservative) estimate.
-    test::TempDir d;
-    const Scene s = parse_scene("", "t.toml");  // the defaults are the paper's Fig. 9 case
-    const double ref = solve_chute(chute_problem(s), 25601).u_minus_us.front();
-    const auto r = run_chute(s, d.path.string(), {}, 101);
-    const double err = std::fabs(r.solution.u_minus_us.front() / ref - 1);
-    EXPECT_LT(err, 1e-8);
-    EXPECT_LT(err, r.error_estimate);
-    EXPECT_NEAR(r.solution.a, solve_chute(chute_problem(s), 25601).a, 1e-8 * r.solution.a);
+TEST(GranflowChute, ExtrapolationIsFourthOrderAndTheEstimateIsTight) {
+    // solve_chute_extrapolated combines P and 2P - 1 points and estimates its error from a third
+    // solve on ceil(P/2). Against a fine-grid reference (the two second-order solves on 25 601 and
+    // 51 201 points, extrapolated here: their error is below 1e-13): the error falls 16-fold per doubling,
+    // the estimate is within a factor 1.5 of the true error, and the conservative bound exceeds it.
+    for (double b : {10.0, 40.0}) {
+        const ChuteProblem p = paper(b);
+        ChuteSolution ref = solve_chute(p, 51201);
+        const ChuteSolution half = solve_chute(p, 25601);
+        for (auto [f, c] : {std::pair{&ref.u_minus_us.front(), half.u_minus_us.front()}, {&ref.a, half.a},
+                            {&ref.T_wall, half.T_wall}, {&ref.nu_mean, half.nu_mean}})
+            *f = (4 * *f - c) / 3;
+        std::vector<double> err;
+        for (int P : {51, 101}) {
+            const ChuteRun r = solve_chute_extrapolated(p, P);
+            double e = 0;
+            for (auto [v, w] : {std::pair{r.solution.u_minus_us.front(), ref.u_minus_us.front()}, {r.solution.a, ref.a},
+                                {r.solution.T_wall, ref.T_wall}, {r.solution.nu_mean, ref.nu_mean}})
+                e = std::max(e, std::fabs(v / w - 1));
+            err.push_back(e);
+            EXPECT_GT(r.error_estimate, e / 1.5) << b << " " << P;
+            EXPECT_LT(r.error_estimate, e * 1.5) << b << " " << P;
+            EXPECT_GT(r.error_bound, e) << b << " " << P;
+        }
+        EXPECT_NEAR(std::log2(err[0] / err[1]), 4.0, 0.3) << b;
+        if (b == 10) {
+            EXPECT_LT(err[1], 1e-8);
+        }
+    }
 }

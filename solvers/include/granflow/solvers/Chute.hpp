@@ -28,12 +28,18 @@ std::vector<ChuteSample> sample(const ChuteSolution& s, const std::vector<double
 
 struct ChuteRun {
     ChuteSolution solution;     ///< Richardson-extrapolated from `points` and 2 points - 1 nodes
-    double error_estimate = 0;  ///< relative: |extrapolated - fine|, an upper bound (the fine solve's error)
+    double error_estimate = 0;  ///< relative, of the extrapolated scalars: from a third, coarser solve
+    double error_bound = 0;     ///< relative: |extrapolated - fine|, the fine solve's own error (conservative)
     BoundaryLayers layers;
     std::vector<std::string> files;
 };
 
-/// Solves on `points` and 2 points - 1 nodes, extrapolates, estimates the error, writes
+/// Solves on ceil(points/2), `points` and 2 points - 1 nodes (each starting from the one before),
+/// extrapolates the last two (Richardson, fourth order), estimates the extrapolated error from
+/// the first two and measures the boundary layers.
+ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
+
+/// solve_chute_extrapolated, then estimates the error, writes
 /// summary.json, profile.csv and result.h5 into dir (atomically, after everything is verified).
 ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points = 201);
 
