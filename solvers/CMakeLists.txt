@@ -1,6 +1,6 @@
 # The solvers (§3 simple shear, §4 vertical chute) and the `granflow` command.
 find_package(tomlplusplus REQUIRED)
-add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteSolver.cpp src/Scene.cpp src/SimpleShear.cpp)
+add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteSolver.cpp src/Figures.cpp src/Scene.cpp src/SimpleShear.cpp)
 target_include_directories(granflow_solvers PUBLIC include)
 target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen)
 

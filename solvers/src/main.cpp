@@ -2,12 +2,15 @@
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
 //   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--no-plot]
+//   granflow figures [--out DIR] [--table FILE] [--no-plot]
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -20,6 +23,7 @@
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/solvers/Chute.hpp"
+#include "granflow/solvers/Figures.hpp"
 #include "granflow/solvers/Scene.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
 
@@ -171,6 +175,27 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     return 0;
 }
 
+int run_figures_command(const std::string& out, const std::string& table, bool no_plot) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool tty = ::isatty(2);
+    auto progress = [&](int done, int total, const std::string& what) {
+        if (!tty) return;
+        std::fprintf(stderr, "\r\033[Kgranflow figures: [%d/%d] %s", done + (done < total ? 1 : 0), total, what.c_str());
+        std::fflush(stderr);
+    };
+    const auto run = solvers::make_figures(out, table, GRANFLOW_SOURCE_DIR "/scenes", progress);
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    if (!no_plot) plot("plot-figures", {run.manifest}, out);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("Savage (1998) figures from %s, in %.1f s:\n", table.c_str(), sec);
+    for (const auto& f : run.figures)
+        std::printf("  Figure %2d  %s%s\n", f.number, no_plot ? f.csv.c_str() : f.png.c_str(),
+                    no_plot ? "" : concat("  (data: ", std::filesystem::path(f.csv).filename().string(), ")").c_str());
+    std::printf("each scene's full outputs (summary.json, HDF5): %s/runs/; the list: %s\n", out.c_str(),
+                run.manifest.c_str());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,6 +230,13 @@ int main(int argc, char** argv) {
     bool chute_no_plot = false;
     chute->add_flag("--no-plot", chute_no_plot, "write the data only, without the PNG figure");
 
+    auto* figs = app.add_subcommand("figures", "every figure of the paper with data (4-7, 9-12): PNG and CSV");
+    std::string fig_out = "granflow-out/figures", fig_table = GRANFLOW_DEFAULT_TABLE;
+    bool fig_no_plot = false;
+    figs->add_option("--out", fig_out, "output directory (created if missing)")->capture_default_str();
+    figs->add_option("--table", fig_table, "coefficient table (HDF5)")->capture_default_str();
+    figs->add_flag("--no-plot", fig_no_plot, "write the CSV data only");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -214,6 +246,7 @@ int main(int argc, char** argv) {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, chute_no_plot);
+        if (*figs) return run_figures_command(fig_out, fig_table, fig_no_plot);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 2;
