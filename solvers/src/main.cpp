@@ -3,6 +3,7 @@
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
 //   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--no-plot]
 //   granflow figures [--out DIR] [--table FILE] [--no-plot]
+//   granflow closures --scene FILE [--set ...] --nu LIST [--T LIST]
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <spawn.h>
@@ -129,6 +130,71 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     return 0;
 }
 
+// A comma-separated list of numbers; an Error names the option and the entry.
+std::vector<double> parse_list(const std::string& list, const char* option, const char* allowed) {
+    std::vector<double> v;
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || end == item.c_str() || *end != '\0')
+            throw make_error(option, " entry '", item, "' is not a number; allowed: ", allowed);
+        v.push_back(x);
+    }
+    if (v.empty()) throw make_error(option, " is empty; allowed: ", allowed);
+    return v;
+}
+
+// Every closure of §2 at the scene's material, at each (nu, T), as JSON: what a CFD code would
+// call, and the beta (2.52) and k/mu (2.53) of kinetic theory beside the scene's choice.
+int run_closures_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& nu_list,
+                         const std::string& T_list) {
+    const auto s = solvers::load_scene(scene, sets);
+    std::vector<double> nu = parse_list(nu_list, "--nu", "a comma-separated list of solids fractions in [nu0, nu_inf)");
+    std::vector<double> T = parse_list(T_list, "--T", "a comma-separated list of temperatures >= 0 [m^2/s^2]");
+    if (T.size() == 1) T.assign(nu.size(), T.front());
+    if (T.size() != nu.size())
+        throw make_error("--T has ", T.size(), " entries and --nu ", nu.size(), "; give one T or one per nu");
+    const CoefficientSource source = solvers::scene_source(s, kA | kB | kD);
+    Closures c = [&] {
+        try {
+            return Closures(s.material, s.model, source);
+        } catch (const Error& e) {
+            throw make_error(s.where("material.phi_deg"), ": ", e.what());
+        }
+    }();
+    const std::size_t n = nu.size();
+    std::vector<double> G(n), av(n), aT(n), a(n), mu(n), zeta(n), k(n), gamma(n), beta(n), kappa(n);
+    try {
+        c.check(nu, T);
+    } catch (const Error& e) {
+        throw make_error("--nu/--T: ", e.what(), " (", s.where("material.nu0"), ")");
+    }
+    c.G(nu, G);
+    c.a_v(nu, av);
+    c.a_T(nu, T, aT);
+    c.evaluate(nu, T, a, mu, k, gamma);
+    c.zeta(nu, T, zeta);
+    c.beta(nu, beta);
+    c.kappa(nu, kappa);
+    nlohmann::ordered_json j;
+    j["scene"] = s.source;
+    j["phi_deg"] = s.material.phi_deg;
+    j["A"] = c.coefficients().A;
+    j["B"] = c.coefficients().B;
+    j["D"] = c.coefficients().D;
+    j["states"] = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < n; ++i)
+        j["states"].push_back({{"nu", nu[i]}, {"T_m2_s2", T[i]}, {"G", G[i]}, {"a_v_Pa", av[i]}, {"a_T_Pa", aT[i]},
+                               {"a_Pa", a[i]}, {"mu_Pa_s", mu[i]}, {"zeta_Pa_s", zeta[i]}, {"k_Pa_s", k[i]},
+                               {"gamma_W_m3", gamma[i]}, {"beta", beta[i]}, {"k_over_mu", kappa[i]},
+                               {"beta_2_52", closures::beta_kinetic(G[i], c.coefficients().A)},
+                               {"k_over_mu_2_53", closures::kappa_kinetic(G[i])}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
 std::vector<double> parse_eta(const std::string& list) {
     std::vector<double> v;
     std::stringstream ss(list);
@@ -237,6 +303,15 @@ int main(int argc, char** argv) {
     figs->add_option("--table", fig_table, "coefficient table (HDF5)")->capture_default_str();
     figs->add_flag("--no-plot", fig_no_plot, "write the CSV data only");
 
+    auto* clo = app.add_subcommand("closures", "every closure of §2 (a, mu, zeta, k, gamma, beta, k/mu) at given nu, T");
+    std::string clo_scene, clo_nu, clo_T = "1e-3";
+    std::vector<std::string> clo_sets;
+    clo->add_option("--scene", clo_scene, "scene file (TOML): its [material] and [model]")->required();
+    clo->add_option("--set", clo_sets, "override a scene key: section.key=value (repeatable)");
+    clo->add_option("--nu", clo_nu, "comma-separated solids fractions, [nu0, nu_inf)")->required();
+    clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2]: one, or one per nu")
+        ->capture_default_str();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -247,6 +322,7 @@ int main(int argc, char** argv) {
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, chute_no_plot);
         if (*figs) return run_figures_command(fig_out, fig_table, fig_no_plot);
+        if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
     } catch (const std::exception& e) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 2;

@@ -69,3 +69,39 @@ TEST(GranflowCli, BadInputGetsAClearError) {
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
     }
 }
+
+TEST(GranflowCli, ClosuresMeetTheirDefinitionsAndTheDenseLimitsOfBetaAndKappa) {
+    // The paper's Fig. 7 material (nu0 = 0.5): at every state a = a_v + a_T (2.47), mu = aAd/(beta sqrt T)
+    // (2.49), gamma = a beta sqrt(T) D/d (2.54); and as G -> inf (nu -> nu_inf) (2.52) tends to
+    // 2 sqrt(pi) A/(1 + pi/8) and (2.53) to 2 (1 + 9 pi/16)/(1 + pi/8), by hand.
+    const auto r = run_granflow("closures --scene " GRANFLOW_SOURCE_DIR "/scenes/paper-fig7.toml --nu 0.6,0.8,0.8999999 "
+                                "--T 1e-4,1e-3,1e-2");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    const Coefficients e = exact_coefficients(20.0).value;
+    EXPECT_NEAR(j["A"].get<double>(), e.A, 1e-12 * e.A);
+    const double d = 0.005;
+    for (const auto& s : j["states"]) {
+        const double a = s["a_Pa"], T = s["T_m2_s2"], beta = s["beta"];
+        EXPECT_NEAR(a, s["a_v_Pa"].get<double>() + s["a_T_Pa"].get<double>(), 1e-12 * a);
+        EXPECT_NEAR(s["mu_Pa_s"].get<double>(), a * e.A * d / (beta * std::sqrt(T)), 1e-9 * s["mu_Pa_s"].get<double>());
+        EXPECT_NEAR(s["gamma_W_m3"].get<double>(), a * beta * std::sqrt(T) * e.D / d, 1e-9 * s["gamma_W_m3"].get<double>());
+        EXPECT_EQ(beta, 0.25);  // the paper's constant, the default
+    }
+    const auto& dense = j["states"][2];
+    const double pi = 3.14159265358979323846;
+    EXPECT_NEAR(dense["beta_2_52"].get<double>(), 2 * std::sqrt(pi) * e.A / (1 + pi / 8), 1e-6);
+    EXPECT_NEAR(dense["k_over_mu_2_53"].get<double>(), 2 * (1 + 9 * pi / 16) / (1 + pi / 8), 1e-6);
+}
+
+TEST(GranflowCli, ClosuresRefuseStatesOutsideTheDomain) {
+    const std::string scene = " --scene " GRANFLOW_SOURCE_DIR "/scenes/paper-fig9.toml";
+    for (auto [args, says] : {std::pair{"--nu 0.65", "nu[0] = 0.65 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)"},
+                              {"--nu 0.8 --T -1", "T[0] = -1"},
+                              {"--nu 0.8,x", "--nu entry 'x' is not a number"},
+                              {"--nu 0.8,0.85 --T 1,2,3", "--T has 3 entries and --nu 2"}}) {
+        const auto r = run_granflow(std::string("closures") + scene + " " + args);
+        EXPECT_NE(r.status, 0) << args;
+        EXPECT_NE(r.out.find(says), std::string::npos) << args << "\n" << r.out;
+    }
+}
