@@ -10,6 +10,7 @@
 #include <array>
 
 #include "granflow/AtomicFile.hpp"
+#include "granflow/Closures.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/Hdf5File.hpp"
 
@@ -197,6 +198,13 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
     j["T_wall"] = sol.T_wall;
     j["nu_wall"] = sol.nu.back();
     j["dudy_wall"] = sol.dudy_wall;
+    // How far the first-order expansion (2.36) is pushed at the wall, where it is largest:
+    // <e_xy>/eps = |du/dy| d/(2 beta sqrt(T)) (2.48); by (4.7)-(4.9) it equals tan(delta)/(2A).
+    {
+        const double Gw = p.jenkins ? closures::G_jenkins(p.nu_wall) : closures::G_savage(p.nu_wall, p.nu_inf);
+        const double bw = p.beta_kinetic ? closures::beta_kinetic(Gw, p.coefficients.A) : p.beta;
+        j["exy_over_eps_wall"] = std::fabs(sol.dudy_wall) * p.d / (2 * bw * std::sqrt(sol.T_wall));
+    }
     j["u_center_minus_us"] = sol.u_minus_us.front();
     j["delta_u_d"] = r.layers.u / p.d;
     j["delta_nu_d"] = r.layers.nu / p.d;

@@ -175,6 +175,9 @@ TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
                           "delta_u_d", "delta_nu_d", "delta_T_d", "grid_points", "error_estimate", "error_bound", "iterations"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_LE(j["error_estimate"].get<double>(), j["error_bound"].get<double>());
+    // At the wall S = a tan(delta) (4.9) and u' = -S beta s/(aAd), so <e_xy>/eps = tan(delta)/(2A).
+    const double A = exact_coefficients(20.0).value.A;
+    EXPECT_NEAR(j["exy_over_eps_wall"].get<double>(), std::tan(18.88 * std::numbers::pi / 180) / (2 * A), 1e-6);
     ASSERT_EQ(j["samples"].size(), 3u);
     EXPECT_EQ(j["samples"][0]["u_minus_us"], 0.0);  // at the wall, u = u_s
     EXPECT_NEAR(j["samples"][0]["nu"].get<double>(), 0.86, 1e-9);
