@@ -160,9 +160,14 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     const double K2 = 1.0 / (2 * A * p.d * p.d);
 
     // Mesh graded toward the wall: eta = b - y = b sinh(alpha (1 - t))/sinh(alpha); the wall
-    // spacing is about d/4 at 100 points and halves with the point count. alpha does not depend
-    // on the point count, so the mesh on 2N + 1 points halves every interval of the one on N + 1.
-    const double hw = std::min(b / N, 0.25 * p.d * 100.0 / N);
+    // spacing is about L/4 at 100 points and halves with the point count, where L is the
+    // smaller of d and the length over which T decays in the core, l = d (2 kappa A/(beta^2 D))^(1/2)
+    // (2.6 d in the paper's case, 0.004 d at phi = 0.01 deg, where A ~ 1e-7). alpha does not
+    // depend on the point count, so the mesh on 2N + 1 points halves every interval of the one
+    // on N + 1.
+    const Mode mc = mode(p, p.nu_center);
+    const double ell = p.d * std::sqrt(2 * mc.w * mc.beta * A / (mc.beta * mc.beta * D));  // w beta = kappa
+    const double hw = std::min(b / N, 0.25 * std::min(p.d, ell) * 100.0 / N);
     double alpha = 0;
     if (N * hw / b < 1) {
         double lo = 1e-6, hi = 50;
