@@ -90,22 +90,17 @@ std::vector<ChuteSample> sample(const ChuteSolution& s, const std::vector<double
     return out;
 }
 
-ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
-    if (points < 16) throw make_error("chute: points = ", points, " is below the allowed minimum 16");
+namespace {
+
+// Richardson extrapolation of `coarse` (P points) and `fine` (2P - 1, every interval halved), with
+// the error estimate from `lo` (ceil(P/2) points). The scheme is second order with an error
+// expansion in even powers of h, so (4 fine - coarse)/3 at the coarse nodes is fourth order; for
+// errors b h^4, E(h1, h2) = X - b h1^2 h2^2, so
+//     X - E(P, F) = (E(M, P) - E(P, F)) h_F^2 / (h_M^2 - h_F^2)     (1/15 when M - 1 = (P - 1)/2).
+// The fine solve's own error |E(P, F) - F| is reported beside it as a conservative bound.
+ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolution& coarse, const ChuteSolution& fine) {
     ChuteRun r;
-    // Three solves, each starting from the one before: on M = ceil(P/2), P and 2P - 1 points,
-    // with N - 1 intervals each and the same grading, so h scales as 1/(N - 1) and the fine mesh
-    // halves every interval of the P mesh. The scheme is second order with an error expansion in
-    // even powers of h, so Richardson extrapolation of P and 2P - 1, (4 fine - P)/3 at the P
-    // nodes, is fourth order. Its error is estimated from the M-and-P extrapolation of the scalar
-    // results: for errors b h^4, E(h1, h2) = X - b h1^2 h2^2, so
-    //     X - E(P, F) = (E(M, P) - E(P, F)) h_F^2 / (h_M^2 - h_F^2)     (1/15 when M - 1 = (P - 1)/2).
-    // The fine solve's own error |E(P, F) - F| is reported beside it as a conservative bound.
-    const int P = points, M = (points + 1) / 2, F = 2 * points - 1;
-    const ChuteSolution lo = solve_chute(p, M);
-    const ChuteSolution coarse = solve_chute(p, P, &lo);
-    const ChuteSolution fine = solve_chute(p, F, &coarse);
-    const double hM = 1.0 / (M - 1), hP = 1.0 / (P - 1), hF = 1.0 / (F - 1);
+    const double hM = 1.0 / (lo.y.size() - 1), hP = 1.0 / (coarse.y.size() - 1), hF = 1.0 / (fine.y.size() - 1);
     auto rich = [](double c, double f, double hc, double hf) { return (hc * hc * f - hf * hf * c) / (hc * hc - hf * hf); };
     ChuteSolution& x = r.solution;
     x = coarse;
@@ -131,7 +126,6 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
         *dst[k] = hi;
     }
     x.nu.back() = p.nu_wall;  // exact in every solve
-    x.iterations = lo.iterations + coarse.iterations + fine.iterations;
     // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;
@@ -139,12 +133,53 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
     return r;
 }
 
-ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points) {
+}  // namespace
+
+ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
+    if (points < 16) throw make_error("chute: points = ", points, " is below the allowed minimum 16");
+    // Three solves, each starting from the one before: on ceil(P/2), P and 2P - 1 points, with the
+    // same grading, so h scales as 1/(N - 1) and the fine mesh halves every interval of the P mesh.
+    const ChuteSolution lo = solve_chute(p, (points + 1) / 2);
+    const ChuteSolution coarse = solve_chute(p, points, &lo);
+    const ChuteSolution fine = solve_chute(p, 2 * points - 1, &coarse);
+    ChuteRun r = combine(p, lo, coarse, fine);
+    r.solution.iterations = lo.iterations + coarse.iterations + fine.iterations;
+    return r;
+}
+
+ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points, int max_points) {
+    if (!(rel_tol >= 1e-12 && rel_tol <= 1e-2))
+        throw make_error("chute: rel_tol = ", rel_tol, " is outside the allowed range [1e-12, 1e-2]");
+    if (start_points < 16) throw make_error("chute: points = ", start_points, " is below the allowed minimum 16");
+    // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
+    ChuteSolution lo = solve_chute(p, (start_points + 1) / 2);
+    ChuteSolution coarse = solve_chute(p, start_points, &lo);
+    ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &coarse);
+    int iterations = lo.iterations + coarse.iterations + fine.iterations;
+    for (;;) {
+        ChuteRun r = combine(p, lo, coarse, fine);
+        r.solution.iterations = iterations;
+        if (r.error_estimate <= rel_tol) return r;
+        const int next = 2 * static_cast<int>(fine.y.size()) - 1;
+        if (next > max_points)
+            throw make_error("chute: the estimated relative error ", r.error_estimate, " at ", coarse.y.size(),
+                             " points is above chute.rel_tol = ", rel_tol, ", and the next refinement (", next,
+                             " points) exceeds the limit of ", max_points, " (b/d = ", p.half_width_d, ", phi = ", p.phi_deg,
+                             " deg); no profile returned. Raise chute.rel_tol or --max-points.");
+        lo = std::move(coarse);
+        coarse = std::move(fine);
+        fine = solve_chute(p, next, &coarse);
+        iterations += fine.iterations;
+    }
+}
+
+ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points,
+                   int max_points) {
     const ChuteProblem p = chute_problem(s);
     for (double e : sample_eta_d)
         if (!(e >= 0 && e <= p.half_width_d))
             throw make_error("--sample-eta: ", e, " is outside the allowed range [0, b/d = ", p.half_width_d, "]");
-    ChuteRun r = solve_chute_extrapolated(p, points);
+    ChuteRun r = solve_chute_to_tolerance(p, s.chute.rel_tol, points, max_points);
     std::vector<double> eta;
     for (double e : sample_eta_d) eta.push_back(e * p.d);
     const auto samples = sample(r.solution, eta);
@@ -214,6 +249,7 @@ ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<dou
     j["grid_points_estimate"] = (sol.y.size() + 1) / 2;
     j["error_estimate"] = r.error_estimate;
     j["error_bound"] = r.error_bound;
+    j["rel_tol"] = s.chute.rel_tol;
     j["iterations"] = sol.iterations;
     if (!samples.empty()) {
         j["samples"] = nlohmann::ordered_json::array();

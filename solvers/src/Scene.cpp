@@ -137,6 +137,7 @@ const std::vector<Key>& keys() {
         {"chute", "nu_wall", [](Scene& s, auto& key, auto& n) { s.chute.nu_wall = number(key, n, "(nu0, nu_center)"); }},
         {"chute", "nu_center", [](Scene& s, auto& key, auto& n) { s.chute.nu_center = number(key, n, "(nu_wall, nu_inf)"); }},
         {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, inf) m/s^2"); }},
+        {"chute", "rel_tol", [](Scene& s, auto& key, auto& n) { s.chute.rel_tol = number(key, n, "[1e-12, 1e-2]"); }},
     };
     return k;
 }
@@ -215,6 +216,7 @@ void validate_intrinsic(const Scene& s) {
     if (!(c.nu_center > 0 && c.nu_center < 1))
         out_of_range(s, "chute.nu_center", c.nu_center, "(0, 1) (and (nu_wall, nu_inf))");
     if (!(c.g > 0 && c.g <= 1e4)) out_of_range(s, "chute.g", c.g, "(0, 1e4] m/s^2");
+    if (!(c.rel_tol >= 1e-12 && c.rel_tol <= 1e-2)) out_of_range(s, "chute.rel_tol", c.rel_tol, "[1e-12, 1e-2]");
 }
 
 }  // namespace

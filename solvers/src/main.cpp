@@ -1,7 +1,7 @@
 // granflow: the user's command.
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
-//   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--no-plot]
+//   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--max-points N] [--no-plot]
 //   granflow figures [--out DIR] [--table FILE] [--no-plot]
 //   granflow closures --scene FILE [--set ...] --nu LIST [--T LIST]
 #include <CLI/CLI.hpp>
@@ -210,11 +210,14 @@ std::vector<double> parse_eta(const std::string& list) {
 }
 
 int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
-                      const std::string& eta, long long points, bool no_plot) {
-    if (points < 16 || points > 200000)
-        throw make_error("--points = ", points, " is outside the allowed range [16, 200000]");
+                      const std::string& eta, long long points, long long max_points, bool no_plot) {
+    if (points < 16 || points > 200001)
+        throw make_error("--points = ", points, " is outside the allowed range [16, 200001]");
+    if (max_points < points || max_points > 1000001)
+        throw make_error("--max-points = ", max_points, " is outside the allowed range [--points = ", points, ", 1000001]");
     const auto s = solvers::load_scene(scene, sets);
-    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_eta(eta), static_cast<int>(points));
+    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_eta(eta), static_cast<int>(points),
+                                      static_cast<int>(max_points));
     const auto& sol = r.solution;
     const double d = s.material.d;
     std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g\n", s.material.phi_deg,
@@ -223,9 +226,10 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),
                 r.layers.u / d, r.layers.nu / d, r.layers.T / d);
-    std::printf("  %zu points (and %zu, %zu): estimated relative error %.1e (bound %.1e), %d Newton iterations\n",
-                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.error_estimate, r.error_bound,
-                sol.iterations);
+    std::printf("  %zu points (and %zu, %zu): estimated relative error %.1e <= rel_tol %.0e (bound %.1e), %d Newton "
+                "iterations\n",
+                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.error_estimate, s.chute.rel_tol,
+                r.error_bound, sol.iterations);
     if (no_plot) {
         std::printf("wrote %s (summary.json, profile.csv, result.h5)\n", out.c_str());
         return 0;
@@ -287,12 +291,15 @@ int main(int argc, char** argv) {
     auto* chute = app.add_subcommand("chute", "steady flow down a rough vertical channel (§4)");
     std::string cscene, cout_dir = "granflow-out/chute", eta;
     std::vector<std::string> csets;
-    long long points = 201;
+    long long points = 101, max_points = 200001;
     chute->add_option("--scene", cscene, "scene file (TOML, docs/scenes.md)")->required();
     chute->add_option("--set", csets, "override a scene key: section.key=value (repeatable)");
     chute->add_option("--out", cout_dir, "output directory (created if missing)")->capture_default_str();
     chute->add_option("--sample-eta", eta, "comma-separated distances from the wall, eta/d, to sample the profiles at");
-    chute->add_option("--points", points, "grid points across the half-width, [16, 200000]")->capture_default_str();
+    chute->add_option("--points", points,
+                      "starting grid points across the half-width, [16, 200001]; refined until chute.rel_tol is met")
+        ->capture_default_str();
+    chute->add_option("--max-points", max_points, "the most grid points refinement may use")->capture_default_str();
     bool chute_no_plot = false;
     chute->add_flag("--no-plot", chute_no_plot, "write the data only, without the PNG figure");
 
@@ -320,7 +327,7 @@ int main(int argc, char** argv) {
     try {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
-        if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, chute_no_plot);
+        if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, max_points, chute_no_plot);
         if (*figs) return run_figures_command(fig_out, fig_table, fig_no_plot);
         if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
     } catch (const std::exception& e) {

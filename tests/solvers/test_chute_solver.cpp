@@ -217,7 +217,8 @@ TEST(GranflowChute, BadInputGetsAClearErrorAndNoOutput) {
           Case{"material.phi_deg=0", "material.phi_deg = 0 is outside the allowed range [0.01, 90] deg"},
           Case{"chute.width=3", "unknown key 'chute.width'"},
           Case{"chute.g=\"strong\"", "chute.g = \"strong\" is not a number"},
-          Case{"chute.nu_center=0.95", "chute.nu_center = 0.95 is outside the allowed range (nu_wall, nu_inf)"}}) {
+          Case{"chute.nu_center=0.95", "chute.nu_center = 0.95 is outside the allowed range (nu_wall, nu_inf)"},
+          Case{"chute.rel_tol=0", "chute.rel_tol = 0 is outside the allowed range [1e-12, 1e-2]"}}) {
         test::TempDir d;
         const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
                                          "/scenes/paper-fig9.toml --set '" + c.set + "' --out " + d.path.string());
@@ -267,4 +268,46 @@ TEST(GranflowChute, ExtrapolationIsFourthOrderAndTheEstimateIsTight) {
             EXPECT_LT(err[1], 1e-8);
         }
     }
+}
+
+namespace {
+// The largest relative error of the summary scalars against a reference.
+double scalar_error(const ChuteSolution& x, const ChuteSolution& ref) {
+    double e = 0;
+    for (auto [v, w] : {std::pair{x.u_minus_us.front(), ref.u_minus_us.front()}, {x.a, ref.a}, {x.T_wall, ref.T_wall},
+                        {x.nu_mean, ref.nu_mean}, {x.dudy_wall, ref.dudy_wall}})
+        e = std::max(e, std::fabs(v / w - 1));
+    return e;
+}
+}  // namespace
+
+TEST(GranflowChute, RefinesUntilTheToleranceIsMet) {
+    // The true error (against the extrapolation of 6401 and 12 801 points, far below 1e-12 here)
+    // stays within the estimate's measured accuracy (a factor 1.5) of each tolerance, for the
+    // paper's case and for phi = 0.01 deg, whose layers are 0.02 d thick (the mesh follows the
+    // core's decay length, not d).
+    ChuteProblem tiny = paper(10);
+    tiny.coefficients = exact_coefficients(0.01).value;
+    tiny.phi_deg = 0.01;
+    tiny.wall_friction_deg = 0.00999;
+    for (const ChuteProblem& p : {paper(10), paper(40), tiny}) {
+        const ChuteSolution ref = solve_chute_extrapolated(p, 6401).solution;
+        for (double tol : {1e-6, 1e-8, 1e-10}) {
+            const ChuteRun r = solve_chute_to_tolerance(p, tol);
+            EXPECT_LE(r.error_estimate, tol);
+            EXPECT_LE(scalar_error(r.solution, ref), 1.5 * tol) << p.phi_deg << " " << p.half_width_d << " " << tol;
+        }
+    }
+}
+
+TEST(GranflowChute, ATolerancePastThePointLimitIsAClearError) {
+    try {
+        solve_chute_to_tolerance(paper(10), 1e-12, 101, 1000);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("is above chute.rel_tol = 1e-12"), std::string::npos) << m;
+        EXPECT_NE(m.find("exceeds the limit of 1000"), std::string::npos) << m;
+    }
+    EXPECT_THROW(solve_chute_to_tolerance(paper(10), 0.0), Error);
 }

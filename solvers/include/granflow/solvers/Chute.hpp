@@ -39,8 +39,15 @@ struct ChuteRun {
 /// the first two and measures the boundary layers.
 ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
 
-/// solve_chute_extrapolated, then estimates the error, writes
+/// Refines from `start_points` (P, then 2P - 1, ...) until the error estimate of
+/// solve_chute_extrapolated is at most rel_tol; an Error, naming the estimate reached, if that
+/// would need more than max_points.
+ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points = 101,
+                                  int max_points = 200001);
+
+/// solve_chute_to_tolerance at the scene's chute.rel_tol from `points`; then writes
 /// summary.json, profile.csv and result.h5 into dir (atomically, after everything is verified).
-ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points = 201);
+ChuteRun run_chute(const Scene& s, const std::string& dir, const std::vector<double>& sample_eta_d, int points = 101,
+                   int max_points = 200001);
 
 }  // namespace granflow::solvers

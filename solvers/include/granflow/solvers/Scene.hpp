@@ -35,6 +35,7 @@ struct ChuteScene {
     double nu_wall = 0.86;             ///< [-]
     double nu_center = 0.89;           ///< nu_c [-]
     double g = 9.81;                   ///< [m/s^2]
+    double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, [1e-12, 1e-2]
 };
 
 struct Scene {
