@@ -139,6 +139,34 @@ void solve_blocks(const Blocks& J, std::vector<std::array<double, 4>>& inv, std:
     }
 }
 
+// An initial guess at half-width b from a solution at a smaller half-width b0: a and S scale
+// with b (S(b) = a tan(delta) = rho_bar g b), S keeps its shape in y/b; T keeps its shape in the
+// distance from the wall, b - y (the layers), scaled as T_w ~ a, and is zero beyond b0.
+ChuteSolution widen(const ChuteSolution& x, double b) {
+    const double b0 = x.y.back(), r = b / b0;
+    const std::size_t n = x.y.size();
+    auto at = [&](const std::vector<double>& f, double y) {
+        const auto it = std::upper_bound(x.y.begin(), x.y.end(), y);
+        const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - x.y.begin() - 1, 0), n - 2);
+        const double t = std::clamp((y - x.y[i]) / (x.y[i + 1] - x.y[i]), 0.0, 1.0);
+        return f[i] + t * (f[i + 1] - f[i]);
+    };
+    ChuteSolution w;
+    w.a = x.a * r;
+    w.y.push_back(0);
+    w.s.push_back(0);
+    w.S.push_back(0);
+    w.nu.push_back(x.nu.front());
+    for (std::size_t i = 1; i < n; ++i) {
+        const double y = b - (b0 - x.y[i]);  // the same distance from the wall
+        w.y.push_back(y);
+        w.s.push_back(std::sqrt(r) * x.s[i]);
+        w.S.push_back(r * at(x.S, y / r));
+        w.nu.push_back(x.nu[i]);
+    }
+    return w;
+}
+
 }  // namespace
 
 ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
@@ -147,7 +175,19 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     // the scaled residual rises under full steps); continuation from 201 points avoids that, so
     // the cost stays linear in the point count.
     ChuteSolution coarse;
-    if (!start && points > 401) {
+    if (!start && p.half_width_d > 64) {
+        // Wide channels: from the crude start Newton can stall (b = 2000d at phi = 90 deg did).
+        // Continuation in b instead: solve at b/4 and widen that solution (widen() above).
+        ChuteProblem q = p;
+        q.half_width_d = p.half_width_d / 4;
+        try {
+            coarse = widen(solve_chute(q, std::min(points, 201)), p.half_width_d * p.d);
+        } catch (const Error& e) {
+            throw make_error("chute at b/d = ", p.half_width_d, ": the continuation through b/d = ", q.half_width_d,
+                             " failed, so the wider channel has no start: ", e.what());
+        }
+        start = &coarse;
+    } else if (!start && points > 401) {
         coarse = solve_chute(p, 201);
         start = &coarse;
     }
@@ -287,6 +327,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     residual(X, R, &J);
     double res = scaled(R, X);
     int it = 0;
+    bool needed_below_nu0 = false;
     for (; it < 60 && !(res < 1e-13); ++it) {
         for (int i = 0; i < n; ++i) neg[i] = -R[i];
         solve_blocks(J, inv, yw, neg.data(), neg.data() + iS, neg[ia], dX.data(), dX.data() + iS, dX[ia]);
@@ -309,6 +350,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
             try {
                 residual(Z, R2, &J2);
             } catch (const Error&) {
+                needed_below_nu0 = true;  // the only error solve_nu raises
                 continue;
             }
             const double r2 = scaled(R2, Z);
@@ -325,9 +367,23 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
         }
         res = best;
     }
-    if (!(res < 1e-10))
+    if (!(res < 1e-10)) {
+        if (needed_below_nu0) {
+            double Tmax = 0, numin = 1;
+            for (int i = 0; i <= N; ++i) Tmax = std::max(Tmax, X[i] * X[i]), numin = std::min(numin, nu[i].nu);
+            throw make_error(
+                "chute: no solution with nu >= nu0 found at b/d = ", p.half_width_d, ", nu_wall = ", p.nu_wall,
+                ", phi = ", p.phi_deg, " deg, delta = ", p.wall_friction_deg, " deg: Newton stalled at scaled residual ", res,
+                " after ", it, " iterations, with T up to ", Tmax, " m^2/s^2 against T_w = ", X[N] * X[N],
+                " and nu down to ", numin, ", and its steps needed nu below nu0 = ", p.nu0,
+                ", where the collisional pressure alone exceeds a. This is most likely the model's limit, not the grid's: shear heating "
+                "near the wall (tan(delta) = ", tand, " against (AD)^1/2 = ", std::sqrt(A * D),
+                ") raises T above its wall value inside the layer, more so the wider the channel, and nu must fall "
+                "below nu_wall there (docs/extremes.md). No profile returned.");
+        }
         throw make_error("chute: Newton did not converge in ", it, " iterations (scaled residual ", res, ") at b/d = ",
                          p.half_width_d, ", nu_wall = ", p.nu_wall, "; no profile returned");
+    }
     out.iterations = it + coarse.iterations;  // with the continuation's, if one was made
     out.residual = res;
     out.a = X[ia];
