@@ -14,6 +14,7 @@ gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
 
 add_executable(test_tablegen
   tablegen/test_cubature.cpp
+  tablegen/test_extremes.cpp
   tablegen/test_first_order.cpp
   tablegen/test_monte_carlo.cpp
   tablegen/test_phi_grid.cpp
@@ -36,7 +37,8 @@ target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:gran
                                                 GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
 add_dependencies(test_solvers granflow tablegen)
 gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60)
-target_sources(test_solvers PRIVATE solvers/test_chute_solver.cpp solvers/test_figures.cpp solvers/test_scene.cpp
+target_sources(test_solvers PRIVATE solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
+                                    solvers/test_scene.cpp
                                     solvers/test_simple_shear.cpp)
 target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -167,6 +167,48 @@ ChuteSolution widen(const ChuteSolution& x, double b) {
     return w;
 }
 
+// Continuation in the half-width from b = 16d (solved directly) to p's: steps in log b, grown
+// after a success (up to 4x), halved after a failure. A step below 0.1% means the solution
+// branch ends there: the error says where, and what the last solution looked like.
+ChuteSolution continue_in_width(const ChuteProblem& p, int points) {
+    ChuteProblem q = p;
+    double b = 16;
+    q.half_width_d = b;
+    ChuteSolution x = solve_chute(q, points);
+    const double max_step = std::log(4.0);
+    double step = max_step;
+    std::string last_error;
+    while (b < p.half_width_d) {
+        const double next = std::min(p.half_width_d, b * std::exp(step));
+        q.half_width_d = next;
+        try {
+            const ChuteSolution w = widen(x, next * p.d);
+            x = solve_chute(q, points, &w);
+            b = next;
+            step = std::min(2 * step, max_step);
+        } catch (const Error& e) {
+            last_error = e.what();
+            step *= 0.5;
+            if (step < 1e-3) {
+                double Tmax = 0, numin = 1;
+                for (std::size_t i = 0; i < x.T.size(); ++i) Tmax = std::max(Tmax, x.T[i]), numin = std::min(numin, x.nu[i]);
+                const double tand = std::tan(p.wall_friction_deg * std::numbers::pi / 180);
+                throw make_error(
+                    "chute: no steady solution at b/d = ", p.half_width_d, " (phi = ", p.phi_deg, " deg, delta = ",
+                    p.wall_friction_deg, " deg, nu_wall = ", p.nu_wall, ", nu_center = ", p.nu_center,
+                    "): continuation in the width finds the solution branch ending near b/d = ", b, ". There T peaks at ",
+                    Tmax / x.T_wall, " T_w inside the wall layer and nu falls to ", numin, " (nu0 = ", p.nu0,
+                    "): shear heating near the wall (tan(delta) = ", tand, " against (AD)^1/2 = ",
+                    std::sqrt(p.coefficients.A * p.coefficients.D),
+                    ") lifts T above its wall value inside the layer, so nu falls below nu_wall there; the branch ends "
+                    "as nu reaches nu0, and wider channels have no steady state with nu >= nu0 for these parameters "
+                    "(docs/extremes.md). Last solver message: ", last_error);
+            }
+        }
+    }
+    return x;
+}
+
 }  // namespace
 
 ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
@@ -177,15 +219,9 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     ChuteSolution coarse;
     if (!start && p.half_width_d > 64) {
         // Wide channels: from the crude start Newton can stall (b = 2000d at phi = 90 deg did).
-        // Continuation in b instead: solve at b/4 and widen that solution (widen() above).
-        ChuteProblem q = p;
-        q.half_width_d = p.half_width_d / 4;
-        try {
-            coarse = widen(solve_chute(q, std::min(points, 201)), p.half_width_d * p.d);
-        } catch (const Error& e) {
-            throw make_error("chute at b/d = ", p.half_width_d, ": the continuation through b/d = ", q.half_width_d,
-                             " failed, so the wider channel has no start: ", e.what());
-        }
+        // Continuation in b instead (continue_in_width above), which also finds where the
+        // solution branch ends when the model has no solution.
+        coarse = continue_in_width(p, std::min(points, 201));
         start = &coarse;
     } else if (!start && points > 401) {
         coarse = solve_chute(p, 201);
