@@ -10,7 +10,7 @@ add_executable(test_runtime
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
-gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 add_executable(test_tablegen
   tablegen/test_cubature.cpp
@@ -25,7 +25,7 @@ add_executable(test_tablegen
 target_link_libraries(test_tablegen PRIVATE granflow_tablegen GTest::gtest_main nlohmann_json::nlohmann_json GSL::gsl)
 target_compile_definitions(test_tablegen PRIVATE GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
 add_dependencies(test_tablegen tablegen)
-gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The shipped table is readable outside the project: h5py from Debian's /usr/bin/python3.
 add_test(NAME h5py.reads_shipped_table
@@ -36,7 +36,7 @@ target_link_libraries(test_solvers PRIVATE granflow_runtime GTest::gtest_main nl
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:granflow>"
                                                 GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
 add_dependencies(test_solvers granflow tablegen)
-gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 target_sources(test_solvers PRIVATE solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
                                     solvers/test_scene.cpp
                                     solvers/test_simple_shear.cpp)
