@@ -85,7 +85,7 @@ void BM_MonteCarlo(benchmark::State& state, Method m) {
     report(state, r);
 }
 void mc_cases(benchmark::internal::Benchmark* b) {
-    for (int p : {0, 2, 4})
+    for (int p = 0; p < 5; ++p)
         for (int n = 12; n <= 22; n += 2) b->Args({p, n});
 }
 BENCHMARK_CAPTURE(BM_MonteCarlo, montecarlo, Method::MonteCarlo)->Apply(mc_cases)->Unit(benchmark::kMillisecond)->MinTime(0.1);

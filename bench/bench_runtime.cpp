@@ -18,6 +18,7 @@ extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
 #include "granflow/CoefficientTable.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/PhiInterpolant.hpp"
+#include "grid.hpp"
 
 using namespace granflow;
 
@@ -32,19 +33,6 @@ std::vector<double> random_phi(std::size_t n, unsigned seed) {
     return p;
 }
 
-// Nodes: phi_min, 2^k (1 + j/M) between, 90 (the tablegen per-octave grid); or, for the
-// binary-search variant, the same nodes nudged off the lattice.
-std::vector<double> grid(int M, double lo, bool lattice) {
-    std::vector<double> g{lo};
-    for (int k = -8; k < 7; ++k)
-        for (int j = 0; j < M; ++j) {
-            const double v = std::ldexp(1.0 + double(j) / M, k);
-            if (v > lo && v < 90.0) g.push_back(lattice ? v : std::nextafter(v, 0.0));
-        }
-    g.push_back(90.0);
-    return g;
-}
-
 struct Case {
     PhiInterpolant interp;
     double max_error;
@@ -53,7 +41,7 @@ struct Case {
 // An interpolant of (A, B, D) from exact values on the grid, and its measured maximum relative
 // error over [0.5, 90] deg against the exact values.
 Case make_case(int degree, int M, bool lattice) {
-    const auto g = grid(M, 0.4, lattice);
+    const auto g = bench::per_octave_grid(M, 0.4, lattice);
     std::vector<std::vector<double>> v(3);
     for (double p : g) {
         const auto e = exact_coefficients(p).value;

@@ -6,11 +6,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
+#include "granflow/CoefficientTable.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/PhiInterpolant.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
+#include "grid.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;
@@ -79,6 +83,92 @@ void BM_ChuteRichardson(benchmark::State& state) {
     state.counters["iterations"] = run.solution.iterations;
 }
 BENCHMARK(BM_ChuteRichardson)->ArgsProduct({{51, 71, 101, 151, 201}, {10, 40}})->Unit(benchmark::kMillisecond);
+
+// The tolerance a user sets (chute.rel_tol): refinement from 101 points until the estimate meets
+// it. Time, points used and the true error against the reference.
+// args: -log10(rel_tol), b/d, starting points (101 is the default).
+void BM_ChuteTolerance(benchmark::State& state) {
+    const double b = static_cast<double>(state.range(1)), tol = std::pow(10.0, -static_cast<double>(state.range(0)));
+    const ChuteProblem p = paper(b);
+    const ChuteSolution& r = reference(b);
+    const int start = static_cast<int>(state.range(2));
+    ChuteRun run;
+    for (auto _ : state) benchmark::DoNotOptimize(run = solve_chute_to_tolerance(p, tol, start));
+    state.counters["start_points"] = start;
+    state.counters["rel_tol"] = tol;
+    state.counters["b_over_d"] = b;
+    state.counters["points"] = static_cast<double>(run.solution.y.size());
+    state.counters["rel_error"] = summary_error(run.solution, r);
+    state.counters["error_estimate"] = run.error_estimate;
+}
+BENCHMARK(BM_ChuteTolerance)->ArgsProduct({{4, 6, 8, 10, 12}, {10, 40}, {33, 101}})->Unit(benchmark::kMillisecond);
+
+// Table against exact coefficients inside the solver: the same extrapolated solve (201 points)
+// with A and D from the exact evaluation, from the shipped table, or from coarse interpolants
+// (degree 3 and 1 on 8 points per octave, built here from exact values), at angles on and off
+// the table's nodes. Reported: the coefficients' own relative error, and the largest relative
+// difference it makes in the summary scalars and the profiles (u, T, nu at every node).
+struct Source {
+    const char* name;
+    int degree, per_octave;  // 0: exact; -1: the shipped table
+};
+const Source kSources[] = {{"exact", 0, 0}, {"shipped table", -1, 0}, {"degree 3, 8/octave", 3, 8}, {"degree 1, 8/octave", 1, 8}};
+const double kSourcePhi[] = {20.0, 23.7, 0.57, 89.0};  // 20 is a node of every grid here; the others are not
+
+Coefficients coefficients_from(const Source& src, double phi) {
+    if (src.degree == 0) return exact_coefficients(phi).value;
+    if (src.degree < 0) {
+        static const CoefficientTable t = CoefficientTable::load(GRANFLOW_DEFAULT_TABLE, kA | kD);
+        Coefficients c;
+        t.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&c, 1));
+        return c;
+    }
+    const auto g = bench::per_octave_grid(src.per_octave, 0.4);
+    std::vector<std::vector<double>> v(2);
+    for (double x : g) {
+        const auto e = exact_coefficients(x).value;
+        v[0].push_back(e.A), v[1].push_back(e.D);
+    }
+    const PhiInterpolant f(g, v, src.degree);
+    double out[2];
+    f.evaluate_in_range(phi, out);
+    Coefficients c = exact_coefficients(phi).value;  // B, A_normal unused by the chute
+    c.A = out[0], c.D = out[1];
+    return c;
+}
+
+void BM_ChuteCoefficientSource(benchmark::State& state) {
+    const Source& src = kSources[state.range(1)];
+    const double phi = kSourcePhi[state.range(0)];
+    ChuteProblem p = paper(10);
+    p.phi_deg = phi;
+    p.wall_friction_deg = 0.999 * std::atan(std::sin(phi * std::numbers::pi / 180)) * 180 / std::numbers::pi;
+    ChuteProblem q = p;
+    q.coefficients = exact_coefficients(phi).value;
+    const ChuteSolution ref = solve_chute_extrapolated(q, 201).solution;
+    p.coefficients = coefficients_from(src, phi);  // lookup costs: docs/performance.md, lookup section
+    ChuteRun run;
+    for (auto _ : state) benchmark::DoNotOptimize(run = solve_chute_extrapolated(p, 201));
+    const Coefficients e = q.coefficients;
+    state.counters["phi_deg"] = phi;
+    state.counters["coef_rel_error"] = std::max(std::fabs(p.coefficients.A / e.A - 1), std::fabs(p.coefficients.D / e.D - 1));
+    // Profiles: the largest difference over the nodes relative to the profile's largest value
+    // (T decays exponentially into the core, so a pointwise relative difference there measures
+    // only how far out one looks).
+    const auto& x = run.solution;
+    double prof = 0;
+    for (auto [f, g] : {std::pair{&x.u_minus_us, &ref.u_minus_us}, {&x.T, &ref.T}, {&x.nu, &ref.nu}}) {
+        double diff = 0, top = 0;
+        for (std::size_t i = 0; i < f->size(); ++i)
+            diff = std::max(diff, std::fabs((*f)[i] - (*g)[i])), top = std::max(top, std::fabs((*g)[i]));
+        prof = std::max(prof, diff / top);
+    }
+    state.counters["summary_rel_diff"] = summary_error(run.solution, ref);
+    state.counters["profile_rel_diff"] = prof;
+    state.counters["error_estimate"] = run.error_estimate;
+    state.SetLabel(src.name);
+}
+BENCHMARK(BM_ChuteCoefficientSource)->ArgsProduct({{0, 1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
