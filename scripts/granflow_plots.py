@@ -114,27 +114,29 @@ def chute(csv_path, png, title="", caption=""):
     return save(fig, png, caption)
 
 
-def shear_sweep_rate(csv_path, png, caption=""):
+def _stresses(csv_path, png, x, logx, title, caption):
+    """|sigma_xy| and sigma_yy against x (the shear rate or nu) from a granflow shear sweep."""
     d = read(csv_path)
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.loglog(d["shear_rate"], d["shear_stress_Pa"], "-", lw=2, label="|σ_xy| (3.3)")
-    ax.loglog(d["shear_rate"], d["normal_stress_Pa"], "--", lw=2, label="σ_yy = a (3.4)")
-    ax.set_xlabel("shear rate du/dy [1/s]")
+    ax.plot(d[x], d["shear_stress_Pa"], "-", lw=2, label="|σ_xy| (3.3)")
+    ax.plot(d[x], d["normal_stress_Pa"], "--", lw=2, label="σ_yy = a (3.4)")
+    if logx:
+        ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("shear rate du/dy [1/s]" if x == "shear_rate" else "solids fraction ν [–]")
     ax.set_ylabel("stress [Pa]")
-    ax.set_title(f"Simple shear at ν = {d['nu'][0]:g}: quasi-static plateau, then Bagnold (du/dy)²", fontsize=10)
+    ax.set_title(title(d), fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
     return save(fig, png, caption)
+
+
+def shear_sweep_rate(csv_path, png, caption=""):
+    return _stresses(csv_path, png, "shear_rate", True,
+                     lambda d: f"Simple shear at ν = {d['nu'][0]:g}: quasi-static plateau, then Bagnold (du/dy)²",
+                     caption)
 
 
 def shear_sweep_nu(csv_path, png, caption=""):
-    d = read(csv_path)
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.semilogy(d["nu"], d["shear_stress_Pa"], "-", lw=2, label="|σ_xy| (3.3)")
-    ax.semilogy(d["nu"], d["normal_stress_Pa"], "--", lw=2, label="σ_yy = a (3.4)")
-    ax.set_xlabel("solids fraction ν [–]")
-    ax.set_ylabel("stress [Pa]")
-    ax.set_title(f"Simple shear at du/dy = {d['shear_rate'][0]:g} 1/s", fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, which="both")
-    return save(fig, png, caption)
+    return _stresses(csv_path, png, "nu", False, lambda d: f"Simple shear at du/dy = {d['shear_rate'][0]:g} 1/s",
+                     caption)

@@ -195,20 +195,6 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
     return 0;
 }
 
-std::vector<double> parse_eta(const std::string& list) {
-    std::vector<double> v;
-    std::stringstream ss(list);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        char* end = nullptr;
-        const double x = std::strtod(item.c_str(), &end);
-        if (item.empty() || end == item.c_str() || *end != '\0')
-            throw make_error("--sample-eta entry '", item, "' is not a number; a comma-separated list of eta/d in [0, b/d] is required");
-        v.push_back(x);
-    }
-    return v;
-}
-
 int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
                       const std::string& eta, long long points, long long max_points, bool no_plot) {
     if (points < 16 || points > 200001)
@@ -216,7 +202,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     if (max_points < points || max_points > 1000001)
         throw make_error("--max-points = ", max_points, " is outside the allowed range [--points = ", points, ", 1000001]");
     const auto s = solvers::load_scene(scene, sets);
-    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_eta(eta), static_cast<int>(points),
+    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_list(eta, "--sample-eta", "a comma-separated list of eta/d in [0, b/d]"), static_cast<int>(points),
                                       static_cast<int>(max_points));
     const auto& sol = r.solution;
     const double d = s.material.d;
