@@ -1,5 +1,5 @@
-// The solvers at the extremes (issue 7): phi in {0.01, 0.1, 1, 45, 89.99, 90} deg, nu_w -> nu0+ and
-// nu_c -> nu_inf- to within 1e-6, b from 1d to 2000d, d and rho_s over six orders of magnitude,
+// The solvers at the extremes (issue 7): phi in {0.01, 0.1, 1, 45, 89.99, 90} deg, nu_w -> nu0+,
+// nu_w -> nu_c- and nu_c -> nu_inf- to within 1e-6, b from 1d to 2000d, d and rho_s over six orders of magnitude,
 // shear rates from 1e-6 to 1e4 1/s. Nothing may be NaN; each result is checked against an
 // independent truth: (3.2) and (3.5) in closed form for simple shear, the wall conditions
 // (4.9)-(4.10) and the exact scaling laws of the chute (a ~ rho_s d, T ~ d, u ~ d^1/2 at fixed
@@ -103,6 +103,9 @@ TEST(ExtremesChute, SolidsFractionsWithinOneMillionthOfTheirLimits) {
         p = chute(20, b);
         p.nu_center = p.nu_inf - 1e-6;
         expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "nu_c -> nu_inf, b " + std::to_string(b));
+        p = chute(20, b);
+        p.nu_wall = p.nu_center - 1e-6;  // nearly uniform: T_w, and with it u, nearly vanish
+        expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "nu_w -> nu_c, b " + std::to_string(b));
     }
 }
 
