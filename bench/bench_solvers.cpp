@@ -57,7 +57,7 @@ void BM_ChuteSolve(benchmark::State& state) {
     state.counters["points"] = static_cast<double>(state.range(0));
     state.counters["b_over_d"] = b;
     state.counters["rel_error"] = summary_error(s, r);
-    state.counters["iterations"] = s.iterations;
+    state.counters["newton_iterations"] = s.iterations;
     state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_ChuteSolve)
@@ -80,7 +80,7 @@ void BM_ChuteRichardson(benchmark::State& state) {
     state.counters["rel_error"] = summary_error(run.solution, r);
     state.counters["error_estimate"] = run.error_estimate;
     state.counters["error_bound"] = run.error_bound;
-    state.counters["iterations"] = run.solution.iterations;
+    state.counters["newton_iterations"] = run.solution.iterations;
 }
 BENCHMARK(BM_ChuteRichardson)->ArgsProduct({{51, 71, 101, 151, 201}, {10, 40}})->Unit(benchmark::kMillisecond);
 
