@@ -129,7 +129,6 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
     // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;
-    r.layers = boundary_layers(r.solution);
     return r;
 }
 
@@ -144,6 +143,7 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
     const ChuteSolution fine = solve_chute(p, 2 * points - 1, &coarse);
     ChuteRun r = combine(p, lo, coarse, fine);
     r.solution.iterations = lo.iterations + coarse.iterations + fine.iterations;
+    r.layers = boundary_layers(r.solution);
     return r;
 }
 
@@ -158,8 +158,11 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
     int iterations = lo.iterations + coarse.iterations + fine.iterations;
     for (;;) {
         ChuteRun r = combine(p, lo, coarse, fine);
-        r.solution.iterations = iterations;
-        if (r.error_estimate <= rel_tol) return r;
+        if (r.error_estimate <= rel_tol) {
+            r.solution.iterations = iterations;
+            r.layers = boundary_layers(r.solution);  // once, for the accepted solution
+            return r;
+        }
         const int next = 2 * static_cast<int>(fine.y.size()) - 1;
         if (next > max_points)
             throw make_error("chute: the estimated relative error ", r.error_estimate, " at ", coarse.y.size(),

@@ -130,7 +130,7 @@ FiguresRun make_figures(const std::string& dir, const std::string& table, const 
         step("Figure 7: stress ratio in simple shear");
         const Scene& s = fig7;
         const fs::path rd = base / "runs" / "fig07";
-        const ShearOutputs r = run_shear(s, rd.string());
+        run_shear(s, rd.string());
         const fs::path out = base / "fig07-stress-ratio.csv";
         write_text_atomically(out.string(), read_text(rd / "fig07-stress-ratio.csv"));
         std::string phis, ers;
@@ -142,7 +142,6 @@ FiguresRun make_figures(const std::string& dir, const std::string& table, const 
                                       "1987a) at e_r = ", ers, ", G (2.46), ν∞ = ", s.material.nu_inf,
                                       "; du/dy = ", s.shear.shear_rate, " 1/s (the ratios do not depend on it)"),
                                out.string(), (base / "fig07-stress-ratio.png").string(), ""});
-        (void)r;
     }
 
     // Figures 9-12: the paper's chute scenes, at the default 201 points (extrapolated).
