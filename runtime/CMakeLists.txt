@@ -5,6 +5,8 @@ add_library(granflow_runtime STATIC
   src/Closures.cpp
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
+  src/Model.cpp
+  src/TableSchema.cpp
   src/Hdf5File.cpp
   src/PhiInterpolant.cpp
   src/AtomicFile.cpp)

@@ -9,8 +9,8 @@ namespace granflow {
 
 void check_phi(double phi_deg, const char* key) {
     if (!std::isfinite(phi_deg) || phi_deg < kPhiMinDeg || phi_deg > kPhiMaxDeg)
-        throw make_error(key, " = ", phi_deg, " is outside the allowed range [", kPhiMinDeg, ", ",
-                         kPhiMaxDeg, "] deg (critical-state friction angle; 90 deg is e = 1)");
+        throw BadInput(key, phi_deg, concat("[", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg"),
+                       "the critical-state friction angle (90 deg is e = 1)");
 }
 
 void check_phi(std::span<const double> phi_deg, const char* key) {

@@ -11,7 +11,8 @@ namespace granflow {
 
 namespace {
 
-// The innermost message of HDF5's error stack, for our own error text.
+// The innermost message of HDF5's error stack, as " (message)", for our own error text; empty
+// when HDF5 reported nothing (a missing dataset is our finding, not HDF5's).
 std::string hdf5_message() {
     std::string msg;
     H5Ewalk2(
@@ -22,7 +23,12 @@ std::string hdf5_message() {
         },
         &msg);
     H5Eclear2(H5E_DEFAULT);
-    return msg.empty() ? std::string("no HDF5 detail") : msg;
+    return msg.empty() ? std::string() : " (" + msg + ")";
+}
+
+// "what", or "'object': what", with HDF5's own message.
+std::string problem(const std::string& what, const std::string& object) {
+    return (object.empty() ? what : "'" + object + "': " + what) + hdf5_message();
 }
 
 void quiet_hdf5() {
@@ -59,9 +65,12 @@ struct Hdf5File::Impl {
     std::string path;
     hid_t file = -1;
 
+    // Every file granflow reads is a coefficient table: one it cannot read is a BadTable.
     [[noreturn]] void fail(const std::string& what, const std::string& object) const {
-        throw make_error("HDF5 file '", path, "'", object.empty() ? "" : ", '" + object + "'", ": ",
-                         what, " (", hdf5_message(), ")");
+        throw BadTable(path, problem(what, object));
+    }
+    [[noreturn]] void fail_write(const std::string& what, const std::string& object) const {
+        throw OutputError(path, problem(what, object));
     }
 
     template <class T>
@@ -74,18 +83,18 @@ struct Hdf5File::Impl {
             throw make_error("HDF5 file '", path, "', dataset '", name, "': shape holds ", count,
                              " values but ", data.size(), " were given");
         Id space(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), H5Sclose);
-        if (!space.ok()) fail("cannot create dataspace", name);
+        if (!space.ok()) fail_write("cannot create dataspace", name);
         // One chunk with a Fletcher-32 checksum: a damaged byte fails the read, it is not served.
         Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
         if (!plist.ok() || (count > 0 && (H5Pset_chunk(plist.get(), static_cast<int>(h.size()), h.data()) < 0 ||
                                           H5Pset_fletcher32(plist.get()) < 0)))
-            fail("cannot set up checksummed storage", name);
+            fail_write("cannot set up checksummed storage", name);
         Id set(H5Dcreate2(file, name.c_str(), filetype, space.get(), H5P_DEFAULT, count > 0 ? plist.get() : H5P_DEFAULT,
                           H5P_DEFAULT),
                H5Dclose);
-        if (!set.ok()) fail("cannot create dataset", name);
+        if (!set.ok()) fail_write("cannot create dataset", name);
         if (H5Dwrite(set.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-            fail("cannot write dataset", name);
+            fail_write("cannot write dataset", name);
     }
 
     template <class T>
@@ -95,9 +104,9 @@ struct Hdf5File::Impl {
         if (!set.ok()) fail("cannot open dataset", name);
         Id type(H5Dget_type(set.get()), H5Tclose);
         if (!type.ok() || H5Tget_class(type.get()) != want || H5Tget_size(type.get()) != sizeof(T))
-            throw make_error("HDF5 file '", path, "', dataset '", name, "': expected ", kind, " data of ",
-                             8 * sizeof(T), " bits, found class ", static_cast<int>(H5Tget_class(type.get())), " of ",
-                             8 * H5Tget_size(type.get()), " bits");
+            throw BadTable(path, concat("dataset '", name, "': expected ", kind, " data of ", 8 * sizeof(T),
+                                        " bits, found class ", static_cast<int>(H5Tget_class(type.get())), " of ",
+                                        8 * H5Tget_size(type.get()), " bits"));
         const auto n = static_cast<std::size_t>(count(set.get(), name));
         std::vector<T> out(n);
         if (n > 0 && H5Dread(set.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
@@ -131,7 +140,7 @@ struct Hdf5File::Impl {
         Id space(H5Screate(H5S_SCALAR), H5Sclose);
         if (H5Aexists(file, name.c_str()) > 0) H5Adelete(file, name.c_str());
         Id attr(H5Acreate2(file, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-        if (!attr.ok() || H5Awrite(attr.get(), type, &value) < 0) fail("cannot write attribute", name);
+        if (!attr.ok() || H5Awrite(attr.get(), type, &value) < 0) fail_write("cannot write attribute", name);
     }
 
     template <class T>
@@ -139,7 +148,7 @@ struct Hdf5File::Impl {
         Id attr(open_attr(name), H5Aclose);
         Id type(H5Aget_type(attr.get()), H5Tclose);
         if (H5Tget_class(type.get()) != want)
-            throw make_error("HDF5 file '", path, "', attribute '", name, "': expected ", kind);
+            throw BadTable(path, concat("attribute '", name, "': expected ", kind));
         T v{};
         if (H5Aread(attr.get(), memtype, &v) < 0) fail("cannot read attribute", name);
         return v;
@@ -158,7 +167,7 @@ Hdf5File Hdf5File::create(const std::string& path) {
     auto p = std::make_unique<Impl>();
     p->path = path;
     p->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (p->file < 0) p->fail("cannot create file", "");
+    if (p->file < 0) p->fail_write("cannot create file", "");
     return Hdf5File(std::move(p));
 }
 
@@ -167,11 +176,10 @@ Hdf5File Hdf5File::open_read(const std::string& path) {
     auto p = std::make_unique<Impl>();
     p->path = path;
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw make_error("HDF5 file '", path, "': does not exist or is not a regular file");
+    if (!std::filesystem::is_regular_file(path, ec)) throw BadTable(path, "does not exist or is not a regular file");
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         H5Eclear2(H5E_DEFAULT);
-        throw make_error("HDF5 file '", path, "': not an HDF5 file (no HDF5 signature: wrong format or corrupted)");
+        throw BadTable(path, "not an HDF5 file (no HDF5 signature: wrong format or corrupted)");
     }
     p->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (p->file < 0) p->fail("cannot open file (truncated or corrupted?)", "");
@@ -203,12 +211,47 @@ void Hdf5File::set_attribute(const std::string& name, const std::string& value) 
     if (H5Aexists(f, name.c_str()) > 0) H5Adelete(f, name.c_str());
     Id attr(H5Acreate2(f, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     const char* text = value.c_str();
-    if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) impl_->fail("cannot write attribute", name);
+    if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) impl_->fail_write("cannot write attribute", name);
 }
 
 bool Hdf5File::has_dataset(const std::string& name) const { return impl_->exists(name); }
 bool Hdf5File::has_attribute(const std::string& name) const {
     return H5Aexists(impl_->file, name.c_str()) > 0;
+}
+
+std::vector<std::string> Hdf5File::dataset_names() const {
+    std::vector<std::string> links;
+    hsize_t at = 0;
+    const herr_t st = H5Literate(
+        impl_->file, H5_INDEX_NAME, H5_ITER_INC, &at,
+        [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+            static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+            return 0;
+        },
+        &links);
+    if (st < 0) impl_->fail("cannot list the root group", "");
+    std::vector<std::string> names;
+    for (auto& l : links) {
+        H5O_info_t info;
+        if (H5Oget_info_by_name2(impl_->file, l.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 &&
+            info.type == H5O_TYPE_DATASET)
+            names.push_back(std::move(l));
+    }
+    return names;
+}
+
+std::vector<std::string> Hdf5File::attribute_names() const {
+    std::vector<std::string> names;
+    hsize_t at = 0;
+    const herr_t st = H5Aiterate2(
+        impl_->file, H5_INDEX_NAME, H5_ITER_INC, &at,
+        [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+            static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+            return 0;
+        },
+        &names);
+    if (st < 0) impl_->fail("cannot list the attributes", "");
+    return names;
 }
 
 std::vector<std::size_t> Hdf5File::shape(const std::string& name) const {
@@ -239,7 +282,7 @@ std::string Hdf5File::attribute_string(const std::string& name) const {
     Id attr(impl_->open_attr(name), H5Aclose);
     Id type(H5Aget_type(attr.get()), H5Tclose);
     if (H5Tget_class(type.get()) != H5T_STRING)
-        throw make_error("HDF5 file '", impl_->path, "', attribute '", name, "': expected a string");
+        throw BadTable(impl_->path, concat("attribute '", name, "': expected a string"));
     if (H5Tis_variable_str(type.get()) > 0) {
         char* s = nullptr;
         Id mem(H5Tget_native_type(type.get(), H5T_DIR_DEFAULT), H5Tclose);
@@ -259,7 +302,7 @@ void Hdf5File::close() {
     if (impl_ && impl_->file >= 0) {
         const herr_t st = H5Fclose(impl_->file);
         impl_->file = -1;
-        if (st < 0) impl_->fail("cannot close (flush) file", "");
+        if (st < 0) impl_->fail_write("cannot close (flush) file", "");
     }
 }
 

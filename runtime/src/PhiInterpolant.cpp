@@ -51,16 +51,15 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
                                int degree)
     : nq_(values.size()), degree_(degree) {
     const std::size_t n = phi.size();
-    if (nq_ == 0 || nq_ > kLanes)
-        throw make_error("PhiInterpolant: ", nq_, " quantities given; 1 to ", kLanes, " are allowed");
-    if (degree < 1 || degree > 9)
-        throw make_error("PhiInterpolant: degree = ", degree, " is outside the allowed range [1, 9]");
+    if (nq_ == 0 || nq_ > kLanes) throw BadInput("quantities", concat(nq_), concat("[1, ", kLanes, "]"));
+    if (degree < 1 || degree > 9) throw BadInput("degree", concat(degree), "[1, 9]");
     if (n < static_cast<std::size_t>(degree) + 1)
-        throw make_error("PhiInterpolant: ", n, " nodes cannot carry degree ", degree, "; at least ", degree + 1,
-                         " are required");
+        throw BadInput("degree", concat(degree), concat("[1, ", n > 0 ? n - 1 : 0, "]"),
+                       concat(n, " nodes carry at most degree ", n > 0 ? n - 1 : 0));
     for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(phi[i]) || (i > 0 && !(phi[i] > phi[i - 1])))
-            throw make_error("PhiInterpolant: phi[", i, "] = ", phi[i], " must be finite and above phi[", i - 1, "]");
+            throw BadInput(concat("phi[", i, "]"), phi[i], i > 0 ? concat("(", phi[i - 1], ", inf)") : "(-inf, inf)",
+                           "the nodes must be finite and strictly increasing");
     for (std::size_t q = 0; q < nq_; ++q)
         if (values[q].size() != n)
             throw make_error("PhiInterpolant: quantity ", q, " has ", values[q].size(), " values for ", n, " nodes");
@@ -136,8 +135,8 @@ void PhiInterpolant::evaluate(std::span<const double> phi, std::span<double> out
                          " (phi.size() x quantities) is required");
     for (std::size_t i = 0; i < phi.size(); ++i)
         if (!(phi[i] >= lo_ && phi[i] <= hi_))
-            throw make_error("phi_deg[", i, "] = ", phi[i], " is outside the table's grid [", lo_, ", ", hi_,
-                             "] deg; tables are never extrapolated (use the exact source)");
+            throw BadInput(concat("phi_deg[", i, "]"), phi[i], concat("[", lo_, ", ", hi_, "] deg"),
+                           "the table's grid: tables are never extrapolated (use the exact source)");
     for (std::size_t i = 0; i < phi.size(); ++i) evaluate_in_range(phi[i], &out[i * nq_]);
 }
 

@@ -372,7 +372,7 @@ std::vector<StressAverage> mean_stress_average(double phi, std::span<const doubl
 StressAverage mean_stress_slope(double phi, const double dir[3], double delta, const MonteCarloOptions& o) {
     check_phi(phi);
     validate(o, Method::MonteCarlo);
-    if (!(delta > 0 && delta < 1)) throw make_error("delta = ", delta, " is outside the allowed range (0, 1)");
+    if (!(delta > 0 && delta < 1)) throw BadInput("delta", delta, "(0, 1)");
     granflow::detail::ensure_gsl_errors_off();
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
@@ -401,7 +401,7 @@ std::string to_string(Method m) {
 Method parse_method(const std::string& s) {
     for (Method m : {Method::Exact, Method::Cubature, Method::MonteCarlo, Method::Sobol})
         if (s == to_string(m)) return m;
-    throw make_error("method = '", s, "' is not one of: exact, cubature, montecarlo, sobol");
+    throw BadInput("method", "'" + s + "'", "exact, cubature, montecarlo, sobol", "", "is not a method");
 }
 
 std::string to_string(CubatureScheme s) {
@@ -418,7 +418,8 @@ CubatureScheme parse_scheme(const std::string& s) {
     for (auto c : {CubatureScheme::R3, CubatureScheme::SphereShearAxis, CubatureScheme::SphereBulkAxis,
                    CubatureScheme::SphereBulkGraded})
         if (s == to_string(c)) return c;
-    throw make_error("scheme = '", s, "' is not one of: r3, sphere-shear-axis, sphere-bulk-axis, sphere-bulk-graded");
+    throw BadInput("scheme", "'" + s + "'", "r3, sphere-shear-axis, sphere-bulk-axis, sphere-bulk-graded", "",
+                   "is not a cubature scheme");
 }
 
 std::string to_string(CubatureAlgorithm a) { return a == CubatureAlgorithm::H ? "h" : "p"; }
@@ -426,28 +427,27 @@ std::string to_string(CubatureAlgorithm a) { return a == CubatureAlgorithm::H ? 
 CubatureAlgorithm parse_algorithm(const std::string& s) {
     if (s == "h") return CubatureAlgorithm::H;
     if (s == "p") return CubatureAlgorithm::P;
-    throw make_error("algorithm = '", s, "' is not one of: h (hcubature), p (pcubature)");
+    throw BadInput("algorithm", "'" + s + "'", "h (hcubature), p (pcubature)", "", "is not a cubature rule");
 }
 
 void validate(const CubatureOptions& o) {
-    if (!(o.rel_tol >= 1e-12 && o.rel_tol <= 0.1))
-        throw make_error("rel_tol = ", o.rel_tol, " is outside the allowed range [1e-12, 0.1]");
-    if (!(o.abs_tol >= 0 && o.abs_tol < 1))
-        throw make_error("abs_tol = ", o.abs_tol, " is outside the allowed range [0, 1)");
+    if (!(o.rel_tol >= 1e-12 && o.rel_tol <= 0.1)) throw BadInput("rel_tol", o.rel_tol, "[1e-12, 0.1]");
+    if (!(o.abs_tol >= 0 && o.abs_tol < 1)) throw BadInput("abs_tol", o.abs_tol, "[0, 1)");
     if (o.scheme == CubatureScheme::R3 && o.algorithm == CubatureAlgorithm::P)
-        throw make_error("algorithm = 'p' with scheme = 'r3' is refused: the first Clenshaw-Curtis levels of the "
-                         "R^3 map sample only the axes, where the integrand vanishes, and stop at 0 +- 0; use 'h'");
-    if (o.max_evaluations < 1000)
-        throw make_error("max_evaluations = ", o.max_evaluations, " is below the allowed minimum 1000");
+        throw BadInput("algorithm", "'p'", "'h'",
+                       "the first Clenshaw-Curtis levels of the R^3 map sample only the axes, where the integrand "
+                       "vanishes, and stop at 0 +- 0",
+                       "with scheme = 'r3' is refused");
+    if (o.max_evaluations < 1000) throw BadInput("max_evaluations", concat(o.max_evaluations), "[1000, inf)");
 }
 
 void validate(const MonteCarloOptions& o, Method m) {
     const bool sobol = m == Method::Sobol;
-    if (sobol && (o.shifts < 2 || o.shifts > 1024))
-        throw make_error("shifts = ", o.shifts, " is outside the allowed range [2, 1024]");
+    if (sobol && (o.shifts < 2 || o.shifts > 1024)) throw BadInput("shifts", concat(o.shifts), "[2, 1024]");
     const std::size_t least = sobol ? 100 * o.shifts : 100;
     if (o.samples < least || o.samples > 10'000'000'000ull)
-        throw make_error("samples = ", o.samples, " is outside the allowed range [", least, ", 1e10]");
+        throw BadInput("samples", concat(o.samples), concat("[", least, ", 1e10]"),
+                       sobol ? "at least 100 per random shift" : "");
 }
 
 std::uint64_t stream_seed(std::uint64_t seed, double phi_deg) {

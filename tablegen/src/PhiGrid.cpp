@@ -14,22 +14,30 @@ namespace {
 constexpr std::size_t kMaxPoints = 100000;
 
 void check_range(double lo, double hi) {
-    check_phi(lo, "--phi-min");
-    check_phi(hi, "--phi-max");
-    if (!(lo < hi)) throw make_error("--phi-min = ", lo, " must be below --phi-max = ", hi);
+    check_phi(lo, "phi_min");
+    check_phi(hi, "phi_max");
+    if (!(lo < hi))
+        throw BadInput("phi_max", hi, concat("(", lo, ", ", kPhiMaxDeg, "] deg"), "a grid ends above its start");
+}
+
+std::string list_allowed() {
+    return concat("comma-separated angles in [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg, strictly increasing, at most ",
+                  kMaxPoints);
 }
 }  // namespace
 
 std::vector<double> uniform_grid(double lo, double hi, double step) {
     check_range(lo, hi);
     if (!(std::isfinite(step) && step > 0 && step <= hi - lo))
-        throw make_error("--step = ", step, " is outside the allowed range (0, ", hi - lo, "] deg");
+        throw BadInput("step", step, concat("(0, ", hi - lo, "] deg"));
     const double steps = (hi - lo) / step, n = std::round(steps);
     if (std::fabs(steps - n) > 1e-9 * steps)
-        throw make_error("--step = ", step, " does not divide [", lo, ", ", hi, "] into whole steps (", steps,
-                         "); --phi-max would be missed. Choose a step that does, or give --phi LIST");
+        throw BadInput("step", step, concat("(0, ", hi - lo, "] deg, dividing ", hi - lo, " deg into whole steps"),
+                       "the grid would miss its end: choose a step that divides the range, or list the angles",
+                       concat("does not divide [", lo, ", ", hi, "] into whole steps (", steps, ")"));
     if (n + 1 > kMaxPoints)
-        throw make_error("--step = ", step, " gives ", n + 1, " points; at most ", kMaxPoints, " are allowed");
+        throw BadInput("step", step, concat("[", (hi - lo) / (kMaxPoints - 1), ", ", hi - lo, "] deg"),
+                       concat("at most ", kMaxPoints, " points"), concat("gives ", n + 1, " points"));
     std::vector<double> g;
     for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) g.push_back(lo + static_cast<double>(i) * step);
     g.push_back(hi);
@@ -38,7 +46,7 @@ std::vector<double> uniform_grid(double lo, double hi, double step) {
 
 std::vector<double> per_octave_grid(double lo, double hi, int m) {
     check_range(lo, hi);
-    if (m < 1 || m > 1024) throw make_error("--per-octave = ", m, " is outside the allowed range [1, 1024]");
+    if (m < 1 || m > 1024) throw BadInput("per_octave", concat(m), "[1, 1024]");
     std::vector<double> g{lo};
     for (int k = static_cast<int>(std::floor(std::log2(lo))); std::ldexp(1.0, k) <= hi; ++k)
         for (int j = 0; j < m; ++j) {
@@ -60,15 +68,16 @@ std::vector<double> parse_phi_list(const std::string& list, const char* key) {
         const double v = std::strtod(b, &end);
         while (end && *end == ' ') ++end;
         if (end == b || *end != '\0' || errno == ERANGE)
-            throw make_error(key, " entry '", item, "' is not a number; a comma-separated list of angles in [",
-                             kPhiMinDeg, ", ", kPhiMaxDeg, "] deg is required");
+            throw BadInput(key, "'" + list + "'", list_allowed(), "", "has an entry '" + item + "' that is not a number");
         check_phi(v, key);
         if (!g.empty() && !(v > g.back()))
-            throw make_error(key, " entry ", v, " follows ", g.back(), ": the list must be strictly increasing");
+            throw BadInput(key, "'" + list + "'", list_allowed(), "",
+                           concat("has an entry ", v, " that follows ", g.back()));
         g.push_back(v);
     }
-    if (g.empty()) throw make_error(key, " = '", list, "' holds no angle");
-    if (g.size() > kMaxPoints) throw make_error(key, " holds ", g.size(), " angles; at most ", kMaxPoints);
+    if (g.empty()) throw BadInput(key, "'" + list + "'", list_allowed(), "", "holds no angle");
+    if (g.size() > kMaxPoints)
+        throw BadInput(key, concat("a list of ", g.size(), " angles"), list_allowed(), "", "holds too many");
     return g;
 }
 

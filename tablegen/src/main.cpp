@@ -3,23 +3,27 @@
 //   tablegen table  (--phi-min A --phi-max B (--step S | --per-octave M) | --phi LIST) -o FILE.h5
 //   tablegen verify FILE.h5                                                  checks, summary
 //   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X]          (2.32) at finite <e>/eps
+// Every error is one line "tablegen: error: ..." with status 2; the exit codes are in kExitCodes
+// (the --help footer).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <thread>
 
 #include "granflow/AtomicFile.hpp"
 #include "granflow/CoefficientsJson.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
-#include "granflow/Hdf5File.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 #include "granflow/tablegen/PhiGrid.hpp"
@@ -77,7 +81,8 @@ private:
     clock::time_point t0_;
 };
 
-// Options as the user typed them; integers stay signed so that "-5" is refused, not wrapped.
+// Options as the user typed them. The numeric ones are parsed and range-checked as they are
+// read (add_real, add_count); integers stay signed so that "-5" is refused, not wrapped.
 struct Args {
     std::string phi, method, scheme = to_string(CubatureScheme::SphereBulkGraded);
     std::string algorithm = to_string(CubatureAlgorithm::P);
@@ -85,56 +90,124 @@ struct Args {
     long long max_evaluations = 20000000, samples = 1000000, seed = 1998, shifts = 16, threads = 0, rows = 7;
     double phi_min = NAN, phi_max = NAN, step = NAN;
     long long per_octave = 0;
+    double mean[3] = {0, 0, 0};  // <e_xx>/eps, <e_yy>/eps, <e_xy>/eps
     std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
 };
 
-std::size_t count_in(long long v, const char* key, long long lo, long long hi) {
-    if (v < lo || v > hi) throw make_error(key, " = ", v, " is outside the allowed range [", lo, ", ", hi, "]");
-    return static_cast<std::size_t>(v);
+constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
+
+// The conversion CLI11 made when it parsed these options itself: long double, then rounded to
+// double, so that every value typed still reads as the same double.
+double real_value(const std::string& text, const std::string& option, const std::string& allowed) {
+    char* end = nullptr;
+    const long double v = std::strtold(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size())
+        throw BadInput(option, "'" + text + "'", allowed, "", "is not a number");
+    return static_cast<double>(v);
 }
 
+long long count_value(const std::string& text, const std::string& option, long long lo, long long hi,
+                      const std::string& allowed) {
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || end != text.c_str() + text.size())
+        throw BadInput(option, "'" + text + "'", allowed, "", "is not an integer");
+    if (errno == ERANGE || v < lo || v > hi) throw BadInput(option, text, allowed);
+    return v;
+}
+
+// A numeric option states its allowed range in its help; a value that is not a number (or, for
+// a count, outside [lo, hi]) is a BadInput naming the option as typed.
+CLI::Option* add_real(CLI::App* c, const std::string& name, double& target, const std::string& what,
+                      const std::string& allowed) {
+    auto* o = c->add_option_function<std::string>(
+        name, [&target, name, allowed](const std::string& t) { target = real_value(t, name, allowed); },
+        what + ", " + allowed);
+    o->type_name("FLOAT");
+    if (std::isfinite(target)) o->default_str(concat(target));
+    return o;
+}
+
+CLI::Option* add_count(CLI::App* c, const std::string& name, long long& target, const std::string& what,
+                       long long lo, long long hi, const std::string& allowed) {
+    auto* o = c->add_option_function<std::string>(
+        name, [&target, name, lo, hi, allowed](const std::string& t) { target = count_value(t, name, lo, hi, allowed); },
+        what + ", " + allowed);
+    o->type_name("INT");
+    if (target >= lo && target <= hi) o->default_str(concat(target));  // no default shown: none is valid
+    return o;
+}
+
+// --phi: an angle as text, so that a bad one is named with its range (strtod, as always).
 double number(const std::string& text, const char* key, const char* allowed) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     if (text.empty() || end == text.c_str() || *end != '\0')
-        throw make_error(key, " = '", text, "' is not a number; allowed: ", allowed);
+        throw BadInput(key, "'" + text + "'", allowed, "", "is not a number");
     return v;
 }
 
-// Library errors name fields (rel_tol = ...); the command names its options (--rel-tol = ...).
-[[noreturn]] void rethrow_with_options(const Error& e, const std::vector<std::pair<std::string, std::string>>& names) {
-    std::string m = e.what();
-    for (const auto& [field, option] : names)
-        if (m.rfind(field + " = ", 0) == 0) throw Error(option + m.substr(field.size()));
-    throw e;
+// The library's parameters and the options that set them. Library errors name the parameter
+// (rel_tol); the command reports them under the option the user typed (--rel-tol).
+struct OptionName {
+    const char* param;
+    const char* option;
+};
+constexpr OptionName kPointOptions[] = {
+    {"phi_deg", "--phi"},       {"method", "--method"},
+    {"rel_tol", "--rel-tol"},   {"abs_tol", "--abs-tol"},
+    {"scheme", "--scheme"},     {"algorithm", "--algorithm"},
+    {"max_evaluations", "--max-evaluations"},
+    {"samples", "--samples"},   {"seed", "--seed"},
+    {"shifts", "--shifts"}};
+constexpr OptionName kTableOptions[] = {
+    {"phi_deg", "--phi"},       {"phi_min", "--phi-min"},
+    {"phi_max", "--phi-max"},   {"step", "--step"},
+    {"per_octave", "--per-octave"},
+    {"rel_tol", "--rel-tol"},   {"abs_tol", "--abs-tol"},
+    {"scheme", "--scheme"},     {"algorithm", "--algorithm"},
+    {"max_evaluations", "--max-evaluations"},
+    {"samples", "--mc-samples"}, {"seed", "--seed"}};
+constexpr OptionName kAverageOptions[] = {{"phi_deg", "--phi"}, {"samples", "--samples"}, {"seed", "--seed"}};
+
+// Runs a command; a BadInput from the library leaves under the option's name (`throw;` keeps
+// its kind and fields).
+template <class Run>
+int with_option_names(std::span<const OptionName> names, const Run& run) {
+    try {
+        return run();
+    } catch (BadInput& e) {
+        for (const auto& n : names)
+            if (e.key() == n.param) {
+                e.rename(n.option);
+                break;
+            }
+        throw;
+    }
 }
 
-EstimateOptions options_from(const Args& a, const CLI::App* cmd) {
+EstimateOptions options_from(const Args& a) {
     EstimateOptions o;
     o.cubature.rel_tol = a.rel_tol;
     o.cubature.abs_tol = a.abs_tol;
-    o.cubature.max_evaluations = count_in(a.max_evaluations, "--max-evaluations", 1000, 1'000'000'000'000LL);
+    o.cubature.max_evaluations = static_cast<std::size_t>(a.max_evaluations);
     o.cubature.scheme = parse_scheme(a.scheme);
     o.cubature.algorithm = parse_algorithm(a.algorithm);
-    o.montecarlo.samples = count_in(a.samples, cmd->get_name() == "table" ? "--mc-samples" : "--samples", 100,
-                                    10'000'000'000LL);
-    o.montecarlo.seed = count_in(a.seed, "--seed", 0, std::numeric_limits<long long>::max());
-    o.montecarlo.shifts = count_in(a.shifts, "--shifts", 2, 1024);
-    o.threads = static_cast<unsigned>(count_in(a.threads, "--threads", 0, 1024));
+    o.montecarlo.samples = static_cast<std::size_t>(a.samples);
+    o.montecarlo.seed = static_cast<std::uint64_t>(a.seed);
+    o.montecarlo.shifts = static_cast<std::size_t>(a.shifts);
+    o.threads = static_cast<unsigned>(a.threads);
     if (o.threads == 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
-    try {
-        validate(o.cubature);
-    } catch (const Error& e) {
-        rethrow_with_options(e, {{"rel_tol", "--rel-tol"}, {"abs_tol", "--abs-tol"}, {"algorithm", "--algorithm"}});
-    }
+    validate(o.cubature);
     return o;
 }
 
 void add_cubature_options(CLI::App* c, Args& a) {
-    c->add_option("--rel-tol", a.rel_tol, "cubature relative tolerance, [1e-12, 0.1]")->capture_default_str();
-    c->add_option("--abs-tol", a.abs_tol, "cubature absolute tolerance, [0, 1); 0: relative only")->capture_default_str();
-    c->add_option("--max-evaluations", a.max_evaluations, "cubature evaluation budget per phi, [1000, 1e12]")
-        ->capture_default_str();
+    add_real(c, "--rel-tol", a.rel_tol, "cubature relative tolerance", "[1e-12, 0.1]");
+    add_real(c, "--abs-tol", a.abs_tol, "cubature absolute tolerance (0: relative only)", "[0, 1)");
+    add_count(c, "--max-evaluations", a.max_evaluations, "cubature evaluation budget per phi", 1000,
+              1'000'000'000'000LL, "[1000, 1e12]");
     c->add_option("--scheme", a.scheme, "cubature scheme: r3, sphere-shear-axis, sphere-bulk-axis, sphere-bulk-graded")
         ->capture_default_str();
     c->add_option("--algorithm", a.algorithm, "cubature rule: p (pcubature) or h (hcubature)")->capture_default_str();
@@ -167,12 +240,8 @@ int run_point(const Args& a, const CLI::App* cmd) {
     for (const char* opt : {"--samples", "--seed"})
         if (!mc && cmd->count(opt)) throw make_error(opt, " does not apply to --method ", a.method);
     if (m != Method::Sobol && cmd->count("--shifts")) throw make_error("--shifts applies to --method sobol only");
-    EstimateOptions o = options_from(a, cmd);
-    try {
-        if (mc) validate(o.montecarlo, m);
-    } catch (const Error& e) {
-        rethrow_with_options(e, {{"samples", "--samples"}, {"shifts", "--shifts"}});
-    }
+    EstimateOptions o = options_from(a);
+    if (mc) validate(o.montecarlo, m);
     const auto r = estimate(std::span<const double>(&phi, 1), m, o).front();
     json j = point_json(r, o);
     if (!r.converged) {
@@ -186,37 +255,34 @@ int run_point(const Args& a, const CLI::App* cmd) {
     return 0;
 }
 
-int run_table(const Args& a, const CLI::App* cmd) {
-    TableSettings s;
-    std::vector<double> phi;
+// The grid of `tablegen table`, and how it was asked for.
+std::vector<double> table_grid(const Args& a, const CLI::App* cmd, TableSettings& s) {
     const bool range = cmd->count("--phi-min") || cmd->count("--phi-max");
     const bool step = cmd->count("--step") > 0, octave = cmd->count("--per-octave") > 0;
     if (cmd->count("--phi")) {
         if (range || step || octave)
             throw make_error("--phi cannot be combined with --phi-min, --phi-max, --step or --per-octave");
-        phi = parse_phi_list(a.phi_list);
-        s.grid = "list";
-    } else {
-        if (!cmd->count("--phi-min") || !cmd->count("--phi-max"))
-            throw make_error("a grid needs --phi-min and --phi-max (with --step or --per-octave), or --phi LIST");
-        if (step == octave) throw make_error("give exactly one of --step S and --per-octave M with --phi-min/--phi-max");
-        if (octave) {
-            const int m = static_cast<int>(count_in(a.per_octave, "--per-octave", 1, 1024));
-            phi = per_octave_grid(a.phi_min, a.phi_max, m);
-            s.grid = "per-octave";
-            s.grid_per_octave = m;
-        } else {
-            phi = uniform_grid(a.phi_min, a.phi_max, a.step);
-            s.grid = "uniform";
-            s.grid_step = a.step;
-        }
+        s.grid = schema::kGridKindList;
+        return parse_phi_list(a.phi_list);
     }
-    EstimateOptions o = options_from(a, cmd);
-    try {
-        validate(o.montecarlo, Method::MonteCarlo);
-    } catch (const Error& e) {
-        rethrow_with_options(e, {{"samples", "--mc-samples"}});
+    if (!cmd->count("--phi-min") || !cmd->count("--phi-max"))
+        throw make_error("a grid needs --phi-min and --phi-max (with --step or --per-octave), or --phi LIST");
+    if (step == octave) throw make_error("give exactly one of --step S and --per-octave M with --phi-min/--phi-max");
+    if (octave) {
+        s.grid = schema::kGridKindPerOctave;
+        s.grid_per_octave = a.per_octave;
+        return per_octave_grid(a.phi_min, a.phi_max, static_cast<int>(a.per_octave));
     }
+    s.grid = schema::kGridKindUniform;
+    s.grid_step = a.step;
+    return uniform_grid(a.phi_min, a.phi_max, a.step);
+}
+
+int run_table(const Args& a, const CLI::App* cmd) {
+    TableSettings s;
+    const std::vector<double> phi = table_grid(a, cmd, s);
+    EstimateOptions o = options_from(a);
+    validate(o.montecarlo, Method::MonteCarlo);
     // The temporary exists from here on: an unwritable destination fails now, and an interrupted
     // run removes it.
     install_signal_cleanup();
@@ -252,41 +318,18 @@ int run_table(const Args& a, const CLI::App* cmd) {
     return 0;
 }
 
-// The allowed range of each numeric option, for the conversion errors CLI11 raises itself.
-const std::pair<const char*, const char*> kRanges[] = {
-    {"--phi-min", "[0.01, 90] deg"}, {"--phi-max", "[0.01, 90] deg"}, {"--step", "(0, phi_max - phi_min] deg"},
-    {"--per-octave", "[1, 1024]"}, {"--rel-tol", "[1e-12, 0.1]"}, {"--abs-tol", "[0, 1)"},
-    {"--max-evaluations", "[1000, 1e12]"}, {"--samples", "[100, 1e10]"}, {"--mc-samples", "[100, 1e10]"},
-    {"--seed", "[0, 2^63)"}, {"--shifts", "[2, 1024]"}, {"--threads", "[0, 1024] (0: all cores)"},
-    {"--rows", "[0, 100000]"}};
-
-int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
-    const std::string m = e.what();
-    const std::string tag = "Could not convert: ";
-    if (m.rfind(tag, 0) == 0) {
-        const std::string key = m.substr(tag.size(), m.find(' ', tag.size()) - tag.size());
-        for (const auto& [k, range] : kRanges)
-            if (key == k) {
-                std::cerr << "tablegen: error: " << m.substr(tag.size()) << " is not a number; allowed: " << range << "\n";
-                return 2;
-            }
-    }
-    return app.exit(e);
-}
-
-int run_verify(const Args& a);
-
 // (2.32) in full at a finite mean strain rate, by Monte Carlo, beside its first-order value.
-int run_average(const Args& a, const double mean[3]) {
+int run_average(const Args& a) {
     const double phi = number(a.phi, "--phi", "[0.01, 90] deg");
     check_phi(phi, "--phi");
     MonteCarloOptions o;
-    o.samples = count_in(a.samples, "--samples", 100, 10'000'000'000LL);
-    o.seed = count_in(a.seed, "--seed", 0, std::numeric_limits<long long>::max());
+    o.samples = static_cast<std::size_t>(a.samples);
+    o.seed = static_cast<std::uint64_t>(a.seed);
+    const double* mean = a.mean;
     for (int k = 0; k < 3; ++k)
         if (!std::isfinite(mean[k]) || std::fabs(mean[k]) > 1e6)
-            throw make_error(k == 0 ? "--mean-xx" : k == 1 ? "--mean-yy" : "--mean-xy", " = ", mean[k],
-                             " is outside the allowed range [-1e6, 1e6] (units of eps)");
+            throw BadInput(k == 0 ? "--mean-xx" : k == 1 ? "--mean-yy" : "--mean-xy", mean[k], "[-1e6, 1e6]",
+                           "in units of eps");
     const auto r = mean_stress_average(phi, std::span<const double>(&mean[0], 1), std::span<const double>(&mean[1], 1),
                                        std::span<const double>(&mean[2], 1), o)
                        .front();
@@ -303,70 +346,9 @@ int run_average(const Args& a, const double mean[3]) {
     return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    CLI::App app{"tablegen: coefficient tables of Savage (1998) by cubature, Monte Carlo and Carlson's integrals"};
-    app.set_version_flag("--version", std::string(kGitDescribe));
-    app.require_subcommand(1);
-    Args a;
-
-    auto* point = app.add_subcommand("point", "one phi by one method; prints one JSON object");
-    point->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
-    point->add_option("--method", a.method, "exact | cubature | montecarlo | sobol")->required();
-    add_cubature_options(point, a);
-    point->add_option("--samples", a.samples, "Monte Carlo / Sobol samples, [100, 1e10]")->capture_default_str();
-    point->add_option("--seed", a.seed, "random seed, [0, 2^63)")->capture_default_str();
-    point->add_option("--shifts", a.shifts, "Sobol random shifts, [2, 1024]")->capture_default_str();
-
-    auto* table = app.add_subcommand("table", "a table over a phi grid, written atomically to HDF5");
-    table->add_option("--phi-min", a.phi_min, "grid start [deg]");
-    table->add_option("--phi-max", a.phi_max, "grid end [deg]");
-    table->add_option("--step", a.step, "uniform grid step [deg]");
-    table->add_option("--per-octave", a.per_octave, "graded grid: phi_min, 2^k (1 + j/M) between, phi_max");
-    table->add_option("--phi", a.phi_list, "comma-separated, strictly increasing angles [deg]");
-    add_cubature_options(table, a);
-    table->add_option("--mc-samples", a.samples, "Monte Carlo samples per phi, [100, 1e10]")->capture_default_str();
-    table->add_option("--seed", a.seed, "Monte Carlo base seed, [0, 2^63)")->capture_default_str();
-    table->add_option("--threads", a.threads, "worker threads, [0, 1024] (0: all cores)")->capture_default_str();
-    table->add_option("-o,--output", a.out, "output file (.h5)")->required();
-
-    auto* verify = app.add_subcommand("verify", "check a table and regenerate some of its rows; prints a summary");
-    verify->add_option("table", a.table, "table file")->capture_default_str();
-    verify->add_option("--rows", a.rows, "rows to regenerate and compare, [0, 100000]")->capture_default_str();
-    verify->add_option("--threads", a.threads, "worker threads, [0, 1024] (0: all cores)")->capture_default_str();
-
-    auto* average = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate, by Monte Carlo");
-    double mean[3] = {0, 0, 0};
-    average->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
-    average->add_option("--mean-xx", mean[0], "<e_xx>/eps")->capture_default_str();
-    average->add_option("--mean-yy", mean[1], "<e_yy>/eps")->capture_default_str();
-    average->add_option("--mean-xy", mean[2], "<e_xy>/eps")->capture_default_str();
-    average->add_option("--samples", a.samples, "Monte Carlo samples, [100, 1e10]")->capture_default_str();
-    average->add_option("--seed", a.seed, "random seed, [0, 2^63)")->capture_default_str();
-
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return report_parse_error(app, e);
-    }
-    try {
-        if (*point) return run_point(a, point);
-        if (*table) return run_table(a, table);
-        if (*verify) return run_verify(a);
-        if (*average) return run_average(a, mean);
-    } catch (const std::exception& e) {
-        std::cerr << "tablegen: error: " << e.what() << "\n";
-        return 2;
-    }
-    return 0;
-}
-
-namespace {
-
 int run_verify(const Args& a) {
-    const unsigned threads = static_cast<unsigned>(count_in(a.threads, "--threads", 0, 1024));
-    const VerifyReport r = verify_table(a.table, count_in(a.rows, "--rows", 0, 100000),
+    const unsigned threads = static_cast<unsigned>(a.threads);
+    const VerifyReport r = verify_table(a.table, static_cast<std::size_t>(a.rows),
                                         threads ? threads : std::max(1u, std::thread::hardware_concurrency()));
     std::printf("table %s\n  generator %s, created %s\n", r.path.c_str(), r.generator_version.c_str(),
                 r.created_utc.c_str());
@@ -392,4 +374,89 @@ int run_verify(const Args& a) {
     std::printf("verify: %s\n", r.ok() ? "PASS" : "FAIL");
     return r.ok() ? 0 : 1;
 }
+
+constexpr const char* kExitCodes =
+    "Exit status:\n"
+    "  0  success (also --help, --version)\n"
+    "  1  verify: the table fails its checks\n"
+    "  2  an error, reported as 'tablegen: error: ...': usage (an unknown option, a missing or\n"
+    "     non-numeric value), a value outside its range, an unreadable table, an unwritable output\n"
+    "  3  the cubature did not converge (point: the result is printed, its error is no bound)\n"
+    "     or disagreed with the exact values (table: no table written)";
+
+CLI::App* add_point(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("point", "one phi by one method; prints one JSON object");
+    c->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
+    c->add_option("--method", a.method, "exact | cubature | montecarlo | sobol")->required();
+    add_cubature_options(c, a);
+    add_count(c, "--samples", a.samples, "Monte Carlo / Sobol samples", 100, 10'000'000'000LL, "[100, 1e10]");
+    add_count(c, "--seed", a.seed, "random seed", 0, kMaxSeed, "[0, 2^63)");
+    add_count(c, "--shifts", a.shifts, "Sobol random shifts", 2, 1024, "[2, 1024]");
+    return c;
+}
+
+CLI::App* add_table(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("table", "a table over a phi grid, written atomically to HDF5");
+    add_real(c, "--phi-min", a.phi_min, "grid start", "[0.01, 90] deg");
+    add_real(c, "--phi-max", a.phi_max, "grid end, above --phi-min", "[0.01, 90] deg");
+    add_real(c, "--step", a.step, "uniform grid step, a whole fraction of the range",
+             "(0, --phi-max minus --phi-min] deg");
+    add_count(c, "--per-octave", a.per_octave, "graded grid: phi_min, 2^k (1 + j/M) between, phi_max", 1, 1024,
+              "[1, 1024]");
+    c->add_option("--phi", a.phi_list, "comma-separated, strictly increasing angles [deg], each in [0.01, 90]");
+    add_cubature_options(c, a);
+    add_count(c, "--mc-samples", a.samples, "Monte Carlo samples per phi", 100, 10'000'000'000LL, "[100, 1e10]");
+    add_count(c, "--seed", a.seed, "Monte Carlo base seed", 0, kMaxSeed, "[0, 2^63)");
+    add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
+    c->add_option("-o,--output", a.out, "output file (.h5)")->required();
+    return c;
+}
+
+CLI::App* add_verify(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("verify", "check a table and regenerate some of its rows; prints a summary");
+    c->add_option("table", a.table, "table file")->capture_default_str();
+    add_count(c, "--rows", a.rows, "rows to regenerate and compare", 0, 100000, "[0, 100000]");
+    add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
+    return c;
+}
+
+CLI::App* add_average(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate, by Monte Carlo");
+    c->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
+    add_real(c, "--mean-xx", a.mean[0], "<e_xx>/eps", "[-1e6, 1e6]");
+    add_real(c, "--mean-yy", a.mean[1], "<e_yy>/eps", "[-1e6, 1e6]");
+    add_real(c, "--mean-xy", a.mean[2], "<e_xy>/eps", "[-1e6, 1e6]");
+    add_count(c, "--samples", a.samples, "Monte Carlo samples", 100, 10'000'000'000LL, "[100, 1e10]");
+    add_count(c, "--seed", a.seed, "random seed", 0, kMaxSeed, "[0, 2^63)");
+    return c;
+}
+
 }  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"tablegen: coefficient tables of Savage (1998) by cubature, Monte Carlo and Carlson's integrals"};
+    app.set_version_flag("--version", std::string(kGitDescribe));
+    app.require_subcommand(1);
+    Args a;
+    CLI::App* point = add_point(app, a);
+    CLI::App* table = add_table(app, a);
+    CLI::App* verify = add_verify(app, a);
+    CLI::App* average = add_average(app, a);
+    for (CLI::App* c : {&app, point, table, verify, average}) c->footer(kExitCodes);
+    try {
+        try {
+            app.parse(argc, argv);
+        } catch (const CLI::ParseError& e) {
+            if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+            throw make_error(e.what(), " (see tablegen --help)");
+        }
+        if (*point) return with_option_names(kPointOptions, [&] { return run_point(a, point); });
+        if (*table) return with_option_names(kTableOptions, [&] { return run_table(a, table); });
+        if (*verify) return run_verify(a);
+        if (*average) return with_option_names(kAverageOptions, [&] { return run_average(a); });
+    } catch (const std::exception& e) {
+        std::cerr << "tablegen: error: " << e.what() << "\n";
+        return 2;
+    }
+    return 0;
+}

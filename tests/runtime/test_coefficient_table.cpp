@@ -7,13 +7,16 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
+#include <tuple>
 
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/CoefficientTable.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableSchema.hpp"
 #include "../common/TestSupport.hpp"
 
 using namespace granflow;
@@ -31,12 +34,16 @@ using test::TempDir;
 using test::make_table;
 using test::Spec;
 
+// Every way a table can fail is a BadTable that names the file.
 void expect_load_error(const std::string& path, const std::vector<std::string>& says, unsigned q = kAllQuantities) {
     try {
         CoefficientTable::load(path, q);
         FAIL() << "loaded " << path;
-    } catch (const Error& e) {
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), path) << e.what();
         for (const auto& s : says) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what();
+    } catch (const Error& e) {
+        ADD_FAILURE() << "not a BadTable: " << e.what();
     }
 }
 
@@ -86,7 +93,7 @@ TEST(CoefficientTable, ReadsOnlyWhatItIsAskedFor) {
     EXPECT_TRUE(std::isnan(c.B));
     double b;
     EXPECT_THROW(t.evaluate(std::span<const double>(&phi, 1), kB, std::span<double>(&b, 1)), Error);
-    expect_load_error(path, {"noB.h5", "'B'", "dataset is missing"}, kA | kB);
+    expect_load_error(path, {"noB.h5", "'B': dataset is missing"}, kA | kB);
 }
 
 TEST(CoefficientTable, BadFilesGetClearErrors) {
@@ -161,7 +168,7 @@ TEST(CoefficientTable, WrongShapesAndValuesAreRefused) {
                                      if (n == "D") dims = {v.size(), 1};
                                      return true;
                                  }}),
-                      {"rank.h5", "dataset 'D' has shape [41, ...] but [41]"});
+                      {"rank.h5", "dataset 'D' has shape [41, 1] but [41]"});
     // A NaN in B is refused when B is read, and cannot matter when it is not.
     const auto nan = make_table(d.path, "nanB.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
                                     if (n == "B") v[5] = NAN;
@@ -240,4 +247,187 @@ TEST(CoefficientTable, TypesAndProvenanceValuesAreChecked) {
                       {"time.h5", "attribute 'created_utc' = 'yesterday' is not an ISO 8601 UTC time"});
     expect_load_error(make_table(d.path, "mc.h5", {}, [](Hdf5File& f) { f.set_attribute("mc_samples", std::int64_t{-5}); }),
                       {"mc.h5", "attribute 'mc_samples' = -5 is below 100"});
+}
+
+TEST(CoefficientTable, BadRequestsAreBadInputNamingTheParameter) {
+    TempDir d;
+    const auto path = make_table(d.path, "good.h5");
+    for (auto [q, degree, key] : {std::tuple{0u, 7, "quantities"}, {16u, 7, "quantities"}, {unsigned{kA}, 0, "degree"},
+                                  {unsigned{kA}, 10, "degree"}}) {
+        try {
+            CoefficientTable::load(path, q, degree);
+            ADD_FAILURE() << "loaded with quantities " << q << ", degree " << degree;
+        } catch (const BadInput& e) {
+            EXPECT_EQ(e.key(), key) << e.what();
+        }
+    }
+    const auto t = CoefficientTable::load(path, kA | kD);
+    double phi = 5.0, out;  // below the grid's 10 deg
+    try {
+        t.evaluate(std::span<const double>(&phi, 1), kA, std::span<double>(&out, 1));
+        ADD_FAILURE() << "extrapolated";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "phi_deg[0]");
+        EXPECT_EQ(e.value(), "5");
+        EXPECT_EQ(e.allowed(), "[10, 50] deg");
+    }
+    EXPECT_EQ(parse_quantity("A_normal"), kANormal);
+    EXPECT_STREQ(quantity_name(kD), "D");
+    try {
+        parse_quantity("C");
+        ADD_FAILURE();
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "quantity");
+        EXPECT_EQ(e.allowed(), "A, A_normal, B, D");
+    }
+}
+
+// The schema module, against docs/table-format.md and the shipped table (written before the
+// schema module existed, so an independent record of the format).
+
+namespace {
+
+// The docs live beside the shipped table's folder: <source>/tables/savage1998.h5, <source>/docs.
+std::string table_format_doc() {
+    const fs::path doc = fs::path(GRANFLOW_DEFAULT_TABLE).parent_path().parent_path() / "docs" / "table-format.md";
+    std::ifstream in(doc);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+std::vector<std::string> sorted(std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+}  // namespace
+
+TEST(TableSchema, NamesFollowTheDocumentedPattern) {
+    using schema::Column;
+    using schema::Source;
+    EXPECT_EQ(kTableSchemaVersion, 1);  // docs/table-format.md: schema version 1
+    EXPECT_EQ(schema::value_dataset(Source::Cubature, Column::A), "A");
+    EXPECT_EQ(schema::error_dataset(Source::Cubature, Column::ANormal), "A_normal_error");
+    EXPECT_EQ(schema::value_dataset(Source::MonteCarlo, Column::ZetaOverMu), "mc_zeta_over_mu");
+    EXPECT_EQ(schema::error_dataset(Source::MonteCarlo, Column::StressRatio), "mc_stress_ratio_stderr");
+    EXPECT_EQ(schema::value_dataset(Source::Exact, Column::D), "exact_D");
+    EXPECT_EQ(schema::error_dataset(Source::Exact, Column::Jacobian), "exact_jacobian_error");
+    EXPECT_EQ(schema::parse_column("zeta_over_mu"), Column::ZetaOverMu);
+    try {
+        schema::parse_column("mu");
+        ADD_FAILURE();
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "column");
+        EXPECT_EQ(e.allowed(), "A, A_normal, B, D, zeta_over_mu, stress_ratio, jacobian");
+    }
+}
+
+TEST(TableSchema, EveryNameIsDocumented) {
+    const std::string doc = table_format_doc();
+    ASSERT_FALSE(doc.empty()) << "docs/table-format.md not found";
+    EXPECT_NE(doc.find("(schema version " + std::to_string(kTableSchemaVersion) + ")"), std::string::npos);
+    EXPECT_NE(doc.find("`kTableSchemaVersion`"), std::string::npos);
+    EXPECT_NE(doc.find("TableSchema.hpp"), std::string::npos);
+    for (const auto& a : schema::kAttributes) EXPECT_NE(doc.find("`" + std::string(a.name) + "`"), std::string::npos) << a.name;
+    for (const auto& c : schema::kColumns) EXPECT_NE(doc.find("`" + std::string(c.name) + "`"), std::string::npos) << c.name;
+    for (const char* d : {schema::kPhiDeg, schema::kEvaluations, schema::kConverged, schema::kCheckCubature,
+                          schema::kCheckMonteCarlo, schema::kCubatureExcess, schema::kMonteCarloMaxZ})
+        EXPECT_NE(doc.find("`" + std::string(d) + "`"), std::string::npos) << d;
+    for (const auto& s : schema::kSources) {
+        const std::string q = std::string(s.prefix) + "<q>";
+        if (*s.prefix) {
+            EXPECT_NE(doc.find("`" + q + "`"), std::string::npos) << q;
+        }
+        EXPECT_NE(doc.find("`" + q + s.error_suffix + "`"), std::string::npos) << q << s.error_suffix;
+    }
+}
+
+TEST(TableSchema, ShippedTableHoldsExactlyTheSchemasNamesTypesAndShapes) {
+    const Hdf5File f = Hdf5File::open_read(GRANFLOW_DEFAULT_TABLE);
+    const std::size_t n = f.read_double("phi_deg").size();
+    std::vector<std::string> want;
+    for (const auto& d : schema::datasets()) {
+        want.push_back(d.name);
+        const std::vector<std::size_t> shape =
+            d.shape == schema::Shape::PerPhi3x3 ? std::vector<std::size_t>{n, 3, 3} : std::vector<std::size_t>{n};
+        EXPECT_EQ(f.shape(d.name), shape) << d.name;
+        if (d.type == schema::Type::Int) EXPECT_NO_THROW(f.read_int(d.name)) << d.name;
+        else EXPECT_NO_THROW(f.read_double(d.name)) << d.name;
+    }
+    EXPECT_EQ(sorted(f.dataset_names()), sorted(want));
+    want.clear();
+    for (const auto& a : schema::kAttributes) {
+        want.push_back(a.name);
+        switch (a.type) {
+            case schema::Type::Int: EXPECT_NO_THROW(f.attribute_int(a.name)) << a.name; break;
+            case schema::Type::Real: EXPECT_NO_THROW(f.attribute_double(a.name)) << a.name; break;
+            case schema::Type::Text: EXPECT_NO_THROW(f.attribute_string(a.name)) << a.name; break;
+        }
+    }
+    EXPECT_EQ(sorted(f.attribute_names()), sorted(want));
+    EXPECT_EQ(f.attribute_string("jacobian_layout"), schema::kJacobianLayoutText);
+    EXPECT_EQ(f.attribute_string("generator"), schema::kGeneratorName);
+}
+
+TEST(TableSchema, AnotherVersionIsABadTableNamingTheFile) {
+    TempDir d;
+    const auto path = make_table(d.path, "v2.h5", Spec{.schema = 2});
+    for (const auto& read : std::vector<std::function<void()>>{
+             [&] { CoefficientTable::load(path); }, [&] { schema::read_stored_columns(path, "A"); },
+             [&] { schema::read_provenance(Hdf5File::open_read(path)); }}) {
+        try {
+            read();
+            ADD_FAILURE() << "read a version-2 table";
+        } catch (const BadTable& e) {
+            EXPECT_EQ(e.kind(), Error::Kind::BadTable);
+            EXPECT_EQ(e.file(), path);
+            EXPECT_EQ(e.problem(), "attribute 'schema_version' = 2 but 1 is required (regenerate the table with this "
+                                   "version's tablegen)");
+        }
+    }
+}
+
+TEST(TableSchema, StoredColumnsAreTheFilesColumns) {
+    const Hdf5File f = Hdf5File::open_read(GRANFLOW_DEFAULT_TABLE);
+    for (const std::string q : {"A", "zeta_over_mu", "D"}) {
+        const auto s = schema::read_stored_columns(GRANFLOW_DEFAULT_TABLE, q);
+        EXPECT_EQ(s.phi_deg, f.read_double("phi_deg"));
+        EXPECT_EQ(s.value, f.read_double(q)) << q;
+        EXPECT_EQ(s.error, f.read_double(q + "_error")) << q;
+        EXPECT_EQ(s.exact, f.read_double("exact_" + q)) << q;
+        EXPECT_EQ(s.exact_error, f.read_double("exact_" + q + "_error")) << q;
+        EXPECT_EQ(s.montecarlo, f.read_double("mc_" + q)) << q;
+        EXPECT_EQ(s.montecarlo_stderr, f.read_double("mc_" + q + "_stderr")) << q;
+    }
+    try {
+        schema::read_stored_columns(GRANFLOW_DEFAULT_TABLE, schema::Column::Jacobian);
+        ADD_FAILURE() << "read the Jacobian as one value per phi";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "column");
+    }
+}
+
+TEST(TableSchema, StoredColumnsOfTheWrongLengthOrMissingAreRefused) {
+    TempDir d;
+    // make_table writes no Monte Carlo columns.
+    const auto none = make_table(d.path, "nomc.h5");
+    try {
+        schema::read_stored_columns(none, "B");
+        ADD_FAILURE();
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), none);
+        EXPECT_NE(e.problem().find("'mc_B': dataset is missing"), std::string::npos) << e.what();
+    }
+    const auto short_se = make_table(d.path, "short.h5", {}, [](Hdf5File& f) {
+        f.write("mc_B", f.read_double("B"));
+        auto se = f.read_double("B_error");
+        se.pop_back();
+        f.write("mc_B_stderr", se);
+    });
+    try {
+        schema::read_stored_columns(short_se, "B");
+        ADD_FAILURE();
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), short_se);
+        EXPECT_EQ(e.problem(), "dataset 'mc_B_stderr' has shape [40] but [41] (one value per phi) is required");
+    }
 }

@@ -72,6 +72,13 @@ TEST(ExactCoefficients, BatchMatchesScalarAndRefusesBadAngles) {
     for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(out[i].value.A, exact_coefficients(phi[i]).value.A);
     std::vector<ExactEstimate> wrong(2);
     EXPECT_THROW(exact_coefficients(phi, wrong), Error);
-    EXPECT_THROW(exact_coefficients(0.0), Error);
-    EXPECT_THROW(exact_coefficients(NAN), Error);
+    for (double bad : {0.0, double(NAN), 90.5}) {
+        try {
+            exact_coefficients(bad);
+            ADD_FAILURE() << "accepted phi_deg = " << bad;
+        } catch (const BadInput& e) {
+            EXPECT_EQ(e.key(), "phi_deg");
+            EXPECT_EQ(e.allowed(), "[0.01, 90] deg");
+        }
+    }
 }

@@ -44,6 +44,8 @@ TEST(Hdf5File, RoundTrip) {
     EXPECT_EQ(f.attribute_int("i"), 7);
     EXPECT_TRUE(f.has_dataset("x"));
     EXPECT_FALSE(f.has_dataset("y"));
+    EXPECT_EQ(f.dataset_names(), (std::vector<std::string>{"m", "n", "x"}));
+    EXPECT_EQ(f.attribute_names(), (std::vector<std::string>{"d", "i", "s"}));
 }
 
 TEST(Hdf5File, ClearErrorsForBadFiles) {
@@ -72,9 +74,31 @@ TEST(Hdf5File, ClearErrorsForBadFiles) {
 
 TEST(Hdf5File, ErrorsNameTheDataset) {
     TempDir d;
-    const Hdf5File f = Hdf5File::open_read(write_sample(d.path));
+    const std::string path = write_sample(d.path);
+    const Hdf5File f = Hdf5File::open_read(path);
     expect_error([&] { f.read_double("missing"); }, "'missing': dataset is missing");
     expect_error([&] { f.read_double("n"); }, "dataset 'n': expected floating-point data");
     expect_error([&] { f.attribute_string("d"); }, "attribute 'd': expected a string");
     expect_error([&] { f.attribute_int("nope"); }, "'nope': attribute is missing");
+    // A file granflow reads is a table: a failure to read it is a BadTable naming the file.
+    try {
+        f.read_int("x");
+        ADD_FAILURE();
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), path);
+        EXPECT_EQ(e.problem(), "dataset 'x': expected integer data of 64 bits, found class 1 of 64 bits");
+    }
+}
+
+TEST(Hdf5File, AFileThatCannotBeWrittenIsAnOutputError) {
+    TempDir d;
+    const std::string path = (d.path / "no" / "such" / "dir.h5").string();
+    try {
+        Hdf5File::create(path);
+        ADD_FAILURE();
+    } catch (const OutputError& e) {
+        EXPECT_EQ(e.path(), path);
+        EXPECT_NE(std::string(e.what()).find("cannot write '" + path + "': cannot create file"), std::string::npos)
+            << e.what();
+    }
 }

@@ -80,7 +80,9 @@ TEST(PhiInterpolant, PerOctaveIndexAgreesWithBinarySearch) {
                 double a, b;
                 fast.evaluate(std::span<const double>(&x, 1), std::span<double>(&a, 1));
                 slow.evaluate(std::span<const double>(&x, 1), std::span<double>(&b, 1));
-                if (i + 6 < 99 || i > 106) EXPECT_NEAR(a, b, 1e-13 * std::fabs(a)) << x;
+                if (i + 6 < 99 || i > 106) {
+                    EXPECT_NEAR(a, b, 1e-13 * std::fabs(a)) << x;
+                }
             }
 }
 
@@ -112,10 +114,21 @@ TEST(PhiInterpolant, NeverExtrapolates) {
         try {
             f.evaluate(std::span<const double>(&bad, 1), std::span<double>(&v, 1));
             FAIL() << bad;
-        } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("outside the table's grid [0.5, 90] deg"), std::string::npos) << e.what();
+        } catch (const BadInput& e) {
+            EXPECT_EQ(e.key(), "phi_deg[0]");
+            EXPECT_EQ(e.allowed(), "[0.5, 90] deg");
+            EXPECT_NE(std::string(e.what()).find("is outside the allowed range [0.5, 90] deg; the table's grid: tables "
+                                                 "are never extrapolated"),
+                      std::string::npos)
+                << e.what();
         }
     }
     EXPECT_THROW(PhiInterpolant(g, {std::vector<double>(3, 1.0)}, 3), Error);
-    EXPECT_THROW(PhiInterpolant(g, {std::vector<double>(g.size(), 1.0)}, 0), Error);
+    try {
+        PhiInterpolant(g, {std::vector<double>(g.size(), 1.0)}, 0);
+        FAIL() << "degree 0 accepted";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "degree");
+        EXPECT_EQ(e.allowed(), "[1, 9]");
+    }
 }

@@ -39,8 +39,11 @@ TEST(PhiGrid, ListsMustBeNumbersInRangeAndIncreasing) {
     try {
         parse_phi_list("1,abc");
         FAIL() << "accepted";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("--phi entry 'abc' is not a number"), std::string::npos) << e.what();
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "phi_deg");
+        EXPECT_NE(std::string(e.what()).find("phi_deg = '1,abc' has an entry 'abc' that is not a number"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -57,7 +60,8 @@ TEST(PhiGrid, RefusesBadRanges) {
     try {
         per_octave_grid(1, 95, 8);
         FAIL() << "accepted";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("--phi-max = 95"), std::string::npos) << e.what();
+    } catch (const BadInput& e) {  // the library's parameter; tablegen reports it as --phi-max
+        EXPECT_EQ(e.key(), "phi_max");
+        EXPECT_EQ(e.value(), "95");
     }
 }

@@ -4,12 +4,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <thread>
 
+#include "granflow/CoefficientTable.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableSchema.hpp"
 #include "granflow/tablegen/TableVerify.hpp"
 #include "granflow/tablegen/TableWriter.hpp"
 #include "../common/TestSupport.hpp"
@@ -46,7 +49,7 @@ TEST(TableWriter, WritesTheDocumentedSchema) {
     write_table(path, rows, s);
     EXPECT_EQ(d.entries(), 1u);  // no temporary left
     const Hdf5File f = Hdf5File::open_read(path);
-    EXPECT_EQ(f.attribute_int("schema_version"), kSchemaVersion);
+    EXPECT_EQ(f.attribute_int("schema_version"), 1);  // docs/table-format.md: schema version 1
     for (const char* a : {"generator_version", "created_utc", "method", "cubature_scheme", "cubature_algorithm",
                           "mc_method", "grid", "paper", "jacobian_layout"})
         EXPECT_FALSE(f.attribute_string(a).empty()) << a;
@@ -65,6 +68,107 @@ TEST(TableWriter, WritesTheDocumentedSchema) {
     const auto J = f.read_double("jacobian");
     EXPECT_EQ(J[9 * 2 + 8], rows[2].cubature.jacobian[8]);  // [phi 2][xy][xy]
     EXPECT_EQ(f.read_int("check_cubature"), (std::vector<std::int64_t>{1, 1, 1}));
+}
+
+TEST(TableWriter, WritesExactlyTheSchemasDatasetsAndAttributes) {
+    TempDir d;
+    TableSettings s;
+    const auto rows = small_rows({0.5, 20.0, 90.0}, s);
+    const std::string path = (d.path / "t.h5").string();
+    write_table(path, rows, s);
+    const Hdf5File f = Hdf5File::open_read(path);
+    std::vector<std::string> want;
+    for (const auto& ds : schema::datasets()) {
+        want.push_back(ds.name);
+        const std::vector<std::size_t> shape = ds.shape == schema::Shape::PerPhi3x3
+                                                   ? std::vector<std::size_t>{3, 3, 3}
+                                                   : std::vector<std::size_t>{3};
+        EXPECT_EQ(f.shape(ds.name), shape) << ds.name;
+        if (ds.type == schema::Type::Int) {
+            EXPECT_NO_THROW(f.read_int(ds.name)) << ds.name;
+        } else {
+            EXPECT_NO_THROW(f.read_double(ds.name)) << ds.name;
+        }
+    }
+    auto names = f.dataset_names();
+    std::sort(names.begin(), names.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(names, want);
+    want.clear();
+    for (const auto& a : schema::kAttributes) want.push_back(a.name);
+    names = f.attribute_names();
+    std::sort(names.begin(), names.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(names, want);
+}
+
+TEST(TableWriter, ItsTableLoadsWithTheValuesOfItsRows) {
+    // Writer and loader share the names: the loader finds each coefficient where the writer put it.
+    TempDir d;
+    TableSettings s;
+    const std::vector<double> phi = {0.5, 20.0, 90.0};
+    const auto rows = small_rows(phi, s);
+    const std::string path = (d.path / "t.h5").string();
+    write_table(path, rows, s);
+    const auto t = CoefficientTable::load(path, kAllQuantities, 1);
+    const auto& p = t.provenance();
+    EXPECT_EQ(p.schema_version, 1);
+    EXPECT_EQ(p.rel_tol, 1e-9);
+    EXPECT_EQ(p.mc_samples, 20000);
+    EXPECT_EQ(p.mc_seed, 1998);
+    EXPECT_EQ(p.n_phi, 3);
+    EXPECT_EQ(p.method, "cubature");
+    EXPECT_EQ(p.grid, "list");
+    std::vector<Coefficients> c(2);
+    t.evaluate(std::span<const double>(phi.data(), 2), c);  // at nodes, where the interpolant is the data
+    for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(c[i].A, rows[i].cubature.value.A) << phi[i];
+        EXPECT_EQ(c[i].A_normal, rows[i].cubature.value.A_normal) << phi[i];
+        EXPECT_EQ(c[i].B, rows[i].cubature.value.B) << phi[i];
+        EXPECT_EQ(c[i].D, rows[i].cubature.value.D) << phi[i];
+    }
+}
+
+TEST(TableWriter, VerifyRefusesAnotherSchemaVersionAsABadTable) {
+    TempDir d;
+    const std::string path = test::make_table(d.path, "v7.h5", test::Spec{.schema = 7});
+    try {
+        verify_table(path, 0, 1);
+        FAIL() << "verified a version-7 table";
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), path);
+        EXPECT_NE(e.problem().find("'schema_version' = 7 but 1 is required"), std::string::npos) << e.what();
+    }
+}
+
+TEST(TableWriter, VerifyRefusesDamagedProvenanceOrVerdictsAsABadTable) {
+    TempDir d;
+    TableSettings s;
+    const std::string good = (d.path / "good.h5").string();
+    write_table(good, small_rows({1.0, 30.0}, s), s);
+    struct Case {
+        const char* name;
+        const char* edit;  // h5py, on the file f
+        const char* says;
+    };
+    for (const Case& c : {Case{"scheme.h5", "f.attrs['cubature_scheme'] = 'sphere-nonsense'",
+                               "cannot regenerate rows: scheme = 'sphere-nonsense' is not a cubature scheme"},
+                          Case{"verdict.h5", "f['check_cubature'][1] = 0",
+                               "stored verdicts at phi_deg = 30 (check_cubature = 0, check_montecarlo = 1) disagree"},
+                          Case{"nomax.h5", "del f.attrs['max_evaluations']", "attribute 'max_evaluations' is missing"}}) {
+        const std::string path = (d.path / c.name).string();
+        fs::copy_file(good, path);
+        const auto r = test::run_command("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + path + "', 'a'); " +
+                                         c.edit + "; f.close()\"");
+        ASSERT_EQ(r.status, 0) << r.out;
+        try {
+            verify_table(path, 0, 1);
+            ADD_FAILURE() << "verified " << c.name;
+        } catch (const BadTable& e) {
+            EXPECT_EQ(e.file(), path);
+            EXPECT_NE(e.problem().find(c.says), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(TableWriter, VerifyPassesOnAGoodTableAndNamesTheSchema) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include "../common/TestSupport.hpp"
@@ -56,9 +58,10 @@ TEST(TablegenCli, BadInputGetsAClearError) {
           Case{"point --phi 1e400 --method exact", "--phi = inf is outside the allowed range"},
           Case{"point --phi abc --method exact", "--phi = 'abc' is not a number; allowed: [0.01, 90] deg"},
           Case{"point --phi '' --method exact", "--phi = '' is not a number"},
-          Case{"point --phi 20 --method simpson", "is not one of: exact, cubature, montecarlo, sobol"},
+          Case{"point --phi 20 --method simpson",
+               "--method = 'simpson' is not a method; allowed: exact, cubature, montecarlo, sobol"},
           Case{"point --phi 20 --method cubature --rel-tol 1e-14", "--rel-tol = 1e-14 is outside the allowed range [1e-12, 0.1]"},
-          Case{"point --phi 20 --method cubature --rel-tol x", "--rel-tol = x is not a number; allowed: [1e-12, 0.1]"},
+          Case{"point --phi 20 --method cubature --rel-tol x", "--rel-tol = 'x' is not a number; allowed: [1e-12, 0.1]"},
           Case{"point --phi 20 --method montecarlo --samples -5", "--samples = -5 is outside the allowed range [100,"},
           Case{"point --phi 20 --method montecarlo --seed -1", "--seed = -1 is outside the allowed range [0,"},
           Case{"point --phi 20 --method exact --samples 500", "--samples does not apply to --method exact"},
@@ -77,6 +80,79 @@ TEST(TablegenCli, BadInputGetsAClearError) {
         EXPECT_NE(r.status, 0) << c.args;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
     }
+}
+
+TEST(TablegenCli, UsageErrorsExitTwoWithOnePrefix) {
+    // CLI11's own parse errors included: each is one line "tablegen: error: ...", status 2.
+    for (const char* args :
+         {"", "frobnicate", "point --phi 20 --method exact --bogus", "point --phi", "point --method exact",
+          "point --phi 20 --method cubature --rel-tol", "point --phi 20 --method cubature --rel-tol 1e-3x",
+          "point --phi 20 --method montecarlo --samples 1e4", "point --phi 20 --method montecarlo --samples 12.5",
+          "point --phi 20 --method montecarlo --samples 99999999999999999999", "table --phi-min abc -o /tmp/x.h5",
+          "average --phi 20 --mean-xy abc", "verify --rows x", "verify --threads 2000", "verify a.h5 b.h5"}) {
+        const auto r = tablegen(args);
+        EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+        EXPECT_EQ(r.out.rfind("tablegen: error: ", 0), 0u) << args << "\n" << r.out;
+        EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+    }
+    const auto big = tablegen("point --phi 20 --method montecarlo --samples 99999999999999999999");
+    EXPECT_NE(big.out.find("--samples = 99999999999999999999 is outside the allowed range [100, 1e10]"),
+              std::string::npos)
+        << big.out;
+    const auto frac = tablegen("point --phi 20 --method montecarlo --samples 12.5");
+    EXPECT_NE(frac.out.find("--samples = '12.5' is not an integer; allowed: [100, 1e10]"), std::string::npos)
+        << frac.out;
+}
+
+TEST(TablegenCli, LibraryErrorsNameTheOptionAsTyped) {
+    // The library names its parameters (samples, rel_tol, phi_max, step); tablegen renames them.
+    struct Case {
+        const char* args;
+        const char* says;
+        const char* never;
+    };
+    for (const Case& c :
+         {Case{"point --phi 20 --method sobol --samples 500", "--samples = 500 is outside the allowed range [1600, 1e10]",
+               "tablegen: error: samples ="},
+          Case{"table --phi 1,2 --rel-tol 0.5 -o /tmp/x.h5", "--rel-tol = 0.5 is outside the allowed range [1e-12, 0.1]",
+               "rel_tol ="},
+          Case{"table --phi-min 1 --phi-max 95 --per-octave 3 -o /tmp/x.h5",
+               "--phi-max = 95 is outside the allowed range [0.01, 90] deg", "phi_max ="},
+          Case{"table --phi-min 2 --phi-max 1 --step 0.5 -o /tmp/x.h5", "--phi-max = 1 is outside the allowed range (2, 90] deg",
+               "phi_max ="},
+          Case{"table --phi 1,91 -o /tmp/x.h5", "--phi = 91 is outside the allowed range [0.01, 90] deg", "phi_deg ="},
+          Case{"point --phi 20 --method cubature --scheme bogus", "--scheme = 'bogus' is not a cubature scheme; allowed: r3,",
+               "tablegen: error: scheme ="}}) {
+        const auto r = tablegen(c.args);
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+        EXPECT_NE(r.out.find("tablegen: error: " + std::string(c.says)), std::string::npos) << c.args << "\n" << r.out;
+        EXPECT_EQ(r.out.find(c.never), std::string::npos) << c.args << "\n" << r.out;
+    }
+}
+
+TEST(TablegenCli, HelpStatesTheExitCodesAndEveryNumericRange) {
+    for (const char* cmd : {"", "point ", "table ", "verify ", "average "}) {
+        const auto r = tablegen(std::string(cmd) + "--help");
+        EXPECT_EQ(r.status, 0) << cmd;
+        for (const char* code : {"\n  0  success", "\n  1  verify", "\n  2  an error", "\n  3  the cubature"})
+            EXPECT_NE(r.out.find(code), std::string::npos) << cmd << "--help lacks exit code " << code << "\n" << r.out;
+        // Each option's entry (its line and any continuation lines): a FLOAT or INT states [lo, hi] or (lo, hi).
+        std::istringstream in(r.out);
+        std::vector<std::string> entries;
+        for (std::string line; std::getline(in, line);) {
+            if (line.rfind("  -", 0) == 0) entries.push_back(line);
+            else if (!entries.empty() && line.rfind("      ", 0) == 0) entries.back() += line;
+        }
+        const std::regex numeric(R"(^\s+-\S+ (FLOAT|INT))"), range(R"([\[(][^\])]*, [^\])]*[\])])");
+        for (const auto& e : entries) {
+            if (std::regex_search(e, numeric)) {
+                EXPECT_TRUE(std::regex_search(e, range)) << cmd << ": " << e;
+            }
+        }
+    }
+    const auto v = tablegen("--version");
+    EXPECT_EQ(v.status, 0) << v.out;
+    EXPECT_FALSE(v.out.empty());
 }
 
 TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {

@@ -1,7 +1,7 @@
 #pragma once
-// Loads a coefficient table written by tablegen (docs/table-format.md), checks it, and
-// interpolates the coefficients it was asked for. Only those datasets are read: a scene that
-// needs A and D never reads B.
+// Loads a coefficient table written by tablegen (schema: TableSchema.hpp, docs/table-format.md),
+// checks it, and interpolates the coefficients it was asked for. Only those datasets are read: a
+// scene that needs A and D never reads B.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -9,32 +9,25 @@
 
 #include "granflow/Coefficients.hpp"
 #include "granflow/PhiInterpolant.hpp"
+#include "granflow/TableSchema.hpp"
 
 namespace granflow {
 
 /// Which coefficients a caller needs: a bit set.
 enum Quantity : unsigned { kA = 1, kANormal = 2, kB = 4, kD = 8, kAllQuantities = 15 };
-/// Parses "A", "A_normal", "B", "D"; an Error names the allowed values.
+/// Parses "A", "A_normal", "B", "D"; a BadInput "quantity" names the allowed values.
 Quantity parse_quantity(const std::string& name);
 const char* quantity_name(Quantity q);
 
-/// The provenance attributes a table must carry.
-struct TableProvenance {
-    std::int64_t schema_version = 0;
-    std::string generator_version, created_utc, method, grid;
-    double rel_tol = 0;
-    std::int64_t mc_samples = 0, mc_seed = 0, n_phi = 0;
-};
-
-inline constexpr std::int64_t kTableSchemaVersion = 1;
 /// The default interpolation degree (docs/performance.md: lookup).
 inline constexpr int kDefaultDegree = 7;
 
 class CoefficientTable {
 public:
     /// Reads and checks `path`: schema version, provenance, grid, shapes and values of the
-    /// requested quantities. Every failure is an Error naming the file, the dataset and what was
-    /// expected. degree: interpolation degree in [1, 9].
+    /// requested quantities. Every failure of the file is a BadTable naming the file, the dataset
+    /// and what was expected. degree: interpolation degree in [1, 9]; quantities: a non-empty set
+    /// (a BadInput otherwise).
     static CoefficientTable load(const std::string& path, unsigned quantities = kAllQuantities,
                                  int degree = kDefaultDegree);
 
@@ -46,7 +39,7 @@ public:
     double phi_max() const { return interp_->phi_max(); }
     const PhiInterpolant& interpolant() const { return *interp_; }
 
-    /// Batch: coefficients at each phi [deg] inside the grid (an Error otherwise, never
+    /// Batch: coefficients at each phi [deg] inside the grid (a BadInput otherwise, never
     /// extrapolated). Quantities not loaded come out as NaN.
     void evaluate(std::span<const double> phi_deg, std::span<Coefficients> out) const;
     /// Batch of one quantity, which must have been loaded.

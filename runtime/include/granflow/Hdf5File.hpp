@@ -1,6 +1,8 @@
 #pragma once
-// A thin wrapper of the HDF5 C library: every call is checked, and a failure becomes a
-// granflow::Error that names the file and the dataset or attribute. HDF5 headers stay out.
+// A thin wrapper of the HDF5 C library: every call is checked, and a failure names the file and
+// the dataset or attribute. Every file granflow reads is a coefficient table, so a file that
+// cannot be read as asked is a BadTable; a file that cannot be written is an OutputError.
+// HDF5 headers stay out.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -14,7 +16,7 @@ class Hdf5File {
 public:
     /// Creates (truncates) a file for writing.
     static Hdf5File create(const std::string& path);
-    /// Opens an existing file read-only. A missing or non-HDF5 file is an Error.
+    /// Opens an existing file read-only. A missing or non-HDF5 file is a BadTable.
     static Hdf5File open_read(const std::string& path);
 
     Hdf5File(Hdf5File&&) noexcept;
@@ -33,6 +35,9 @@ public:
     bool has_dataset(const std::string& name) const;
     bool has_attribute(const std::string& name) const;
     std::vector<std::size_t> shape(const std::string& name) const;
+    /// The datasets and the attributes of the root group, by name.
+    std::vector<std::string> dataset_names() const;
+    std::vector<std::string> attribute_names() const;
     /// Reads a floating-point dataset whole (converted to double).
     std::vector<double> read_double(const std::string& name) const;
     /// Reads an integer dataset whole (converted to int64).
@@ -41,7 +46,7 @@ public:
     std::int64_t attribute_int(const std::string& name) const;
     std::string attribute_string(const std::string& name) const;
 
-    /// Flushes and closes; an Error if HDF5 reports a failure. The destructor closes silently.
+    /// Flushes and closes; an OutputError if HDF5 reports a failure. The destructor closes silently.
     void close();
 
 private:

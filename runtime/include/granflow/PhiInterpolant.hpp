@@ -31,7 +31,7 @@ public:
     std::size_t bytes() const;
 
     /// Batch: out[i * quantities() + q] = quantity q at phi[i]. Every phi must lie in
-    /// [phi_min, phi_max]; one outside is an Error naming its index and value (never extrapolated).
+    /// [phi_min, phi_max]; one outside is a BadInput naming its index and value (never extrapolated).
     void evaluate(std::span<const double> phi, std::span<double> out) const;
 
     /// The hot path behind evaluate(), for a phi already known to lie in [phi_min, phi_max]:

@@ -21,7 +21,7 @@ namespace granflow::tablegen {
 
 enum class Method { Exact, Cubature, MonteCarlo, Sobol };
 std::string to_string(Method m);
-/// Parses "exact", "cubature", "montecarlo", "sobol"; an Error names the allowed values.
+/// Parses "exact", "cubature", "montecarlo", "sobol"; a BadInput "method" names the allowed values.
 Method parse_method(const std::string& s);
 
 /// How the cubature covers strain-rate space (docs/performance.md compares them).
@@ -98,7 +98,8 @@ std::vector<StressAverage> mean_stress_average(double phi_deg, std::span<const d
 /// differentiating the Gaussian weight.
 StressAverage mean_stress_slope(double phi_deg, const double direction[3], double delta, const MonteCarloOptions& o);
 
-/// Checks tolerances, budgets and sample counts; an Error names the key, value and range.
+/// Checks tolerances, budgets and sample counts: a BadInput names the field (rel_tol, abs_tol,
+/// algorithm, max_evaluations, samples, shifts), its value and the allowed range.
 void validate(const CubatureOptions& o);
 void validate(const MonteCarloOptions& o, Method m);
 

@@ -1,5 +1,6 @@
 #pragma once
-// Grids of the friction angle phi [deg] for tables.
+// Grids of the friction angle phi [deg] for tables. A bad grid is a BadInput naming the parameter:
+// phi_min, phi_max, step, per_octave, or the key of a list.
 #include <string>
 #include <vector>
 
@@ -13,7 +14,7 @@ std::vector<double> uniform_grid(double phi_min, double phi_max, double step);
 /// runtime finds the interval of a phi from its binary exponent and mantissa alone.
 std::vector<double> per_octave_grid(double phi_min, double phi_max, int per_octave);
 
-/// Parses "0.5,1,2.5" (strictly increasing). An Error names the bad entry.
-std::vector<double> parse_phi_list(const std::string& list, const char* key = "--phi");
+/// Parses "0.5,1,2.5" (strictly increasing). A BadInput `key` names the bad entry.
+std::vector<double> parse_phi_list(const std::string& list, const char* key = "phi_deg");
 
 }  // namespace granflow::tablegen

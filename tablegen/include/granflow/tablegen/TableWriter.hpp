@@ -1,15 +1,15 @@
 #pragma once
-// Writes the coefficient table (schema: docs/table-format.md) atomically: a temporary file,
-// then a rename. A failed or interrupted run leaves no table behind.
+// Writes the coefficient table (schema: granflow/TableSchema.hpp, docs/table-format.md)
+// atomically: a temporary file, then a rename. A failed or interrupted run leaves no table behind.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "granflow/TableSchema.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 
 namespace granflow::tablegen {
 
-inline constexpr std::int64_t kSchemaVersion = 1;
 /// Monte Carlo must agree with exact within this many standard errors.
 inline constexpr double kMonteCarloSigmas = 4.0;
 
@@ -35,7 +35,7 @@ CrossCheck cross_check(const Coefficients& cubature, const Coefficients& cubatur
 
 /// How the table was made: stored as provenance attributes.
 struct TableSettings {
-    std::string grid = "list";  ///< "uniform", "per-octave" or "list"
+    std::string grid = schema::kGridKindList;  ///< schema::kGridKindUniform, kGridKindPerOctave or kGridKindList
     double grid_step = 0;       ///< uniform grids [deg]
     std::int64_t grid_per_octave = 0;
     CubatureOptions cubature;

@@ -1,0 +1,226 @@
+#pragma once
+// The coefficient-table schema (docs/table-format.md) in one place: the schema version, the names
+// of the datasets and attributes, their types, shapes, units and meaning, and the checks every
+// reader applies. tablegen's writer and `tablegen verify`, CoefficientTable::load and the figures
+// name the file's contents through this header only, so a name changes everywhere or nowhere.
+//
+// Datasets are named <prefix><column><suffix>: the prefix says where the values come from
+// ("" cubature, "mc_" Monte Carlo, "exact_" Carlson), the suffix marks the error of each
+// ("_error" a bound, "_stderr" one standard error). All live in the root group.
+#include <cstddef>
+#include <cstdint>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+class Hdf5File;
+
+/// The one schema version: written by tablegen, required by every reader. A table of another
+/// version is a BadTable (regenerate it with this version's tablegen).
+inline constexpr std::int64_t kTableSchemaVersion = 1;
+
+namespace schema {
+
+/// The per-phi coefficient columns; each has a value and an error dataset per source.
+enum class Column { A, ANormal, B, D, ZetaOverMu, StressRatio, Jacobian };
+/// Where a column's values come from.
+enum class Source { Cubature, MonteCarlo, Exact };
+enum class Type { Int, Real, Text };  ///< i64, f64, variable-length UTF-8 string
+enum class Shape { PerPhi, PerPhi3x3 };  ///< [n], [n, 3, 3]
+
+struct ColumnSpec {
+    Column column;
+    const char* name;
+    Shape shape;
+    const char* units;    ///< "1": dimensionless
+    const char* meaning;  ///< with the equation of Savage 1998
+};
+inline constexpr ColumnSpec kColumns[] = {
+    {Column::A, "A", Shape::PerPhi, "1", "mu = aA/eps, simple-shear mode (2.37)"},
+    {Column::ANormal, "A_normal", Shape::PerPhi, "1",
+     "pure-shear mode, <sigma_xx - sigma_yy> = 2(aA_normal/eps)<e_xx - e_yy>"},
+    {Column::B, "B", Shape::PerPhi, "1", "zeta = aB/eps (2.37)"},
+    {Column::D, "D", Shape::PerPhi, "1", "gamma = a eps D (2.39)"},
+    {Column::ZetaOverMu, "zeta_over_mu", Shape::PerPhi, "1", "B/A"},
+    {Column::StressRatio, "stress_ratio", Shape::PerPhi, "1", "(AD)^1/2 (3.5)"},
+    {Column::Jacobian, "jacobian", Shape::PerPhi3x3, "a/eps",
+     "d<sigma_i>/d<e_k> at <e> -> 0, i, k in (xx, yy, xy)"},
+};
+/// The coefficients the runtime interpolates, in the order of Coefficients (A, A_normal, B, D).
+inline constexpr Column kCoefficientColumns[] = {Column::A, Column::ANormal, Column::B, Column::D};
+
+struct SourceSpec {
+    Source source;
+    const char* prefix;
+    const char* error_suffix;
+    const char* error_meaning;
+};
+inline constexpr SourceSpec kSources[] = {
+    {Source::Cubature, "", "_error", "absolute error bound of the cubature"},
+    {Source::MonteCarlo, "mc_", "_stderr", "one standard error of the Monte Carlo estimate"},
+    {Source::Exact, "exact_", "_error", "absolute error bound of the Carlson reduction"},
+};
+
+// spec() indexes the tables by the enums.
+static_assert([] {
+    for (int i = 0; i < static_cast<int>(std::size(kColumns)); ++i)
+        if (kColumns[i].column != static_cast<Column>(i)) return false;
+    for (int i = 0; i < static_cast<int>(std::size(kSources)); ++i)
+        if (kSources[i].source != static_cast<Source>(i)) return false;
+    return true;
+}(), "kColumns and kSources are in the order of their enums");
+
+const ColumnSpec& spec(Column c);
+const SourceSpec& spec(Source s);
+const char* column_name(Column c);
+/// Parses a column name ("A", "zeta_over_mu", ...); a BadInput "column" names the allowed ones.
+Column parse_column(const std::string& name);
+/// The dataset of a column's values from a source: "A", "mc_A", "exact_jacobian".
+std::string value_dataset(Source s, Column c);
+/// The dataset of their errors: "A_error", "mc_A_stderr", "exact_jacobian_error".
+std::string error_dataset(Source s, Column c);
+
+// The datasets that are not coefficient columns.
+inline constexpr const char* kPhiDeg = "phi_deg";                   ///< [n] f64 [deg]
+inline constexpr const char* kEvaluations = "evaluations";          ///< [n] i64
+inline constexpr const char* kConverged = "converged";              ///< [n] i64, 0 or 1
+inline constexpr const char* kCheckCubature = "check_cubature";     ///< [n] i64, 0 or 1
+inline constexpr const char* kCheckMonteCarlo = "check_montecarlo"; ///< [n] i64, 0 or 1
+inline constexpr const char* kCubatureExcess = "cubature_excess";   ///< [n] f64
+inline constexpr const char* kMonteCarloMaxZ = "montecarlo_max_z";  ///< [n] f64
+
+struct DatasetSpec {
+    std::string name;
+    Type type;
+    Shape shape;
+    std::string units, meaning;
+};
+/// Every dataset of a table, in the order tablegen writes them.
+std::vector<DatasetSpec> datasets();
+
+// The attribute names (provenance).
+namespace attr {
+inline constexpr const char* kSchemaVersion = "schema_version";
+inline constexpr const char* kGenerator = "generator";
+inline constexpr const char* kGeneratorVersion = "generator_version";
+inline constexpr const char* kPaper = "paper";
+inline constexpr const char* kCreatedUtc = "created_utc";
+inline constexpr const char* kMethod = "method";
+inline constexpr const char* kCubatureScheme = "cubature_scheme";
+inline constexpr const char* kCubatureAlgorithm = "cubature_algorithm";
+inline constexpr const char* kRelTol = "rel_tol";
+inline constexpr const char* kAbsTol = "abs_tol";
+inline constexpr const char* kMaxEvaluations = "max_evaluations";
+inline constexpr const char* kMcMethod = "mc_method";
+inline constexpr const char* kMcSamples = "mc_samples";
+inline constexpr const char* kMcSeed = "mc_seed";
+inline constexpr const char* kMcSigmas = "mc_sigmas";
+inline constexpr const char* kExactMethod = "exact_method";
+inline constexpr const char* kGrid = "grid";
+inline constexpr const char* kGridStep = "grid_step";
+inline constexpr const char* kGridPerOctave = "grid_per_octave";
+inline constexpr const char* kPhiMin = "phi_min";
+inline constexpr const char* kPhiMax = "phi_max";
+inline constexpr const char* kNPhi = "n_phi";
+inline constexpr const char* kJacobianLayout = "jacobian_layout";
+inline constexpr const char* kThreads = "threads";
+inline constexpr const char* kElapsedSeconds = "elapsed_seconds";
+}  // namespace attr
+
+/// Who needs an attribute: every reader (a table without it is refused), `tablegen verify` to
+/// regenerate rows, or nobody (provenance for people).
+enum class Need { Load, Verify, Provenance };
+struct AttributeSpec {
+    const char* name;
+    Type type;
+    Need need;
+    const char* units;
+    const char* meaning;
+};
+inline constexpr AttributeSpec kAttributes[] = {
+    {attr::kSchemaVersion, Type::Int, Need::Load, "", "the schema version, kTableSchemaVersion"},
+    {attr::kGenerator, Type::Text, Need::Provenance, "", "\"granflow tablegen\""},
+    {attr::kGeneratorVersion, Type::Text, Need::Load, "", "git describe of the build that wrote the table"},
+    {attr::kPaper, Type::Text, Need::Provenance, "", "the source of the model"},
+    {attr::kCreatedUtc, Type::Text, Need::Load, "", "creation time, ISO 8601 UTC (YYYY-MM-DDTHH:MM:SSZ)"},
+    {attr::kMethod, Type::Text, Need::Load, "", "where the unprefixed columns come from: \"cubature\""},
+    {attr::kCubatureScheme, Type::Text, Need::Verify, "", "the cubature's map of strain-rate space"},
+    {attr::kCubatureAlgorithm, Type::Text, Need::Verify, "", "the cubature rule, \"p\" or \"h\""},
+    {attr::kRelTol, Type::Real, Need::Load, "1", "requested relative tolerance, [1e-12, 0.1]"},
+    {attr::kAbsTol, Type::Real, Need::Provenance, "1", "requested absolute tolerance (0: relative only)"},
+    {attr::kMaxEvaluations, Type::Int, Need::Verify, "", "cubature budget per phi"},
+    {attr::kMcMethod, Type::Text, Need::Provenance, "", "the Monte Carlo generator"},
+    {attr::kMcSamples, Type::Int, Need::Load, "", "Monte Carlo samples per phi, at least 100"},
+    {attr::kMcSeed, Type::Int, Need::Load, "", "Monte Carlo base seed; each phi draws its own stream"},
+    {attr::kMcSigmas, Type::Real, Need::Provenance, "1", "Monte Carlo acceptance, in standard errors"},
+    {attr::kExactMethod, Type::Text, Need::Provenance, "", "the exact reference"},
+    {attr::kGrid, Type::Text, Need::Load, "", "\"per-octave\", \"uniform\" or \"list\""},
+    {attr::kGridStep, Type::Real, Need::Provenance, "deg", "step of a uniform grid, 0 otherwise"},
+    {attr::kGridPerOctave, Type::Int, Need::Provenance, "", "M of a per-octave grid, 0 otherwise"},
+    {attr::kPhiMin, Type::Real, Need::Load, "deg", "the first angle of phi_deg"},
+    {attr::kPhiMax, Type::Real, Need::Load, "deg", "the last angle of phi_deg"},
+    {attr::kNPhi, Type::Int, Need::Load, "", "the number of angles n"},
+    {attr::kJacobianLayout, Type::Text, Need::Provenance, "", "the index order of jacobian"},
+    {attr::kThreads, Type::Int, Need::Provenance, "", "worker threads that made the table"},
+    {attr::kElapsedSeconds, Type::Real, Need::Provenance, "s", "time taken to make the table"},
+};
+
+// Attribute values the readers require or the writer records.
+inline constexpr const char* kGeneratorName = "granflow tablegen";
+inline constexpr const char* kMethodCubature = "cubature";
+inline constexpr const char* kGridKindPerOctave = "per-octave";
+inline constexpr const char* kGridKindUniform = "uniform";
+inline constexpr const char* kGridKindList = "list";
+inline constexpr const char* kJacobianLayoutText =
+    "[phi][i][k] = d<sigma_i>/d<e_k>, i,k in (xx, yy, xy), units a/eps";
+/// strftime format of created_utc.
+inline constexpr const char* kCreatedUtcFormat = "%Y-%m-%dT%H:%M:%SZ";
+/// The smallest Monte Carlo sample count a table may record.
+inline constexpr std::int64_t kMinMcSamples = 100;
+
+/// The provenance every reader requires (the Need::Load attributes), checked.
+struct TableProvenance {
+    std::int64_t schema_version = 0;
+    std::string generator_version, created_utc, method, grid;
+    double rel_tol = 0;
+    std::int64_t mc_samples = 0, mc_seed = 0, n_phi = 0;
+};
+
+// Readers. Every failure is a BadTable naming the file and the dataset or attribute.
+
+/// Checks that schema_version is present and equal to kTableSchemaVersion.
+void check_version(const Hdf5File& f);
+/// Every attribute of kAttributes with this need present and of its type.
+void require_attributes(const Hdf5File& f, Need need);
+/// The version first, then every Need::Load attribute present with its type, and their values:
+/// rel_tol in [1e-12, 0.1], method "cubature", a known grid kind, mc_samples >= 100,
+/// mc_seed >= 0, created_utc in ISO 8601 UTC, generator_version not empty.
+TableProvenance read_provenance(const Hdf5File& f);
+/// phi_deg: 1-D, finite, in [0.01, 90] deg, strictly increasing, agreeing with the attributes
+/// n_phi, phi_min and phi_max.
+std::vector<double> read_grid(const Hdf5File& f);
+/// A per-phi f64 or i64 dataset of exactly n values.
+std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n);
+std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n);
+
+/// One column of a table as stored, beside its cross-checks: the figures' data.
+struct StoredColumns {
+    std::vector<double> phi_deg;                  ///< the table's angles [deg]
+    std::vector<double> value, error;             ///< cubature value and its absolute error bound
+    std::vector<double> exact, exact_error;       ///< Carlson reduction and its error bound
+    std::vector<double> montecarlo, montecarlo_stderr;  ///< Monte Carlo value and one standard error
+};
+/// Reads and checks (provenance, grid, one value per phi in every column) the stored columns of
+/// a per-phi column (not the Jacobian) of the table at `path`. Errors: BadTable; a column that
+/// is not per-phi is a BadInput "column".
+StoredColumns read_stored_columns(const std::string& path, Column column);
+/// The same by column name ("A", "zeta_over_mu", ...); an unknown name is a BadInput "column".
+StoredColumns read_stored_columns(const std::string& path, const std::string& column);
+
+}  // namespace schema
+
+using schema::TableProvenance;
+
+}  // namespace granflow

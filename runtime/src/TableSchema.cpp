@@ -1,0 +1,190 @@
+#include "granflow/TableSchema.hpp"
+
+#include <cctype>
+#include <cmath>
+
+#include "granflow/Error.hpp"
+#include "granflow/FrictionAngle.hpp"
+#include "granflow/Hdf5File.hpp"
+
+namespace granflow::schema {
+
+namespace {
+
+// "[41]", "[41, 3, 3]".
+std::string shape_text(const std::vector<std::size_t>& s) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
+    return t + "]";
+}
+
+std::string column_list(bool per_phi_only) {
+    std::string t;
+    for (const auto& c : kColumns)
+        if (!per_phi_only || c.shape == Shape::PerPhi) t += (t.empty() ? "" : ", ") + std::string(c.name);
+    return t;
+}
+
+// ISO 8601 UTC as tablegen writes it (kCreatedUtcFormat): YYYY-MM-DDTHH:MM:SSZ.
+bool is_iso8601_utc(const std::string& c) {
+    bool iso = c.size() == 20 && c[4] == '-' && c[7] == '-' && c[10] == 'T' && c[13] == ':' && c[16] == ':' && c[19] == 'Z';
+    for (int k : {0, 1, 2, 3, 5, 6, 8, 9, 11, 12, 14, 15, 17, 18}) iso = iso && std::isdigit(static_cast<unsigned char>(c[k]));
+    return iso;
+}
+
+void check_values(const std::string& path, const TableProvenance& p) {
+    auto bad = [&](const auto&... parts) { throw BadTable(path, concat(parts...)); };
+    if (p.generator_version.empty()) bad("attribute '", attr::kGeneratorVersion, "' is empty");
+    if (!(p.rel_tol >= 1e-12 && p.rel_tol <= 0.1)) bad("attribute '", attr::kRelTol, "' = ", p.rel_tol, " is outside [1e-12, 0.1]");
+    if (p.method != kMethodCubature)
+        bad("attribute '", attr::kMethod, "' = '", p.method, "' but '", kMethodCubature, "' is required");
+    if (p.grid != kGridKindPerOctave && p.grid != kGridKindUniform && p.grid != kGridKindList)
+        bad("attribute '", attr::kGrid, "' = '", p.grid, "' is not one of: ", kGridKindPerOctave, ", ", kGridKindUniform,
+            ", ", kGridKindList);
+    if (p.mc_samples < kMinMcSamples) bad("attribute '", attr::kMcSamples, "' = ", p.mc_samples, " is below ", kMinMcSamples);
+    if (p.mc_seed < 0) bad("attribute '", attr::kMcSeed, "' = ", p.mc_seed, " is negative");
+    if (!is_iso8601_utc(p.created_utc))
+        bad("attribute '", attr::kCreatedUtc, "' = '", p.created_utc, "' is not an ISO 8601 UTC time (YYYY-MM-DDTHH:MM:SSZ)");
+}
+
+}  // namespace
+
+const ColumnSpec& spec(Column c) { return kColumns[static_cast<int>(c)]; }
+const SourceSpec& spec(Source s) { return kSources[static_cast<int>(s)]; }
+const char* column_name(Column c) { return spec(c).name; }
+
+void require_attributes(const Hdf5File& f, Need need) {
+    for (const auto& a : kAttributes) {
+        if (a.need != need) continue;
+        if (!f.has_attribute(a.name))
+            throw BadTable(f.path(), concat("attribute '", a.name, "' is missing (", a.meaning, ")"));
+        switch (a.type) {
+            case Type::Int: f.attribute_int(a.name); break;
+            case Type::Real: f.attribute_double(a.name); break;
+            case Type::Text: f.attribute_string(a.name); break;
+        }
+    }
+}
+
+Column parse_column(const std::string& name) {
+    for (const auto& c : kColumns)
+        if (name == c.name) return c.column;
+    throw BadInput("column", "'" + name + "'", column_list(false), "", "is not a column of the table");
+}
+
+std::string value_dataset(Source s, Column c) { return std::string(spec(s).prefix) + spec(c).name; }
+std::string error_dataset(Source s, Column c) { return value_dataset(s, c) + spec(s).error_suffix; }
+
+std::vector<DatasetSpec> datasets() {
+    std::vector<DatasetSpec> d{{kPhiDeg, Type::Real, Shape::PerPhi, "deg",
+                                "critical-state friction angle, finite, strictly increasing"}};
+    auto columns = [&](Source s) {
+        for (const auto& c : kColumns) {
+            d.push_back({value_dataset(s, c.column), Type::Real, c.shape, c.units, c.meaning});
+            d.push_back({error_dataset(s, c.column), Type::Real, c.shape, c.units, spec(s).error_meaning});
+        }
+    };
+    columns(Source::Cubature);
+    d.push_back({kEvaluations, Type::Int, Shape::PerPhi, "", "integrand evaluations the cubature used"});
+    d.push_back({kConverged, Type::Int, Shape::PerPhi, "", "1 when the cubature met rel_tol within max_evaluations"});
+    columns(Source::MonteCarlo);
+    columns(Source::Exact);
+    d.push_back({kCheckCubature, Type::Int, Shape::PerPhi, "",
+                 "1 when |cubature - exact| <= cubature error + exact error for A, A_normal, B, D"});
+    d.push_back({kCheckMonteCarlo, Type::Int, Shape::PerPhi, "",
+                 "1 when |Monte Carlo - exact| <= mc_sigmas standard errors for A, A_normal, B, D"});
+    d.push_back({kCubatureExcess, Type::Real, Shape::PerPhi, "1", "max of |cubature - exact| / its allowance"});
+    d.push_back({kMonteCarloMaxZ, Type::Real, Shape::PerPhi, "1", "max of |Monte Carlo - exact| / standard error"});
+    return d;
+}
+
+void check_version(const Hdf5File& f) {
+    if (!f.has_attribute(attr::kSchemaVersion))
+        throw BadTable(f.path(), concat("attribute '", attr::kSchemaVersion, "' is missing; is this a granflow table?"));
+    const std::int64_t v = f.attribute_int(attr::kSchemaVersion);
+    if (v != kTableSchemaVersion)
+        throw BadTable(f.path(), concat("attribute '", attr::kSchemaVersion, "' = ", v, " but ", kTableSchemaVersion,
+                                        " is required (regenerate the table with this version's tablegen)"));
+}
+
+TableProvenance read_provenance(const Hdf5File& f) {
+    check_version(f);
+    require_attributes(f, Need::Load);
+    TableProvenance p;
+    p.schema_version = f.attribute_int(attr::kSchemaVersion);
+    p.generator_version = f.attribute_string(attr::kGeneratorVersion);
+    p.created_utc = f.attribute_string(attr::kCreatedUtc);
+    p.method = f.attribute_string(attr::kMethod);
+    p.grid = f.attribute_string(attr::kGrid);
+    p.rel_tol = f.attribute_double(attr::kRelTol);
+    p.mc_samples = f.attribute_int(attr::kMcSamples);
+    p.mc_seed = f.attribute_int(attr::kMcSeed);
+    p.n_phi = f.attribute_int(attr::kNPhi);
+    check_values(f.path(), p);
+    return p;
+}
+
+std::vector<double> read_grid(const Hdf5File& f) {
+    auto bad = [&](const auto&... parts) { throw BadTable(f.path(), concat(parts...)); };
+    const auto shape = f.shape(kPhiDeg);
+    if (shape.size() != 1) bad("dataset '", kPhiDeg, "' has rank ", shape.size(), "; a 1-D array is required");
+    const std::vector<double> phi = f.read_double(kPhiDeg);
+    const std::int64_t n_phi = f.attribute_int(attr::kNPhi);
+    if (phi.empty()) bad("dataset '", kPhiDeg, "' is empty");
+    if (static_cast<std::int64_t>(phi.size()) != n_phi)
+        bad("dataset '", kPhiDeg, "' has ", phi.size(), " values but attribute '", attr::kNPhi, "' = ", n_phi);
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        if (!std::isfinite(phi[i]) || phi[i] < kPhiMinDeg || phi[i] > kPhiMaxDeg)
+            bad("dataset '", kPhiDeg, "'[", i, "] = ", phi[i], " is outside [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
+        if (i > 0 && !(phi[i] > phi[i - 1]))
+            bad("dataset '", kPhiDeg, "' must be strictly increasing, but [", i, "] = ", phi[i], " follows ", phi[i - 1]);
+    }
+    const std::pair<const char*, double> ends[] = {{attr::kPhiMin, phi.front()}, {attr::kPhiMax, phi.back()}};
+    for (const auto& [name, want] : ends) {
+        const double v = f.attribute_double(name);
+        if (v != want) bad("attribute '", name, "' = ", v, " but dataset '", kPhiDeg, "' gives ", want);
+    }
+    return phi;
+}
+
+namespace {
+void check_per_phi(const Hdf5File& f, const std::string& name, std::size_t n) {
+    const auto s = f.shape(name);
+    if (s != std::vector<std::size_t>{n})
+        throw BadTable(f.path(), concat("dataset '", name, "' has shape ", shape_text(s), " but [", n,
+                                        "] (one value per phi) is required"));
+}
+}  // namespace
+
+std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n) {
+    check_per_phi(f, name, n);
+    return f.read_double(name);
+}
+
+std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n) {
+    check_per_phi(f, name, n);
+    return f.read_int(name);
+}
+
+StoredColumns read_stored_columns(const std::string& path, Column c) {
+    if (spec(c).shape != Shape::PerPhi)
+        throw BadInput("column", concat("'", column_name(c), "'"), column_list(true), "", "is not one value per phi");
+    const Hdf5File f = Hdf5File::open_read(path);
+    read_provenance(f);
+    StoredColumns s;
+    s.phi_deg = read_grid(f);
+    const std::size_t n = s.phi_deg.size();
+    s.value = read_column(f, value_dataset(Source::Cubature, c), n);
+    s.error = read_column(f, error_dataset(Source::Cubature, c), n);
+    s.exact = read_column(f, value_dataset(Source::Exact, c), n);
+    s.exact_error = read_column(f, error_dataset(Source::Exact, c), n);
+    s.montecarlo = read_column(f, value_dataset(Source::MonteCarlo, c), n);
+    s.montecarlo_stderr = read_column(f, error_dataset(Source::MonteCarlo, c), n);
+    return s;
+}
+
+StoredColumns read_stored_columns(const std::string& path, const std::string& column) {
+    return read_stored_columns(path, parse_column(column));
+}
+
+}  // namespace granflow::schema
