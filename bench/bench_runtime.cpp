@@ -154,6 +154,56 @@ void BM_ClosuresNaiveScalar(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosuresNaiveScalar)->RangeMultiplier(10)->Range(100, 1'000'000)->Complexity(benchmark::oN);
 
+// The scalar path a CFD code calls once per cell: Model::point, values and their derivatives in
+// nu and T; compared in the same run with the batch kernel (BM_Closures) and with the batch of one.
+void BM_ModelPointScalar(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    std::vector<double> dadnu(p.nu.size()), dmudT(p.nu.size());
+    const Model& m = closures_paper().model();
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < p.nu.size(); ++i) {
+            const ClosurePoint c = m.point(p.nu[i], p.T[i]);
+            p.a[i] = c.a, p.mu[i] = c.mu, p.k[i] = c.k, p.g[i] = c.gamma;
+            dadnu[i] = c.da_dnu, dmudT[i] = c.dmu_dT;
+        }
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetLabel("values and derivatives, one cell per call");
+}
+BENCHMARK(BM_ModelPointScalar)->Arg(1000)->Arg(100'000);
+
+void BM_ModelValuesScalar(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    const Model& m = closures_paper().model();
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < p.nu.size(); ++i) {
+            const ClosureValues c = m.values(p.nu[i], p.T[i]);
+            p.a[i] = c.a, p.mu[i] = c.mu, p.k[i] = c.k, p.g[i] = c.gamma;
+        }
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetLabel("values only, one cell per call");
+}
+BENCHMARK(BM_ModelValuesScalar)->Arg(1000)->Arg(100'000);
+
+// Baseline: one point per batch call through Closures::evaluate.
+void BM_ClosuresBatchOfOne(benchmark::State& state) {
+    Points p(static_cast<std::size_t>(state.range(0)));
+    const Closures& c = closures_paper();
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < p.nu.size(); ++i)
+            c.evaluate(std::span<const double>(&p.nu[i], 1), std::span<const double>(&p.T[i], 1),
+                       std::span<double>(&p.a[i], 1), std::span<double>(&p.mu[i], 1), std::span<double>(&p.k[i], 1),
+                       std::span<double>(&p.g[i], 1));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * state.range(0)));
+    state.SetLabel("values only, one point per call");
+}
+BENCHMARK(BM_ClosuresBatchOfOne)->Arg(1000)->Arg(100'000);
+
 // Baseline: the bare cost of one log and one sqrt per point, reading two inputs and writing one.
 void BM_BareLogSqrt(benchmark::State& state) {
     Points p(static_cast<std::size_t>(state.range(0)));

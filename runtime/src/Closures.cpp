@@ -9,7 +9,6 @@ extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
 #include <limits>
 
 #include "granflow/Error.hpp"
-#include "granflow/FrictionAngle.hpp"
 
 namespace granflow {
 
@@ -21,53 +20,31 @@ void same_size(std::size_t n, std::size_t m, const char* name) {
 
 }  // namespace
 
-void validate(const Material& m) {
-    check_phi(m.phi_deg, "material.phi_deg");
-    if (!(m.rho_s > 0 && m.rho_s <= 1e6))
-        throw make_error("material.rho_s = ", m.rho_s, " is outside the allowed range (0, 1e6] kg/m^3");
-    if (!(m.d > 0 && m.d <= 10)) throw make_error("material.d = ", m.d, " is outside the allowed range (0, 10] m");
-    if (!(m.nu_inf > 0 && m.nu_inf <= 1))
-        throw make_error("material.nu_inf = ", m.nu_inf, " is outside the allowed range (0, 1]");
-    if (!(m.nu0 >= 0 && m.nu0 < m.nu_inf))
-        throw make_error("material.nu0 = ", m.nu0, " is outside the allowed range [0, nu_inf = ", m.nu_inf, ")");
-    if (!(m.a0 >= 0 && std::isfinite(m.a0)))
-        throw make_error("material.a0 = ", m.a0, " is outside the allowed range [0, inf) Pa");
-}
-
-void validate(const ModelOptions& o) {
-    if (o.beta_mode == ModelOptions::Beta::Constant && !(o.beta > 0 && std::isfinite(o.beta)))
-        throw make_error("model.beta = ", o.beta, " is outside the allowed range (0, inf)");
-    if (o.conductivity_mode == ModelOptions::Conductivity::Constant && !(o.kappa > 0 && std::isfinite(o.kappa)))
-        throw make_error("model.conductivity_ratio = ", o.kappa, " is outside the allowed range (0, inf)");
-}
-
-Closures::Closures(const Material& m, const ModelOptions& o, const CoefficientSource& source)
-    : m_(m), o_(o) {
+namespace {
+// The material and options are checked before the source is asked for phi.
+Coefficients checked_coefficients(const Material& m, const ModelOptions& o, const CoefficientSource& source) {
     validate(m);
     validate(o);
-    c_ = source.at(m.phi_deg);
-    if (o.beta_mode == ModelOptions::Beta::Kinetic) need(c_.A, "A (for beta per (2.52))");
+    return source.at(m.phi_deg);
 }
+}  // namespace
 
-void Closures::need(double value, const char* name) const {
-    if (std::isnan(value))
-        throw make_error("Closures: coefficient ", name, " was not loaded from the table; load it to use this closure");
-}
+Closures::Closures(const Material& m, const ModelOptions& o, const CoefficientSource& source)
+    : model_(m, o, checked_coefficients(m, o, source)) {}
 
 void Closures::check(std::span<const double> nu, std::span<const double> T) const {
     // One branch-free pass (it vectorises); the offending index is looked for only on failure.
-    const double lo = m_.nu0, hi = m_.nu_inf, inf = std::numeric_limits<double>::infinity();
+    const double lo = material().nu0, hi = material().nu_inf, inf = std::numeric_limits<double>::infinity();
     bool bad = false;
     for (std::size_t i = 0; i < nu.size(); ++i) bad |= !(nu[i] >= lo) | !(nu[i] < hi);
     for (std::size_t i = 0; i < T.size(); ++i) bad |= !(T[i] >= 0) | !(T[i] < inf);
     if (!bad) return;
     for (std::size_t i = 0; i < nu.size(); ++i)
         if (!(nu[i] >= lo && nu[i] < hi))
-            throw make_error("nu[", i, "] = ", nu[i], " is outside the allowed range [nu0, nu_inf) = [", lo, ", ", hi,
-                             ")");
+            throw BadInput(concat("nu[", i, "]"), nu[i], concat("[nu0, nu_inf) = [", lo, ", ", hi, ")"));
     for (std::size_t i = 0; i < T.size(); ++i)
         if (!(T[i] >= 0 && T[i] < inf))
-            throw make_error("T[", i, "] = ", T[i], " is outside the allowed range [0, inf) m^2/s^2");
+            throw BadInput(concat("T[", i, "]"), T[i], "[0, inf) m^2/s^2");
 }
 
 template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
@@ -76,8 +53,10 @@ bool Closures::kernel(std::span<const double> nu_in, std::span<const double> T_i
     const double* __restrict nu = nu_in.data();
     const double* __restrict T = T_in.data();
     const std::size_t n = nu_in.size();
-    const double A = c_.A, D = c_.D, d = m_.d, nu0 = m_.nu0, ninf = m_.nu_inf, a0 = m_.a0, rho = m_.rho_s;
-    const double beta0 = o_.beta, kappa0 = o_.kappa, A_for_beta = c_.A;
+    const Material& m = model_.material();
+    const Coefficients& c = model_.coefficients();
+    const double A = c.A, D = c.D, d = m.d, nu0 = m.nu0, ninf = m.nu_inf, a0 = m.a0, rho = m.rho_s;
+    const double beta0 = model_.options().beta, kappa0 = model_.options().kappa, A_for_beta = c.A;
     const double inf = std::numeric_limits<double>::infinity();
     double bad = 0;  // a double, so that the loop has one vector type
 #pragma omp simd reduction(+ : bad)
@@ -103,8 +82,8 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
     same_size(n, T.size(), "T");
     for (auto [s, name] : {std::pair{a, "a"}, {mu, "mu"}, {k, "k"}, {gamma, "gamma"}})
         if (!s.empty()) same_size(n, s.size(), name);
-    if (!mu.empty() || !k.empty()) need(c_.A, "A");
-    if (!gamma.empty()) need(c_.D, "D");
+    if (!mu.empty() || !k.empty()) Model::need(coefficients().A, "A");
+    if (!gamma.empty()) Model::need(coefficients().D, "D");
     // Whole blocks of kPad points run in place; the rest is padded to one block on the stack. Every
     // point takes the vector path, so a result never depends on its place in the batch and the
     // batch of one is exact. Outputs the caller skipped go to scratch (whole blocks only).
@@ -117,9 +96,7 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
         return scratch.data();
     };
     double *pa = out(a), *pm = out(mu), *pk = out(k), *pg = out(gamma);
-    const bool bc = o_.beta_mode == ModelOptions::Beta::Constant;
-    const bool kc = o_.conductivity_mode == ModelOptions::Conductivity::Constant;
-    const bool sv = o_.radial == ModelOptions::Radial::Savage;
+    const bool bc = model_.beta_constant(), kc = model_.kappa_constant(), sv = model_.savage();
     auto run = [&](std::span<const double> x, std::span<const double> t, double* a1, double* m1, double* k1, double* g1) {
         if (bc && kc && sv) return kernel<true, true, true>(x, t, a1, m1, k1, g1);
         if (bc && kc) return kernel<true, true, false>(x, t, a1, m1, k1, g1);
@@ -149,20 +126,20 @@ void Closures::evaluate(std::span<const double> nu, std::span<const double> T, s
 void Closures::G(std::span<const double> nu, std::span<double> out) const {
     same_size(nu.size(), out.size(), "out");
     check(nu);
-    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = G_of(nu[i]);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = model_.G(nu[i]);
 }
 
 void Closures::a_v(std::span<const double> nu, std::span<double> out) const {
     same_size(nu.size(), out.size(), "out");
     check(nu);
-    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = closures::a_v(nu[i], m_.nu0, m_.nu_inf, m_.a0);
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = model_.a_v(nu[i]);
 }
 
 void Closures::a_T(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
     same_size(nu.size(), T.size(), "T");
     same_size(nu.size(), out.size(), "out");
     check(nu, T);
-    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = closures::a_T(nu[i], T[i], m_.rho_s, G_of(nu[i]));
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = model_.a_T(nu[i], T[i]);
 }
 
 void Closures::a(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
@@ -170,24 +147,24 @@ void Closures::a(std::span<const double> nu, std::span<const double> T, std::spa
 }
 
 void Closures::zeta(std::span<const double> nu, std::span<const double> T, std::span<double> out) const {
-    need(c_.B, "B");
+    Model::need(coefficients().B, "B");
     std::vector<double> a(nu.size());
     evaluate(nu, T, a, {}, {}, {});
     same_size(nu.size(), out.size(), "out");
     for (std::size_t i = 0; i < nu.size(); ++i)
-        out[i] = closures::zeta(a[i], c_.B, m_.d, beta_of(G_of(nu[i])), T[i]);
+        out[i] = closures::zeta(a[i], coefficients().B, material().d, model_.beta(nu[i]), T[i]);
 }
 
 void Closures::beta(std::span<const double> nu, std::span<double> out) const {
     same_size(nu.size(), out.size(), "out");
     check(nu);
-    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = beta_of(G_of(nu[i]));
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = model_.beta(nu[i]);
 }
 
 void Closures::kappa(std::span<const double> nu, std::span<double> out) const {
     same_size(nu.size(), out.size(), "out");
     check(nu);
-    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = kappa_of(G_of(nu[i]));
+    for (std::size_t i = 0; i < nu.size(); ++i) out[i] = model_.kappa(nu[i]);
 }
 
 void Closures::a_derivatives(std::span<const double> nu, std::span<const double> T, std::span<double> a,
@@ -198,11 +175,9 @@ void Closures::a_derivatives(std::span<const double> nu, std::span<const double>
     same_size(n, da_dnu.size(), "da_dnu");
     same_size(n, da_dT.size(), "da_dT");
     evaluate(nu, T, a, {}, {}, {});  // a from the one kernel; it checks the inputs too
-    const double ninf = o_.radial == ModelOptions::Radial::Savage ? m_.nu_inf : 1.0;
     for (std::size_t i = 0; i < n; ++i) {
-        const double x = nu[i], G = G_of(x), dG = closures::dG_savage_dnu(x, ninf);
-        da_dnu[i] = m_.a0 / (m_.nu_inf - x) + m_.rho_s * T[i] * (1.0 + 2.0 * G + 2.0 * x * dG);
-        da_dT[i] = m_.rho_s * x * (1.0 + 2.0 * G);
+        da_dnu[i] = model_.da_dnu(nu[i], T[i], material().a0);
+        da_dT[i] = model_.da_dT(nu[i]);
     }
 }
 
@@ -212,16 +187,18 @@ void Closures::mean_stress(std::span<const double> nu, std::span<const double> T
     const std::size_t n = nu.size();
     for (auto [s, name] : {std::pair{exx, "exx"}, {eyy, "eyy"}, {exy, "exy"}}) same_size(n, s.size(), name);
     for (auto [s, name] : {std::pair{sxx, "sxx"}, {syy, "syy"}, {sxy, "sxy"}}) same_size(n, s.size(), name);
-    need(c_.A, "A");
-    need(c_.B, "B");
-    if (anisotropic) need(c_.A_normal, "A_normal");
+    const Coefficients& c = coefficients();
+    const double d = material().d;
+    Model::need(c.A, "A");
+    Model::need(c.B, "B");
+    if (anisotropic) Model::need(c.A_normal, "A_normal");
     std::vector<double> a(n);
     evaluate(nu, T, a, {}, {}, {});
     for (std::size_t i = 0; i < n; ++i) {
-        const double beta = beta_of(G_of(nu[i]));
-        const double mu = closures::mu(a[i], c_.A, m_.d, beta, T[i]);
-        const double zeta = closures::zeta(a[i], c_.B, m_.d, beta, T[i]);
-        const double mun = anisotropic ? closures::mu(a[i], c_.A_normal, m_.d, beta, T[i]) : mu;
+        const double beta = model_.beta(nu[i]);
+        const double mu = closures::mu(a[i], c.A, d, beta, T[i]);
+        const double zeta = closures::zeta(a[i], c.B, d, beta, T[i]);
+        const double mun = anisotropic ? closures::mu(a[i], c.A_normal, d, beta, T[i]) : mu;
         const double ekk = exx[i] + eyy[i], half = 0.5 * (exx[i] - eyy[i]);
         // (2.36) split into its mean and difference: sigma_xx = -a + zeta e_kk + 2 mu_n (e_xx - e_yy)/2.
         sxx[i] = -a[i] + zeta * ekk + 2.0 * mun * half;

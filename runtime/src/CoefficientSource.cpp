@@ -19,7 +19,7 @@ CoefficientSource CoefficientSource::exact() { return CoefficientSource(); }
 CoefficientSource::Kind CoefficientSource::parse_kind(const std::string& s) {
     if (s == "table") return Kind::Table;
     if (s == "exact") return Kind::Exact;
-    throw make_error("coefficients = '", s, "' is not one of: table, exact");
+    throw BadInput("source", "'" + s + "'", "\"table\" or \"exact\"", {}, "is not one of the sources");
 }
 
 void CoefficientSource::evaluate(std::span<const double> phi, std::span<Coefficients> out,
