@@ -1,6 +1,7 @@
 #include "granflow/AtomicFile.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -17,17 +18,38 @@ namespace granflow {
 namespace {
 
 // Fixed storage that a signal handler may read: unlink() is async-signal-safe.
-constexpr int kSlots = 32;
+// Files are unlinked first, then folders (staging folders and the folders an OutputSet created)
+// are removed, newest first, so that each is empty by the time rmdir() reaches it.
+constexpr int kSlots = 256, kDirSlots = 64;
 constexpr std::size_t kPathMax = 4096;
 char g_paths[kSlots][kPathMax];
 std::atomic<bool> g_used[kSlots];
+char g_dirs[kDirSlots][kPathMax];
+std::atomic<bool> g_dir_used[kDirSlots];
 std::atomic<unsigned> g_counter{0};
 
 extern "C" void on_signal(int sig) {
     for (int i = 0; i < kSlots; ++i)
         if (g_used[i].load()) ::unlink(g_paths[i]);
+    for (int i = kDirSlots; i-- > 0;)
+        if (g_dir_used[i].load()) ::rmdir(g_dirs[i]);
     std::signal(sig, SIG_DFL);
     std::raise(sig);
+}
+
+// A slot in `used`/`paths` holding `path`, or -1 when all are taken (then only the signal
+// cleanup of that path is lost; the normal cleanup still runs).
+template <std::size_t N>
+int claim(std::atomic<bool> (&used)[N], char (&paths)[N][kPathMax], const std::string& path) {
+    if (path.size() + 1 > kPathMax) return -1;
+    for (std::size_t i = 0; i < N; ++i) {
+        bool expected = false;
+        if (used[i].compare_exchange_strong(expected, true)) {
+            std::memcpy(paths[i], path.c_str(), path.size() + 1);
+            return static_cast<int>(i);
+        }
+    }
+    return -1;
 }
 
 }  // namespace
@@ -47,14 +69,7 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
     const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
     if (fd < 0) throw make_error("output '", target_, "': cannot create '", temp_, "': ", std::strerror(errno));
     ::close(fd);
-    for (int i = 0; i < kSlots; ++i) {
-        bool expected = false;
-        if (g_used[i].compare_exchange_strong(expected, true)) {
-            std::memcpy(g_paths[i], temp_.c_str(), temp_.size() + 1);
-            slot_ = i;
-            break;
-        }
-    }
+    slot_ = claim(g_used, g_paths, temp_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -90,6 +105,172 @@ void write_text_atomically(const std::string& path, const std::string& text) {
 void install_signal_cleanup() {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+}
+
+}  // namespace granflow
+
+namespace granflow {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void release(std::atomic<bool>* used, std::vector<int>& slots) {
+    for (int i : slots)
+        if (i >= 0) used[i].store(false);
+    slots.clear();
+}
+
+// `name` must stay inside the folder: relative, without "..".
+void check_name(const std::string& dir, const std::string& name) {
+    const fs::path p(name);
+    bool ok = !name.empty() && p.is_relative();
+    for (const auto& part : p) ok = ok && part != ".." && part != ".";
+    if (!ok) throw OutputError(dir + "/" + name, "an output name must be a relative path inside the output folder");
+}
+
+void fsync_file(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+        const int err = errno;
+        if (fd >= 0) ::close(fd);
+        throw OutputError(path, std::strerror(err));
+    }
+    ::close(fd);
+}
+
+}  // namespace
+
+OutputSet::OutputSet(std::string dir) : dir_(std::move(dir)) {
+    if (dir_.empty()) throw BadInput("output folder", "''", "a folder path", "an empty path names no folder");
+}
+
+OutputSet::~OutputSet() {
+    if (!committed_) discard();
+}
+
+void OutputSet::prepare() {
+    if (!staging_.empty()) return;
+    const fs::path d(dir_);
+    std::error_code ec;
+    if (fs::exists(d, ec) && !fs::is_directory(d, ec)) throw OutputError(dir_, "it exists and is not a folder");
+    std::vector<fs::path> missing;  // innermost first
+    for (fs::path p = fs::absolute(d, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) missing.push_back(p);
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+        if (::mkdir(it->c_str(), 0755) != 0 && errno != EEXIST) {
+            const int err = errno;
+            discard();
+            throw OutputError(dir_, concat("cannot create the folder '", it->string(), "': ", std::strerror(err)));
+        }
+        created_dirs_.push_back(it->string());
+        dir_slots_.push_back(claim(g_dir_used, g_dirs, it->string()));
+    }
+    const std::string s = (d / (".granflow-staging." + std::to_string(::getpid()) + "." +
+                                std::to_string(g_counter.fetch_add(1))))
+                              .string();
+    if (::mkdir(s.c_str(), 0755) != 0) {
+        const int err = errno;
+        discard();
+        throw OutputError(dir_, concat("cannot create a staging folder in it: ", std::strerror(err)));
+    }
+    staging_ = s;
+    staged_dirs_.push_back(s);
+    dir_slots_.push_back(claim(g_dir_used, g_dirs, s));
+}
+
+std::string OutputSet::stage(const std::string& name) {
+    check_name(dir_, name);
+    prepare();
+    // Subfolders inside staging, registered for the signal cleanup.
+    fs::path sub = fs::path(name).parent_path(), at(staging_);
+    for (const auto& part : sub) {
+        at /= part;
+        if (::mkdir(at.c_str(), 0755) == 0) {
+            staged_dirs_.push_back(at.string());
+            dir_slots_.push_back(claim(g_dir_used, g_dirs, at.string()));
+        } else if (errno != EEXIST) {
+            throw OutputError(at.string(), std::strerror(errno));
+        }
+    }
+    const std::string path = (fs::path(staging_) / name).string();
+    names_.push_back(name);
+    file_slots_.push_back(claim(g_used, g_paths, path));
+    return path;
+}
+
+void OutputSet::write_text(const std::string& name, const std::string& text) {
+    const std::string path = stage(name);
+    std::ofstream o(path, std::ios::binary);
+    o << text;
+    o.close();
+    if (!o) throw OutputError((fs::path(dir_) / name).string(), "the write failed (is the disk full?)");
+}
+
+std::vector<std::string> OutputSet::paths() const {
+    std::vector<std::string> out;
+    for (const auto& n : names_) out.push_back((fs::path(dir_) / n).string());
+    return out;
+}
+
+void OutputSet::commit() {
+    prepare();  // an empty set still creates its folder, as a run that writes nothing would
+    for (const auto& n : names_) {
+        const std::string p = (fs::path(staging_) / n).string();
+        if (!fs::is_regular_file(p)) throw OutputError((fs::path(dir_) / n).string(), "it was never written");
+        fsync_file(p);
+    }
+    // Final subfolders, then each existing file set aside, then the renames; any failure puts
+    // every file back as it was.
+    struct Move {
+        std::string from, to, aside;
+        bool moved = false;
+    };
+    std::vector<Move> moves;
+    auto undo = [&]() noexcept {
+        for (auto it = moves.rbegin(); it != moves.rend(); ++it) {
+            if (it->moved) std::rename(it->to.c_str(), it->from.c_str());
+            if (!it->aside.empty()) std::rename(it->aside.c_str(), it->to.c_str());
+        }
+    };
+    try {
+        for (const auto& n : names_) {
+            fs::path final = fs::path(dir_) / n, at(dir_);
+            for (const auto& part : fs::path(n).parent_path()) {
+                at /= part;
+                if (::mkdir(at.c_str(), 0755) == 0) created_dirs_.push_back(at.string());
+                else if (errno != EEXIST || !fs::is_directory(at))
+                    throw OutputError(at.string(), "cannot create this folder");
+            }
+            Move m{(fs::path(staging_) / n).string(), final.string(), {}};
+            if (fs::is_directory(final)) throw OutputError(final.string(), "a folder of that name is in the way");
+            if (fs::exists(final)) {
+                m.aside = (final.parent_path() / ("." + final.filename().string() + ".granflow-old." +
+                                                  std::to_string(::getpid())))
+                              .string();
+                if (std::rename(m.to.c_str(), m.aside.c_str()) != 0) throw OutputError(m.to, std::strerror(errno));
+            }
+            moves.push_back(m);
+            if (std::rename(m.from.c_str(), m.to.c_str()) != 0) throw OutputError(m.to, std::strerror(errno));
+            moves.back().moved = true;
+        }
+    } catch (...) {
+        undo();
+        throw;  // the destructor removes staging and the folders created
+    }
+    for (const auto& m : moves)
+        if (!m.aside.empty()) std::remove(m.aside.c_str());
+    committed_ = true;
+    for (auto it = staged_dirs_.rbegin(); it != staged_dirs_.rend(); ++it) ::rmdir(it->c_str());
+    release(g_used, file_slots_);
+    release(g_dir_used, dir_slots_);
+}
+
+void OutputSet::discard() noexcept {
+    std::error_code ec;
+    if (!staging_.empty()) fs::remove_all(staging_, ec);
+    for (auto it = created_dirs_.rbegin(); it != created_dirs_.rend(); ++it) ::rmdir(it->c_str());  // only if empty
+    release(g_used, file_slots_);
+    release(g_dir_used, dir_slots_);
 }
 
 }  // namespace granflow

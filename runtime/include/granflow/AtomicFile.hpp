@@ -3,6 +3,7 @@
 // is renamed over it on commit(); it is removed if the writer fails, throws, or is interrupted
 // by SIGINT/SIGTERM (after install_signal_cleanup()).
 #include <string>
+#include <vector>
 
 namespace granflow {
 
@@ -31,5 +32,46 @@ void write_text_atomically(const std::string& path, const std::string& text);
 
 /// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal.
 void install_signal_cleanup();
+
+}  // namespace granflow
+
+namespace granflow {
+
+/// All or nothing for a run's outputs: every file is written into a staging folder inside `dir`,
+/// and commit() moves them all in together. A run that fails before commit(), or whose commit
+/// fails, leaves `dir` exactly as it was: no new files, no changed files, no temporaries, and no
+/// folder that the set created. Existing files are kept aside (hard links) until the last rename
+/// has succeeded, and put back if one fails. SIGINT/SIGTERM remove the staging folder (after
+/// install_signal_cleanup()).
+class OutputSet {
+public:
+    explicit OutputSet(std::string dir);
+    OutputSet(const OutputSet&) = delete;
+    OutputSet& operator=(const OutputSet&) = delete;
+    ~OutputSet();
+
+    const std::string& dir() const { return dir_; }
+    /// Reserves `name` (a path relative to dir, subfolders allowed) and returns where to write it
+    /// now, inside the staging folder. The staging folder (and dir) is created at the first call.
+    std::string stage(const std::string& name);
+    /// Writes `text` to the staged `name`; an OutputError if it cannot be written in full.
+    void write_text(const std::string& name, const std::string& text);
+    /// The staging folder, for a program that writes beside the staged files (the plots).
+    const std::string& staging() const { return staging_; }
+    /// The final paths, dir/name, in the order staged.
+    std::vector<std::string> paths() const;
+    /// Moves every staged file onto its final name, or none.
+    void commit();
+
+private:
+    void prepare();
+    void discard() noexcept;
+    std::string dir_, staging_;
+    std::vector<std::string> names_;
+    std::vector<std::string> created_dirs_;  ///< folders created outside staging, outermost first
+    std::vector<std::string> staged_dirs_;   ///< staging and its subfolders, outermost first
+    std::vector<int> file_slots_, dir_slots_;  ///< signal-cleanup registrations
+    bool committed_ = false;
+};
 
 }  // namespace granflow
