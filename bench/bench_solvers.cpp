@@ -24,7 +24,7 @@ namespace {
 ChuteProblem paper(double b) {
     ChuteProblem p;
     p.coefficients = exact_coefficients(20.0).value;
-    p.half_width_d = b;
+    p.chute.half_width_d = b;
     return p;
 }
 
@@ -141,8 +141,8 @@ void BM_ChuteCoefficientSource(benchmark::State& state) {
     const Source& src = kSources[state.range(1)];
     const double phi = kSourcePhi[state.range(0)];
     ChuteProblem p = paper(10);
-    p.phi_deg = phi;
-    p.wall_friction_deg = 0.999 * std::atan(std::sin(phi * std::numbers::pi / 180)) * 180 / std::numbers::pi;
+    p.material.phi_deg = phi;
+    p.chute.wall_friction_deg = 0.999 * std::atan(std::sin(phi * std::numbers::pi / 180)) * 180 / std::numbers::pi;
     ChuteProblem q = p;
     q.coefficients = exact_coefficients(phi).value;
     const ChuteSolution ref = solve_chute_extrapolated(q, 201).solution;

@@ -16,7 +16,6 @@
 #include "../common/TestSupport.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
-#include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
 
 using namespace granflow;
@@ -27,17 +26,18 @@ namespace {
 ChuteProblem paper(double b_over_d) {
     ChuteProblem p;
     p.coefficients = exact_coefficients(20.0).value;
-    p.half_width_d = b_over_d;
+    p.chute.half_width_d = b_over_d;
     return p;
 }
 
 // nu from a(nu, T) = a by bisection, with the closures' own (2.43)-(2.46): independent of the solver's Newton.
 double nu_of(const ChuteProblem& p, double a, double a0, double T) {
-    double lo = p.nu0, hi = p.nu_inf - 1e-15;
+    const Material& mt = p.material;
+    double lo = mt.nu0, hi = mt.nu_inf - 1e-15;
     for (int i = 0; i < 200; ++i) {
         const double m = 0.5 * (lo + hi);
-        const double f = closures::a(closures::a_v(m, p.nu0, p.nu_inf, a0),
-                                     closures::a_T(m, T, p.rho_s, closures::G_savage(m, p.nu_inf))) - a;
+        const double f = closures::a(closures::a_v(m, mt.nu0, mt.nu_inf, a0),
+                                     closures::a_T(m, T, mt.rho_s, closures::G_savage(m, mt.nu_inf))) - a;
         (f > 0 ? hi : lo) = m;
     }
     return 0.5 * (lo + hi);
@@ -52,21 +52,21 @@ struct Shot {
 int rhs(double, const double z[], double f[], void* data) {
     const auto& w = *static_cast<Shot*>(data);
     const auto& p = *w.p;
-    const double A = p.coefficients.A, D = p.coefficients.D;
+    const double A = p.coefficients.A, D = p.coefficients.D, beta = p.model.beta, d = p.material.d;
     f[0] = z[1];
-    f[1] = p.beta * p.beta * z[0] * (D - z[2] * z[2] / (w.a * w.a * A)) / (2 * p.kappa * A * p.d * p.d);
-    f[2] = p.g * p.rho_s * nu_of(p, w.a, w.a0, z[0] * z[0]);
+    f[1] = beta * beta * z[0] * (D - z[2] * z[2] / (w.a * w.a * A)) / (2 * p.model.kappa * A * d * d);
+    f[2] = p.chute.g * p.material.rho_s * nu_of(p, w.a, w.a0, z[0] * z[0]);
     return GSL_SUCCESS;
 }
 
 // Shoots from the centre with s(0) = 0, s'(0) = slope; returns (s, S) at the wall.
 std::pair<double, double> shoot(const ChuteProblem& p, double a, double slope) {
-    const double Lc = std::log((p.nu_inf - p.nu0) / (p.nu_inf - p.nu_center));
+    const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
     Shot w{&p, a, a / Lc};
     gsl_odeiv2_system sys{rhs, nullptr, 3, &w};
-    gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-6 * p.d, 1e-13, 1e-13);
+    gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-6 * p.material.d, 1e-13, 1e-13);
     double y = 0, z[3] = {0, slope, 0};
-    gsl_odeiv2_driver_apply(drv, &y, p.half_width_d * p.d, z);
+    gsl_odeiv2_driver_apply(drv, &y, p.b(), z);
     gsl_odeiv2_driver_free(drv);
     return {z[0], z[2]};
 }
@@ -79,14 +79,14 @@ TEST(ChuteSolver, AgreesWithGslShootingAtSmallWidth) {
     // the centre velocity must agree.
     const ChuteProblem p = paper(10);
     const ChuteSolution fd = solve_chute(p, 800);
-    double lo = 0, hi = 10 * fd.s.back() / (p.half_width_d * p.d);
+    double lo = 0, hi = 10 * fd.s.back() / p.b();
     for (int i = 0; i < 80; ++i) {
         const double m = 0.5 * (lo + hi);
         (shoot(p, fd.a, m).first > fd.s.back() ? hi : lo) = m;
     }
     const auto [sb, Sb] = shoot(p, fd.a, 0.5 * (lo + hi));
     EXPECT_NEAR(sb, fd.s.back(), 1e-9 * fd.s.back());
-    const double tand = std::tan(p.wall_friction_deg * std::numbers::pi / 180);
+    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
     EXPECT_NEAR(Sb, fd.a * tand, 1e-5 * fd.a * tand);  // FD error O(h^2) at 800 points
 }
 
@@ -107,12 +107,12 @@ TEST(ChuteSolver, CentrelineWallAndUniformYieldSize) {
         const auto s = solve_chute(p, 400);
         EXPECT_LE(s.iterations, 20);
         EXPECT_LE(s.T.front(), 1e-20 * s.T_wall);          // T(0) = 0, to the rounding of the Newton solve
-        EXPECT_NEAR(s.nu.front(), p.nu_center, 1e-12);      // nu(0) = nu_c
+        EXPECT_NEAR(s.nu.front(), p.chute.nu_center, 1e-12);  // nu(0) = nu_c
         EXPECT_EQ(s.S.front(), 0.0);                        // sigma_xy(0) = 0: u'(0) = 0 by (4.7)
-        EXPECT_NEAR(s.nu.back(), p.nu_wall, 1e-9);          // the wall state
-        const double tand = std::tan(p.wall_friction_deg * std::numbers::pi / 180);
+        EXPECT_NEAR(s.nu.back(), p.chute.nu_wall, 1e-9);    // the wall state
+        const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
         EXPECT_NEAR(s.S.back(), s.a * tand, 1e-9 * s.a);     // (4.9)
-        EXPECT_NEAR(s.a, s.nu_mean * p.rho_s * p.g * b * p.d / tand, 1e-3 * s.a);  // (4.10), trapezoid mean
+        EXPECT_NEAR(s.a, s.nu_mean * p.material.rho_s * p.chute.g * p.b() / tand, 1e-3 * s.a);  // (4.10), trapezoid mean
         // a(nu, T) = a at every node, by the closures (4.8).
         for (std::size_t i = 0; i < s.y.size(); i += 37)
             EXPECT_NEAR(nu_of(p, s.a, s.a0, s.T[i]), s.nu[i], 1e-10) << "b " << b << " node " << i;
@@ -131,20 +131,18 @@ TEST_P(ChuteBalances, MomentumAndEnergyBalancesHoldOnTheSolution) {
     // the terms they balance. Parameter 1: beta (2.52), k/mu (2.53) and G (2.45) instead of the
     // constants and (2.46).
     ChuteProblem p = paper(20);
-    ModelOptions o;
     if (GetParam() == 1) {
-        p.beta_kinetic = p.kappa_kinetic = p.jenkins = true;
-        o.beta_mode = ModelOptions::Beta::Kinetic;
-        o.conductivity_mode = ModelOptions::Conductivity::Kinetic;
-        o.radial = ModelOptions::Radial::Jenkins;
+        p.model.beta_mode = ModelOptions::Beta::Kinetic;
+        p.model.conductivity_mode = ModelOptions::Conductivity::Kinetic;
+        p.model.radial = ModelOptions::Radial::Jenkins;
     }
     const auto s = solve_chute(p, 1601);
-    Material m;
-    m.phi_deg = 20, m.rho_s = p.rho_s, m.d = p.d, m.nu0 = p.nu0, m.nu_inf = p.nu_inf, m.a0 = s.a0;
-    const Closures c(m, o, CoefficientSource::exact());
+    Material m = p.material;
+    m.a0 = s.a0;
+    const Closures c(m, p.model, CoefficientSource::exact());
     std::vector<double> a(s.y.size()), mu(s.y.size()), k(s.y.size()), g(s.y.size());
     std::vector<double> nu = s.nu, T = s.T;
-    for (auto& x : nu) x = std::clamp(x, p.nu0, std::nextafter(p.nu_inf, 0.0));
+    for (auto& x : nu) x = std::clamp(x, m.nu0, std::nextafter(m.nu_inf, 0.0));
     c.evaluate(nu, T, a, mu, k, g);
     double worst_mom = 0, worst_en = 0;
     for (std::size_t i = 1; i + 1 < s.y.size(); ++i) {
@@ -186,7 +184,7 @@ TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
     std::ifstream csv(d.path / "profile.csv");
     std::string header;
     std::getline(csv, header);
-    EXPECT_EQ(header, "eta_over_d,y_over_d,u_minus_us,T,nu");
+    EXPECT_EQ(header, "eta_over_d,y_over_d,u_minus_us,T,nu,S");
     EXPECT_TRUE(std::filesystem::exists(d.path / "result.h5"));
     EXPECT_TRUE(std::filesystem::exists(d.path / "chute-profiles.png"));
 }
@@ -232,10 +230,10 @@ TEST(ChuteSolver, StaysRobustAtTheExtremes) {
     // b from 2d to 1000d; nu_w just above nu0; nu_c just below nu_inf.
     for (double b : {2.0, 1000.0}) EXPECT_NO_THROW(solve_chute(paper(b), 401)) << b;
     ChuteProblem p = paper(20);
-    p.nu_wall = p.nu0 + 1e-6;
+    p.chute.nu_wall = p.material.nu0 + 1e-6;
     EXPECT_NO_THROW(solve_chute(p, 401));
     p = paper(20);
-    p.nu_center = p.nu_inf - 1e-6;
+    p.chute.nu_center = p.material.nu_inf - 1e-6;
     EXPECT_NO_THROW(solve_chute(p, 401));
 }
 
@@ -288,14 +286,15 @@ TEST(GranflowChute, RefinesUntilTheToleranceIsMet) {
     // core's decay length, not d).
     ChuteProblem tiny = paper(10);
     tiny.coefficients = exact_coefficients(0.01).value;
-    tiny.phi_deg = 0.01;
-    tiny.wall_friction_deg = 0.00999;
+    tiny.material.phi_deg = 0.01;
+    tiny.chute.wall_friction_deg = 0.00999;
     for (const ChuteProblem& p : {paper(10), paper(40), tiny}) {
         const ChuteSolution ref = solve_chute_extrapolated(p, 6401).solution;
         for (double tol : {1e-6, 1e-8, 1e-10}) {
             const ChuteRun r = solve_chute_to_tolerance(p, tol);
             EXPECT_LE(r.error_estimate, tol);
-            EXPECT_LE(scalar_error(r.solution, ref), 1.5 * tol) << p.phi_deg << " " << p.half_width_d << " " << tol;
+            EXPECT_LE(scalar_error(r.solution, ref), 1.5 * tol)
+                << p.material.phi_deg << " " << p.chute.half_width_d << " " << tol;
         }
     }
 }

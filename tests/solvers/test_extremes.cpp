@@ -12,7 +12,7 @@
 #include "granflow/Closures.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
-#include "granflow/solvers/Chute.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
 
 using namespace granflow;
@@ -28,10 +28,10 @@ double max_wall_friction_deg(double phi) {
 
 ChuteProblem chute(double phi = 20, double b = 10) {
     ChuteProblem p;
-    p.phi_deg = phi;
+    p.material.phi_deg = phi;
     p.coefficients = exact_coefficients(phi).value;
-    p.half_width_d = b;
-    if (phi != 20) p.wall_friction_deg = 0.999 * max_wall_friction_deg(phi);
+    p.chute.half_width_d = b;
+    if (phi != 20) p.chute.wall_friction_deg = 0.999 * max_wall_friction_deg(phi);
     return p;
 }
 
@@ -41,16 +41,16 @@ void expect_physical(const ChuteProblem& p, const ChuteRun& r, const std::string
     const auto& s = r.solution;
     for (std::size_t i = 0; i < s.y.size(); ++i) {
         ASSERT_TRUE(std::isfinite(s.u_minus_us[i]) && std::isfinite(s.T[i]) && std::isfinite(s.nu[i])) << what;
-        EXPECT_GE(s.nu[i], p.nu0) << what;
-        EXPECT_LE(s.nu[i], p.nu_center + 1e-9) << what;
+        EXPECT_GE(s.nu[i], p.material.nu0) << what;
+        EXPECT_LE(s.nu[i], p.chute.nu_center + 1e-9) << what;
         EXPECT_GE(s.T[i], 0) << what;
         if (i > 0) {
             EXPECT_LE(s.u_minus_us[i], s.u_minus_us[i - 1] + 1e-12 * std::fabs(s.u_minus_us.front())) << what;
         }
     }
-    const double tand = std::tan(p.wall_friction_deg * std::numbers::pi / 180);
+    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
     EXPECT_NEAR(s.S.back(), s.a * tand, 1e-6 * s.a * tand) << what;
-    EXPECT_EQ(s.nu.back(), p.nu_wall) << what;
+    EXPECT_EQ(s.nu.back(), p.chute.nu_wall) << what;
     EXPECT_EQ(s.u_minus_us.back(), 0.0) << what;
     EXPECT_LE(r.error_estimate, 1e-6) << what;
 }
@@ -98,13 +98,13 @@ TEST(ExtremesChute, WidthsFromOneToTwoThousandDiameters) {
 TEST(ExtremesChute, SolidsFractionsWithinOneMillionthOfTheirLimits) {
     for (double b : {2.0, 10.0, 100.0, 1000.0}) {
         ChuteProblem p = chute(20, b);
-        p.nu_wall = p.nu0 + 1e-6;
+        p.chute.nu_wall = p.material.nu0 + 1e-6;
         expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "nu_w -> nu0, b " + std::to_string(b));
         p = chute(20, b);
-        p.nu_center = p.nu_inf - 1e-6;
+        p.chute.nu_center = p.material.nu_inf - 1e-6;
         expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "nu_c -> nu_inf, b " + std::to_string(b));
         p = chute(20, b);
-        p.nu_wall = p.nu_center - 1e-6;  // nearly uniform: T_w, and with it u, nearly vanish
+        p.chute.nu_wall = p.chute.nu_center - 1e-6;  // nearly uniform: T_w, and with it u, nearly vanish
         expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "nu_w -> nu_c, b " + std::to_string(b));
     }
 }
@@ -117,7 +117,7 @@ TEST(ExtremesChute, ScalingLawsOverSixOrdersOfDiameterAndDensity) {
     for (double d : {1e-6, 1e-4, 1e-2, 1.0})
         for (double rho : {1.0, 1e3, 1e6}) {
             ChuteProblem p = chute();
-            p.d = d, p.rho_s = rho;
+            p.material.d = d, p.material.rho_s = rho;
             const ChuteRun r = solve_chute_to_tolerance(p, 1e-10);
             expect_physical(p, r, "d " + std::to_string(d) + " rho " + std::to_string(rho));
             const auto& s = r.solution;
@@ -136,15 +136,15 @@ TEST(ExtremesChute, WhereTheModelHasNoSolutionTheErrorSaysWhy) {
     EXPECT_NO_THROW(solve_chute_to_tolerance(chute(90, 180), 1e-8));
     for (const ChuteProblem& q : {p, [] {
              ChuteProblem x = chute(20, 2000);
-             x.nu_wall = x.nu0 + 1e-6;
+             x.chute.nu_wall = x.material.nu0 + 1e-6;
              return x;
          }()}) {
         try {
             solve_chute_to_tolerance(q, 1e-8);
-            ADD_FAILURE() << "b/d = " << q.half_width_d << " solved";
+            ADD_FAILURE() << "b/d = " << q.chute.half_width_d << " solved";
         } catch (const Error& e) {
             EXPECT_NE(std::string(e.what()).find("no steady solution at b/d = "), std::string::npos)
-                << q.half_width_d << ": " << e.what();
+                << q.chute.half_width_d << ": " << e.what();
         }
     }
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Steady, fully developed flow down a rough vertical channel, Savage (1998) §4 — the solver core
-// (issue 5 continues it: scenes, outputs, figures, the boundary-layer study).
+// Steady, fully developed flow down a rough vertical channel, Savage (1998) §4: the problem, its
+// solution, and the solver.
 //
 // With s = sqrt(T), k = kappa mu, mu = a A d/(beta s), gamma = a beta s D/d, a uniform (4.8) and
 // S(y) = g int_0^y rho dy (4.7), the energy equation (4.6) becomes (NOTES §4)
@@ -17,21 +17,33 @@
 #include <vector>
 
 #include "granflow/Coefficients.hpp"
+#include "granflow/Model.hpp"
 
 namespace granflow::solvers {
 
+/// The channel and its wall, §4.
+struct ChuteGeometry {
+    double half_width_d = 10;          ///< b/d [-], (0, 1e5]
+    double wall_friction_deg = 18.88;  ///< delta [deg], (0, arctan(sin phi)]
+    double nu_wall = 0.86;             ///< nu_w [-], (nu0, nu_center)
+    double nu_center = 0.89;           ///< nu_c [-], (nu_wall, nu_inf)
+    double g = 9.81;                   ///< [m/s^2], (0, 1e4]
+};
+
+/// A chute problem: the material, the model, the coefficients at the material's phi and the
+/// geometry. material.a0 is not used: the paper's closure derives a0 from nu_center.
 struct ChuteProblem {
-    double phi_deg = 20;      ///< for the record; the coefficients come in `coefficients`
-    Coefficients coefficients;
-    double rho_s = 1000, d = 0.005, nu0 = 0.75, nu_inf = 0.9;  ///< [kg/m^3], [m], [-], [-]
-    double half_width_d = 10;       ///< b/d
-    double wall_friction_deg = 18.88;
-    double nu_wall = 0.86, nu_center = 0.89;
-    double g = 9.81;                ///< [m/s^2]
-    double beta = 0.25, kappa = 4;  ///< constant beta and k/mu
-    bool beta_kinetic = false;      ///< beta per (2.52) instead of the constant
-    bool kappa_kinetic = false;     ///< k/mu per (2.53) instead of the constant
-    bool jenkins = false;           ///< G per (2.45) instead of (2.46)
+    Material material;
+    ModelOptions model;
+    Coefficients coefficients;  ///< A and D are needed (NaN: not loaded)
+    ChuteGeometry chute;
+
+    /// Checks every field and the ranges that tie them together; a BadInput names the field
+    /// ("chute.nu_wall", "coefficients.A") and says why where the reason is physical.
+    void validate() const;
+    /// The closure model of this problem (validated).
+    Model closure_model() const;
+    double b() const { return chute.half_width_d * material.d; }  ///< half-width [m]
 };
 
 struct ChuteSolution {
@@ -42,9 +54,41 @@ struct ChuteSolution {
     double residual = 0;            ///< max-norm of the discrete equations, scaled
 };
 
-/// Solves on `points` nodes (>= 8) graded toward the wall. Errors name what failed to converge.
-/// `start`, a solve of the same problem on another mesh, is the initial guess (interpolated);
-/// without one, more than 401 points start from a 201-point solve.
+/// Solves on `points` nodes (>= 8) graded toward the wall. The problem is validated first.
+/// A NoConvergence says why no profile was returned. `start`, a solve of the same problem on
+/// another mesh, is the initial guess (interpolated); without one, more than 401 points start
+/// from a 201-point solve.
 ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start = nullptr);
+
+/// Boundary-layer thicknesses from the wall [m]: where u - u_s reaches 99% of its centre value,
+/// where nu - nu_w reaches 99% of nu_c - nu_w, and where T falls to 1% of T_w.
+struct BoundaryLayers {
+    double u = 0, nu = 0, T = 0;
+};
+BoundaryLayers boundary_layers(const ChuteSolution& s);
+
+/// The solution at distances eta from the wall [m], between the nodes.
+struct ChuteSample {
+    double eta, u_minus_us, T, nu;
+};
+std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta);
+
+struct ChuteRun {
+    ChuteSolution solution;     ///< Richardson-extrapolated from `points` and 2 points - 1 nodes
+    double error_estimate = 0;  ///< relative, of the extrapolated scalars: from a third, coarser solve
+    double error_bound = 0;     ///< relative: |extrapolated - fine|, the fine solve's own error (conservative)
+    BoundaryLayers layers;
+};
+
+/// Solves on ceil(points/2), `points` and 2 points - 1 nodes (each starting from the one before),
+/// extrapolates the last two (Richardson, fourth order), estimates the extrapolated error from
+/// the first two and measures the boundary layers.
+ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
+
+/// Refines from `start_points` (P, then 2P - 1, ...) until the error estimate of
+/// solve_chute_extrapolated is at most rel_tol; a NoConvergence, naming the estimate reached, if
+/// that would need more than max_points.
+ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points = 101,
+                                  int max_points = 200001);
 
 }  // namespace granflow::solvers

@@ -1,0 +1,203 @@
+// Richardson extrapolation of three chute solves, refinement to a tolerance, and what is read off
+// a solution: its boundary layers and its values between the nodes.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "ChuteResidual.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+// The first distance from the wall where f(eta) crosses `level`, linearly between nodes.
+double crossing(const ChuteSolution& s, const std::vector<double>& f, double level) {
+    const double b = s.y.back();
+    for (std::size_t i = s.y.size() - 1; i-- > 0;) {
+        const double f1 = f[i + 1], f0 = f[i];
+        if ((f1 - level) * (f0 - level) <= 0 && f0 != f1) {
+            const double y = s.y[i + 1] + (level - f1) / (f0 - f1) * (s.y[i] - s.y[i + 1]);
+            return b - y;
+        }
+    }
+    return b;  // never crosses inside the half-width: the layer fills it
+}
+
+}  // namespace
+
+BoundaryLayers boundary_layers(const ChuteSolution& s) {
+    const double uc = s.u_minus_us.front(), nuw = s.nu.back(), nuc = s.nu.front();
+    return {crossing(s, s.u_minus_us, 0.99 * uc), crossing(s, s.nu, nuw + 0.99 * (nuc - nuw)),
+            crossing(s, s.T, 0.01 * s.T_wall)};
+}
+
+namespace {
+
+// Between the nodes, s and u - u_s are quintic Hermite interpolants of their values, slopes and
+// curvatures at the two nodes, where the equations give them (NOTES §4):
+//     u' = -S beta s/(a A d)  (sigma_xy = mu du/dy, (2.49)),   u'' = -(S' beta s + S beta' s + S beta s')/(a A d),
+//     S' = g rho_s nu (4.7),   w s'' = beta s (D - S^2/(a^2 A))/(2 A d^2) - w' s'   (4.6), w = kappa/beta,
+// with beta' = dbeta/dnu nu', w' = dw/dnu nu', nu' = dnu/dT 2 s s', and s' the derivative of the
+// quintic through the six nodes around the interval (error O(h^5)). The interpolation error,
+// O(h^6), is then below that of the nodes, so T = s^2 carries the solve's accuracy between them;
+// nu follows exactly from a(nu, T) = a (2.47) at a0 = a/L_c.
+struct Jet {
+    double f, df, ddf;  // value, first and second derivative in y
+};
+
+// d/dy at y[i] of the polynomial through f at the nodes j0 .. j0 + m - 1 (Lagrange form).
+double node_slope(const std::vector<double>& y, const std::vector<double>& f, std::size_t i, std::size_t j0, std::size_t m) {
+    double d = 0;
+    for (std::size_t j = j0; j < j0 + m; ++j) {
+        double w = j == i ? 0.0 : 1.0;  // l_j'(y_i)
+        for (std::size_t k = j0; k < j0 + m; ++k) {
+            if (k == j) continue;
+            if (j == i) w += 1 / (y[i] - y[k]);
+            else w *= (k == i ? 1.0 : y[i] - y[k]) / (y[j] - y[k]);
+        }
+        d += w * f[j];
+    }
+    return d;
+}
+
+// The jets of s [m/s] and u - u_s [m/s] at node i of s, in y [m]; s' from the `nodes` nodes from j0.
+std::pair<Jet, Jet> node_jets(const ChuteProblem& p, const Model& m, const ChuteSolution& s, std::size_t i,
+                              std::size_t j0, std::size_t nodes) {
+    const double A = p.coefficients.A, D = p.coefficients.D, d = p.material.d, aAd = s.a * A * d;
+    const double nu = s.nu[i], sv = s.s[i], S = s.S[i];
+    const chute::Mode md = chute::mode(m, nu);
+    const double ds = node_slope(s.y, s.s, i, j0, nodes);
+    const double dnu = -m.da_dT(nu) / m.da_dnu(nu, s.T[i], s.a0) * 2 * sv * ds;  // nu' at a uniform
+    const double f = md.beta * sv * (D - S * S / (s.a * s.a * A)) / (2 * A * d * d);
+    const Jet js{sv, ds, (f - md.dw * dnu * ds) / md.w};
+    const double dS = p.chute.g * p.material.rho_s * nu;
+    const Jet ju{s.u_minus_us[i], -S * md.beta * sv / aAd,
+                 -(dS * md.beta * sv + S * md.dbeta * dnu * sv + S * md.beta * ds) / aAd};
+    return {js, ju};
+}
+
+// Quintic Hermite on an interval of length h at t = (y - y_0)/h in [0, 1].
+double quintic(double h, double t, const Jet& a, const Jet& b) {
+    const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+    return (1 - 10 * t3 + 15 * t4 - 6 * t5) * a.f + (t - 6 * t3 + 8 * t4 - 3 * t5) * h * a.df +
+           0.5 * (t2 - 3 * t3 + 3 * t4 - t5) * h * h * a.ddf + (10 * t3 - 15 * t4 + 6 * t5) * b.f +
+           (-4 * t3 + 7 * t4 - 3 * t5) * h * b.df + 0.5 * (t3 - 2 * t4 + t5) * h * h * b.ddf;
+}
+
+}  // namespace
+
+std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta) {
+    const Model m = p.closure_model();
+    const double b = s.y.back();
+    const std::size_t n = s.y.size(), nodes = std::min<std::size_t>(6, n);
+    const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
+    std::vector<ChuteSample> out;
+    for (double e : eta) {
+        if (!(e >= 0 && e <= b))
+            throw BadInput("eta", concat(e, " m"), concat("[0, ", b, "] m, the channel from the wall (0) to the centre"));
+        const double y = b - e;
+        const auto it = std::upper_bound(s.y.begin(), s.y.end(), y);
+        const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - s.y.begin() - 1, 0), n - 2);
+        const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - nodes);  // the six nodes around the interval
+        const auto [s0, u0] = node_jets(p, m, s, i, j0, nodes);
+        const auto [s1, u1] = node_jets(p, m, s, i + 1, j0, nodes);
+        const double h = s.y[i + 1] - s.y[i], t = (y - s.y[i]) / h;
+        const double sv = quintic(h, t, s0, s1), T = sv * sv;
+        const double guess = s.nu[i] + t * (s.nu[i + 1] - s.nu[i]);
+        out.push_back({e, quintic(h, t, u0, u1), T, m.nu_of_a(s.a, T, s.a / Lc, p.chute.nu_center, guess).nu});
+    }
+    return out;
+}
+
+namespace {
+
+// Richardson extrapolation of `coarse` (P points) and `fine` (2P - 1, every interval halved), with
+// the error estimate from `lo` (ceil(P/2) points). The scheme is second order with an error
+// expansion in even powers of h, so (4 fine - coarse)/3 at the coarse nodes is fourth order; for
+// errors b h^4, E(h1, h2) = X - b h1^2 h2^2, so
+//     X - E(P, F) = (E(M, P) - E(P, F)) h_F^2 / (h_M^2 - h_F^2)     (1/15 when M - 1 = (P - 1)/2).
+// The fine solve's own error |E(P, F) - F| is reported beside it as a conservative bound.
+ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolution& coarse, const ChuteSolution& fine) {
+    ChuteRun r;
+    const double hM = 1.0 / (lo.y.size() - 1), hP = 1.0 / (coarse.y.size() - 1), hF = 1.0 / (fine.y.size() - 1);
+    auto rich = [](double c, double f, double hc, double hf) { return (hc * hc * f - hf * hf * c) / (hc * hc - hf * hf); };
+    ChuteSolution& x = r.solution;
+    x = coarse;
+    for (std::size_t i = 0; i < x.y.size(); ++i) {
+        const std::size_t j = 2 * i;
+        x.u_minus_us[i] = rich(coarse.u_minus_us[i], fine.u_minus_us[j], hP, hF);
+        x.T[i] = std::max(0.0, rich(coarse.T[i], fine.T[j], hP, hF));
+        x.s[i] = std::sqrt(x.T[i]);
+        x.nu[i] = rich(coarse.nu[i], fine.nu[j], hP, hF);
+        x.S[i] = rich(coarse.S[i], fine.S[j], hP, hF);
+    }
+    double est = 0, bound = 0;
+    auto scalars = [](const ChuteSolution& s) {
+        return std::array<double, 6>{s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
+    };
+    const auto cl = scalars(lo), cc = scalars(coarse), cf = scalars(fine);
+    std::array<double*, 6> dst{&x.a, &x.a0, &x.nu_mean, &x.T_wall, &x.dudy_wall, &x.u_minus_us.front()};
+    for (std::size_t k = 0; k < dst.size(); ++k) {
+        const double hi = rich(cc[k], cf[k], hP, hF), low = rich(cl[k], cc[k], hM, hP);
+        const double scale = std::max(std::fabs(hi), 1e-300);
+        est = std::max(est, std::fabs(low - hi) * hF * hF / (hM * hM - hF * hF) / scale);
+        bound = std::max(bound, std::fabs(hi - cf[k]) / scale);
+        *dst[k] = hi;
+    }
+    x.nu.back() = p.chute.nu_wall;  // exact in every solve
+    // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
+    r.error_estimate = std::max(est, 1e-13);
+    r.error_bound = bound;
+    return r;
+}
+
+}  // namespace
+
+ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
+    if (points < 16) throw BadInput("points", points, "[16, inf)");
+    // Three solves, each starting from the one before: on ceil(P/2), P and 2P - 1 points, with the
+    // same grading, so h scales as 1/(N - 1) and the fine mesh halves every interval of the P mesh.
+    const ChuteSolution lo = solve_chute(p, (points + 1) / 2);
+    const ChuteSolution coarse = solve_chute(p, points, &lo);
+    const ChuteSolution fine = solve_chute(p, 2 * points - 1, &coarse);
+    ChuteRun r = combine(p, lo, coarse, fine);
+    r.solution.iterations = lo.iterations + coarse.iterations + fine.iterations;
+    r.layers = boundary_layers(r.solution);
+    return r;
+}
+
+ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points, int max_points) {
+    if (!(rel_tol >= 1e-12 && rel_tol <= 1e-2))
+        throw BadInput("chute.rel_tol", rel_tol, "[1e-12, 1e-2]");
+    if (start_points < 16) throw BadInput("points", start_points, "[16, inf)");
+    // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
+    ChuteSolution lo = solve_chute(p, (start_points + 1) / 2);
+    ChuteSolution coarse = solve_chute(p, start_points, &lo);
+    ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &coarse);
+    int iterations = lo.iterations + coarse.iterations + fine.iterations;
+    for (;;) {
+        ChuteRun r = combine(p, lo, coarse, fine);
+        if (r.error_estimate <= rel_tol) {
+            r.solution.iterations = iterations;
+            r.layers = boundary_layers(r.solution);  // once, for the accepted solution
+            return r;
+        }
+        const int next = 2 * static_cast<int>(fine.y.size()) - 1;
+        if (next > max_points)
+            throw NoConvergence(concat("chute: the estimated relative error ", r.error_estimate, " at ", coarse.y.size(),
+                                       " points is above chute.rel_tol = ", rel_tol, ", and the next refinement (", next,
+                                       " points) exceeds the limit of ", max_points, " (b/d = ", p.chute.half_width_d,
+                                       ", phi = ", p.material.phi_deg,
+                                       " deg); no profile returned. Raise chute.rel_tol or --max-points."),
+                                iterations, r.error_estimate);
+        lo = std::move(coarse);
+        coarse = std::move(fine);
+        fine = solve_chute(p, next, &coarse);
+        iterations += fine.iterations;
+    }
+}
+
+}  // namespace granflow::solvers

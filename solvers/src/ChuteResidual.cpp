@@ -1,0 +1,201 @@
+#include "ChuteResidual.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace granflow::solvers::chute {
+
+Mode mode(const Model& m, double nu) {
+    const double G = m.G(nu), beta = m.beta_of_G(G), kappa = m.kappa_of_G(G);
+    Mode md{beta, kappa / beta, 0.0, 0.0};
+    if (!m.beta_constant() || !m.kappa_constant()) {
+        const double dG = m.dG_dnu(nu), dbeta = m.dbeta_dG(G) * dG, dkappa = m.dkappa_dG(G) * dG;
+        md.dbeta = dbeta;
+        md.dw = (dkappa * beta - kappa * dbeta) / (beta * beta);
+    }
+    return md;
+}
+
+namespace {
+
+// nu from a(nu, T) = a (2.47) with a0 = a/L_c, on [nu0, nu_c]; dnu/da includes a0's share.
+Nu solve_nu(const Model& m, double a, double Lc, double T, double nu_c, double guess) {
+    const NuOfA r = m.nu_of_a(a, T, a / Lc, nu_c, guess);
+    return {r.nu, r.dnu_dT, r.dnu_da + r.dnu_da0 / Lc};
+}
+
+}  // namespace
+
+ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
+    : p_(p), m_(m), g_(std::move(grid)), N_(static_cast<int>(g_.h.size())), A_(p.coefficients.A),
+      D_(p.coefficients.D), tand_(std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180)),
+      Lc_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center))),
+      Lw_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_wall))),
+      Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), nu_(N_ + 1), md_(N_ + 1) {}
+
+double ChuteEquations::s_wall(double a, double& ds_da) const {
+    // a(nu_w, T_w) = a at a0 = a/L_c: a_T = a (1 - L_w/L_c) (2.43)-(2.44).
+    const double Tw = a * (1 - Lw_ / Lc_) / (p_.material.rho_s * p_.chute.nu_wall * (1 + 2 * Gw_));
+    const double sw = std::sqrt(Tw);
+    ds_da = sw / (2 * a);
+    return sw;
+}
+
+std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
+    const double b = p_.b();
+    const auto& y = g_.y;
+    const int iS = this->iS(), ia = this->ia();
+    std::vector<double> X(size());
+    if (start && start->y.size() >= 2 && start->a > 0 && std::fabs(start->y.back() - b) <= 1e-12 * b) {
+        // Warm start from another solve of the same problem, linearly interpolated.
+        std::size_t k = 0;
+        for (int i = 0; i <= N_; ++i) {
+            while (k + 2 < start->y.size() && start->y[k + 1] < y[i]) ++k;
+            const double t = std::clamp((y[i] - start->y[k]) / (start->y[k + 1] - start->y[k]), 0.0, 1.0);
+            auto lerp = [&](const std::vector<double>& f) { return f[k] + t * (f[k + 1] - f[k]); };
+            X[i] = lerp(start->s);
+            X[iS + i] = lerp(start->S);
+            nu_[i].nu = lerp(start->nu);
+        }
+        X[ia] = start->a;
+        return X;
+    }
+    const double a = p_.material.rho_s * p_.chute.nu_center * p_.chute.g * b / tand_;
+    double dsw;
+    const double sw0 = s_wall(a, dsw);
+    for (int i = 0; i <= N_; ++i) {
+        X[i] = sw0 * std::pow(y[i] / b, 4);
+        X[iS + i] = p_.chute.g * p_.material.rho_s * p_.chute.nu_center * y[i];
+    }
+    X[ia] = a;
+    return X;
+}
+
+void ChuteEquations::update_nu(const std::vector<double>& Z) {
+    const double a = Z[ia()], nu_c = p_.chute.nu_center;
+    for (int i = 0; i <= N_; ++i) {
+        nu_[i] = solve_nu(m_, a, Lc_, Z[i] * Z[i], nu_c, nu_[i].nu > 0 ? nu_[i].nu : nu_c);
+        md_[i] = mode(m_, nu_[i].nu);
+    }
+}
+
+// ((w s')')_i - beta_i s_i K2 (D - S_i^2/(a^2 A)) for 0 < i < N (4.6), K2 = 1/(2 A d^2), w at the
+// half nodes by averaging; and their derivatives, through nu(s^2, a) in w and beta.
+void ChuteEquations::energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const {
+    const auto& h = g_.h;
+    const auto& nu = nu_;
+    const auto& md = md_;
+    const double aa = Z[ia()];
+    const int iS = this->iS();
+    auto dnu_ds = [&](int j) { return nu[j].dnu_dT * 2 * Z[j]; };
+    for (int i = 1; i < N_; ++i) {
+        const double hm = h[i - 1], hp = h[i], q = 2 / (hm + hp);
+        const double wp = 0.5 * (md[i].w + md[i + 1].w), wm = 0.5 * (md[i].w + md[i - 1].w);
+        const double gp = (Z[i + 1] - Z[i]) / hp, gm = (Z[i] - Z[i - 1]) / hm;
+        const double S = Z[iS + i], bracket = D_ - S * S / (aa * aa * A_), c = md[i].beta * K2_ * bracket;
+        R[i] = q * (wp * gp - wm * gm) - c * Z[i];
+        if (!J) continue;
+        // Through nu(s^2, a): w at i-1, i, i+1 and beta at i.
+        auto& B = J->node[i];
+        B.L[0] = q * wm / hm + q * (-0.5 * md[i - 1].dw * dnu_ds(i - 1) * gm);
+        B.U[0] = q * wp / hp + q * (0.5 * md[i + 1].dw * dnu_ds(i + 1) * gp);
+        B.D[0] = -q * wp / hp - q * wm / hm - c + q * 0.5 * md[i].dw * dnu_ds(i) * (gp - gm) -
+                 md[i].dbeta * dnu_ds(i) * K2_ * bracket * Z[i];
+        B.D[1] = md[i].beta * K2_ * 2 * Z[i] * S / (aa * aa * A_);
+        const double dw_da_p = 0.5 * (md[i].dw * nu[i].dnu_da + md[i + 1].dw * nu[i + 1].dnu_da);
+        const double dw_da_m = 0.5 * (md[i].dw * nu[i].dnu_da + md[i - 1].dw * nu[i - 1].dnu_da);
+        B.c[0] = q * (dw_da_p * gp - dw_da_m * gm) - Z[i] * md[i].beta * K2_ * 2 * S * S / (aa * aa * aa * A_) -
+                 Z[i] * md[i].dbeta * nu[i].dnu_da * K2_ * bracket;
+    }
+}
+
+// S_i - S_{i-1} - g rho_s h_{i-1} (nu_{i-1} + nu_i)/2 for 0 < i <= N: (4.7) by the trapezoid rule.
+void ChuteEquations::momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const {
+    const int iS = this->iS();
+    auto dnu_ds = [&](int j) { return nu_[j].dnu_dT * 2 * Z[j]; };
+    for (int i = 1; i <= N_; ++i) {
+        const double f = p_.chute.g * p_.material.rho_s * g_.h[i - 1] / 2;
+        R[iS + i] = Z[iS + i] - Z[iS + i - 1] - f * (nu_[i - 1].nu + nu_[i].nu);
+        if (!J) continue;
+        auto& B = J->node[i];
+        B.D[3] = 1;
+        B.L[3] = -1;
+        B.L[2] = -f * dnu_ds(i - 1);
+        B.D[2] = -f * dnu_ds(i);
+        B.c[1] = -f * (nu_[i - 1].dnu_da + nu_[i].dnu_da);
+    }
+}
+
+void ChuteEquations::residual(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) {
+    const int iS = this->iS(), ia = this->ia();
+    const double aa = Z[ia];
+    update_nu(Z);
+    R.assign(size(), 0.0);
+    if (J) J->node.assign(N_ + 1, Blocks::Node{});
+    R[0] = Z[0];  // s(0) = 0
+    if (J) J->node[0].D[0] = 1;
+    energy_rows(Z, R, J);
+    double dsw;
+    const double sw = s_wall(aa, dsw);
+    R[N_] = Z[N_] - sw;  // (4.9)
+    if (J) J->node[N_].D[0] = 1, J->node[N_].c[0] = -dsw;
+    R[iS] = Z[iS];  // S(0) = 0
+    if (J) J->node[0].D[3] = 1;
+    momentum_rows(Z, R, J);
+    R[ia] = Z[iS + N_] - aa * tand_;  // (4.10)
+    if (J) J->border_S = 1, J->border_a = -tand_;
+}
+
+double ChuteEquations::scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const {
+    const auto& h = g_.h;
+    const int iS = this->iS();
+    const double sc = std::max(Z[N_], 1e-300), Sc = std::max(Z[iS + N_], 1e-300);
+    double m = std::fabs(R[0]) / sc;
+    for (int i = 1; i < N_; ++i) m = std::max(m, std::fabs(R[i]) * h[i - 1] * h[i] / sc);
+    m = std::max(m, std::fabs(R[N_]) / sc);
+    for (int i = 0; i <= N_; ++i) m = std::max(m, std::fabs(R[iS + i]) / Sc);
+    return std::max(m, std::fabs(R[ia()]) / Sc);
+}
+
+double ChuteEquations::relative_step(const std::vector<double>& dX, const std::vector<double>& X) const {
+    const int iS = this->iS(), ia = this->ia();
+    double step = std::fabs(dX[ia]) / X[ia];
+    const double sc = std::max(X[N_], 1e-300), Sc = std::max(X[iS + N_], 1e-300);
+    for (int i = 0; i <= N_; ++i) step = std::max({step, std::fabs(dX[i]) / sc, std::fabs(dX[iS + i]) / Sc});
+    return step;
+}
+
+bool ChuteEquations::admit(std::vector<double>& Z) const {
+    if (!(Z[ia()] > 0)) return false;
+    for (int i = 1; i <= N_; ++i) Z[i] = std::fabs(Z[i]);
+    return true;
+}
+
+ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
+    const int N = N_, iS = this->iS();
+    const auto& h = g_.h;
+    ChuteSolution out;
+    out.a = X[ia()];
+    out.a0 = out.a / Lc_;
+    out.y = g_.y;
+    out.s.resize(N + 1), out.T.resize(N + 1), out.nu.resize(N + 1), out.S.resize(N + 1), out.u_minus_us.assign(N + 1, 0.0);
+    double mass = 0;
+    for (int i = 0; i <= N; ++i) {
+        out.s[i] = X[i];
+        out.T[i] = X[i] * X[i];
+        out.nu[i] = nu_[i].nu;
+        out.S[i] = X[iS + i];
+    }
+    for (int i = 0; i < N; ++i) mass += 0.5 * h[i] * (out.nu[i] + out.nu[i + 1]);
+    out.nu_mean = mass / p_.b();
+    out.T_wall = out.T[N];
+    // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)); u - u_s from the wall inwards.
+    auto du = [&](int i) { return -out.S[i] * md_[i].beta * out.s[i] / (out.a * A_ * p_.material.d); };
+    for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1));
+    out.dudy_wall = du(N);
+    return out;
+}
+
+}  // namespace granflow::solvers::chute

@@ -1,0 +1,82 @@
+#pragma once
+// Private to the chute solver: the discrete equations of Savage (1998) §4 on a graded mesh and
+// their Jacobian in bordered block-tridiagonal form.
+//
+// Unknowns X = (s_0..s_N, S_0..S_N, a), s = sqrt(T) [m/s], S = -sigma_xy [Pa], a [Pa]. Rows:
+//     s_0 = 0;
+//     ((w s')')_i - beta_i s_i (D - S_i^2/(a^2 A))/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta  (4.6);
+//     s_N - s_w(a) = 0, with s_w^2 = T_w from a(nu_w, T_w) = a                             (4.9);
+//     S_0 = 0;  S_i - S_{i-1} - g rho_s h (nu_{i-1} + nu_i)/2 = 0,  0 < i <= N                 (4.7);
+//     S_N - a tan(delta) = 0                                                               (4.10),
+// with nu_i from a(nu_i, s_i^2) = a at a0 = a/L_c (2.47), L_c = ln((nu_inf - nu0)/(nu_inf - nu_c)).
+// Central differences, w at the half nodes by averaging: second order on the smooth mesh.
+#include <vector>
+
+#include "ChuteGrid.hpp"
+#include "ChuteNewton.hpp"
+#include "granflow/Model.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
+
+namespace granflow::solvers::chute {
+
+/// nu at a node and its derivatives in T and in a (a0 = a/L_c included).
+struct Nu {
+    double nu, dnu_dT, dnu_da;
+};
+
+/// beta and w = kappa/beta at nu, with their nu-derivatives.
+struct Mode {
+    double beta, w, dbeta, dw;
+};
+Mode mode(const Model& m, double nu);
+
+class ChuteEquations final : public NewtonSystem {
+public:
+    ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid);
+
+    const Grid& grid() const { return g_; }
+    int intervals() const { return N_; }
+    int size() const { return 2 * (N_ + 1) + 1; }
+    int iS() const { return N_ + 1; }     ///< index of S_0
+    int ia() const { return size() - 1; }  ///< index of a
+
+    /// The initial guess: `start` interpolated (linearly) when it is a solve of the same problem
+    /// on another mesh, which also seeds the nu iteration; otherwise the crude start
+    /// (a from the centre's density, s ~ s_w (y/b)^4, S linear).
+    std::vector<double> initial_guess(const ChuteSolution* start);
+
+    /// The residual at Z and, with J, its Jacobian. Updates nu and the modes at the nodes (the
+    /// last nu is the next call's Newton guess); throws where some nu would fall below nu0.
+    void residual(const std::vector<double>& Z, std::vector<double>& R, Blocks* J);
+    void evaluate(const std::vector<double>& X, std::vector<double>& R, Blocks& J) override { residual(X, R, &J); }
+    /// Each equation over its own size: s rows over s_N (the energy rows times h_{i-1} h_i), S rows
+    /// and the border over S_N.
+    double scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const override;
+    double relative_step(const std::vector<double>& dX, const std::vector<double>& X) const override;
+    /// a > 0 is required; s is taken as |s|.
+    bool admit(std::vector<double>& Z) const override;
+
+    /// s_w = sqrt(T_w) at the wall for a given a, and ds_w/da.
+    double s_wall(double a, double& ds_da) const;
+    /// nu and the modes from the last residual().
+    const std::vector<Nu>& nu() const { return nu_; }
+    const std::vector<Mode>& modes() const { return md_; }
+    /// The profiles at X, which must be where residual() was last called: u - u_s integrated
+    /// from the wall, nu_mean, T_w and du/dy at the wall.
+    ChuteSolution solution(const std::vector<double>& X) const;
+
+private:
+    void update_nu(const std::vector<double>& Z);
+    void energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
+    void momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
+
+    const ChuteProblem& p_;
+    const Model& m_;
+    Grid g_;
+    int N_;
+    double A_, D_, tand_, Lc_, Lw_, Gw_, K2_;
+    std::vector<Nu> nu_;
+    std::vector<Mode> md_;
+};
+
+}  // namespace granflow::solvers::chute

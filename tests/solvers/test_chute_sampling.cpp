@@ -1,0 +1,126 @@
+// sample(): the chute's profiles between the nodes at the accuracy of the solve. Against a much
+// finer solve (16 times the intervals, extrapolated: its error is far below the coarse one's),
+// samples at the fine nodes, 15 between each pair of coarse nodes, must be within a few times
+// the run's error_estimate; linear interpolation of the same nodes is not.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
+
+using namespace granflow;
+using namespace granflow::solvers;
+
+namespace {
+
+ChuteProblem problem(double b_over_d, double phi = 20, double delta = 18.88) {
+    ChuteProblem p;
+    p.material.phi_deg = phi;
+    p.coefficients = exact_coefficients(phi).value;
+    p.chute.half_width_d = b_over_d;
+    p.chute.wall_friction_deg = delta;
+    return p;
+}
+
+double lerp(const ChuteSolution& s, const std::vector<double>& f, double y) {
+    const auto it = std::upper_bound(s.y.begin(), s.y.end(), y);
+    const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - s.y.begin() - 1, 0), s.y.size() - 2);
+    return f[i] + (y - s.y[i]) / (s.y[i + 1] - s.y[i]) * (f[i + 1] - f[i]);
+}
+
+struct Errors {
+    double u = 0, T = 0, nu = 0;  // over u_c - u_s, T_w and nu_c - nu_w
+    double worst() const { return std::max({u, T, nu}); }
+};
+
+}  // namespace
+
+TEST(ChuteSampling, BetweenNodesWithinTheErrorEstimate) {
+    struct Case {
+        const char* name;
+        ChuteProblem p;
+    };
+    ChuteProblem fig12 = problem(40);
+    fig12.chute.nu_wall = 0.87;
+    for (const Case& c : {Case{"paper b = 10d", problem(10)}, Case{"Fig. 12, b = 40d", fig12},
+                          Case{"phi = 0.5 deg", problem(10, 0.5, 0.4)}}) {
+        const ChuteRun r = solve_chute_to_tolerance(c.p, 1e-8);
+        const ChuteSolution& s = r.solution;
+        const ChuteSolution ref = solve_chute_extrapolated(c.p, 16 * (static_cast<int>(s.y.size()) - 1) + 1).solution;
+        std::vector<double> eta;
+        for (double y : ref.y) eta.push_back(c.p.b() - y);
+        const auto got = sample(c.p, s, eta);
+        ASSERT_EQ(got.size(), eta.size());
+        const double uc = s.u_minus_us.front(), Tw = s.T_wall, dnu = c.p.chute.nu_center - c.p.chute.nu_wall;
+        Errors e, linear;
+        for (std::size_t j = 0; j < ref.y.size(); ++j) {
+            EXPECT_EQ(got[j].eta, eta[j]);
+            e.u = std::max(e.u, std::fabs(got[j].u_minus_us - ref.u_minus_us[j]) / uc);
+            e.T = std::max(e.T, std::fabs(got[j].T - ref.T[j]) / Tw);
+            e.nu = std::max(e.nu, std::fabs(got[j].nu - ref.nu[j]) / dnu);
+            linear.u = std::max(linear.u, std::fabs(lerp(s, s.u_minus_us, ref.y[j]) - ref.u_minus_us[j]) / uc);
+            linear.T = std::max(linear.T, std::fabs(lerp(s, s.T, ref.y[j]) - ref.T[j]) / Tw);
+            linear.nu = std::max(linear.nu, std::fabs(lerp(s, s.nu, ref.y[j]) - ref.nu[j]) / dnu);
+        }
+        const double est = r.error_estimate;
+        EXPECT_LT(e.u, 2 * est) << c.name << " estimate " << est;
+        EXPECT_LT(e.T, 2 * est) << c.name << " estimate " << est;
+        EXPECT_LT(e.nu, 2 * est) << c.name << " estimate " << est;
+        EXPECT_GT(linear.worst(), 1e3 * est) << c.name << ": the samples are not where interpolation matters";
+    }
+}
+
+TEST(ChuteSampling, AtTheNodesAndTheWall) {
+    const ChuteProblem p = problem(40);
+    const ChuteRun r = solve_chute_extrapolated(p, 101);
+    const ChuteSolution& s = r.solution;
+    std::vector<double> eta;
+    for (double y : s.y) eta.push_back(p.b() - y);
+    const auto got = sample(p, s, eta);
+    for (std::size_t i = 0; i < s.y.size(); ++i) {
+        EXPECT_NEAR(got[i].u_minus_us, s.u_minus_us[i], 1e-13 * s.u_minus_us.front()) << i;
+        EXPECT_NEAR(got[i].T, s.T[i], 1e-13 * s.T_wall) << i;
+        // nu from a(nu, T) = a, where the node's nu is extrapolated: equal to the solve's accuracy.
+        EXPECT_NEAR(got[i].nu, s.nu[i], 2 * r.error_estimate) << i;
+    }
+    const auto wall = sample(p, s, {0.0});
+    EXPECT_EQ(wall[0].u_minus_us, 0.0);
+    EXPECT_NEAR(wall[0].T, s.T_wall, 1e-14 * s.T_wall);
+    EXPECT_NEAR(wall[0].nu, p.chute.nu_wall, 1e-12);
+    const auto centre = sample(p, s, {p.b()});
+    EXPECT_EQ(centre[0].u_minus_us, s.u_minus_us.front());
+    EXPECT_NEAR(centre[0].nu, p.chute.nu_center, 1e-12);
+}
+
+TEST(ChuteSampling, IsSmoothAcrossTheNodes) {
+    // The interpolant's slope at a node, by central differences of samples, is the equations'
+    // u' = -S beta s/(a A d) there (sigma_xy = mu du/dy).
+    const ChuteProblem p = problem(10);
+    const ChuteSolution s = solve_chute_extrapolated(p, 101).solution;
+    const double A = p.coefficients.A, d = p.material.d, beta = p.model.beta;
+    for (std::size_t i : {10u, 50u, 90u, 99u}) {
+        const double eta = p.b() - s.y[i], h = 1e-4 * d;
+        const auto x = sample(p, s, {eta - h, eta + h});
+        const double dudy = (x[0].u_minus_us - x[1].u_minus_us) / (2 * h);  // y = b - eta
+        const double want = -s.S[i] * beta * s.s[i] / (s.a * A * d);
+        EXPECT_NEAR(dudy, want, 1e-6 * std::fabs(s.dudy_wall)) << i;
+    }
+}
+
+TEST(ChuteSampling, RefusesDistancesOutsideTheChannel) {
+    const ChuteProblem p = problem(10);
+    const ChuteSolution s = solve_chute(p, 51);
+    for (double e : {-1e-9, 1.0001 * p.b()}) {
+        try {
+            sample(p, s, {e});
+            FAIL() << e;
+        } catch (const BadInput& x) {
+            EXPECT_EQ(x.key(), "eta");
+            EXPECT_NE(std::string(x.what()).find("the channel from the wall (0) to the centre"), std::string::npos);
+        }
+    }
+}

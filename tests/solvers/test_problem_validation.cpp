@@ -1,0 +1,85 @@
+// A chute problem checks itself: calling the solver library directly with an impossible problem
+// is a BadInput that names the field, never T_w = 0 or a singular Newton matrix.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/solvers/Chute.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
+
+using namespace granflow;
+using namespace granflow::solvers;
+
+namespace {
+
+ChuteProblem paper() {
+    ChuteProblem p;
+    p.coefficients = exact_coefficients(20.0).value;
+    return p;
+}
+
+// solve_chute(p) must throw a BadInput naming `key`.
+void expect_refused(const ChuteProblem& p, const std::string& key, const std::string& says = "") {
+    try {
+        solve_chute(p, 101);
+        ADD_FAILURE() << "no error for " << key;
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), key) << e.what();
+        if (!says.empty()) EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(ChuteProblemValidation, NamesTheFieldOfEveryImpossibleProblem) {
+    ChuteProblem p = paper();
+    p.chute.nu_wall = p.chute.nu_center;  // no layer at all: T_w = 0
+    expect_refused(p, "chute.nu_wall", "(nu0, nu_center) = (0.75, 0.89)");
+    p = paper();
+    p.chute.nu_wall = 0.95;  // above nu_inf = 0.9
+    expect_refused(p, "chute.nu_wall");
+    p = paper();
+    p.chute.nu_center = 0.9;  // at nu_inf, where a_v and G diverge
+    expect_refused(p, "chute.nu_center", "(nu_wall, nu_inf) = (0.86, 0.9)");
+    p = paper();
+    p.coefficients = Coefficients{};
+    p.coefficients.A = std::nan("");  // not loaded
+    expect_refused(p, "coefficients.A", "not loaded");
+    p = paper();
+    p.coefficients.D = 0;
+    expect_refused(p, "coefficients.D");
+    p = paper();
+    p.chute.wall_friction_deg = 19;  // above arctan(sin 20 deg) = 18.8876 deg
+    expect_refused(p, "chute.wall_friction_deg", "cannot exceed");
+    p = paper();
+    p.material.rho_s = 0;
+    expect_refused(p, "material.rho_s");
+    p = paper();
+    p.chute.half_width_d = -1;
+    expect_refused(p, "chute.half_width_d");
+    p = paper();
+    p.chute.g = std::nan("");
+    expect_refused(p, "chute.g");
+}
+
+TEST(ChuteProblemValidation, TheRefinementChecksToo) {
+    ChuteProblem p = paper();
+    p.chute.nu_wall = p.chute.nu_center;
+    EXPECT_THROW(solve_chute_to_tolerance(p, 1e-8), BadInput);
+    EXPECT_THROW(solve_chute_extrapolated(p, 101), BadInput);
+    EXPECT_THROW(solve_chute_to_tolerance(paper(), 0.5), BadInput);  // rel_tol outside [1e-12, 1e-2]
+}
+
+TEST(ChuteProblemValidation, TheScenePutsWhereAValueCameFromInFront) {
+    const Scene s = parse_scene("[chute]\nnu_wall = 0.8\n", "s.toml", {"chute.nu_center=0.79"});
+    try {
+        chute_problem(s);
+        FAIL() << "no error";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "chute.nu_wall");
+        EXPECT_EQ(std::string(e.what()).rfind("scene 's.toml': chute.nu_wall = 0.8", 0), 0u) << e.what();
+    }
+}
