@@ -1,6 +1,6 @@
 """The figures of granflow (Debian's /usr/bin/python3 with matplotlib), shared by plot-figures,
-plot-shear and plot-chute. Each function reads the CSV the C++ code wrote and writes one PNG,
-to a temporary name first, then renamed: a PNG that exists is whole."""
+plot-shear and plot-chute. Each function reads the CSV the C++ code wrote and writes one PNG
+in place: granflow runs them in its staging folder, which it moves in only when every file is whole."""
 import csv
 import os
 import textwrap
@@ -23,10 +23,9 @@ def save(fig, path, caption=""):
     if caption:
         width = int(fig.get_size_inches()[0] * 16)  # characters of 7-pt text per line
         fig.text(0.01, -0.01, textwrap.fill(caption, width), fontsize=7, va="top")
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=130, bbox_inches="tight", metadata={"Software": None})
+    # granflow stages its outputs and moves them in together, so the PNG is written in place.
+    fig.savefig(path, dpi=130, bbox_inches="tight", metadata={"Software": None})
     plt.close(fig)
-    os.replace(tmp, path)
     return path
 
 
@@ -115,11 +114,11 @@ def chute(csv_path, png, title="", caption=""):
 
 
 def _stresses(csv_path, png, x, logx, title, caption):
-    """|sigma_xy| and sigma_yy against x (the shear rate or nu) from a granflow shear sweep."""
+    """|sigma_xy| and -sigma_yy = a against x (the shear rate or nu) from a granflow shear sweep."""
     d = read(csv_path)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ax.plot(d[x], d["shear_stress_Pa"], "-", lw=2, label="|σ_xy| (3.3)")
-    ax.plot(d[x], d["normal_stress_Pa"], "--", lw=2, label="σ_yy = a (3.4)")
+    ax.plot(d[x], d["normal_stress_Pa"], "--", lw=2, label="−σ_yy = a (3.4)")
     if logx:
         ax.set_xscale("log")
     ax.set_yscale("log")

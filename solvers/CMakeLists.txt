@@ -1,8 +1,10 @@
 # The solvers (§3 simple shear, §4 vertical chute) and the `granflow` command.
 find_package(tomlplusplus REQUIRED)
-add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteSolver.cpp src/Figures.cpp src/Scene.cpp src/SimpleShear.cpp)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the table in every output's record
+add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteContinuation.cpp src/ChuteGrid.cpp src/ChuteNewton.cpp src/ChuteResidual.cpp src/ChuteSolver.cpp src/ChuteRefinement.cpp src/Figures.cpp src/Record.cpp src/Scene.cpp
+  src/SimpleShear.cpp src/Writers.cpp)
 target_include_directories(granflow_solvers PUBLIC include)
-target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen OpenSSL::Crypto)
 
 add_executable(granflow src/main.cpp)
 target_link_libraries(granflow PRIVATE granflow_solvers CLI11::CLI11 nlohmann_json::nlohmann_json)

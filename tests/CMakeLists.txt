@@ -6,6 +6,7 @@ add_executable(test_runtime
   runtime/test_closures.cpp
   runtime/test_coefficient_table.cpp
   runtime/test_exact_coefficients.cpp
+  runtime/test_model.cpp
   runtime/test_friction_angle.cpp
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp)
@@ -37,8 +38,11 @@ target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:gran
                                                 GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
 add_dependencies(test_solvers granflow tablegen)
 gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
-target_sources(test_solvers PRIVATE solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
+target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/test_chute_grid.cpp
+                                    solvers/test_chute_newton.cpp solvers/test_chute_residual.cpp solvers/test_chute_sampling.cpp
+                                    solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
                                     solvers/test_scene.cpp
-                                    solvers/test_simple_shear.cpp)
-target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl)
+                                    solvers/test_simple_shear.cpp solvers/test_record.cpp
+                                    solvers/test_problem_validation.cpp)
+target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl Eigen3::Eigen)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

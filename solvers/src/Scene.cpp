@@ -28,24 +28,25 @@ std::string text_of(const toml::node& n) {
     return concat("(a ", n.type(), ")");
 }
 
-[[noreturn]] void wrong(const std::string& key, const toml::node& n, const std::string& wanted) {
-    throw make_error(key, " = ", text_of(n), " is not ", wanted);
+// "key = value is not <what>; allowed: <allowed>".
+[[noreturn]] void wrong(const std::string& key, const toml::node& n, const std::string& what, const std::string& allowed) {
+    throw BadInput(key, text_of(n), allowed, {}, "is not " + what);
 }
 
 double number(const std::string& key, const toml::node& n, const std::string& range) {
     if (auto i = n.as_integer()) return static_cast<double>(i->get());
     if (auto f = n.as_floating_point()) return f->get();
-    wrong(key, n, "a number; allowed: " + range);
+    wrong(key, n, "a number", range);
 }
 
 std::string word(const std::string& key, const toml::node& n, const std::string& allowed) {
     if (auto s = n.as_string()) return s->get();
-    wrong(key, n, "a string; allowed: " + allowed);
+    wrong(key, n, "a string", allowed);
 }
 
 std::vector<double> numbers(const std::string& key, const toml::node& n, const std::string& range) {
     auto a = n.as_array();
-    if (!a) wrong(key, n, "an array of numbers; allowed: " + range);
+    if (!a) wrong(key, n, "an array of numbers", range);
     std::vector<double> v;
     for (const auto& e : *a) v.push_back(number(key, e, range));
     return v;
@@ -54,7 +55,7 @@ std::vector<double> numbers(const std::string& key, const toml::node& n, const s
 // A number, or "kinetic" (none) for the kinetic-theory form `equation`.
 std::optional<double> number_or_kinetic(const std::string& key, const toml::node& n, const std::string& equation) {
     if (auto w = n.as_string()) {
-        if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\" " + equation);
+        if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\"", "(0, inf) or \"kinetic\" " + equation);
         return std::nullopt;
     }
     return number(key, n, "(0, inf) or \"kinetic\" " + equation);
@@ -63,8 +64,7 @@ std::optional<double> number_or_kinetic(const std::string& key, const toml::node
 Sweep sweep(const std::string& key, const toml::node& n, const std::string& range) {
     const auto v = numbers(key, n, range);
     if (v.size() != 3 || v[2] != std::floor(v[2]) || !(v[2] >= 2 && v[2] <= 10000) || !(v[0] < v[1]))
-        wrong(key, n, "[min, max, points] with min < max and an integer number of points in [2, 10000]; allowed: " +
-                          range);
+        wrong(key, n, "[min, max, points] with min < max and an integer number of points in [2, 10000]", range);
     return {v[0], v[1], static_cast<int>(v[2])};
 }
 
@@ -87,7 +87,7 @@ const std::vector<Key>& keys() {
         {"model", "coefficients",
          [](Scene& s, auto& key, auto& n) {
              const auto w = word(key, n, "\"table\" or \"exact\"");
-             if (w != "table" && w != "exact") wrong(key, n, "one of \"table\", \"exact\"");
+             if (w != "table" && w != "exact") wrong(key, n, "one of the sources", "\"table\", \"exact\"");
              s.coefficients = CoefficientSource::parse_kind(w);
          }},
         {"model", "table",
@@ -117,7 +117,7 @@ const std::vector<Key>& keys() {
              const auto w = word(key, n, "\"savage\" (2.46) or \"jenkins\" (2.45)");
              if (w == "savage") s.model.radial = ModelOptions::Radial::Savage;
              else if (w == "jenkins") s.model.radial = ModelOptions::Radial::Jenkins;
-             else wrong(key, n, "one of \"savage\" (2.46), \"jenkins\" (2.45)");
+             else wrong(key, n, "one of the radial distributions", "\"savage\" (2.46), \"jenkins\" (2.45)");
          }},
         {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
         {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "[1e-9, 1e8] 1/s"); }},
@@ -158,22 +158,27 @@ void set_key(Scene& s, const std::string& section, const std::string& name, cons
             s.origin[key] = origin;
             try {
                 k.set(s, key, value);
-            } catch (const Error& e) {
-                throw make_error(origin, ": ", e.what());
+            } catch (Error& e) {
+                e.add_context(origin);
+                throw;
             }
             return;
         }
     const std::string known = known_keys(section);
     if (known.empty())
-        throw make_error(origin, ": unknown section [", section, "]; the sections are [material], [model], [shear], [chute]");
-    throw make_error(origin, ": unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known);
+        throw Error(concat(origin, ": unknown section [", section, "]; the sections are [material], [model], [shear], [chute]"),
+                    Error::Kind::BadInput);
+    throw Error(concat(origin, ": unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known),
+                Error::Kind::BadInput);
 }
 
 void apply_table(Scene& s, const toml::table& root, const std::string& where) {
     for (const auto& [section, node] : root) {
         const std::string sec(section.str());
         auto t = node.as_table();
-        if (!t) throw make_error("scene '", where, "': '", sec, "' must be a section ([", sec, "]), not a value");
+        if (!t)
+            throw Error(concat("scene '", where, "': '", sec, "' must be a section ([", sec, "]), not a value"),
+                        Error::Kind::BadInput);
         for (const auto& [key, value] : *t) set_key(s, sec, std::string(key.str()), value, "scene '" + where + "'");
     }
 }
@@ -181,7 +186,8 @@ void apply_table(Scene& s, const toml::table& root, const std::string& where) {
 void apply_override(Scene& s, const std::string& o) {
     const auto eq = o.find('='), dot = o.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-        throw make_error("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85");
+        throw Error(concat("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85"),
+                    Error::Kind::BadInput);
     const std::string section = o.substr(0, dot), name = o.substr(dot + 1, eq - dot - 1), value = o.substr(eq + 1);
     // The value as TOML (numbers, arrays, quoted strings), else as a bare string.
     toml::table parsed;
@@ -194,19 +200,19 @@ void apply_override(Scene& s, const std::string& o) {
 }
 
 [[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
-    throw make_error(s.where(key), ": ", key, " = ", v, " is outside the allowed range ", range);
+    BadInput e(key, v, range);
+    e.add_context(s.where(key));
+    throw e;
 }
 
 // The ranges each key has on its own; ranges that depend on other keys are the problem's.
 void validate_intrinsic(const Scene& s) {
-    const Material& m = s.material;
     try {
-        validate(m);
+        validate(s.material);
         validate(s.model);
-    } catch (const Error& e) {
-        const std::string msg = e.what();
-        const std::string key = msg.substr(0, msg.find(' '));
-        throw make_error(s.where(key), ": ", msg);
+    } catch (BadInput& e) {
+        e.add_context(s.where(e.key()));
+        throw;
     }
     const auto& c = s.chute;
     if (!(c.half_width_d > 0 && c.half_width_d <= 1e5)) out_of_range(s, "chute.half_width_d", c.half_width_d, "(0, 1e5]");
@@ -240,10 +246,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     } catch (const toml::parse_error& e) {
         std::ostringstream os;
         os << e.description() << " (line " << e.source().begin.line << ", column " << e.source().begin.column << ")";
-        throw make_error("scene '", source, "' is not valid TOML: ", os.str());
+        throw Error(concat("scene '", source, "' is not valid TOML: ", os.str()), Error::Kind::BadInput);
     }
     apply_table(s, root, source);
     for (const auto& o : overrides) apply_override(s, o);
+    s.overrides = overrides;
     validate_intrinsic(s);
     return s;
 }
@@ -254,19 +261,32 @@ std::string Scene::where(const std::string& key) const {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-    std::ifstream in(path);
-    if (!in) throw make_error("scene '", path, "': cannot be read (missing or unreadable)");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_scene(ss.str(), path, overrides);
+    std::error_code ec;
+    const std::string allowed = "a scene file (TOML, docs/scenes.md)";
+    if (path.empty()) throw BadInput("scene", "''", allowed, {}, "is an empty path");
+    if (std::filesystem::is_directory(path, ec)) throw BadInput("scene", "'" + path + "'", allowed, {}, "is a folder");
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw BadInput("scene", "'" + path + "'", allowed, {}, "is not a regular file");
+    constexpr std::uintmax_t kMaxBytes = 1 << 20;  // a scene is a few hundred bytes
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw BadInput("scene", "'" + path + "'", allowed, {}, "cannot be read (missing or unreadable)");
+    if (std::filesystem::file_size(path, ec) > kMaxBytes)
+        throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
+    std::string text(kMaxBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes)  // grew since it was measured
+        throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
+    return parse_scene(text, path, overrides);
 }
 
 CoefficientSource scene_source(const Scene& s, unsigned quantities) {
     if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
     try {
         return CoefficientSource::table(s.table, quantities);
-    } catch (const Error& e) {
-        throw make_error(s.where("model.table"), ": model.table = '", s.table, "': ", e.what());
+    } catch (Error& e) {
+        e.add_context(concat(s.where("model.table"), ": model.table = '", s.table, "'"));
+        throw;
     }
 }
 

@@ -14,6 +14,7 @@
 #include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 #include <iostream>
 
@@ -27,12 +28,20 @@
 #include "granflow/solvers/Figures.hpp"
 #include "granflow/solvers/Scene.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/solvers/Writers.hpp"
+#include "granflow/AtomicFile.hpp"
 
 extern char** environ;
 
 using namespace granflow;
 
 namespace {
+
+// A usage error: the option's value is wrong (exit code 2).
+template <class... Parts>
+Error usage_error(const Parts&... parts) {
+    return Error(concat(parts...), Error::Kind::BadInput);
+}
 
 // The keys `tablegen point` prints beyond the coefficient set: the kind of error, convergence,
 // and the first-order response with its error.
@@ -53,12 +62,12 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     char* end = nullptr;
     const double phi = std::strtod(phi_text.c_str(), &end);
     if (end == phi_text.c_str() || *end != '\0')
-        throw make_error("--phi = '", phi_text, "' is not a number; allowed: [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
+        throw usage_error("--phi = '", phi_text, "' is not a number; allowed: [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
     check_phi(phi, "--phi");
     const auto kind = CoefficientSource::parse_kind(source);
     nlohmann::ordered_json j;
     if (kind == CoefficientSource::Kind::Exact) {
-        if (table_given) throw make_error("--table does not apply to --source exact");
+        if (table_given) throw usage_error("--table does not apply to --source exact");
         const auto e = exact_coefficients(phi);
         j = coefficients_json(phi, "exact", e.value, e.error, propagate_bound(e.value, e.error), e.evaluations);
         add_response(j, e.value, e.error, "absolute error bound");
@@ -66,7 +75,7 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
         const auto s = CoefficientSource::table(table);
         const auto& t = *s.table_or_null();
         if (!(phi >= t.phi_min() && phi <= t.phi_max()))
-            throw make_error("--phi = ", phi, " is outside the table's grid [", t.phi_min(), ", ", t.phi_max(),
+            throw usage_error("--phi = ", phi, " is outside the table's grid [", t.phi_min(), ", ", t.phi_max(),
                              "] deg of '", t.path(), "'; tables are never extrapolated (use --source exact)");
         Coefficients v, e;
         s.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&v, 1), std::span<Coefficients>(&e, 1));
@@ -80,8 +89,9 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     return 0;
 }
 
-// Runs a plotting script of the source tree with Debian's python, without a shell.
-void plot(const std::string& script, std::vector<std::string> args, const std::string& out) {
+// Runs a plotting script of the source tree with Debian's python, without a shell. It writes
+// into the output set's staging folder, so a failed plot leaves nothing behind.
+void plot(const std::string& script, std::vector<std::string> args) {
     args.insert(args.begin(), {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/" + script});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -94,39 +104,59 @@ void plot(const std::string& script, std::vector<std::string> args, const std::s
     const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw make_error("the data are in '", out, "', but plotting them with ", args[1], " failed");
+        throw Error(concat("plotting with ", args[1], " failed; nothing was written (use --no-plot for the data alone)"));
+}
+
+// Stages the PNG of each CSV in `pngs` that the set holds and draws them with `script`.
+void plot_staged(OutputSet& files, const std::string& script, const std::vector<std::pair<std::string, std::string>>& pngs,
+                 std::vector<std::string> args) {
+    bool any = false;
+    for (const auto& [csv, png] : pngs) {
+        const auto staged = std::filesystem::path(files.staging()) / csv;
+        if (!std::filesystem::exists(staged)) continue;
+        files.stage(png);
+        args.push_back(staged.string());
+        any = true;
+    }
+    if (any) plot(script, args);
+}
+
+// What the command prints: the files, in the order written.
+void print_files(const std::string& out, const OutputSet& files) {
+    std::printf("wrote %s (", out.c_str());
+    const auto paths = files.paths();
+    for (std::size_t i = 0; i < paths.size(); ++i)
+        std::printf("%s%s", i ? ", " : "", std::filesystem::path(paths[i]).lexically_relative(out).c_str());
+    std::printf(")\n");
 }
 
 int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
                       bool no_plot) {
     const auto s = solvers::load_scene(scene, sets);
-    const auto r = solvers::run_shear(s, out);
-    const auto& st = r.state;
-    std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients)\n", s.material.phi_deg, st.nu,
-                st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table");
-    std::printf("  T = %.6g m^2/s^2   |sigma_xy| = %.6g Pa   a = sigma_yy = %.6g Pa   ratio = %.6f   <e_xy>/eps = %.4f\n",
-                st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
-    if (s.shear.restitution)
-        std::printf("  kinetic theory at e_r = %g: ratio = %.6f\n", *s.shear.restitution, st.kinetic_stress_ratio);
-    // Figures from the data just written (only those), with Debian's matplotlib; no shell.
-    std::vector<std::string> csvs;
-    for (const auto& f : r.files)
-        if (f.ends_with(".csv")) csvs.push_back(f);
-    const bool plots = !csvs.empty() && !no_plot;
-    if (plots) {
+    const auto r = solvers::run_shear(s);
+    OutputSet files(out);
+    solvers::write_shear(files, r, solvers::make_record(s, "granflow shear", "shear"));
+    if (!no_plot) {
         const auto& m = s.material;
         const std::string beta = s.model.beta_mode == ModelOptions::Beta::Kinetic ? "kinetic (2.52)" : concat(s.model.beta);
         const std::string caption = concat("phi = ", m.phi_deg, " deg, rho_s = ", m.rho_s, " kg/m^3, d = ", m.d,
                                            " m, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf, ", a0 = ", m.a0,
                                            " Pa, beta = ", beta, "; scene ", s.source);
-        std::vector<std::string> args = {"--caption", caption};
-        args.insert(args.end(), csvs.begin(), csvs.end());
-        plot("plot-shear", args, out);
+        plot_staged(files, "plot-shear",
+                    {{"fig07-stress-ratio.csv", "fig07-stress-ratio.png"},
+                     {"shear-sweep-rate.csv", "shear-stress-vs-rate.png"},
+                     {"shear-sweep-nu.csv", "shear-stress-vs-nu.png"}},
+                    {"--caption", caption});
     }
-    std::printf("wrote %s (summary.json", out.c_str());
-    for (const auto& f : r.files)
-        if (!f.ends_with("summary.json")) std::printf(", %s", std::filesystem::path(f).filename().c_str());
-    std::printf("%s)\n", plots ? ", and the PNG figures" : "");
+    files.commit();
+    const auto& st = r.state;
+    std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients)\n", s.material.phi_deg, st.nu,
+                st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table");
+    std::printf("  T = %.6g m^2/s^2   |sigma_xy| = %.6g Pa   a = -sigma_yy = %.6g Pa   ratio = %.6f   <e_xy>/eps = %.4f\n",
+                st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
+    if (s.shear.restitution)
+        std::printf("  kinetic theory at e_r = %g: ratio = %.6f\n", *s.shear.restitution, st.kinetic_stress_ratio);
+    print_files(out, files);
     return 0;
 }
 
@@ -139,10 +169,10 @@ std::vector<double> parse_list(const std::string& list, const char* option, cons
         char* end = nullptr;
         const double x = std::strtod(item.c_str(), &end);
         if (item.empty() || end == item.c_str() || *end != '\0')
-            throw make_error(option, " entry '", item, "' is not a number; allowed: ", allowed);
+            throw usage_error(option, " entry '", item, "' is not a number; allowed: ", allowed);
         v.push_back(x);
     }
-    if (v.empty()) throw make_error(option, " is empty; allowed: ", allowed);
+    if (v.empty()) throw usage_error(option, " is empty; allowed: ", allowed);
     return v;
 }
 
@@ -155,21 +185,23 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
     std::vector<double> T = parse_list(T_list, "--T", "a comma-separated list of temperatures >= 0 [m^2/s^2]");
     if (T.size() == 1) T.assign(nu.size(), T.front());
     if (T.size() != nu.size())
-        throw make_error("--T has ", T.size(), " entries and --nu ", nu.size(), "; give one T or one per nu");
+        throw usage_error("--T has ", T.size(), " entries and --nu ", nu.size(), "; give one T or one per nu");
     const CoefficientSource source = solvers::scene_source(s, kA | kB | kD);
     Closures c = [&] {
         try {
             return Closures(s.material, s.model, source);
-        } catch (const Error& e) {
-            throw make_error(s.where("material.phi_deg"), ": ", e.what());
+        } catch (Error& e) {
+            e.add_context(s.where("material.phi_deg"));
+            throw;
         }
     }();
     const std::size_t n = nu.size();
     std::vector<double> G(n), av(n), aT(n), a(n), mu(n), zeta(n), k(n), gamma(n), beta(n), kappa(n);
     try {
         c.check(nu, T);
-    } catch (const Error& e) {
-        throw make_error("--nu/--T: ", e.what(), " (", s.where("material.nu0"), ")");
+    } catch (BadInput& e) {
+        e.rename((e.key().starts_with("nu") ? "--nu" : "--T") + e.key().substr(e.key().find('[')));
+        throw;
     }
     c.G(nu, G);
     c.a_v(nu, av);
@@ -197,37 +229,40 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
 
 int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
                       const std::string& eta, long long points, long long max_points, bool no_plot) {
-    if (points < 16 || points > 200001)
-        throw make_error("--points = ", points, " is outside the allowed range [16, 200001]");
+    if (points < 16 || points > 200001) throw BadInput("--points", static_cast<double>(points), "[16, 200001]");
     if (max_points < points || max_points > 1000001)
-        throw make_error("--max-points = ", max_points, " is outside the allowed range [--points = ", points, ", 1000001]");
+        throw BadInput("--max-points", static_cast<double>(max_points), concat("[--points = ", points, ", 1000001]"));
     const auto s = solvers::load_scene(scene, sets);
-    const auto r = solvers::run_chute(s, out, eta.empty() ? std::vector<double>{} : parse_list(eta, "--sample-eta", "a comma-separated list of eta/d in [0, b/d]"), static_cast<int>(points),
-                                      static_cast<int>(max_points));
-    const auto& sol = r.solution;
+    const std::vector<double> eta_d =
+        eta.empty() ? std::vector<double>{} : parse_list(eta, "--sample-eta", "a comma-separated list of eta/d in [0, b/d]");
+    const auto r = solvers::run_chute(s, eta_d, static_cast<int>(points), static_cast<int>(max_points));
+    OutputSet files(out);
+    solvers::write_chute(files, r, solvers::make_record(s, "granflow chute", "chute"));
+    if (!no_plot) {
+        const auto& m = s.material;
+        const std::string caption =
+            concat("phi = ", m.phi_deg, " deg, delta = ", s.chute.wall_friction_deg, " deg, b = ", s.chute.half_width_d,
+                   " d, d = ", m.d, " m, rho_s = ", m.rho_s, " kg/m^3, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf,
+                   ", nu_w = ", s.chute.nu_wall, ", nu_c = ", s.chute.nu_center, ", beta = ", s.model.beta,
+                   ", k/mu = ", s.model.kappa);
+        const std::string png = files.stage("chute-profiles.png");
+        plot("plot-chute", {"--caption", caption, "--output", png,
+                            (std::filesystem::path(files.staging()) / "profile.csv").string()});
+    }
+    files.commit();
+    const auto& sol = r.run.solution;
     const double d = s.material.d;
     std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g\n", s.material.phi_deg,
                 s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center);
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),
-                r.layers.u / d, r.layers.nu / d, r.layers.T / d);
+                r.run.layers.u / d, r.run.layers.nu / d, r.run.layers.T / d);
     std::printf("  %zu points (and %zu, %zu): estimated relative error %.1e <= rel_tol %.0e (bound %.1e), %d Newton "
                 "iterations\n",
-                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.error_estimate, s.chute.rel_tol,
-                r.error_bound, sol.iterations);
-    if (no_plot) {
-        std::printf("wrote %s (summary.json, profile.csv, result.h5)\n", out.c_str());
-        return 0;
-    }
-    const auto& m = s.material;
-    plot("plot-chute", {"--caption", concat("phi = ", m.phi_deg, " deg, delta = ", s.chute.wall_friction_deg, " deg, b = ",
-                                            s.chute.half_width_d, " d, d = ", m.d, " m, rho_s = ", m.rho_s, " kg/m^3, nu0 = ",
-                                            m.nu0, ", nu_inf = ", m.nu_inf, ", nu_w = ", s.chute.nu_wall, ", nu_c = ",
-                                            s.chute.nu_center, ", beta = ", s.model.beta, ", k/mu = ", s.model.kappa),
-                        r.files.front()},
-         out);
-    std::printf("wrote %s (summary.json, profile.csv, result.h5, chute-profiles.png)\n", out.c_str());
+                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.run.error_estimate, s.chute.rel_tol,
+                r.run.error_bound, sol.iterations);
+    print_files(out, files);
     return 0;
 }
 
@@ -239,17 +274,100 @@ int run_figures_command(const std::string& out, const std::string& table, bool n
         std::fprintf(stderr, "\r\033[Kgranflow figures: [%d/%d] %s", done + (done < total ? 1 : 0), total, what.c_str());
         std::fflush(stderr);
     };
-    const auto run = solvers::make_figures(out, table, GRANFLOW_SOURCE_DIR "/scenes", progress);
+    OutputSet files(out);
+    const auto run = solvers::make_figures(files, table, GRANFLOW_SOURCE_DIR "/scenes", !no_plot, progress);
     if (tty) std::fprintf(stderr, "\r\033[K");
-    if (!no_plot) plot("plot-figures", {run.manifest}, out);
+    if (!no_plot) {
+        for (const auto& f : run.figures) files.stage(f.png);
+        plot("plot-figures", {(std::filesystem::path(files.staging()) / run.manifest).string()});
+    }
+    files.commit();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::filesystem::path base(out);
     std::printf("Savage (1998) figures from %s, in %.1f s:\n", table.c_str(), sec);
     for (const auto& f : run.figures)
-        std::printf("  Figure %2d  %s%s\n", f.number, no_plot ? f.csv.c_str() : f.png.c_str(),
-                    no_plot ? "" : concat("  (data: ", std::filesystem::path(f.csv).filename().string(), ")").c_str());
+        std::printf("  Figure %2d  %s%s\n", f.number, (base / (no_plot ? f.csv : f.png)).c_str(),
+                    no_plot ? "" : concat("  (data: ", f.csv, ")").c_str());
     std::printf("each scene's full outputs (summary.json, HDF5): %s/runs/; the list: %s\n", out.c_str(),
-                run.manifest.c_str());
+                (base / run.manifest).c_str());
     return 0;
+}
+
+constexpr const char* kExitCodes =
+    "Exit codes: 0 success; 1 the run failed (no convergence, a bad table, an output that could not be written, "
+    "a failed plot) and nothing was written; 2 a usage error or an input out of range.\n";
+
+// Levenshtein distance, for "did you mean".
+std::size_t distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// The usage error in one line; a mistyped subcommand gets the nearest one.
+std::string usage_message(const CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+    const std::string first = argc > 1 ? argv[1] : "";
+    const bool known = !first.empty() && [&] {
+        for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+            if (sub->get_name() == first) return true;
+        return false;
+    }();
+    if (!first.empty() && first[0] != '-' && !known) {
+        std::string best;
+        std::size_t d = 3;
+        for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+            if (const std::size_t k = distance(first, sub->get_name()); k < d) d = k, best = sub->get_name();
+        return concat("unknown subcommand '", first, "'", best.empty() ? "" : "; did you mean '" + best + "'?",
+                      " (granflow --help lists them)");
+    }
+    return concat(e.what(), " (granflow --help for usage)");
+}
+
+// Parses the command line; -1 to go on, else the exit code (0 for --help and --version).
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "granflow: error: " << usage_message(app, argc, argv, e) << "\n";
+        return 2;
+    }
+    return -1;
+}
+
+// Runs a command; every error is one line on stderr and an exit code (kExitCodes).
+int reporting_errors(const std::function<int()>& command) {
+    try {
+        return command();
+    } catch (BadInput& e) {
+        // The library names its parameters; the user typed options.
+        const std::pair<const char*, const char*> options[] = {
+            {"scene", "--scene"}, {"sample_eta_d", "--sample-eta"}, {"output folder", "--out"}, {"source", "--source"}};
+        for (const auto& [param, option] : options)
+            if (e.key() == param) e.rename(option);
+        std::cerr << "granflow: error: " << e.what() << "\n";
+        return 2;
+    } catch (const Error& e) {
+        std::cerr << "granflow: error: " << e.what() << "\n";
+        return e.kind() == Error::Kind::BadInput ? 2 : 1;
+    } catch (const std::exception& e) {
+        std::cerr << "granflow: error: " << e.what() << "\n";
+        return 1;
+    }
 }
 
 }  // namespace
@@ -281,11 +399,13 @@ int main(int argc, char** argv) {
     chute->add_option("--scene", cscene, "scene file (TOML, docs/scenes.md)")->required();
     chute->add_option("--set", csets, "override a scene key: section.key=value (repeatable)");
     chute->add_option("--out", cout_dir, "output directory (created if missing)")->capture_default_str();
-    chute->add_option("--sample-eta", eta, "comma-separated distances from the wall, eta/d, to sample the profiles at");
+    chute->add_option("--sample-eta", eta,
+                      "comma-separated distances from the wall, eta/d, each in [0, b/d], to sample the profiles at");
     chute->add_option("--points", points,
                       "starting grid points across the half-width, [16, 200001]; refined until chute.rel_tol is met")
         ->capture_default_str();
-    chute->add_option("--max-points", max_points, "the most grid points refinement may use")->capture_default_str();
+    chute->add_option("--max-points", max_points, "the most grid points refinement may use, [--points, 1000001]")
+        ->capture_default_str();
     bool chute_no_plot = false;
     chute->add_flag("--no-plot", chute_no_plot, "write the data only, without the PNG figure");
 
@@ -305,20 +425,14 @@ int main(int argc, char** argv) {
     clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2]: one, or one per nu")
         ->capture_default_str();
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
-    }
-    try {
+    app.footer(kExitCodes);
+    if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+    return reporting_errors([&] {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, max_points, chute_no_plot);
         if (*figs) return run_figures_command(fig_out, fig_table, fig_no_plot);
         if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
-    } catch (const std::exception& e) {
-        std::cerr << "granflow: error: " << e.what() << "\n";
-        return 2;
-    }
-    return 0;
+        return 0;
+    });
 }

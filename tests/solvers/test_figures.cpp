@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -139,6 +140,14 @@ TEST(GranflowFigures, NoPlotWritesCsvOnlyAndABadTableWritesNothing) {
         EXPECT_TRUE(std::filesystem::exists(d / (std::string(n) + ".csv"))) << n;
         EXPECT_FALSE(std::filesystem::exists(d / (std::string(n) + ".png"))) << n;
     }
+    // The manifest lists no PNG that was never drawn; its CSV paths are relative to its folder.
+    std::ifstream mf(d / "figures.json");
+    const std::string manifest((std::istreambuf_iterator<char>(mf)), {});
+    EXPECT_EQ(manifest.find(".png"), std::string::npos) << manifest;
+    EXPECT_NE(manifest.find("\"csv\": \"fig04-A.csv\""), std::string::npos) << manifest;
+    // Nothing but the outputs: no staging folder or temporaries left behind.
+    for (const auto& e : std::filesystem::directory_iterator(d))
+        EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
     test::TempDir e;
     const auto out = e.path / "figs";
     const auto r = test::run_command(std::string(GRANFLOW_EXE) + " figures --table /nonexistent/t.h5 --out " + out.string());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 
 #include "../common/TestSupport.hpp"
 #include "granflow/ExactCoefficients.hpp"
@@ -59,7 +60,7 @@ TEST(GranflowCli, BadInputGetsAClearError) {
     for (const Case& c :
          {Case{"coefficients --phi 0", "--phi = 0 is outside the allowed range [0.01, 90] deg"},
           Case{"coefficients --phi abc", "--phi = 'abc' is not a number"},
-          Case{"coefficients --phi 20 --source tabel", "coefficients = 'tabel' is not one of: table, exact"},
+          Case{"coefficients --phi 20 --source tabel", "--source = 'tabel' is not one of the sources; allowed: \"table\" or \"exact\""},
           Case{"coefficients --phi 20 --table /nonexistent.h5", "'/nonexistent.h5': does not exist"},
           Case{"coefficients --phi 20 --table /etc/hostname", "not an HDF5 file"},
           Case{"coefficients --phi 20 --source exact --table /tmp/x.h5", "--table does not apply to --source exact"},
@@ -103,5 +104,46 @@ TEST(GranflowCli, ClosuresRefuseStatesOutsideTheDomain) {
         const auto r = run_granflow(std::string("closures") + scene + " " + args);
         EXPECT_NE(r.status, 0) << args;
         EXPECT_NE(r.out.find(says), std::string::npos) << args << "\n" << r.out;
+    }
+}
+
+TEST(GranflowCli, UsageErrorsHaveOneFormAndExitTwo) {
+    struct Case {
+        const char* args;
+        const char* says;
+    };
+    const std::string scene = GRANFLOW_SOURCE_DIR "/scenes/paper-fig9.toml";
+    for (const Case& c :
+         {Case{"chutee --scene x", "granflow: error: unknown subcommand 'chutee'; did you mean 'chute'?"},
+          Case{"shaer", "did you mean 'shear'?"},
+          Case{"", "granflow: error: A subcommand is required"},
+          Case{"chute --scene " GRANFLOW_SOURCE_DIR "/scenes", "granflow: error: --scene = '" GRANFLOW_SOURCE_DIR
+                                                             "/scenes' is a folder"},
+          Case{"chute --scene ''", "granflow: error: --scene = '' is an empty path"},
+          Case{"shear --scene /dev/null/x", "cannot be read"},
+          Case{"chute --scene /dev/zero", "--scene = '/dev/zero' is not a regular file"},
+          Case{"chute --scene x --bogus", "granflow: error: The following argument was not expected: --bogus"},
+          Case{"chute --scene x --points abc", "granflow: error: "},
+          Case{"coefficients --phi 20 --source exakt", "granflow: error: --source = 'exakt'"}}) {
+        const auto r = run_granflow(c.args);
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+        EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
+    }
+    const auto help = run_granflow("--help");
+    EXPECT_EQ(help.status, 0);
+    EXPECT_NE(help.out.find("Exit codes: 0 success; 1 the run failed"), std::string::npos) << help.out;
+}
+
+TEST(GranflowCli, EveryNumericOptionStatesItsRange) {
+    for (auto [cmd, option, range] : {std::tuple{"chute", "--points", "[16, 200001]"},
+                                      {"chute", "--max-points", "[--points, 1000001]"},
+                                      {"chute", "--sample-eta", "[0, b/d]"},
+                                      {"coefficients", "--phi", "[0.01, 90]"}}) {
+        const auto r = run_granflow(std::string(cmd) + " --help");
+        ASSERT_EQ(r.status, 0) << r.out;
+        const auto at = r.out.find(option);
+        ASSERT_NE(at, std::string::npos) << cmd << " " << option;
+        const auto line_end = r.out.find("\n  -", at + 1);
+        EXPECT_NE(r.out.substr(at, line_end - at).find(range), std::string::npos) << option << "\n" << r.out;
     }
 }

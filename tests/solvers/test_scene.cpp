@@ -81,7 +81,7 @@ TEST(Scene, UnknownKeysAndWrongTypesAreErrors) {
     expect_error([] { parse("[shear\nnu = 1\n"); }, "scene 't.toml' is not valid TOML");
     expect_error([] { parse("", {"shear.nu"}); }, "--set 'shear.nu' must be section.key=value");
     expect_error([] { parse("", {"shear.speed=3"}); }, "--set shear.speed=3: unknown key 'shear.speed'");
-    expect_error([] { load_scene("/nonexistent.toml"); }, "scene '/nonexistent.toml': cannot be read");
+    expect_error([] { load_scene("/nonexistent.toml"); }, "'/nonexistent.toml' cannot be read");
 }
 
 TEST(Scene, RangesAreCheckedForTheProblemRun) {
@@ -125,7 +125,7 @@ TEST(Scene, RangesAreCheckedForTheProblemRun) {
 
 TEST(Scene, TableProblemsNameTheKey) {
     expect_error([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); },
-                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5': HDF5 file '/nonexistent.h5': does not exist");
+                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5': table '/nonexistent.h5': does not exist");
     expect_error([] { shear_closures(parse("", {"material.phi_deg=0.005"})); }, "material.phi_deg = 0.005 is outside");
     // A relative table path in a scene file is relative to the file's folder.
     const Scene s = parse_scene("[model]\ntable = \"t.h5\"\n", "/some/where/scene.toml");

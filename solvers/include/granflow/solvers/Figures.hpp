@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/AtomicFile.hpp"
+
 namespace granflow::solvers {
 
 struct FigureData {
@@ -15,20 +17,22 @@ struct FigureData {
     std::string kind;       ///< "coefficient", "stress-ratio" or "chute": how it is plotted
     std::string title;      ///< what the figure shows
     std::string caption;    ///< the parameters behind it
-    std::string csv, png;   ///< paths; png is written by the plotting step
+    std::string csv, png;   ///< names in the output folder; png is written by the plotting step
     std::string quantity;   ///< coefficient figures: the CSV column plotted ("A", "zeta_over_mu", "D")
 };
 
 struct FiguresRun {
     std::vector<FigureData> figures;
-    std::string manifest;   ///< DIR/figures.json: what scripts/plot-figures reads
+    std::string manifest;   ///< figures.json, in the output folder: what scripts/plot-figures reads
 };
 
-/// Computes every figure's data into `dir` (created if missing): DIR/figNN-*.csv, each written
-/// atomically, the full outputs of each scene run under DIR/runs/, and DIR/figures.json.
-/// `table` is the coefficient table (every figure reads it); `scenes_dir` holds the
-/// paper-fig*.toml scenes. `progress(done, total, what)` is called before each step.
-FiguresRun make_figures(const std::string& dir, const std::string& table, const std::string& scenes_dir,
+/// Computes every figure's data and stages it in `out`: figNN-*.csv, the full outputs of each
+/// scene run under runs/, and figures.json (its paths relative to its folder). Nothing is on disk
+/// until the caller commits `out`, after plotting into out.staging(). `table` is the coefficient
+/// table (every figure reads it); `scenes_dir` holds the paper-fig*.toml scenes.
+/// With `plots` false (--no-plot) the manifest's "png" entries are null: nothing will draw them.
+/// `progress(done, total, what)` is called before each step.
+FiguresRun make_figures(OutputSet& out, const std::string& table, const std::string& scenes_dir, bool plots = true,
                         const std::function<void(int, int, const std::string&)>& progress = {});
 
 }  // namespace granflow::solvers

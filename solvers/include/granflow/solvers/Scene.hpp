@@ -40,6 +40,7 @@ struct ChuteScene {
 
 struct Scene {
     std::string source;  ///< the file (or "<text>") it came from
+    std::vector<std::string> overrides;  ///< the --set overrides applied, as given
     /// Where each key that was set came from: "scene 'file'" or "--set key=value".
     std::map<std::string, std::string> origin;
     /// The origin of a key, for messages: its --set, or the scene file (defaults included).
@@ -52,7 +53,8 @@ struct Scene {
     ChuteScene chute;
 };
 
-/// Reads a scene file, then applies overrides "section.key=value" in order.
+/// Reads a scene file, then applies overrides "section.key=value" in order. The path must name a
+/// regular file (a folder, an empty path or a device is a BadInput naming --scene).
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 /// The same from TOML text; `source` names it in messages.
 Scene parse_scene(const std::string& toml_text, const std::string& source,

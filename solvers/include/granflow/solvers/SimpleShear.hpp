@@ -42,15 +42,19 @@ void validate_shear(const Scene& s);
 /// The closures for a shear scene, reading only A and D from a table.
 Closures shear_closures(const Scene& s);
 
-/// What `granflow shear` wrote.
-struct ShearOutputs {
-    ShearState state;
-    std::vector<std::string> files;
+/// Everything `granflow shear` computed for a scene: the state, the sweeps, Figure 7.
+struct ShearResult {
+    Coefficients coefficients;               ///< at the material's phi (A and D)
+    std::optional<double> restitution;       ///< the kinetic-theory comparison's e_r, if asked
+    ShearState state;                        ///< at shear.nu, shear.shear_rate
+    std::vector<ShearState> by_nu, by_rate;  ///< shear.sweep_nu, shear.sweep_shear_rate (empty if not asked)
+    /// Figure 7 over sweep_nu: (3.5) at each compare_phi_deg, kinetic theory at each compare_restitution.
+    std::vector<double> fig7_nu;
+    std::vector<double> fig7_phi_deg, fig7_restitution;
+    std::vector<std::vector<double>> fig7_savage, fig7_kinetic;  ///< [phi][i], [e_r][i]
 };
 
-/// Solves the scene's state and sweeps and writes them into `dir` (created if missing):
-/// summary.json; shear-sweep-nu.{csv,h5}, shear-sweep-rate.{csv,h5}; fig07-stress-ratio.csv.
-/// Every file is written atomically.
-ShearOutputs run_shear(const Scene& s, const std::string& dir);
+/// Solves the scene's state, sweeps and Figure 7; every state is verified. Nothing is written.
+ShearResult run_shear(const Scene& s);
 
 }  // namespace granflow::solvers

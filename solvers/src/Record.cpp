@@ -1,0 +1,116 @@
+#include "granflow/solvers/Record.hpp"
+
+#include <openssl/evp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "granflow/Error.hpp"
+#include "granflow/Version.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+std::string now_utc() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+nlohmann::ordered_json number_or_kinetic(bool kinetic, double v) {
+    return kinetic ? nlohmann::ordered_json("kinetic") : nlohmann::ordered_json(v);
+}
+
+nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section) {
+    if (section == "chute") {
+        const auto& c = s.chute;
+        return {{"half_width_d", c.half_width_d}, {"wall_friction_deg", c.wall_friction_deg}, {"nu_wall", c.nu_wall},
+                {"nu_center", c.nu_center},       {"g", c.g},                                  {"rel_tol", c.rel_tol}};
+    }
+    if (section == "shear") {
+        const auto& h = s.shear;
+        nlohmann::ordered_json j = {{"nu", h.nu}, {"shear_rate", h.shear_rate}};
+        if (h.restitution) j["restitution"] = *h.restitution;
+        auto sweep = [](const Sweep& w) { return nlohmann::ordered_json::array({w.min, w.max, w.points}); };
+        if (h.sweep_nu) j["sweep_nu"] = sweep(*h.sweep_nu);
+        if (h.sweep_shear_rate) j["sweep_shear_rate"] = sweep(*h.sweep_shear_rate);
+        if (!h.compare_phi_deg.empty()) j["compare_phi_deg"] = h.compare_phi_deg;
+        if (!h.compare_restitution.empty()) j["compare_restitution"] = h.compare_restitution;
+        return j;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+std::string sha256_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(concat("cannot read '", path, "' for its checksum"));
+    std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+    if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) throw Error("SHA-256 is not available");
+    char buf[1 << 16];
+    while (in) {
+        in.read(buf, sizeof buf);
+        if (in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buf, static_cast<std::size_t>(in.gcount()));
+    }
+    if (in.bad()) throw Error(concat("cannot read '", path, "' for its checksum"));
+    unsigned char md[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    EVP_DigestFinal_ex(ctx.get(), md, &n);
+    std::string hex;
+    char two[3];
+    for (unsigned int i = 0; i < n; ++i) std::snprintf(two, sizeof two, "%02x", md[i]), hex += two;
+    return hex;
+}
+
+RunRecord make_record(const Scene& s, const std::string& command, const std::string& section) {
+    namespace fs = std::filesystem;
+    RunRecord r;
+    r.command = command;
+    r.scene = s.source == "<text>" ? s.source : fs::absolute(s.source).lexically_normal().string();
+    r.overrides = s.overrides;
+    const auto& m = s.material;
+    const auto& o = s.model;
+    r.inputs["material"] = {{"phi_deg", m.phi_deg}, {"rho_s", m.rho_s},   {"d", m.d},
+                            {"nu0", m.nu0},         {"nu_inf", m.nu_inf}, {"a0", m.a0}};
+    r.inputs["model"] = {
+        {"coefficients", s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table"},
+        {"beta", number_or_kinetic(o.beta_mode == ModelOptions::Beta::Kinetic, o.beta)},
+        {"conductivity_ratio", number_or_kinetic(o.conductivity_mode == ModelOptions::Conductivity::Kinetic, o.kappa)},
+        {"radial_distribution", o.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
+    if (!section.empty()) r.inputs[section] = section_inputs(s, section);
+    r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
+    if (s.coefficients == CoefficientSource::Kind::Table) {
+        r.table = fs::absolute(s.table).lexically_normal().string();
+        r.inputs["model"]["table"] = r.table;
+        r.table_sha256 = sha256_file(r.table);
+    }
+    r.version = kGitDescribe;
+    r.dirty = r.version.ends_with("-dirty");
+    r.date_utc = now_utc();
+    return r;
+}
+
+nlohmann::ordered_json to_json(const RunRecord& r) {
+    nlohmann::ordered_json j;
+    j["command"] = r.command;
+    j["scene"] = r.scene;
+    j["overrides"] = r.overrides;
+    j["inputs"] = r.inputs;
+    j["coefficients"] = r.coefficients;
+    if (!r.table.empty()) j["table"] = {{"path", r.table}, {"sha256", r.table_sha256}};
+    j["granflow_version"] = r.version;
+    j["dirty"] = r.dirty;
+    j["date_utc"] = r.date_utc;
+    return j;
+}
+
+}  // namespace granflow::solvers
