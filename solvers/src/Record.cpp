@@ -1,13 +1,13 @@
 #include "granflow/solvers/Record.hpp"
 
-#include <openssl/evp.h>
+#include <nettle/sha2.h>
 
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <memory>
+#include <vector>
 
 #include "granflow/Error.hpp"
 #include "granflow/Version.hpp"
@@ -54,20 +54,20 @@ nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section
 std::string sha256_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(concat("cannot read '", path, "' for its checksum"));
-    std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-    if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) throw Error("SHA-256 is not available");
-    char buf[1 << 16];
+    sha256_ctx ctx;
+    sha256_init(&ctx);
+    std::vector<char> buf(1 << 16);
     while (in) {
-        in.read(buf, sizeof buf);
-        if (in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buf, static_cast<std::size_t>(in.gcount()));
+        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+        if (in.gcount() > 0)
+            sha256_update(&ctx, static_cast<std::size_t>(in.gcount()), reinterpret_cast<const std::uint8_t*>(buf.data()));
     }
     if (in.bad()) throw Error(concat("cannot read '", path, "' for its checksum"));
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    EVP_DigestFinal_ex(ctx.get(), md, &n);
+    std::uint8_t md[SHA256_DIGEST_SIZE];
+    sha256_digest(&ctx, SHA256_DIGEST_SIZE, md);
     std::string hex;
     char two[3];
-    for (unsigned int i = 0; i < n; ++i) std::snprintf(two, sizeof two, "%02x", md[i]), hex += two;
+    for (std::uint8_t byte : md) std::snprintf(two, sizeof two, "%02x", byte), hex += two;
     return hex;
 }
 

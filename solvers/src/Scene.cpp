@@ -270,13 +270,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     constexpr std::uintmax_t kMaxBytes = 1 << 20;  // a scene is a few hundred bytes
     std::ifstream in(path, std::ios::binary);
     if (!in) throw BadInput("scene", "'" + path + "'", allowed, {}, "cannot be read (missing or unreadable)");
-    if (std::filesystem::file_size(path, ec) > kMaxBytes)
-        throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
-    std::string text(kMaxBytes + 1, '\0');
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxBytes)  // grew since it was measured
-        throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
+    std::string text;
+    char buf[4096];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+        text.append(buf, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > kMaxBytes) throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
+    }
     return parse_scene(text, path, overrides);
 }
 
