@@ -31,6 +31,8 @@ Model::Model(const Material& m, const ModelOptions& o, const Coefficients& c) : 
     if (o.beta_mode == ModelOptions::Beta::Kinetic) need(c_.A, "A (for beta per (2.52))");
     L0_ = std::log(m.nu_inf - m.nu0);
     inv_beta_ = 1.0 / o.beta;
+    const double ng = o.radial == ModelOptions::Radial::Savage ? m.nu_inf : 1.0;
+    g_scale_ = ng * ng * 0.0625;
 }
 
 void Model::need(double value, const char* what) {

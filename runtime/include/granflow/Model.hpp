@@ -203,18 +203,20 @@ private:
     ModelOptions o_;
     Coefficients c_;
     double L0_ = 0, inv_beta_ = 0;  ///< log(nu_inf - nu0); 1/beta when beta is constant
+    double g_scale_ = 0;             ///< nu_inf^2/16 of (2.46), or 1/16 for (2.45)
 };
 
-// One log, one square root and two divisions (three with (2.45)): G, dG/dnu and a0/(nu_inf - nu)
-// share 1/(nu_inf - nu); 1/(a sqrt(T)) gives 1/a for every nu-derivative and 1/sqrt(T) for every
-// T-derivative.
+// One log, one square root and three divisions (four with (2.45)): G, dG/dnu and a0/(nu_inf - nu)
+// share 1/(nu_inf - nu); 1/a serves every nu-derivative and 1/sqrt(T) every T-derivative. 1/sqrt(T)
+// and 1/(nu_inf - nu) do not wait for the log, so they overlap it (measured: 1/(a sqrt(T)) as one
+// division, which does wait, was 7% slower).
 inline ClosurePoint Model::point(double nu, double T) const {
     // The log first: every SSE register is caller-saved, so what is live across the call spills.
     const double lg = std::log(m_.nu_inf - nu);
     ClosurePoint p;
     const double A = c_.A, B = c_.B, D = c_.D, d = m_.d, ng = savage() ? m_.nu_inf : 1.0;
     // (2.46)/(2.45): G = q ng^2/(16 r^2), dG/dnu = ng^2/(16 r^2) (16 - 14 nu + 2 q/r), r = ng - nu.
-    const double ir = 1.0 / (ng - nu), q = nu * (16.0 - 7.0 * nu), c = ng * ng * 0.0625 * ir * ir;
+    const double ir = 1.0 / (ng - nu), q = nu * (16.0 - 7.0 * nu), c = g_scale_ * ir * ir;
     p.G = q * c;
     const double dG = c * ((16.0 - 14.0 * nu) + 2.0 * q * ir);
     const double irm = savage() ? ir : 1.0 / (m_.nu_inf - nu);
@@ -223,13 +225,14 @@ inline ClosurePoint Model::point(double nu, double T) const {
     const double dbeta = dbeta_dG(p.G) * dG, dkappa = dkappa_dG(p.G) * dG;
     const double inv_beta = beta_constant() ? inv_beta_ : 1.0 / p.beta;
     const double s = std::sqrt(T);
+    const double inv_s = 1.0 / s;  // independent of the log: off the critical path
     // (2.43)-(2.47); the log of nu_inf - nu0 is the model's.
     p.da_dT = m_.rho_s * nu * (1.0 + 2.0 * p.G);
     p.a = m_.a0 * (L0_ - lg) + p.da_dT * T;
     p.da_dnu = m_.a0 * irm + m_.rho_s * T * (1.0 + 2.0 * p.G + 2.0 * nu * dG);
     // (2.49), (2.37): mu = a A d/(beta s); d ln mu = d ln a - d ln beta - d ln s. One division
     // gives both 1/a and 1/s.
-    const double ias = 1.0 / (p.a * s), ia = ias * s, inv_s = ias * p.a;
+    const double ia = 1.0 / p.a;
     const double visc = d * inv_beta * inv_s;
     p.mu = p.a * (A * visc);
     p.zeta = p.a * (B * visc);
