@@ -206,10 +206,10 @@ private:
     double g_scale_ = 0;             ///< nu_inf^2/16 of (2.46), or 1/16 for (2.45)
 };
 
-// One log, one square root and three divisions (four with (2.45)): G, dG/dnu and a0/(nu_inf - nu)
-// share 1/(nu_inf - nu); 1/a serves every nu-derivative and 1/sqrt(T) every T-derivative. 1/sqrt(T)
-// and 1/(nu_inf - nu) do not wait for the log, so they overlap it (measured: 1/(a sqrt(T)) as one
-// division, which does wait, was 7% slower).
+// One log, one square root and two divisions (three with (2.45)): G, dG/dnu and a0/(nu_inf - nu)
+// share 1/(nu_inf - nu), and 1/sqrt(T) serves mu, zeta and every T-derivative. Neither waits for
+// the log, so both overlap it (measured: 1/(a sqrt(T)) as one division, which does wait, was 7%
+// slower); the derivatives of mu = a m are m da - mu d ln(beta s), with no 1/a.
 inline ClosurePoint Model::point(double nu, double T) const {
     // The log first: every SSE register is caller-saved, so what is live across the call spills.
     const double lg = std::log(m_.nu_inf - nu);
@@ -230,15 +230,14 @@ inline ClosurePoint Model::point(double nu, double T) const {
     p.da_dT = m_.rho_s * nu * (1.0 + 2.0 * p.G);
     p.a = m_.a0 * (L0_ - lg) + p.da_dT * T;
     p.da_dnu = m_.a0 * irm + m_.rho_s * T * (1.0 + 2.0 * p.G + 2.0 * nu * dG);
-    // (2.49), (2.37): mu = a A d/(beta s); d ln mu = d ln a - d ln beta - d ln s. One division
-    // gives both 1/a and 1/s.
-    const double ia = 1.0 / p.a;
-    const double visc = d * inv_beta * inv_s;
-    p.mu = p.a * (A * visc);
-    p.zeta = p.a * (B * visc);
-    const double ln_nu = p.da_dnu * ia - dbeta * inv_beta, ln_T = p.da_dT * ia - 0.5 * inv_s * inv_s;
-    p.dmu_dnu = p.mu * ln_nu, p.dmu_dT = p.mu * ln_T;
-    p.dzeta_dnu = p.zeta * ln_nu, p.dzeta_dT = p.zeta * ln_T;
+    // (2.49), (2.37): mu = a A d/(beta s) = a m, m = A d/(beta s); dmu = m da - mu (dbeta/beta + ds/s),
+    // which needs no 1/a.
+    const double visc = d * inv_beta * inv_s, mA = A * visc, mB = B * visc;
+    p.mu = p.a * mA;
+    p.zeta = p.a * mB;
+    const double rn = dbeta * inv_beta, rT = 0.5 * inv_s * inv_s;
+    p.dmu_dnu = mA * p.da_dnu - p.mu * rn, p.dmu_dT = mA * p.da_dT - p.mu * rT;
+    p.dzeta_dnu = mB * p.da_dnu - p.zeta * rn, p.dzeta_dT = mB * p.da_dT - p.zeta * rT;
     p.k = p.kappa * p.mu;
     p.dk_dnu = dkappa * p.mu + p.kappa * p.dmu_dnu, p.dk_dT = p.kappa * p.dmu_dT;
     // (2.54): gamma = a beta s D/d.
