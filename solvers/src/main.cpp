@@ -422,7 +422,7 @@ int main(int argc, char** argv) {
     clo->add_option("--scene", clo_scene, "scene file (TOML): its [material] and [model]")->required();
     clo->add_option("--set", clo_sets, "override a scene key: section.key=value (repeatable)");
     clo->add_option("--nu", clo_nu, "comma-separated solids fractions, [nu0, nu_inf)")->required();
-    clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2]: one, or one per nu")
+    clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2], each in [0, inf): one, or one per nu")
         ->capture_default_str();
 
     app.footer(kExitCodes);
