@@ -1,12 +1,15 @@
 #include "granflow/AtomicFile.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -27,8 +30,15 @@ std::atomic<bool> g_used[kSlots];
 char g_dirs[kDirSlots][kPathMax];
 std::atomic<bool> g_dir_used[kDirSlots];
 std::atomic<unsigned> g_counter{0};
+std::atomic<pid_t> g_child{0};
 
 extern "C" void on_signal(int sig) {
+    // A helper process writing into staging (the plot) stops first, so nothing appears after the
+    // files are unlinked. kill() and waitpid() are async-signal-safe.
+    if (const pid_t c = g_child.load(); c > 0) {
+        ::kill(c, SIGKILL);
+        ::waitpid(c, nullptr, 0);
+    }
     for (int i = 0; i < kSlots; ++i)
         if (g_used[i].load()) ::unlink(g_paths[i]);
     for (int i = kDirSlots; i-- > 0;)
@@ -52,7 +62,59 @@ int claim(std::atomic<bool> (&used)[N], char (&paths)[N][kPathMax], const std::s
     return -1;
 }
 
+// Writes all of `text` to `path` with POSIX calls, so that a failure has the system's reason
+// ("No space left on device"); an OutputError names `target`, the file the user asked for.
+void write_all(const std::string& path, const std::string& text, const std::string& target) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) throw OutputError(target, std::strerror(errno));
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            throw OutputError(target, std::strerror(err));
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    if (::close(fd) != 0) throw OutputError(target, std::strerror(errno));
+}
+
+// True when no process has this id (a temporary it left is an orphan). A live process of the
+// same id, reused, keeps its files: removal is conservative.
+bool process_gone(const std::string& pid_text) {
+    char* end = nullptr;
+    const long pid = std::strtol(pid_text.c_str(), &end, 10);
+    if (end == pid_text.c_str() || *end != '\0' || pid <= 0) return false;
+    return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
 }  // namespace
+
+// Removes what a killed run (kill -9, power loss) left in `dir`: temporaries ".NAME.tmp.PID.N"
+// and staging folders ".granflow-staging.PID.N" of processes that are gone, and files set aside
+// during a commit (".NAME.granflow-old.PID"), put back where the new file never arrived.
+void remove_orphans(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string n = e.path().filename().string();
+        if (n.size() < 2 || n[0] != '.') continue;
+        const auto last = n.rfind('.');
+        if (n.rfind(".granflow-staging.", 0) == 0) {
+            const auto pid = n.substr(18, n.find('.', 18) - 18);
+            if (process_gone(pid)) fs::remove_all(e.path(), ec);
+        } else if (const auto old = n.find(".granflow-old."); old != std::string::npos) {
+            if (!process_gone(n.substr(old + 14))) continue;
+            const fs::path final = e.path().parent_path() / n.substr(1, old - 1);
+            if (fs::exists(final, ec)) fs::remove(e.path(), ec);
+            else fs::rename(e.path(), final, ec);
+        } else if (const auto tmp = n.rfind(".tmp."); tmp != std::string::npos && last > tmp + 5) {
+            if (process_gone(n.substr(tmp + 5, last - tmp - 5))) fs::remove(e.path(), ec);
+        }
+    }
+}
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
     namespace fs = std::filesystem;
@@ -61,6 +123,7 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
     if (!fs::is_directory(dir))
         throw make_error("output '", target_, "': directory '", dir.string(), "' does not exist");
     if (fs::is_directory(t)) throw make_error("output '", target_, "' is a directory; a file path is required");
+    remove_orphans(dir.string());
     temp_ = (dir / ("." + t.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                     std::to_string(g_counter.fetch_add(1))))
                 .string();
@@ -93,14 +156,11 @@ void AtomicFile::commit() {
 
 void write_text_atomically(const std::string& path, const std::string& text) {
     AtomicFile f(path);
-    {
-        std::ofstream o(f.temp_path());
-        o << text;
-        o.close();
-        if (!o) throw make_error("output '", path, "': write failed");
-    }
+    write_all(f.temp_path(), text, path);
     f.commit();
 }
+
+void set_cleanup_child(int child) { g_child.store(static_cast<pid_t>(child)); }
 
 void install_signal_cleanup() {
     std::signal(SIGINT, on_signal);
@@ -129,12 +189,13 @@ void check_name(const std::string& dir, const std::string& name) {
     if (!ok) throw OutputError(dir + "/" + name, "an output name must be a relative path inside the output folder");
 }
 
-void fsync_file(const std::string& path) {
+// Data on disk before the name; a failure names `target`, the file the user asked for.
+void fsync_file(const std::string& path, const std::string& target) {
     const int fd = ::open(path.c_str(), O_RDONLY);
     if (fd < 0 || ::fsync(fd) != 0) {
         const int err = errno;
         if (fd >= 0) ::close(fd);
-        throw OutputError(path, std::strerror(err));
+        throw OutputError(target, std::strerror(err));
     }
     ::close(fd);
 }
@@ -165,6 +226,7 @@ void OutputSet::prepare() {
         created_dirs_.push_back(it->string());
         dir_slots_.push_back(claim(g_dir_used, g_dirs, it->string()));
     }
+    remove_orphans(d.string());
     const std::string s = (d / (".granflow-staging." + std::to_string(::getpid()) + "." +
                                 std::to_string(g_counter.fetch_add(1))))
                               .string();
@@ -199,11 +261,7 @@ std::string OutputSet::stage(const std::string& name) {
 }
 
 void OutputSet::write_text(const std::string& name, const std::string& text) {
-    const std::string path = stage(name);
-    std::ofstream o(path, std::ios::binary);
-    o << text;
-    o.close();
-    if (!o) throw OutputError((fs::path(dir_) / name).string(), "the write failed (is the disk full?)");
+    write_all(stage(name), text, (fs::path(dir_) / name).string());
 }
 
 std::vector<std::string> OutputSet::paths() const {
@@ -212,12 +270,31 @@ std::vector<std::string> OutputSet::paths() const {
     return out;
 }
 
+namespace {
+// An exclusive flock on a folder, held while it lives.
+class FolderLock {
+public:
+    explicit FolderLock(const std::string& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY)) {
+        if (fd_ < 0) throw OutputError(dir, std::strerror(errno));
+        while (::flock(fd_, LOCK_EX) != 0)
+            if (errno != EINTR) throw OutputError(dir, concat("cannot lock the folder: ", std::strerror(errno)));
+    }
+    FolderLock(const FolderLock&) = delete;
+    FolderLock& operator=(const FolderLock&) = delete;
+    ~FolderLock() { ::close(fd_); }  // closing releases the lock
+
+private:
+    int fd_;
+};
+}  // namespace
+
 void OutputSet::commit() {
     prepare();  // an empty set still creates its folder, as a run that writes nothing would
+    const FolderLock lock(dir_);  // one commit at a time into this folder
     for (const auto& n : names_) {
         const std::string p = (fs::path(staging_) / n).string();
         if (!fs::is_regular_file(p)) throw OutputError((fs::path(dir_) / n).string(), "it was never written");
-        fsync_file(p);
+        fsync_file(p, (fs::path(dir_) / n).string());
     }
     // Final subfolders, then each existing file set aside, then the renames; any failure puts
     // every file back as it was.

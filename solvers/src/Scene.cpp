@@ -1,6 +1,9 @@
 #include "granflow/solvers/Scene.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -172,6 +175,31 @@ void set_key(Scene& s, const std::string& section, const std::string& name, cons
                 Error::Kind::BadInput);
 }
 
+// toml++ reads 1e-400 as 0 without a word (it refuses 1e400 itself). A zero or subnormal float is
+// checked against its literal in the text: one that underflows a double is a BadInput, so the
+// value typed, not the 0 it became, is what the message shows.
+void check_floats(const toml::node& n, const std::string& key, const std::string& text) {
+    if (auto t = n.as_table()) {
+        for (const auto& [k, v] : *t) check_floats(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()), text);
+    } else if (auto a = n.as_array()) {
+        for (const auto& v : *a) check_floats(v, key, text);
+    } else if (auto f = n.as_floating_point()) {
+        const double v = f->get();
+        if (v == 0 ? false : std::fabs(v) >= std::numeric_limits<double>::min()) return;
+        const auto& r = n.source();
+        std::size_t at = 0;
+        for (std::uint32_t line = 1; line < r.begin.line && at != std::string::npos; ++line) at = text.find('\n', at) + 1;
+        if (at == std::string::npos || r.end.line != r.begin.line) return;
+        std::string literal = text.substr(at + r.begin.column - 1, r.end.column - r.begin.column);
+        std::erase(literal, '_');
+        errno = 0;
+        std::strtod(literal.c_str(), nullptr);
+        if (errno == ERANGE)
+            throw BadInput(key, literal, "a number a double can hold (magnitude 0 or at least 2.2e-308)", {},
+                           "underflows a double");
+    }
+}
+
 void apply_table(Scene& s, const toml::table& root, const std::string& where) {
     for (const auto& [section, node] : root) {
         const std::string sec(section.str());
@@ -189,13 +217,27 @@ void apply_override(Scene& s, const std::string& o) {
         throw Error(concat("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85"),
                     Error::Kind::BadInput);
     const std::string section = o.substr(0, dot), name = o.substr(dot + 1, eq - dot - 1), value = o.substr(eq + 1);
-    // The value as TOML (numbers, arrays, quoted strings), else as a bare string.
+    // Exactly one TOML value (a number, an array, a quoted string), else a bare word as a string;
+    // a newline would let "0.8\nx = 1" set more than the key named, so it is refused.
+    if (value.find_first_of("\r\n") != std::string::npos || value.find('\0') != std::string::npos)
+        throw Error(concat("--set '", section, ".", name, "=...': the value holds a line break or a NUL; a --set value is "
+                           "one TOML value on one line"),
+                    Error::Kind::BadInput);
     toml::table parsed;
     try {
         parsed = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
         parsed = toml::table{{"v", value}};
     }
+    try {
+        check_floats(parsed, "", "v = " + value);
+    } catch (BadInput& e) {
+        e.rename(section + "." + name);
+        e.add_context("--set " + o);
+        throw;
+    }
+    if (parsed.size() != 1 || !parsed.contains("v"))
+        throw Error(concat("--set '", o, "': the value must be exactly one TOML value"), Error::Kind::BadInput);
     set_key(s, section, name, *parsed.get("v"), "--set " + o);
 }
 
@@ -247,6 +289,12 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         std::ostringstream os;
         os << e.description() << " (line " << e.source().begin.line << ", column " << e.source().begin.column << ")";
         throw Error(concat("scene '", source, "' is not valid TOML: ", os.str()), Error::Kind::BadInput);
+    }
+    try {
+        check_floats(root, "", text);
+    } catch (BadInput& e) {
+        e.add_context("scene '" + source + "'");
+        throw;
     }
     apply_table(s, root, source);
     for (const auto& o : overrides) apply_override(s, o);

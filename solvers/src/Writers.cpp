@@ -28,6 +28,20 @@ std::string final_path(const OutputSet& out, const std::string& name) {
     return (std::filesystem::path(out.dir()) / name).string();
 }
 
+// Writes the HDF5 file `name` of the set with `fill`; a failure names the file the user asked
+// for, not its staged temporary.
+template <class Fill>
+void write_h5(OutputSet& out, const std::string& name, Fill fill) {
+    try {
+        Hdf5File f = Hdf5File::create(out.stage(name));
+        fill(f);
+        f.close();
+    } catch (OutputError& e) {
+        e.set_path(final_path(out, name));
+        throw;
+    }
+}
+
 }  // namespace
 
 std::string to_csv(const ColumnTable& t) {
@@ -51,14 +65,14 @@ void write_record_attributes(Hdf5File& f, const RunRecord& rec) {
 std::vector<std::string> write_table(OutputSet& out, const std::string& stem, const ColumnTable& t,
                                      const RunRecord& rec, const nlohmann::ordered_json& attributes) {
     out.write_text(stem + ".csv", to_csv(t));
-    Hdf5File f = Hdf5File::create(out.stage(stem + ".h5"));
-    for (const auto& c : t) {
-        f.write(c.name, c.values);
-        f.set_attribute("unit:" + c.name, c.unit);
-    }
-    flatten(f, "", attributes);
-    write_record_attributes(f, rec);
-    f.close();
+    write_h5(out, stem + ".h5", [&](Hdf5File& f) {
+        for (const auto& c : t) {
+            f.write(c.name, c.values);
+            f.set_attribute("unit:" + c.name, c.unit);
+        }
+        flatten(f, "", attributes);
+        write_record_attributes(f, rec);
+    });
     return {final_path(out, stem + ".csv"), final_path(out, stem + ".h5")};
 }
 
@@ -114,8 +128,7 @@ nlohmann::ordered_json chute_summary(const ChuteResult& r, const RunRecord& rec)
 void write_chute(OutputSet& out, const ChuteResult& r, const RunRecord& rec, const std::string& prefix) {
     const ColumnTable t = profile_table(r);
     out.write_text(prefix + "profile.csv", to_csv(t));
-    {
-        Hdf5File f = Hdf5File::create(out.stage(prefix + "result.h5"));
+    write_h5(out, prefix + "result.h5", [&](Hdf5File& f) {
         for (const auto& c : t) {
             f.write(c.name, c.values);
             f.set_attribute("unit:" + c.name, c.unit);
@@ -127,8 +140,7 @@ void write_chute(OutputSet& out, const ChuteResult& r, const RunRecord& rec, con
         f.set_attribute("error_bound", r.run.error_bound);
         f.set_attribute("paper", std::string("Savage 1998 §4, (4.4)-(4.11)"));
         write_record_attributes(f, rec);
-        f.close();
-    }
+    });
     nlohmann::ordered_json j = chute_summary(r, rec);
     j["files"] = {final_path(out, prefix + "profile.csv"), final_path(out, prefix + "result.h5")};
     out.write_text(prefix + "summary.json", j.dump(2) + "\n");

@@ -10,7 +10,10 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cerrno>
+#include <cctype>
 #include <cmath>
+#include <optional>
 #include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
@@ -43,6 +46,17 @@ Error usage_error(const Parts&... parts) {
     return Error(concat(parts...), Error::Kind::BadInput);
 }
 
+// A whole string as one double: nullopt if it is not a number or if it over- or underflows a
+// double (strtod's ERANGE: 1e-400 would otherwise read as 0, 1e400 as inf).
+std::optional<double> to_double(const std::string& text) {
+    if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0' || errno == ERANGE) return std::nullopt;
+    return x;
+}
+
 // The keys `tablegen point` prints beyond the coefficient set: the kind of error, convergence,
 // and the first-order response with its error.
 void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coefficients& e, const char* kind) {
@@ -59,10 +73,11 @@ void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coeffi
 
 int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table,
                      bool table_given) {
-    char* end = nullptr;
-    const double phi = std::strtod(phi_text.c_str(), &end);
-    if (end == phi_text.c_str() || *end != '\0')
-        throw usage_error("--phi = '", phi_text, "' is not a number; allowed: [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
+    const auto parsed = to_double(phi_text);
+    if (!parsed)
+        throw usage_error("--phi = '", phi_text, "' is not a number a double can hold; allowed: [", kPhiMinDeg, ", ",
+                          kPhiMaxDeg, "] deg");
+    const double phi = *parsed;
     check_phi(phi, "--phi");
     const auto kind = CoefficientSource::parse_kind(source);
     nlohmann::ordered_json j;
@@ -103,7 +118,10 @@ void plot(const std::string& script, std::vector<std::string> args) {
     int status = 0;
     const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    if (rc == 0) set_cleanup_child(pid);  // a SIGTERM now stops the plot before it cleans up
+    const bool waited = rc == 0 && waitpid(pid, &status, 0) >= 0;
+    set_cleanup_child(0);
+    if (!waited || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw Error(concat("plotting with ", args[1], " failed; nothing was written (use --no-plot for the data alone)"));
 }
 
@@ -166,11 +184,9 @@ std::vector<double> parse_list(const std::string& list, const char* option, cons
     std::stringstream ss(list);
     std::string item;
     while (std::getline(ss, item, ',')) {
-        char* end = nullptr;
-        const double x = std::strtod(item.c_str(), &end);
-        if (item.empty() || end == item.c_str() || *end != '\0')
-            throw usage_error(option, " entry '", item, "' is not a number; allowed: ", allowed);
-        v.push_back(x);
+        const auto x = to_double(item);
+        if (!x) throw usage_error(option, " entry '", item, "' is not a number a double can hold; allowed: ", allowed);
+        v.push_back(*x);
     }
     if (v.empty()) throw usage_error(option, " is empty; allowed: ", allowed);
     return v;
@@ -182,7 +198,7 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
                          const std::string& T_list) {
     const auto s = solvers::load_scene(scene, sets);
     std::vector<double> nu = parse_list(nu_list, "--nu", "a comma-separated list of solids fractions in [nu0, nu_inf)");
-    std::vector<double> T = parse_list(T_list, "--T", "a comma-separated list of temperatures >= 0 [m^2/s^2]");
+    std::vector<double> T = parse_list(T_list, "--T", "a comma-separated list of temperatures > 0 [m^2/s^2]");
     if (T.size() == 1) T.assign(nu.size(), T.front());
     if (T.size() != nu.size())
         throw usage_error("--T has ", T.size(), " entries and --nu ", nu.size(), "; give one T or one per nu");
@@ -203,6 +219,12 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
         e.rename((e.key().starts_with("nu") ? "--nu" : "--T") + e.key().substr(e.key().find('[')));
         throw;
     }
+    // JSON holds no infinity: a state whose closures are not all finite is refused, with why.
+    for (std::size_t i = 0; i < n; ++i)
+        if (!(T[i] > 0))
+            throw BadInput(concat("--T[", i, "]"), T[i], "(0, inf) m^2/s^2",
+                           "at T = 0 the rate-independent limit has mu, zeta and k infinite and gamma zero (2.49), "
+                           "which JSON cannot hold; the library's Closures and Model return them as +inf");
     c.G(nu, G);
     c.a_v(nu, av);
     c.a_T(nu, T, aT);
@@ -210,6 +232,12 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
     c.zeta(nu, T, zeta);
     c.beta(nu, beta);
     c.kappa(nu, kappa);
+    for (std::size_t i = 0; i < n; ++i)
+        for (auto [v, name] : {std::pair{aT[i], "a_T"}, {a[i], "a"}, {mu[i], "mu"}, {zeta[i], "zeta"}, {k[i], "k"},
+                               {gamma[i], "gamma"}})
+            if (!std::isfinite(v))
+                throw BadInput(concat("--T[", i, "]"), T[i], "(0, inf) m^2/s^2, with every closure finite",
+                               concat("at nu = ", nu[i], " the closure ", name, " = ", v, " overflows a double"));
     nlohmann::ordered_json j;
     j["scene"] = s.source;
     j["phi_deg"] = s.material.phi_deg;
@@ -373,6 +401,7 @@ int reporting_errors(const std::function<int()>& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    install_signal_cleanup();  // SIGINT/SIGTERM: what is staged is removed (OutputSet)
     CLI::App app{"granflow: Savage (1998) slow dense granular flow — coefficients, simple shear, vertical chute"};
     app.set_version_flag("--version", std::string(kGitDescribe));
     app.require_subcommand(1);

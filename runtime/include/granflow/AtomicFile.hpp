@@ -32,6 +32,14 @@ void write_text_atomically(const std::string& path, const std::string& text);
 
 /// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal.
 void install_signal_cleanup();
+/// A child process that writes into a staging folder (0: none); the signal cleanup kills and
+/// reaps it before it removes the staged files.
+void set_cleanup_child(int pid);
+
+/// Removes what a killed run (kill -9) left in `dir`: its temporaries and staging folders, when
+/// the process that made them is gone; a file set aside during a commit is put back if its
+/// replacement never arrived. AtomicFile and OutputSet call it before they write into a folder.
+void remove_orphans(const std::string& dir);
 
 }  // namespace granflow
 
@@ -42,7 +50,8 @@ namespace granflow {
 /// fails, leaves `dir` exactly as it was: no new files, no changed files, no temporaries, and no
 /// folder that the set created. Existing files are kept aside (hard links) until the last rename
 /// has succeeded, and put back if one fails. SIGINT/SIGTERM remove the staging folder (after
-/// install_signal_cleanup()).
+/// install_signal_cleanup()). Commits into one folder are serialised (an flock on the folder):
+/// two runs into the same folder at once leave one whole set, never a mix of both.
 class OutputSet {
 public:
     explicit OutputSet(std::string dir);

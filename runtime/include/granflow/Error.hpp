@@ -134,6 +134,11 @@ public:
         : Error("cannot write '" + path + "': " + problem, Kind::Output), path_(std::move(path)),
           problem_(std::move(problem)) {}
     const std::string& path() const noexcept { return path_; }
+    /// The same error about another path: the file the user asked for, not its temporary.
+    void set_path(std::string path) {
+        path_ = std::move(path);
+        set_body("cannot write '" + path_ + "': " + problem_);
+    }
 
 private:
     std::string path_, problem_;
