@@ -8,6 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +33,23 @@ struct TempDir {
         return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(path), {}));
     }
 };
+
+/// Every path below `d` (relative) with its contents ("<dir>" for a folder): compare a folder
+/// before and after a run. Empty if `d` does not exist.
+inline std::map<std::string, std::string> snapshot(const std::filesystem::path& d) {
+    namespace fs = std::filesystem;
+    std::map<std::string, std::string> m;
+    if (!fs::exists(d)) return m;
+    for (const auto& e : fs::recursive_directory_iterator(d)) {
+        std::string text;
+        if (e.is_regular_file()) {
+            std::ifstream in(e.path(), std::ios::binary);
+            text.assign(std::istreambuf_iterator<char>(in), {});
+        }
+        m[fs::relative(e.path(), d).string()] = e.is_directory() ? "<dir>" : text;
+    }
+    return m;
+}
 
 struct CommandResult {
     int status;

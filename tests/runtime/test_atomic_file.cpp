@@ -6,6 +6,7 @@
 #include <iterator>
 #include <map>
 
+#include "../common/TestSupport.hpp"
 #include "granflow/AtomicFile.hpp"
 #include "granflow/Error.hpp"
 
@@ -50,24 +51,6 @@ TEST(AtomicFile, RefusesMissingDirectoryAndDirectoryTargets) {
 }
 
 // OutputSet: all of a run's files or none.
-namespace {
-
-// Every path below d with its contents, to compare a folder before and after.
-std::map<std::string, std::string> snapshot(const fs::path& d) {
-    std::map<std::string, std::string> m;
-    if (!fs::exists(d)) return m;
-    for (const auto& e : fs::recursive_directory_iterator(d)) {
-        std::string text;
-        if (e.is_regular_file()) {
-            std::ifstream in(e.path());
-            text.assign(std::istreambuf_iterator<char>(in), {});
-        }
-        m[fs::relative(e.path(), d).string()] = e.is_directory() ? "<dir>" : text;
-    }
-    return m;
-}
-
-}  // namespace
 
 TEST(OutputSet, CommitMovesEveryFileInTogether) {
     const auto d = temp_dir();
@@ -76,12 +59,12 @@ TEST(OutputSet, CommitMovesEveryFileInTogether) {
         OutputSet out(d.string());
         out.write_text("summary.json", "new");
         out.write_text("runs/fig09/profile.csv", "x,y\n");
-        EXPECT_EQ(snapshot(d).count("runs"), 0u);  // nothing final before commit
-        EXPECT_EQ(snapshot(d)["summary.json"], "old");
+        EXPECT_EQ(test::snapshot(d).count("runs"), 0u);  // nothing final before commit
+        EXPECT_EQ(test::snapshot(d)["summary.json"], "old");
         out.commit();
         EXPECT_EQ(out.paths().size(), 2u);
     }
-    const auto after = snapshot(d);
+    const auto after = test::snapshot(d);
     EXPECT_EQ(after.at("summary.json"), "new");
     EXPECT_EQ(after.at("runs/fig09/profile.csv"), "x,y\n");
     EXPECT_EQ(after.size(), 4u) << "no temporaries or staging left";  // summary.json, runs, runs/fig09, profile.csv
@@ -92,19 +75,19 @@ TEST(OutputSet, AFailedRunLeavesTheFolderExactlyAsItWas) {
     const auto d = temp_dir();
     std::ofstream(d / "keep.txt") << "mine";
     std::ofstream(d / "profile.csv") << "old profile";
-    const auto before = snapshot(d);
+    const auto before = test::snapshot(d);
     {
         OutputSet out((d / "a" / "b").string());  // folders that do not exist yet
         out.write_text("profile.csv", "new");
     }  // no commit: the run failed
-    EXPECT_EQ(snapshot(d), before);
+    EXPECT_EQ(test::snapshot(d), before);
     {
         OutputSet out(d.string());
         out.write_text("profile.csv", "new");
         out.stage("chute-profiles.png");  // reserved for a plot that never ran
         EXPECT_THROW(out.commit(), OutputError);
     }
-    EXPECT_EQ(snapshot(d), before);
+    EXPECT_EQ(test::snapshot(d), before);
     fs::remove_all(d);
 }
 
@@ -112,7 +95,7 @@ TEST(OutputSet, ACommitThatFailsHalfwayPutsEveryFileBack) {
     const auto d = temp_dir();
     std::ofstream(d / "a.csv") << "old a";
     fs::create_directory(d / "c.csv");  // a folder where the last file must go: its rename fails
-    const auto before = snapshot(d);
+    const auto before = test::snapshot(d);
     {
         OutputSet out(d.string());
         out.write_text("a.csv", "new a");
@@ -120,7 +103,7 @@ TEST(OutputSet, ACommitThatFailsHalfwayPutsEveryFileBack) {
         out.write_text("c.csv", "new c");
         EXPECT_THROW(out.commit(), OutputError);
     }
-    EXPECT_EQ(snapshot(d), before);
+    EXPECT_EQ(test::snapshot(d), before);
     fs::remove_all(d);
 }
 

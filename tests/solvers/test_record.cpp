@@ -28,18 +28,6 @@ nlohmann::json read_json(const fs::path& p) {
     return nlohmann::json::parse(in);
 }
 
-std::map<std::string, std::string> snapshot(const fs::path& d) {
-    std::map<std::string, std::string> m;
-    for (const auto& e : fs::recursive_directory_iterator(d)) {
-        std::string text;
-        if (e.is_regular_file()) {
-            std::ifstream in(e.path());
-            text.assign(std::istreambuf_iterator<char>(in), {});
-        }
-        m[fs::relative(e.path(), d).string()] = e.is_directory() ? "<dir>" : text;
-    }
-    return m;
-}
 
 const std::string kScene = GRANFLOW_SOURCE_DIR "/scenes/paper-fig9.toml";
 
@@ -113,11 +101,11 @@ TEST(Record, AFailedRunLeavesTheOutputFolderExactlyAsItWas) {
     test::TempDir t;
     std::ofstream(fs::path(t.path) / "summary.json") << "an earlier run";
     fs::create_directory(fs::path(t.path) / "result.h5");  // in the way of the last file
-    const auto before = snapshot(t.path);
+    const auto before = test::snapshot(t.path);
     const auto r = run_granflow("chute --no-plot --scene " + kScene + " --out " + t.path.string());
     EXPECT_EQ(r.status, 1) << r.out;
     EXPECT_NE(r.out.find("granflow: error: cannot write"), std::string::npos) << r.out;
-    EXPECT_EQ(snapshot(t.path), before);
+    EXPECT_EQ(test::snapshot(t.path), before);
     // A run that fails before it writes (no solution in range) creates no folder at all.
     const auto missing = fs::path(t.path) / "new" / "deeper";
     const auto bad = run_granflow("chute --no-plot --scene " + kScene + " --set chute.nu_wall=0.95 --out " + missing.string());

@@ -30,19 +30,6 @@ const std::string kShear = GRANFLOW_SOURCE_DIR "/scenes/simple-shear.toml";
 
 test::CommandResult run_granflow(const std::string& args) { return test::run_command(std::string(GRANFLOW_EXE) + " " + args); }
 
-std::map<std::string, std::string> snapshot(const fs::path& d) {
-    std::map<std::string, std::string> m;
-    if (!fs::exists(d)) return m;
-    for (const auto& e : fs::recursive_directory_iterator(d)) {
-        std::string text;
-        if (e.is_regular_file()) {
-            std::ifstream in(e.path(), std::ios::binary);
-            text.assign(std::istreambuf_iterator<char>(in), {});
-        }
-        m[fs::relative(e.path(), d).string()] = e.is_directory() ? "<dir>" : text;
-    }
-    return m;
-}
 
 // The id of a process that has exited and been reaped: no process has it now.
 pid_t dead_pid() {
@@ -108,7 +95,7 @@ TEST(Reliability, OneTomlValuePerSetAndNoSilentUnderflow) {
 TEST(Reliability, AFullDiskNamesTheFileAndTheReasonAndLeavesNothing) {
     FullDisk disk(256, 8);  // room for the folder, not for the outputs
     if (!disk.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << ")";
-    const auto before = snapshot(disk.dir.path);
+    const auto before = test::snapshot(disk.dir.path);
     for (const std::string cmd : {"chute --scene " + kChute, "shear --scene " + kShear}) {
         const auto out = disk.dir.path / "out";
         const auto r = run_granflow(cmd + " --no-plot --out " + out.string());
@@ -116,7 +103,7 @@ TEST(Reliability, AFullDiskNamesTheFileAndTheReasonAndLeavesNothing) {
         EXPECT_NE(r.out.find("granflow: error: cannot write '" + out.string() + "/"), std::string::npos) << r.out;
         EXPECT_NE(r.out.find(std::strerror(ENOSPC)), std::string::npos) << r.out;
         EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line, no HDF5 stack:\n" << r.out;
-        EXPECT_EQ(snapshot(disk.dir.path), before) << cmd;
+        EXPECT_EQ(test::snapshot(disk.dir.path), before) << cmd;
     }
 }
 
@@ -136,7 +123,7 @@ TEST(Reliability, ALaterRunRemovesWhatAKilledRunLeft) {
     EXPECT_FALSE(fs::exists(t.path / (".granflow-staging." + dead + ".0")));
     EXPECT_FALSE(fs::exists(t.path / (".result.h5.tmp." + dead + ".3")));
     EXPECT_TRUE(fs::exists(t.path / (".result.h5.tmp." + alive + ".3")));  // its process still runs
-    EXPECT_EQ(snapshot(t.path)["notes"], "my notes");                         // put back
+    EXPECT_EQ(test::snapshot(t.path)["notes"], "my notes");                         // put back
     EXPECT_TRUE(fs::exists(t.path / ".hidden.tmp.txt"));
     for (const auto& e : fs::directory_iterator(t.path))
         EXPECT_EQ(e.path().filename().string().find("granflow-staging"), std::string::npos) << e.path();
@@ -153,7 +140,7 @@ TEST(Reliability, AnInterruptedRunLeavesAllOrNothing) {
         const auto out = t.path / "out";
         const auto r = test::run_command("timeout -s TERM " + std::to_string(delay) + " " + GRANFLOW_EXE + " " + args +
                                          " --out " + out.string());
-        const auto files = snapshot(out);
+        const auto files = test::snapshot(out);
         if (files.empty()) {
             ++untouched;
             EXPECT_FALSE(fs::exists(out)) << "the folder the run created is removed too (" << delay << " s)";
