@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
 #include "granflow/Hdf5File.hpp"
 
 namespace granflow {
@@ -54,27 +55,96 @@ void check_positive(const std::string& path, const std::string& name, const std:
                                         " is not a finite positive value"));
 }
 
-struct Bounded {
-    std::vector<double> value, error;
+// What the loader takes from a file: the angles, the values and error bounds of the requested
+// quantities (in kOrder), the provenance and the grid's description.
+struct Stored {
+    std::vector<double> phi;
+    std::vector<std::vector<double>> value, error;
+    TableProvenance prov;
+    schema::GridDescription grid;
 };
 
-// One coefficient with its error bounds. The table's own cross-check is repeated at load: a value
-// that disagrees with the stored exact one beyond both error bounds is refused (a checksum
-// catches damage; this catches the rest).
-Bounded read_coefficient(const Hdf5File& f, const std::vector<double>& phi, Column c) {
-    const std::size_t n = phi.size();
-    const std::string vn = schema::value_dataset(Source::Cubature, c), xn = schema::value_dataset(Source::Exact, c);
-    Bounded b{schema::read_column(f, vn, n), {}};
-    check_positive(f.path(), vn, b.value, phi, false);
-    b.error = schema::read_column(f, schema::error_dataset(Source::Cubature, c), n);
-    check_positive(f.path(), schema::error_dataset(Source::Cubature, c), b.error, phi, true);
-    const auto ex = schema::read_column(f, xn, n), exe = schema::read_column(f, schema::error_dataset(Source::Exact, c), n);
-    for (std::size_t k = 0; k < n; ++k)
-        if (!(std::fabs(b.value[k] - ex[k]) <= b.error[k] + exe[k]))
-            throw BadTable(f.path(), concat("dataset '", vn, "'[", k, "] = ", b.value[k], " at ", schema::kPhiDeg, " = ",
-                                            phi[k], " differs from '", xn, "' = ", ex[k],
-                                            " by more than the error bounds (", b.error[k] + exe[k], ")"));
-    return b;
+// Runs in the reading child (read_in_child). The checksummed datasets first: Fletcher-32 fails a
+// damaged chunk at its read. Then the attributes, which nothing checksums. A dataset that fails
+// in a table of another schema version is reported as that version.
+std::string read_stored(const std::string& path, unsigned quantities) {
+    const Hdf5File f = Hdf5File::open_read(path);
+    ByteWriter w;
+    try {
+        const std::vector<double> phi = schema::read_phi(f);
+        w.put(phi);
+        for (int i = 0; i < 4; ++i) {
+            if (!(quantities & kOrder[i])) continue;
+            const Column c = schema::kCoefficientColumns[i];
+            w.put(schema::read_column(f, schema::value_dataset(Source::Cubature, c), phi.size()));
+            w.put(schema::read_column(f, schema::error_dataset(Source::Cubature, c), phi.size()));
+        }
+    } catch (const BadTable&) {
+        schema::check_version(f);
+        throw;
+    }
+    const TableProvenance p = schema::read_provenance(f);
+    for (const std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) w.put(*t);
+    w.put(p.schema_version), w.put(p.rel_tol), w.put(p.mc_samples), w.put(p.mc_seed), w.put(p.n_phi);
+    const schema::GridDescription g = schema::read_grid_description(f);
+    w.put(g.kind), w.put(g.phi_min), w.put(g.phi_max), w.put(g.n_phi), w.put(g.per_octave), w.put(g.step);
+    return w.bytes();
+}
+
+Stored unpack_stored(const std::string& bytes, unsigned quantities) {
+    ByteReader r(bytes);
+    Stored s;
+    s.phi = r.get_doubles();
+    for (int i = 0; i < 4; ++i)
+        if (quantities & kOrder[i]) s.value.push_back(r.get_doubles()), s.error.push_back(r.get_doubles());
+    TableProvenance& p = s.prov;
+    for (std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) *t = r.get_string();
+    p.schema_version = r.get_int(), p.rel_tol = r.get_double(), p.mc_samples = r.get_int(), p.mc_seed = r.get_int();
+    p.n_phi = r.get_int();
+    schema::GridDescription& g = s.grid;
+    g.kind = r.get_string(), g.phi_min = r.get_double(), g.phi_max = r.get_double(), g.n_phi = r.get_int();
+    g.per_octave = r.get_int(), g.step = r.get_double();
+    return s;
+}
+
+// Every stored row against this library's own exact value at the row's angle (Carlson's R_D,
+// ExactCoefficients, ~0.5 us per angle), never against the file's exact_* columns: a value
+// changed, or moved to another angle, by more than its error bound is refused. The allowance is
+// the cubature's stored bound, the exact value's own bound, and 4 ulp for the rounding of another
+// platform's libm and GSL.
+void check_against_exact(const std::string& path, const Stored& s, unsigned quantities) {
+    std::vector<ExactEstimate> ex(s.phi.size());
+    exact_coefficients(s.phi, ex);
+    constexpr double kUlps = 4 * std::numeric_limits<double>::epsilon();
+    std::size_t slot = 0;
+    for (int i = 0; i < 4; ++i) {
+        if (!(quantities & kOrder[i])) continue;
+        const std::string name = schema::value_dataset(Source::Cubature, schema::kCoefficientColumns[i]);
+        const std::vector<double>& v = s.value[slot];
+        const std::vector<double>& e = s.error[slot];
+        ++slot;
+        for (std::size_t k = 0; k < s.phi.size(); ++k) {
+            const double x = field(ex[k].value, i), allowed = e[k] + field(ex[k].error, i) + kUlps * std::fabs(x);
+            if (!(std::fabs(v[k] - x) <= allowed))
+                throw BadTable(path, concat("dataset '", name, "'[", k, "] = ", v[k], " at ", schema::kPhiDeg, " = ",
+                                            s.phi[k], " differs from the exact value ", x, " (Carlson, evaluated at load) by ",
+                                            std::fabs(v[k] - x), ", more than its error bound allows (", allowed, ")"));
+        }
+    }
+}
+
+// Values finite and positive, error bounds finite and not negative, and every row at its exact
+// value within its bound.
+void check_rows(const std::string& path, const Stored& s, unsigned quantities) {
+    std::size_t slot = 0;
+    for (int i = 0; i < 4; ++i) {
+        if (!(quantities & kOrder[i])) continue;
+        const Column c = schema::kCoefficientColumns[i];
+        check_positive(path, schema::value_dataset(Source::Cubature, c), s.value[slot], s.phi, false);
+        check_positive(path, schema::error_dataset(Source::Cubature, c), s.error[slot], s.phi, true);
+        ++slot;
+    }
+    check_against_exact(path, s, quantities);
 }
 
 }  // namespace
@@ -92,27 +162,25 @@ const char* quantity_name(Quantity q) {
 
 CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree) {
     check_request(quantities, degree);
+    // libhdf5 trusts a file's metadata, which nothing checksums: one flipped bit there can crash
+    // it (a chunk size of 0: SIGFPE in H5D__chunk_set_info) or make it loop (a damaged global
+    // heap: H5HG_read, under the string attributes). So the file is read in a child process with
+    // bounded time; everything it sends back is checked here.
+    Stored s = unpack_stored(read_in_child(path, [&] { return read_stored(path, quantities); }), quantities);
+    schema::check_grid(path, s.phi, s.grid);
+    if (s.phi.size() < static_cast<std::size_t>(degree) + 1)
+        throw BadTable(path, concat("dataset '", schema::kPhiDeg, "' has ", s.phi.size(), " values; degree ", degree,
+                                    " needs at least ", degree + 1));
+    check_rows(path, s, quantities);
     CoefficientTable t;
     t.path_ = path;
-    const Hdf5File f = Hdf5File::open_read(path);
-    t.prov_ = schema::read_provenance(f);
-    const std::vector<double> phi = schema::read_grid(f);
-    if (phi.size() < static_cast<std::size_t>(degree) + 1)
-        throw BadTable(path, concat("dataset '", schema::kPhiDeg, "' has ", phi.size(), " values; degree ", degree,
-                                    " needs at least ", degree + 1));
-    // The requested quantities only, with their error bounds.
-    std::vector<std::vector<double>> values, errors;
-    for (int i = 0; i < 4; ++i) {
-        if (!(quantities & kOrder[i])) continue;
-        Bounded b = read_coefficient(f, phi, schema::kCoefficientColumns[i]);
-        values.push_back(std::move(b.value));
-        errors.push_back(std::move(b.error));
-        t.slot_[i] = static_cast<int>(values.size()) - 1;
-    }
+    t.prov_ = std::move(s.prov);
+    for (int i = 0, slot = 0; i < 4; ++i)
+        if (quantities & kOrder[i]) t.slot_[i] = slot++;
     t.loaded_ = quantities;
-    t.interp_.emplace(phi, values, degree);
-    if (degree >= 3) t.lower_.emplace(phi, values, degree - 2);
-    t.err_.emplace(phi, errors, 1);
+    t.interp_.emplace(s.phi, s.value, degree);
+    if (degree >= 3) t.lower_.emplace(s.phi, s.value, degree - 2);
+    t.err_.emplace(s.phi, s.error, 1);
     return t;
 }
 

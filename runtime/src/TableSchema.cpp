@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
@@ -32,15 +34,25 @@ bool is_iso8601_utc(const std::string& c) {
     return iso;
 }
 
+const char* attribute_meaning(const char* name) {
+    for (const auto& a : kAttributes)
+        if (std::string(a.name) == name) return a.meaning;
+    return "";
+}
+
+void check_grid_kind(const std::string& path, const std::string& kind) {
+    if (kind != kGridKindPerOctave && kind != kGridKindUniform && kind != kGridKindList)
+        throw BadTable(path, concat("attribute '", attr::kGrid, "' = '", kind, "' is not one of: ", kGridKindPerOctave,
+                                    ", ", kGridKindUniform, ", ", kGridKindList));
+}
+
 void check_values(const std::string& path, const TableProvenance& p) {
     auto bad = [&](const auto&... parts) { throw BadTable(path, concat(parts...)); };
     if (p.generator_version.empty()) bad("attribute '", attr::kGeneratorVersion, "' is empty");
     if (!(p.rel_tol >= 1e-12 && p.rel_tol <= 0.1)) bad("attribute '", attr::kRelTol, "' = ", p.rel_tol, " is outside [1e-12, 0.1]");
     if (p.method != kMethodCubature)
         bad("attribute '", attr::kMethod, "' = '", p.method, "' but '", kMethodCubature, "' is required");
-    if (p.grid != kGridKindPerOctave && p.grid != kGridKindUniform && p.grid != kGridKindList)
-        bad("attribute '", attr::kGrid, "' = '", p.grid, "' is not one of: ", kGridKindPerOctave, ", ", kGridKindUniform,
-            ", ", kGridKindList);
+    check_grid_kind(path, p.grid);
     if (p.mc_samples < kMinMcSamples) bad("attribute '", attr::kMcSamples, "' = ", p.mc_samples, " is below ", kMinMcSamples);
     if (p.mc_seed < 0) bad("attribute '", attr::kMcSeed, "' = ", p.mc_seed, " is negative");
     if (!is_iso8601_utc(p.created_utc))
@@ -124,30 +136,123 @@ TableProvenance read_provenance(const Hdf5File& f) {
     return p;
 }
 
-std::vector<double> read_grid(const Hdf5File& f) {
+std::vector<double> per_octave_nodes(double lo, double hi, int m) {
+    std::vector<double> g{lo};
+    for (int k = static_cast<int>(std::floor(std::log2(lo))); std::ldexp(1.0, k) <= hi; ++k)
+        for (int j = 0; j < m; ++j) {
+            const double v = std::ldexp(1.0 + static_cast<double>(j) / m, k);  // 2^k (1 + j/M)
+            if (v > lo && v < hi) g.push_back(v);
+        }
+    g.push_back(hi);
+    return g;
+}
+
+std::vector<double> uniform_nodes(double lo, double step, std::size_t n, double hi) {
+    std::vector<double> g;
+    for (std::size_t i = 0; i < n; ++i) g.push_back(lo + static_cast<double>(i) * step);
+    g.push_back(hi);
+    return g;
+}
+
+double uniform_step_count(double lo, double hi, double step) {
+    const double steps = (hi - lo) / step, n = std::round(steps);
+    return std::fabs(steps - n) > 1e-9 * steps ? std::nan("") : n;
+}
+
+std::vector<double> read_phi(const Hdf5File& f) {
     auto bad = [&](const auto&... parts) { throw BadTable(f.path(), concat(parts...)); };
+    // The dataspace before the data: a damaged one claims up to 2^64 - 1 values.
     const auto shape = f.shape(kPhiDeg);
     if (shape.size() != 1) bad("dataset '", kPhiDeg, "' has rank ", shape.size(), "; a 1-D array is required");
+    if (shape[0] == 0) bad("dataset '", kPhiDeg, "' is empty");
+    if (shape[0] > kMaxAngles)
+        bad("dataset '", kPhiDeg, "' has shape ", shape_text(shape), ", more than the ", kMaxAngles,
+            " angles a table holds (a damaged dataspace?)");
     const std::vector<double> phi = f.read_double(kPhiDeg);
-    const std::int64_t n_phi = f.attribute_int(attr::kNPhi);
-    if (phi.empty()) bad("dataset '", kPhiDeg, "' is empty");
-    if (static_cast<std::int64_t>(phi.size()) != n_phi)
-        bad("dataset '", kPhiDeg, "' has ", phi.size(), " values but attribute '", attr::kNPhi, "' = ", n_phi);
     for (std::size_t i = 0; i < phi.size(); ++i) {
         if (!std::isfinite(phi[i]) || phi[i] < kPhiMinDeg || phi[i] > kPhiMaxDeg)
             bad("dataset '", kPhiDeg, "'[", i, "] = ", phi[i], " is outside [", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg");
         if (i > 0 && !(phi[i] > phi[i - 1]))
             bad("dataset '", kPhiDeg, "' must be strictly increasing, but [", i, "] = ", phi[i], " follows ", phi[i - 1]);
     }
-    const std::pair<const char*, double> ends[] = {{attr::kPhiMin, phi.front()}, {attr::kPhiMax, phi.back()}};
-    for (const auto& [name, want] : ends) {
-        const double v = f.attribute_double(name);
-        if (v != want) bad("attribute '", name, "' = ", v, " but dataset '", kPhiDeg, "' gives ", want);
+    return phi;
+}
+
+GridDescription read_grid_description(const Hdf5File& f) {
+    GridDescription g;
+    g.kind = f.attribute_string(attr::kGrid);
+    check_grid_kind(f.path(), g.kind);
+    g.phi_min = f.attribute_double(attr::kPhiMin);
+    g.phi_max = f.attribute_double(attr::kPhiMax);
+    g.n_phi = f.attribute_int(attr::kNPhi);
+    // Provenance in general, but the description of the nodes for these two kinds.
+    auto need = [&](const char* name) {
+        if (!f.has_attribute(name))
+            throw BadTable(f.path(), concat("attribute '", name, "' is missing (", attribute_meaning(name), "); ",
+                                            attr::kGrid, " = '", g.kind, "' needs it"));
+    };
+    if (g.kind == kGridKindPerOctave) {
+        need(attr::kGridPerOctave);
+        g.per_octave = f.attribute_int(attr::kGridPerOctave);
+    } else if (g.kind == kGridKindUniform) {
+        need(attr::kGridStep);
+        g.step = f.attribute_double(attr::kGridStep);
     }
+    return g;
+}
+
+namespace {
+// The nodes a per-octave or uniform description gives, and its words for messages; no nodes for
+// a list, which describes nothing beyond its ends and count.
+std::pair<std::vector<double>, std::string> described_nodes(const std::string& path, const GridDescription& g) {
+    auto bad = [&](const auto&... parts) { throw BadTable(path, concat(parts...)); };
+    if (g.kind == kGridKindPerOctave) {
+        if (g.per_octave < 1 || g.per_octave > kMaxPerOctave)
+            bad("attribute '", attr::kGridPerOctave, "' = ", g.per_octave, " is outside [1, ", kMaxPerOctave, "]");
+        return {per_octave_nodes(g.phi_min, g.phi_max, static_cast<int>(g.per_octave)),
+                concat("the per-octave grid of ", attr::kGridPerOctave, " = ", g.per_octave)};
+    }
+    if (g.kind == kGridKindUniform) {
+        const double n = uniform_step_count(g.phi_min, g.phi_max, g.step);
+        if (!(std::isfinite(g.step) && g.step > 0 && n + 1 <= static_cast<double>(kMaxAngles)))
+            bad("attribute '", attr::kGridStep, "' = ", g.step, " does not divide [", g.phi_min, ", ", g.phi_max,
+                "] deg into at most ", kMaxAngles - 1, " whole steps");
+        return {uniform_nodes(g.phi_min, g.step, static_cast<std::size_t>(n), g.phi_max),
+                concat("the uniform grid of ", attr::kGridStep, " = ", g.step)};
+    }
+    return {};
+}
+}  // namespace
+
+void check_grid(const std::string& path, const std::vector<double>& phi, const GridDescription& g) {
+    auto bad = [&](const auto&... parts) { throw BadTable(path, concat(parts...)); };
+    check_grid_kind(path, g.kind);
+    if (phi.empty()) bad("dataset '", kPhiDeg, "' is empty");
+    if (static_cast<std::int64_t>(phi.size()) != g.n_phi)
+        bad("dataset '", kPhiDeg, "' has ", phi.size(), " values but attribute '", attr::kNPhi, "' = ", g.n_phi);
+    const std::tuple<const char*, double, double> ends[] = {{attr::kPhiMin, g.phi_min, phi.front()},
+                                                            {attr::kPhiMax, g.phi_max, phi.back()}};
+    for (const auto& [name, value, want] : ends)
+        if (value != want) bad("attribute '", name, "' = ", value, " but dataset '", kPhiDeg, "' gives ", want);
+    const auto [nodes, described] = described_nodes(path, g);
+    if (g.kind == kGridKindList) return;  // its nodes are what phi_deg says; the values are checked at them
+    if (nodes.size() != phi.size())
+        bad(described, " from ", g.phi_min, " to ", g.phi_max, " deg has ", nodes.size(), " nodes, but dataset '",
+            kPhiDeg, "' has ", phi.size());
+    for (std::size_t i = 0; i < phi.size(); ++i)
+        if (phi[i] != nodes[i])
+            bad("dataset '", kPhiDeg, "'[", i, "] = ", phi[i], " is not node ", i, " of ", described, " from ",
+                g.phi_min, " to ", g.phi_max, " deg, ", nodes[i], " (a moved node)");
+}
+
+std::vector<double> read_grid(const Hdf5File& f) {
+    std::vector<double> phi = read_phi(f);
+    check_grid(f.path(), phi, read_grid_description(f));
     return phi;
 }
 
 namespace {
+// The shape before the data: a damaged dataspace claims up to 2^64 - 1 values.
 void check_per_phi(const Hdf5File& f, const std::string& name, std::size_t n) {
     const auto s = f.shape(name);
     if (s != std::vector<std::size_t>{n})
@@ -169,17 +274,24 @@ std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& 
 StoredColumns read_stored_columns(const std::string& path, Column c) {
     if (spec(c).shape != Shape::PerPhi)
         throw BadInput("column", concat("'", column_name(c), "'"), column_list(true), "", "is not one value per phi");
-    const Hdf5File f = Hdf5File::open_read(path);
-    read_provenance(f);
+    // In a child process, as every reader of a table that may be damaged (Hdf5File.hpp).
+    const std::string bytes = read_in_child(path, [&] {
+        const Hdf5File f = Hdf5File::open_read(path);
+        read_provenance(f);
+        const std::vector<double> phi = read_grid(f);
+        ByteWriter w;
+        w.put(phi);
+        for (Source src : {Source::Cubature, Source::Exact, Source::MonteCarlo}) {
+            w.put(read_column(f, value_dataset(src, c), phi.size()));
+            w.put(read_column(f, error_dataset(src, c), phi.size()));
+        }
+        return w.bytes();
+    });
+    ByteReader r(bytes);
     StoredColumns s;
-    s.phi_deg = read_grid(f);
-    const std::size_t n = s.phi_deg.size();
-    s.value = read_column(f, value_dataset(Source::Cubature, c), n);
-    s.error = read_column(f, error_dataset(Source::Cubature, c), n);
-    s.exact = read_column(f, value_dataset(Source::Exact, c), n);
-    s.exact_error = read_column(f, error_dataset(Source::Exact, c), n);
-    s.montecarlo = read_column(f, value_dataset(Source::MonteCarlo, c), n);
-    s.montecarlo_stderr = read_column(f, error_dataset(Source::MonteCarlo, c), n);
+    s.phi_deg = r.get_doubles();
+    for (std::vector<double>* v : {&s.value, &s.error, &s.exact, &s.exact_error, &s.montecarlo, &s.montecarlo_stderr})
+        *v = r.get_doubles();
     return s;
 }
 

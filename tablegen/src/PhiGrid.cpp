@@ -7,11 +7,12 @@
 
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
+#include "granflow/TableSchema.hpp"
 
 namespace granflow::tablegen {
 
 namespace {
-constexpr std::size_t kMaxPoints = 100000;
+constexpr std::size_t kMaxPoints = schema::kMaxAngles;
 
 void check_range(double lo, double hi) {
     check_phi(lo, "phi_min");
@@ -30,31 +31,22 @@ std::vector<double> uniform_grid(double lo, double hi, double step) {
     check_range(lo, hi);
     if (!(std::isfinite(step) && step > 0 && step <= hi - lo))
         throw BadInput("step", step, concat("(0, ", hi - lo, "] deg"));
-    const double steps = (hi - lo) / step, n = std::round(steps);
-    if (std::fabs(steps - n) > 1e-9 * steps)
+    // The criterion and the nodes are the schema's, which the readers check a table's grid by.
+    const double n = schema::uniform_step_count(lo, hi, step);
+    if (std::isnan(n))
         throw BadInput("step", step, concat("(0, ", hi - lo, "] deg, dividing ", hi - lo, " deg into whole steps"),
                        "the grid would miss its end: choose a step that divides the range, or list the angles",
-                       concat("does not divide [", lo, ", ", hi, "] into whole steps (", steps, ")"));
+                       concat("does not divide [", lo, ", ", hi, "] into whole steps (", (hi - lo) / step, ")"));
     if (n + 1 > kMaxPoints)
         throw BadInput("step", step, concat("[", (hi - lo) / (kMaxPoints - 1), ", ", hi - lo, "] deg"),
                        concat("at most ", kMaxPoints, " points"), concat("gives ", n + 1, " points"));
-    std::vector<double> g;
-    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) g.push_back(lo + static_cast<double>(i) * step);
-    g.push_back(hi);
-    return g;
+    return schema::uniform_nodes(lo, step, static_cast<std::size_t>(n), hi);
 }
 
 std::vector<double> per_octave_grid(double lo, double hi, int m) {
     check_range(lo, hi);
-    if (m < 1 || m > 1024) throw BadInput("per_octave", concat(m), "[1, 1024]");
-    std::vector<double> g{lo};
-    for (int k = static_cast<int>(std::floor(std::log2(lo))); std::ldexp(1.0, k) <= hi; ++k)
-        for (int j = 0; j < m; ++j) {
-            const double v = std::ldexp(1.0 + static_cast<double>(j) / m, k);
-            if (v > lo && v < hi) g.push_back(v);
-        }
-    g.push_back(hi);
-    return g;
+    if (m < 1 || m > schema::kMaxPerOctave) throw BadInput("per_octave", concat(m), concat("[1, ", schema::kMaxPerOctave, "]"));
+    return schema::per_octave_nodes(lo, hi, m);
 }
 
 std::vector<double> parse_phi_list(const std::string& list, const char* key) {

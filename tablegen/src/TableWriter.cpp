@@ -147,7 +147,12 @@ CrossCheck cross_check(const TableRow& r) {
 void write_table(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& s) {
     if (rows.empty()) throw make_error("write_table: no rows to write to '", path, "'");
     AtomicFile out(path);
-    write_table_file(out.temp_path(), rows, s);
+    try {
+        write_table_file(out.temp_path(), rows, s);
+    } catch (OutputError& e) {
+        e.set_path(path);  // the file asked for, not its temporary
+        throw;
+    }
     out.commit();
 }
 

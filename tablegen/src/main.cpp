@@ -307,7 +307,12 @@ int run_table(const Args& a, const CLI::App* cmd) {
                      "(raise --max-evaluations or --rel-tol); no table written\n";
         return 3;
     }
-    write_table_file(out.temp_path(), rows, s);
+    try {
+        write_table_file(out.temp_path(), rows, s);
+    } catch (OutputError& e) {
+        e.set_path(a.out);  // the file asked for, not its temporary: "cannot write 'one.h5': No space left on device"
+        throw;
+    }
     out.commit();
     if (::isatty(2))
         std::fprintf(stderr,

@@ -202,12 +202,12 @@ TEST(CoefficientSource, TableAndExactAgree) {
 TEST(CoefficientTable, DamagedValuesAreNeverServed) {
     TempDir d;
     // A value nudged by 1e-9 relative, far beyond its stored error bound of 1e-15: the load-time
-    // cross-check with the stored exact values refuses it.
+    // check against the library's own exact value at that angle refuses it.
     expect_load_error(make_table(d.path, "nudged.h5", Spec{.tweak = [](const std::string& n, auto& v, auto&) {
                                      if (n == "A") v[12] *= 1 + 1e-9;
                                      return true;
                                  }}),
-                      {"nudged.h5", "dataset 'A'[12]", "differs from 'exact_A'"});
+                      {"nudged.h5", "dataset 'A'[12]", "at phi_deg = 22 differs from the exact value"});
     // One flipped bit in the stored bytes of a value: the Fletcher-32 checksum refuses the read.
     const auto path = make_table(d.path, "flipped.h5");
     const double target = exact_coefficients(25.0).value.A;  // phi = 25 is node 15 of the grid

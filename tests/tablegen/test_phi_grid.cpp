@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "granflow/Error.hpp"
+#include "granflow/TableSchema.hpp"
 #include "granflow/tablegen/PhiGrid.hpp"
 
 using namespace granflow;
@@ -64,4 +65,32 @@ TEST(PhiGrid, RefusesBadRanges) {
         EXPECT_EQ(e.key(), "phi_max");
         EXPECT_EQ(e.value(), "95");
     }
+}
+
+TEST(PhiGrid, TheReadersCheckEveryGridByTheSameRule) {
+    // tablegen's grids are the schema's nodes, which the loader and verify check a table by.
+    const auto octave = per_octave_grid(0.01, 90.0, 32);
+    EXPECT_EQ(octave, schema::per_octave_nodes(0.01, 90.0, 32));
+    EXPECT_EQ(octave.size(), 422u);  // the shipped table's
+    const auto uniform = uniform_grid(0.5, 90.0, 0.5);
+    schema::GridDescription g{schema::kGridKindUniform, 0.5, 90.0, 180, 0, 0.5};
+    EXPECT_NO_THROW(schema::check_grid("u.h5", uniform, g));
+    schema::GridDescription o{schema::kGridKindPerOctave, 0.01, 90.0, 422, 32, 0};
+    EXPECT_NO_THROW(schema::check_grid("o.h5", octave, o));
+    auto moved = octave;
+    moved[200] = std::nextafter(moved[200], 90.0);  // one ulp is a moved node
+    try {
+        schema::check_grid("o.h5", moved, o);
+        ADD_FAILURE() << "a moved node passed";
+    } catch (const BadTable& e) {
+        EXPECT_NE(e.problem().find("dataset 'phi_deg'[200] = "), std::string::npos) << e.what();
+        EXPECT_NE(e.problem().find("(a moved node)"), std::string::npos) << e.what();
+    }
+    g.step = 0.25;  // twice the nodes
+    EXPECT_THROW(schema::check_grid("u.h5", uniform, g), BadTable);
+    // A list is its own description: ends and count only.
+    schema::GridDescription l{schema::kGridKindList, 1, 3, 3, 0, 0};
+    EXPECT_NO_THROW(schema::check_grid("l.h5", {1, 2.5, 3}, l));
+    l.n_phi = 4;
+    EXPECT_THROW(schema::check_grid("l.h5", {1, 2.5, 3}, l), BadTable);
 }

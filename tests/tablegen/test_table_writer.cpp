@@ -3,9 +3,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
@@ -16,6 +18,7 @@
 #include "granflow/tablegen/TableVerify.hpp"
 #include "granflow/tablegen/TableWriter.hpp"
 #include "../common/TestSupport.hpp"
+#include "full_disk.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;
@@ -36,6 +39,31 @@ std::vector<TableRow> small_rows(const std::vector<double>& phi, TableSettings& 
     std::vector<TableRow> rows;
     for (std::size_t i = 0; i < phi.size(); ++i) rows.push_back({c[i], m[i], e[i]});
     return rows;
+}
+
+// Edits `path` with h5py (Debian's /usr/bin/python3), the file open for appending as f.
+void h5py_edit(const std::string& path, const std::string& code) {
+    const auto r = test::run_command("/usr/bin/python3 -c \"import h5py, numpy as np\nf = h5py.File('" + path + "', 'a')\n" +
+                                     code + "\nf.close()\"");
+    ASSERT_EQ(r.status, 0) << code << "\n" << r.out;
+}
+
+// verify_table must refuse `path` with a BadTable saying `says`.
+void expect_verify_refuses(const std::string& path, const std::string& says) {
+    try {
+        verify_table(path, 0, 1);
+        ADD_FAILURE() << "verified " << path;
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), path);
+        EXPECT_NE(e.problem().find(says), std::string::npos) << "wanted: " << says << "\n" << e.what();
+    }
+}
+
+// The shortest text that reads back as v, for h5py.
+std::string text(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
 }
 
 }  // namespace
@@ -220,4 +248,108 @@ TEST(TableWriter, InterruptedGenerationLeavesNoTable) {
         EXPECT_TRUE(WIFSIGNALED(status)) << "signal " << sig;
         EXPECT_EQ(d.entries(), 0u) << "signal " << sig;
     }
+}
+
+TEST(TableWriter, VerifyOfATableOfOneAngle) {
+    // --rows defaults to 7: with one angle the spread of rows divided by 0 (SIGFPE).
+    TempDir d;
+    TableSettings s;
+    const std::string path = (d.path / "one.h5").string();
+    write_table(path, small_rows({20.0}, s), s);
+    for (std::size_t rows : {0u, 1u, 7u}) {
+        const auto rep = verify_table(path, rows, 1);
+        EXPECT_TRUE(rep.ok()) << rows;
+        ASSERT_EQ(rep.regenerated.size(), rows == 0 ? 0u : 1u) << rows;
+        if (rows > 0) {
+            EXPECT_EQ(rep.regenerated[0].phi_deg, 20.0);
+        }
+    }
+    // More rows than angles: each angle once, both ends.
+    const std::string three = (d.path / "three.h5").string();
+    write_table(three, small_rows({1.0, 20.0, 30.0}, s), s);
+    const auto rep = verify_table(three, 7, 1);
+    ASSERT_EQ(rep.regenerated.size(), 3u);
+    EXPECT_EQ(rep.regenerated[2].phi_deg, 30.0);
+}
+
+TEST(TableWriter, VerifyRefusesMovedNodesAndChangedValuesWhateverTheirErrors) {
+    TempDir d;
+    TableSettings s;
+    const std::string good = (d.path / "good.h5").string();
+    write_table(good, small_rows({1.0, 20.0, 30.0}, s), s);
+    struct Case {
+        const char* name;
+        const char* edit;
+        const char* says;
+    };
+    for (const Case& c :
+         {// The issue's two: a 1% change with an infinite exact error, and A changed together with exact_A.
+          Case{"inf.h5", "f['A'][1] *= 1.01; f['exact_A_error'][1] = np.inf",
+               "dataset 'exact_A_error'[1] = inf at phi_deg = 20 is not a finite error bound"},
+          Case{"both.h5", "f['A'][1] *= 1.01; f['exact_A'][1] *= 1.01",
+               "dataset 'exact_A'[1] = 0.07912780282693321 (error "},
+          Case{"bigerr.h5", "f['A'][1] *= 1.01; f['exact_A_error'][1] = 1.0", "dataset 'exact_A'[1] = 0.07834435923458734"},
+          Case{"stderr.h5", "f['mc_D_stderr'][0] = -1", "dataset 'mc_D_stderr'[0] = -1 at phi_deg = 1"},
+          // A node of a list moved, its row kept: its exact values are not the exact values there.
+          Case{"moved.h5", "f['phi_deg'][1] = 20.45", "at phi_deg = 20.45 is not the exact value there"}}) {
+        const std::string path = (d.path / c.name).string();
+        fs::copy_file(good, path);
+        h5py_edit(path, c.edit);
+        expect_verify_refuses(path, c.says);
+    }
+    // The shipped table's per-octave grid, one node moved: its attributes say where 20 belongs.
+    const std::string shipped = (d.path / "shipped.h5").string();
+    fs::copy_file(GRANFLOW_DEFAULT_TABLE, shipped);
+    h5py_edit(shipped, "i = int(np.flatnonzero(f['phi_deg'][:] == 20)[0]); f['phi_deg'][i] = 20.45");
+    expect_verify_refuses(shipped, "= 20.45 is not node 352 of the per-octave grid of grid_per_octave = 32");
+}
+
+TEST(TableWriter, VerifyRegeneratesEachRowAtItsStoredAngleAndComparesByValue) {
+    // For a quantity with no closed form, the regenerated rows are the check. A row moved to
+    // 25 deg with exact values and verdicts made to agree (as a table without exact columns would):
+    // regenerated at 25 deg, the cubature differs from the stored (20 deg) row by far more than
+    // its error.
+    TempDir d;
+    TableSettings s;
+    const std::string path = (d.path / "moved.h5").string();
+    write_table(path, small_rows({1.0, 20.0, 30.0}, s), s);
+    const auto e = estimate(std::vector<double>{25.0}, Method::Exact).front();
+    h5py_edit(path, "f['phi_deg'][1] = 25.0; f['exact_A'][1] = " + text(e.value.A) + "; f['exact_A_normal'][1] = " +
+                        text(e.value.A_normal) + "; f['exact_B'][1] = " + text(e.value.B) + "; f['exact_D'][1] = " +
+                        text(e.value.D) + "; f['exact_A_error'][1] = " + text(e.error.A) +
+                        "; f['exact_A_normal_error'][1] = " + text(e.error.A_normal) + "; f['exact_B_error'][1] = " +
+                        text(e.error.B) + "; f['exact_D_error'][1] = " + text(e.error.D) +
+                        "; f['check_cubature'][1] = 0; f['check_montecarlo'][1] = 0");
+    const auto rep = verify_table(path, 3, 1);
+    EXPECT_FALSE(rep.ok());
+    EXPECT_EQ(rep.cubature_failures, 1u);
+    ASSERT_EQ(rep.regenerated.size(), 3u);
+    EXPECT_EQ(rep.regenerated[1].phi_deg, 25.0);
+    EXPECT_GT(rep.regenerated[1].cubature_mismatch, 1e6);
+    EXPECT_LE(rep.regenerated[0].cubature_mismatch, 1.0);
+}
+
+TEST(TableWriter, AFullDiskIsOneLineNamingTheTableAndLeavesNothing) {
+    TableSettings s;
+    const auto rows = small_rows({20.0}, s);
+    int tried = 0;
+    for (const auto how : {test::FullHow::Tmpfs, test::FullHow::FileSizeLimit}) {
+        const test::FullDisk disk(how);
+        if (!disk.ok()) continue;
+        ++tried;
+        const std::string path = (disk.dir.path / "t.h5").string();
+        const auto [status, said] = disk.run_full([&]() -> std::string {
+            try {
+                write_table(path, rows, s);
+                return "no error";
+            } catch (const Error& e) {
+                return e.what();
+            }
+        });
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << disk.name() << ": " << test::describe_status(status);
+        EXPECT_EQ(said, "cannot write '" + path + "': " + disk.reason()) << disk.name();
+        for (const auto& e : fs::directory_iterator(disk.dir.path))
+            EXPECT_EQ(e.path().filename(), "filler") << disk.name() << ": left " << e.path();
+    }
+    if (tried == 0) GTEST_SKIP() << "no full disk could be made";
 }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "../common/TestSupport.hpp"
+#include "full_disk.hpp"
 
 using namespace granflow;
 
@@ -198,4 +200,38 @@ TEST(TablegenCli, AverageAtFiniteMeanStrainRate) {
     EXPECT_NEAR(nlohmann::json::parse(far.out)["sigma_over_a"]["xy"].get<double>(), std::sin(20 * M_PI / 180), 1e-6);
     const auto bad = tablegen("average --phi 20 --mean-xy 1e7");
     EXPECT_NE(bad.out.find("--mean-xy = 1e+07 is outside the allowed range [-1e6, 1e6]"), std::string::npos) << bad.out;
+}
+
+TEST(TablegenCli, VerifyOfATableOfOneAngle) {
+    // The command: --rows defaults to 7, the table has one angle (it was SIGFPE, 136).
+    test::TempDir d;
+    const std::string one = (d.path / "one.h5").string();
+    const auto made = tablegen("table --phi 20 --mc-samples 100000 -o " + one);
+    ASSERT_EQ(made.status, 0) << made.out;
+    const auto r = tablegen("verify " + one);
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("1 angles in [20, 20] deg"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("    20 deg: cubature "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("verify: PASS"), std::string::npos) << r.out;
+}
+
+TEST(TablegenCli, AFullDiskIsOneLineNamingTheTableAndNoCrash) {
+    // Before: the HDF5 error stack over two lines naming the temporary, then SIGSEGV (139) in
+    // libhdf5's exit handler.
+    int tried = 0;
+    for (const auto how : {test::FullHow::Tmpfs, test::FullHow::FileSizeLimit}) {
+        const test::FullDisk disk(how);
+        if (!disk.ok()) continue;
+        ++tried;
+        const std::string out = (disk.dir.path / "one.h5").string();
+        const auto [status, said] = disk.run_full([&] {
+            const auto r = tablegen("table --phi 20 --mc-samples 1000 -o " + out);
+            return std::to_string(r.status) + "\n" + r.out;
+        });
+        ASSERT_TRUE(WIFEXITED(status)) << disk.name() << ": " << test::describe_status(status);
+        EXPECT_EQ(said, "2\ntablegen: error: cannot write '" + out + "': " + disk.reason() + "\n") << disk.name();
+        for (const auto& e : std::filesystem::directory_iterator(disk.dir.path))
+            EXPECT_EQ(e.path().filename(), "filler") << disk.name() << ": left " << e.path();
+    }
+    if (tried == 0) GTEST_SKIP() << "no full disk could be made: no tmpfs mount, no RLIMIT_FSIZE";
 }

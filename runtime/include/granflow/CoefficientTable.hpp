@@ -1,7 +1,8 @@
 #pragma once
 // Loads a coefficient table written by tablegen (schema: TableSchema.hpp, docs/table-format.md),
 // checks it, and interpolates the coefficients it was asked for. Only those datasets are read: a
-// scene that needs A and D never reads B.
+// scene that needs A and D never reads B. The file is read in a child process (read_in_child,
+// Hdf5File.hpp): a damaged file is a BadTable, never a crash or a hang of the caller.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -24,10 +25,11 @@ inline constexpr int kDefaultDegree = 7;
 
 class CoefficientTable {
 public:
-    /// Reads and checks `path`: schema version, provenance, grid, shapes and values of the
-    /// requested quantities. Every failure of the file is a BadTable naming the file, the dataset
-    /// and what was expected. degree: interpolation degree in [1, 9]; quantities: a non-empty set
-    /// (a BadInput otherwise).
+    /// Reads and checks `path`: schema version, provenance, the grid against its description,
+    /// shapes (before any read) and values of the requested quantities, and every row of each
+    /// against the exact value at its angle (ExactCoefficients) within its stored error bound.
+    /// Every failure of the file is a BadTable naming the file, the dataset and what was expected.
+    /// degree: interpolation degree in [1, 9]; quantities: a non-empty set (a BadInput otherwise).
     static CoefficientTable load(const std::string& path, unsigned quantities = kAllQuantities,
                                  int degree = kDefaultDegree);
 

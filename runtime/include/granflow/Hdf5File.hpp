@@ -3,8 +3,14 @@
 // the dataset or attribute. Every file granflow reads is a coefficient table, so a file that
 // cannot be read as asked is a BadTable; a file that cannot be written is an OutputError.
 // HDF5 headers stay out.
+//
+// Writing: the file is built in memory and written to the disk by close() with POSIX calls, so a
+// full disk is an OutputError with the system's reason and leaves HDF5 with nothing open.
+// Reading a file that may be damaged: read_in_child() runs the reads in a child process, since
+// libhdf5 trusts the (unchecksummed) metadata of a file and can crash or loop on a flipped bit.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -14,7 +20,7 @@ namespace granflow {
 
 class Hdf5File {
 public:
-    /// Creates (truncates) a file for writing.
+    /// Creates (truncates) a file for writing; its contents reach the disk at close().
     static Hdf5File create(const std::string& path);
     /// Opens an existing file read-only. A missing or non-HDF5 file is a BadTable.
     static Hdf5File open_read(const std::string& path);
@@ -32,27 +38,82 @@ public:
     void set_attribute(const std::string& name, std::int64_t value);
     void set_attribute(const std::string& name, const std::string& value);
 
+    /// Whether the root group holds it; a lookup that fails (a damaged group) is a BadTable.
     bool has_dataset(const std::string& name) const;
     bool has_attribute(const std::string& name) const;
+    /// The dimensions as stored (read before any data: a damaged one can claim 2^64 - 1).
     std::vector<std::size_t> shape(const std::string& name) const;
     /// The datasets and the attributes of the root group, by name.
     std::vector<std::string> dataset_names() const;
     std::vector<std::string> attribute_names() const;
-    /// Reads a floating-point dataset whole (converted to double).
+    /// Reads a floating-point dataset whole (converted to double). A dataset of more than
+    /// kMaxReadBytes is refused before anything is allocated.
     std::vector<double> read_double(const std::string& name) const;
     /// Reads an integer dataset whole (converted to int64).
     std::vector<std::int64_t> read_int(const std::string& name) const;
+    /// Attributes hold one value: a scalar of the expected class and size, checked before the
+    /// read. A string is at most kMaxStringBytes.
     double attribute_double(const std::string& name) const;
     std::int64_t attribute_int(const std::string& name) const;
     std::string attribute_string(const std::string& name) const;
 
-    /// Flushes and closes; an OutputError if HDF5 reports a failure. The destructor closes silently.
+    /// Writes the file to the disk and closes it; an OutputError naming path() with the system's
+    /// reason ("No space left on device") if that fails. The destructor closes silently.
     void close();
+
+    /// The largest dataset granflow reads [bytes]: more is a damaged dataspace, not data.
+    static constexpr std::uint64_t kMaxReadBytes = std::uint64_t{1} << 30;
+    /// The longest string attribute granflow reads [bytes].
+    static constexpr std::size_t kMaxStringBytes = std::size_t{1} << 20;
 
 private:
     struct Impl;
     explicit Hdf5File(std::unique_ptr<Impl>);
     std::unique_ptr<Impl> impl_;
 };
+
+/// Numbers, strings and arrays in order, as bytes: what a reading child sends back.
+class ByteWriter {
+public:
+    void put(std::int64_t v);
+    void put(double v);
+    void put(const std::string& s);
+    void put(std::span<const double> v);
+    void put(std::span<const std::int64_t> v);
+    const std::string& bytes() const { return bytes_; }
+
+private:
+    void raw(const void* p, std::size_t n);
+    std::string bytes_;
+};
+
+/// Reads what a ByteWriter wrote, in the same order; a short stream is an Error.
+class ByteReader {
+public:
+    explicit ByteReader(const std::string& bytes) : bytes_(bytes) {}
+    std::int64_t get_int();
+    double get_double();
+    std::string get_string();
+    std::vector<double> get_doubles();
+    std::vector<std::int64_t> get_ints();
+
+private:
+    void raw(void* p, std::size_t n);
+    std::size_t count(std::size_t element_size);
+    const std::string& bytes_;
+    std::size_t at_ = 0;
+};
+
+/// Runs `read` (which opens `path` with Hdf5File and returns what it read, as ByteWriter bytes)
+/// in a child process and returns its bytes. A granflow::Error that `read` throws is thrown here
+/// with its kind and text (a BadTable with its file and problem). A child that dies of a signal
+/// (libhdf5 crashing on damaged metadata), uses more than kChildCpuSeconds of CPU time (libhdf5
+/// looping) or runs longer than kChildWallSeconds is a BadTable naming `path`. Where no child can
+/// be made (fork fails), `read` runs in this process.
+std::string read_in_child(const std::string& path, const std::function<std::string()>& read);
+
+/// The bounds of read_in_child: reading the shipped table takes a few ms.
+inline constexpr int kChildCpuSeconds = 2;
+inline constexpr int kChildWallSeconds = 30;
 
 }  // namespace granflow

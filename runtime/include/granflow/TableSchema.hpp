@@ -179,6 +179,10 @@ inline constexpr const char* kJacobianLayoutText =
 inline constexpr const char* kCreatedUtcFormat = "%Y-%m-%dT%H:%M:%SZ";
 /// The smallest Monte Carlo sample count a table may record.
 inline constexpr std::int64_t kMinMcSamples = 100;
+/// The most angles a table holds (tablegen's grids stop there): a longer phi_deg is damage.
+inline constexpr std::size_t kMaxAngles = 100000;
+/// The largest M of a per-octave grid.
+inline constexpr std::int64_t kMaxPerOctave = 1024;
 
 /// The provenance every reader requires (the Need::Load attributes), checked.
 struct TableProvenance {
@@ -187,6 +191,26 @@ struct TableProvenance {
     double rel_tol = 0;
     std::int64_t mc_samples = 0, mc_seed = 0, n_phi = 0;
 };
+
+/// How the angles were chosen, as the attributes record it: a per-octave or uniform grid is
+/// reproduced node by node from it; a list is checked by its ends and count only.
+struct GridDescription {
+    std::string kind;                    ///< kGridKindPerOctave, kGridKindUniform or kGridKindList
+    double phi_min = 0, phi_max = 0;     ///< [deg]
+    std::int64_t n_phi = 0;
+    std::int64_t per_octave = 0;         ///< M of a per-octave grid
+    double step = 0;                     ///< step of a uniform grid [deg]
+};
+
+/// The nodes of a per-octave grid: phi_min, every 2^k (1 + j/M) strictly between, and phi_max.
+/// The one formula of tablegen's grids and of the readers' check of them. Requires
+/// kPhiMinDeg <= phi_min < phi_max <= kPhiMaxDeg and 1 <= M <= kMaxPerOctave (at most ~14 000 nodes).
+std::vector<double> per_octave_nodes(double phi_min, double phi_max, int per_octave);
+/// The nodes of a uniform grid of n steps: phi_min + i step for i < n, then phi_max.
+std::vector<double> uniform_nodes(double phi_min, double step, std::size_t n, double phi_max);
+/// The number of steps of a uniform grid, round((phi_max - phi_min) / step), when the quotient is
+/// within 1e-9 (relative) of that whole number; NaN when it is not (the step misses phi_max).
+double uniform_step_count(double phi_min, double phi_max, double step);
 
 // Readers. Every failure is a BadTable naming the file and the dataset or attribute.
 
@@ -198,10 +222,18 @@ void require_attributes(const Hdf5File& f, Need need);
 /// rel_tol in [1e-12, 0.1], method "cubature", a known grid kind, mc_samples >= 100,
 /// mc_seed >= 0, created_utc in ISO 8601 UTC, generator_version not empty.
 TableProvenance read_provenance(const Hdf5File& f);
-/// phi_deg: 1-D, finite, in [0.01, 90] deg, strictly increasing, agreeing with the attributes
-/// n_phi, phi_min and phi_max.
+/// phi_deg alone (a checksummed dataset, no attribute read): 1-D of 1 to kMaxAngles values, its
+/// shape checked before the read; finite, in [0.01, 90] deg, strictly increasing.
+std::vector<double> read_phi(const Hdf5File& f);
+/// The grid attributes: grid, phi_min, phi_max, n_phi, and grid_per_octave (per-octave) or
+/// grid_step (uniform).
+GridDescription read_grid_description(const Hdf5File& f);
+/// phi against its description: n_phi values from phi_min to phi_max, and for a per-octave or
+/// uniform grid exactly the nodes of per_octave_nodes() / uniform_nodes() (a moved node is damage).
+void check_grid(const std::string& path, const std::vector<double>& phi, const GridDescription& g);
+/// read_phi(), then read_grid_description() and check_grid().
 std::vector<double> read_grid(const Hdf5File& f);
-/// A per-phi f64 or i64 dataset of exactly n values.
+/// A per-phi f64 or i64 dataset of exactly n values, its shape checked before the read.
 std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n);
 std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n);
 

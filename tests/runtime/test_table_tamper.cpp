@@ -1,0 +1,419 @@
+// Tampered copies of the shipped table (issue 12: no crash, no hang, no silently wrong number).
+// Every tampered table is made here, from tables/savage1998.h5, with h5py (Debian's
+// /usr/bin/python3) or by flipping bytes found through the schema's names; none is committed.
+// Independent truths: the untouched table's values, bit for bit, and the shipped grid's rule.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "granflow/CoefficientTable.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/TableSchema.hpp"
+#include "../common/TestSupport.hpp"
+
+using namespace granflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+using test::TempDir;
+
+const std::string kShipped = GRANFLOW_DEFAULT_TABLE;
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::string copy_of_shipped(const TempDir& d, const std::string& name) {
+    const std::string path = (d.path / name).string();
+    fs::copy_file(kShipped, path);
+    return path;
+}
+
+// Runs `code` with h5py, numpy as np and the file open for appending as f.
+void h5py_edit(const std::string& path, const std::string& code) {
+    const auto r = test::run_command("/usr/bin/python3 -c \"import h5py, numpy as np, struct\nf = h5py.File('" + path +
+                                     "', 'a')\n" + code + "\nf.close()\"");
+    ASSERT_EQ(r.status, 0) << code << "\n" << r.out;
+}
+
+// The load must fail with a BadTable naming the file and saying each of `says`.
+void expect_bad_table(const std::string& path, const std::vector<std::string>& says, unsigned q = kAllQuantities) {
+    try {
+        CoefficientTable::load(path, q);
+        ADD_FAILURE() << "loaded " << path;
+    } catch (const BadTable& e) {
+        EXPECT_EQ(e.file(), path);
+        for (const auto& s : says) EXPECT_NE(e.problem().find(s), std::string::npos) << "wanted: " << s << "\n" << e.what();
+    }
+}
+
+// The index of phi = 20 deg in the shipped table.
+std::size_t index_of_20() {
+    const Hdf5File f = Hdf5File::open_read(kShipped);
+    const auto phi = f.read_double(schema::kPhiDeg);
+    return static_cast<std::size_t>(std::find(phi.begin(), phi.end(), 20.0) - phi.begin());
+}
+
+}  // namespace
+
+TEST(TableTamper, AMovedNodeIsRefused) {
+    // The node at 20 deg moved to 20.45 deg, its values kept: served, A(20) would be 0.0769
+    // instead of 0.0783. The per-octave rule of the attributes puts 20 = 16 (1 + 8/32) there.
+    TempDir d;
+    const std::string path = copy_of_shipped(d, "moved.h5");
+    const std::size_t k = index_of_20();
+    h5py_edit(path, "f['phi_deg'][" + std::to_string(k) + "] = 20.45");
+    expect_bad_table(path, {"dataset 'phi_deg'[" + std::to_string(k) + "] = 20.45 is not node " + std::to_string(k) +
+                                " of the per-octave grid of grid_per_octave = 32 from 0.01 to 90 deg, 20 (a moved node)"});
+    expect_bad_table(path, {"a moved node"}, kA);
+    // A grid description that does not match the nodes is the same damage.
+    const std::string m = copy_of_shipped(d, "m.h5");
+    h5py_edit(m, "f.attrs['grid_per_octave'] = np.int64(16)");
+    expect_bad_table(m, {"the per-octave grid of grid_per_octave = 16 from 0.01 to 90 deg has 212 nodes, but dataset "
+                         "'phi_deg' has 422"});
+    const std::string u = copy_of_shipped(d, "u.h5");
+    h5py_edit(u, "f.attrs['grid'] = 'uniform'; f.attrs['grid_step'] = 0.5");
+    expect_bad_table(u, {"attribute 'grid_step' = 0.5 does not divide [0.01, 90] deg into at most 99999 whole steps"});
+    const std::string none = copy_of_shipped(d, "none.h5");
+    h5py_edit(none, "del f.attrs['grid_per_octave']");
+    expect_bad_table(none, {"attribute 'grid_per_octave' is missing", "grid = 'per-octave' needs it"});
+}
+
+TEST(TableTamper, AChangedValueIsRefusedWhateverTheFileSaysOfIt) {
+    // The loader checks every row of what it loads against its own exact evaluation at the row's
+    // angle, never against the file's exact_* columns.
+    TempDir d;
+    const std::string k = std::to_string(index_of_20());
+    struct Case {
+        const char* name;
+        std::string edit;
+        std::string says;
+    };
+    for (const Case& c :
+         {Case{"inf.h5", "f['A'][" + k + "] *= 1.01; f['exact_A_error'][" + k + "] = np.inf",
+               "dataset 'A'[" + k + "] = 0.07912780282693312 at phi_deg = 20 differs from the exact value "
+               "0.07834435923458734 (Carlson, evaluated at load)"},
+          Case{"both.h5", "f['A'][" + k + "] *= 1.01; f['exact_A'][" + k + "] *= 1.01",
+               "dataset 'A'[" + k + "] = 0.07912780282693312 at phi_deg = 20 differs from the exact value"},
+          Case{"tiny.h5", "f['D'][" + k + "] *= 1 + 1e-12", "dataset 'D'[" + k + "] = "},
+          Case{"err.h5", "f['A_error'][" + k + "] = np.inf",
+               "dataset 'A_error'[" + k + "] = inf at phi_deg = 20 is not a finite positive value"},
+          Case{"nan.h5", "f['B_error'][" + k + "] = np.nan", "dataset 'B_error'[" + k + "] = nan"},
+          Case{"neg.h5", "f['A_normal_error'][0] = -1e-15", "dataset 'A_normal_error'[0] = -1e-15"}}) {
+        const std::string path = copy_of_shipped(d, c.name);
+        h5py_edit(path, c.edit);
+        expect_bad_table(path, {c.says});
+    }
+    // A damaged column that is not asked for is never read.
+    const std::string b = copy_of_shipped(d, "b.h5");
+    h5py_edit(b, "f['B'][" + k + "] *= 2");
+    EXPECT_NO_THROW(CoefficientTable::load(b, kA | kD));
+    expect_bad_table(b, {"dataset 'B'[" + k + "]"}, kB);
+}
+
+TEST(TableTamper, ADamagedDataspaceIsNamedBeforeAnythingIsAllocated) {
+    // The dataspace message of a dataset's object header (found through h5py's address of it)
+    // claims 2^32 values: named with what the schema expects, not a failed allocation.
+    TempDir d;
+    auto set_length = [](const std::string& path, const std::string& name, const std::string& n) {
+        h5py_edit(path, "ds = f['" + name + "']; at = h5py.h5o.get_info(ds.id).addr; m = ds.shape[0]; f.close()\n"
+                        "b = bytearray(open('" + path + "', 'rb').read()); i = b.find(struct.pack('<QQ', m, m), at, at + 512)\n"
+                        "assert i > 0; b[i:i + 16] = struct.pack('<QQ', " + n + ", " + n + ")\n"
+                        "open('" + path + "', 'wb').write(b); f = h5py.File('" + path + "', 'r')");
+    };
+    const std::string a = copy_of_shipped(d, "a.h5");
+    set_length(a, "A", "2**32");
+    expect_bad_table(a, {"dataset 'A' has shape [4294967296] but [422] (one value per phi) is required"});
+    const std::string phi = copy_of_shipped(d, "phi.h5");
+    set_length(phi, "phi_deg", "2**32");
+    expect_bad_table(phi, {"dataset 'phi_deg' has shape [4294967296], more than the 100000 angles a table holds"});
+}
+
+TEST(TableTamper, TheChecksummedDatasetsAreReadFirst) {
+    TempDir d;
+    // A damaged chunk of A and a damaged attribute: the checksum speaks first.
+    const std::string both = copy_of_shipped(d, "both.h5");
+    h5py_edit(both, "f.attrs['method'] = 'montecarlo'");
+    {
+        const Hdf5File f = Hdf5File::open_read(both);
+        const auto A = f.read_double("A");
+        std::string bytes = read_bytes(both);
+        const auto at = bytes.find(std::string(reinterpret_cast<const char*>(&A[100]), sizeof(double)));
+        ASSERT_NE(at, std::string::npos);
+        bytes[at] ^= 0x01;
+        write_bytes(both, bytes);
+    }
+    expect_bad_table(both, {"'A': cannot read dataset (truncated or corrupted?)"});
+    EXPECT_NO_THROW(CoefficientTable::load(copy_of_shipped(d, "good.h5")));
+    // A table of another version whose datasets differ says so, not "dataset is missing".
+    const std::string v2 = copy_of_shipped(d, "v2.h5");
+    h5py_edit(v2, "f.attrs['schema_version'] = np.int64(2); del f['A_error']");
+    expect_bad_table(v2, {"attribute 'schema_version' = 2 but 1 is required"});
+}
+
+namespace {
+
+// The offsets of the objects in the first global heap collection ("GCOL") of the file: where
+// HDF5 keeps the variable-length strings of the attributes. Each object: index (2 bytes),
+// reference count (2), reserved (4), size (8), then its bytes padded to 8.
+struct HeapObject {
+    std::size_t at;  // offset of its header in the file
+    std::string data;
+};
+std::vector<HeapObject> global_heap(const std::string& bytes) {
+    std::vector<HeapObject> out;
+    const std::size_t start = bytes.find("GCOL");
+    if (start == std::string::npos) return out;
+    std::uint64_t size;
+    std::memcpy(&size, bytes.data() + start + 8, 8);
+    for (std::size_t p = start + 16; p + 16 <= start + size && p + 16 <= bytes.size();) {
+        std::uint16_t index;
+        std::uint64_t n;
+        std::memcpy(&index, bytes.data() + p, 2);
+        std::memcpy(&n, bytes.data() + p + 8, 8);
+        if (index == 0 || p + 16 + n > bytes.size()) break;  // the free space
+        out.push_back({p, bytes.substr(p + 16, n)});
+        p += 16 + (n + 7) / 8 * 8;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(TableTamper, AGlobalHeapThatMakesHdf5LoopIsABadTableInBoundedTime) {
+    // The flip of issue 12: bit 1 of the size of the heap object that holds the string
+    // "cubature" (8 becomes 520). libhdf5 1.10 then loops in H5HG_read reading a string attribute;
+    // before, `granflow coefficients` spun forever. The reading child is stopped at its CPU bound.
+    TempDir d;
+    const std::string path = (d.path / "heap.h5").string();
+    std::string bytes = read_bytes(kShipped);
+    const auto heap = global_heap(bytes);
+    const auto it = std::find_if(heap.begin(), heap.end(), [](const HeapObject& o) { return o.data == "cubature"; });
+    ASSERT_NE(it, heap.end()) << "no heap object holds 'cubature'";
+    bytes[it->at + 9] ^= 0x02;
+    write_bytes(path, bytes);
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_bad_table(path, {"reading it used more than 2 s of CPU time"});
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kChildWallSeconds);
+}
+
+namespace {
+
+// The flips of the sweep: every 2nd byte of the first 1 KiB (superblock, the root group's object
+// header, symbol table and name heap, the first dataset's object header), at one bit each,
+// rotating; every 16th byte of the rest of the first 4 KiB; every 6th byte of the attribute
+// messages of the root group (around each attribute's name) and of the global heap of their
+// strings; and 150 bits drawn over the whole file: about 1600 loads. GRANFLOW_TAMPER_ALL=1 flips
+// every bit of the first 4 KiB instead of the first two groups (32768 loads, about 10 minutes;
+// the run of 2026-12-15 found 24416 loads with the same values and 8352 BadTable, 3 of them
+// libhdf5 crashing on a chunk size of 0; none wrong, none hanging).
+std::vector<std::uint64_t> sweep_bits(const std::string& bytes) {
+    std::vector<std::uint64_t> bits;
+    auto byte = [&](std::size_t b) {
+        if (b < bytes.size()) bits.push_back(8 * b + b % 8);
+    };
+    const char* all = std::getenv("GRANFLOW_TAMPER_ALL");
+    if (all && std::string(all) == "1") {
+        for (std::uint64_t b = 0; b < 8 * 4096; ++b) bits.push_back(b);
+    } else {
+        for (std::size_t b = 0; b < 1024; b += 2) bits.push_back(8 * b + (b / 2) % 8);
+        for (std::size_t b = 1024; b < 4096; b += 16) byte(b);
+    }
+    for (const auto& a : schema::kAttributes) {
+        const auto at = bytes.find(std::string(a.name) + '\0');
+        if (at == std::string::npos) continue;
+        for (std::size_t b = at < 24 ? 0 : at - 24; b < at + 96; b += 6) byte(b);
+    }
+    for (const auto& o : global_heap(bytes))
+        for (std::size_t b = o.at; b < o.at + 16 + o.data.size(); b += 6) byte(b);
+    std::mt19937_64 g(12);
+    for (int i = 0; i < 150; ++i) bits.push_back(g() % (8 * bytes.size()));
+    std::sort(bits.begin(), bits.end());
+    bits.erase(std::unique(bits.begin(), bits.end()), bits.end());
+    return bits;
+}
+
+// A table's answers: the values at every node of the shipped grid and midway between nodes, and
+// the error estimates at every 8th of those points.
+std::vector<double> answers(const CoefficientTable& t, const std::vector<double>& phi) {
+    std::vector<Coefficients> c(phi.size());
+    t.evaluate(phi, c);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        for (double v : {c[i].A, c[i].A_normal, c[i].B, c[i].D}) out.push_back(v);
+        if (i % 8 != 0) continue;
+        const Coefficients e = t.error_estimate(phi[i]);
+        for (double v : {e.A, e.A_normal, e.B, e.D}) out.push_back(v);
+    }
+    return out;
+}
+
+// One worker: flips bits[from ...] one at a time in its own copy of the table, loads it, and
+// reports "B <bit>" before and "R <bit> ok|bad|wrong|other" after each load on `fd`.
+[[noreturn]] void sweep_worker(const std::string& path, const std::string& bytes, const std::vector<std::uint64_t>& bits,
+                               std::size_t from, std::size_t to, int fd) {
+    const CoefficientTable ref = CoefficientTable::load(kShipped);
+    std::vector<double> phi;
+    {
+        const std::vector<double> nodes = Hdf5File::open_read(kShipped).read_double(schema::kPhiDeg);
+        for (std::size_t i = 0; i < nodes.size(); ++i) {
+            phi.push_back(nodes[i]);
+            if (i + 1 < nodes.size()) phi.push_back(0.5 * (nodes[i] + nodes[i + 1]));
+        }
+    }
+    const std::vector<double> want = answers(ref, phi);
+    write_bytes(path, bytes);
+    auto say = [&](const std::string& s) { (void)!::write(fd, s.data(), s.size()); };
+    for (std::size_t i = from; i < to; ++i) {
+        const std::uint64_t bit = bits[i];
+        say("B " + std::to_string(bit) + "\n");
+        std::FILE* f = std::fopen(path.c_str(), "r+b");
+        std::fseek(f, static_cast<long>(bit / 8), SEEK_SET);
+        std::fputc(static_cast<unsigned char>(bytes[bit / 8] ^ static_cast<char>(1 << (bit % 8))), f);
+        std::fclose(f);
+        std::string outcome;
+        try {
+            const CoefficientTable t = CoefficientTable::load(path);
+            const std::vector<double> got = answers(t, phi);
+            outcome = std::memcmp(got.data(), want.data(), got.size() * sizeof(double)) == 0 ? "ok" : "wrong";
+        } catch (const BadTable&) {
+            outcome = "bad";
+        } catch (const std::exception& e) {
+            outcome = std::string("other ") + e.what();
+        }
+        f = std::fopen(path.c_str(), "r+b");
+        std::fseek(f, static_cast<long>(bit / 8), SEEK_SET);
+        std::fputc(static_cast<unsigned char>(bytes[bit / 8]), f);
+        std::fclose(f);
+        say("R " + std::to_string(bit) + " " + outcome + "\n");
+    }
+    _exit(0);
+}
+
+struct Runner {
+    std::string path;
+    std::size_t next = 0, end = 0;
+    pid_t pid = -1;
+    int fd = -1;
+    std::string buf, begun;  // unparsed output; the bit of the load in progress
+    std::chrono::steady_clock::time_point heard;
+};
+
+}  // namespace
+
+TEST(TableTamper, NoSingleBitFlipCrashesHangsOrServesAWrongValue) {
+    // Each flip is loaded in a worker process watched from here: a worker that dies, or says
+    // nothing for 3 x kChildWallSeconds, fails the test naming the flip; a new worker goes on
+    // from the next one. Two workers share the flips.
+    const std::string bytes = read_bytes(kShipped);
+    const std::vector<std::uint64_t> bits = sweep_bits(bytes);
+    TempDir d;
+    Runner runners[2];
+    for (int r = 0; r < 2; ++r) {
+        runners[r].path = (d.path / ("flip" + std::to_string(r) + ".h5")).string();
+        runners[r].next = r * bits.size() / 2;
+        runners[r].end = (r + 1) * bits.size() / 2;
+    }
+    std::map<std::string, int> count;
+    std::vector<std::string> failures;
+    auto start = [&](Runner& r) {
+        int fds[2];
+        ASSERT_EQ(::pipe(fds), 0);
+        r.pid = ::fork();
+        if (r.pid == 0) {
+            ::close(fds[0]);
+            sweep_worker(r.path, bytes, bits, r.next, r.end, fds[1]);
+        }
+        ::close(fds[1]);
+        r.fd = fds[0];
+        r.buf.clear(), r.begun.clear();
+        r.heard = std::chrono::steady_clock::now();
+    };
+    auto stop = [&](Runner& r, const std::string& why) {
+        if (r.pid > 0) ::kill(r.pid, SIGKILL);
+        int status = 0;
+        if (r.pid > 0) ::waitpid(r.pid, &status, 0);
+        ::close(r.fd);
+        r.fd = -1, r.pid = -1;
+        if (!r.begun.empty()) {
+            failures.push_back("bit " + r.begun + " (byte " + std::to_string(std::stoull(r.begun) / 8) + "): " + why);
+            const auto at = std::find(bits.begin(), bits.end(), std::stoull(r.begun));
+            r.next = static_cast<std::size_t>(at - bits.begin()) + 1;
+        } else {
+            r.next = r.end;
+        }
+    };
+    for (auto& r : runners)
+        if (r.next < r.end) start(r);
+    const auto quiet = std::chrono::seconds(3 * kChildWallSeconds);
+    while (std::any_of(std::begin(runners), std::end(runners), [](const Runner& r) { return r.fd >= 0; })) {
+        pollfd p[2];
+        for (int r = 0; r < 2; ++r) p[r] = {runners[r].fd, POLLIN, 0};
+        ::poll(p, 2, 1000);
+        for (int k = 0; k < 2; ++k) {
+            Runner& r = runners[k];
+            if (r.fd < 0) continue;
+            if (p[k].revents == 0) {
+                if (std::chrono::steady_clock::now() - r.heard > quiet) {
+                    stop(r, "no answer (a hang)");
+                    if (r.next < r.end) start(r);
+                }
+                continue;
+            }
+            char buf[4096];
+            const ssize_t n = ::read(r.fd, buf, sizeof buf);
+            if (n <= 0) {  // the worker ended, or died
+                int status = 0;
+                ::waitpid(r.pid, &status, 0);
+                r.pid = -1;
+                stop(r, "the loading process " + [&] {
+                    return WIFSIGNALED(status) ? "died of signal " + std::to_string(WTERMSIG(status))
+                                               : "exited with " + std::to_string(WEXITSTATUS(status));
+                }());
+                if (r.next < r.end) start(r);
+                continue;
+            }
+            r.heard = std::chrono::steady_clock::now();
+            r.buf.append(buf, static_cast<std::size_t>(n));
+            for (std::size_t nl; (nl = r.buf.find('\n')) != std::string::npos; r.buf.erase(0, nl + 1)) {
+                const std::string line = r.buf.substr(0, nl);
+                const std::size_t sp = line.find(' ', 2);
+                if (line[0] == 'B') r.begun = line.substr(2);
+                if (line[0] != 'R') continue;
+                r.begun.clear();
+                const std::string outcome = line.substr(sp + 1);
+                ++count[outcome.substr(0, outcome.find(' '))];
+                if (outcome != "ok" && outcome != "bad") failures.push_back("bit " + line.substr(2, sp - 2) + ": " + outcome);
+            }
+        }
+    }
+    EXPECT_TRUE(failures.empty()) << failures.size() << " of " << bits.size() << " flips failed; the first: " << failures.front();
+    EXPECT_EQ(count["ok"] + count["bad"], static_cast<int>(bits.size()));
+    EXPECT_GT(count["bad"], 0);
+    EXPECT_GT(count["ok"], 0);  // unused bytes and names: the same table
+    std::printf("[ flips    ] %zu single-bit flips: %d refused (BadTable), %d the same values\n", bits.size(), count["bad"],
+                count["ok"]);
+}
