@@ -8,17 +8,70 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+# Reliability builds (issue 12), all off by default; scripts/sanitize and scripts/fuzz use them.
+#   GRANFLOW_SANITIZE   sanitizers for every target: "address,undefined" (ASan + UBSan, any UBSan
+#                       report aborts), "thread" (TSan), or any -fsanitize= list of address,
+#                       undefined, leak, thread. Empty: none.
+#   GRANFLOW_BUILD_FUZZ the libFuzzer targets of tests/fuzz (clang only): every target gets
+#                       -fsanitize=fuzzer-no-link (coverage), the fuzz programs -fsanitize=fuzzer.
+#   GRANFLOW_TOML_HEADER_ONLY  compile toml++ from its headers into the project instead of linking
+#                       Debian's libtomlplusplus.so, so that sanitizers and the fuzzer see the TOML
+#                       parser too (default: on in sanitizer and fuzz builds).
+# A sanitizer or fuzz build defaults to the build type Sanitize: -O1 -g -fno-omit-frame-pointer.
+set(GRANFLOW_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty (none)")
+option(GRANFLOW_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(GRANFLOW_SANITIZE OR GRANFLOW_BUILD_FUZZ)
+  set(granflow_instrumented ON)
+else()
+  set(granflow_instrumented OFF)
+endif()
+option(GRANFLOW_TOML_HEADER_ONLY "Compile toml++ into the project from its headers" ${granflow_instrumented})
+
+set(CMAKE_C_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C++ flags of the Sanitize build type")
+if(NOT CMAKE_BUILD_TYPE)
+  if(granflow_instrumented)
+    set(CMAKE_BUILD_TYPE Sanitize CACHE STRING "Build type" FORCE)
+  else()
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 # errno from libm is never read: lets sqrt inline and common subexpressions merge.
 add_compile_options(-fno-math-errno)
+
+if(GRANFLOW_SANITIZE)
+  string(REPLACE "," ";" granflow_sanitizers "${GRANFLOW_SANITIZE}")
+  foreach(s IN LISTS granflow_sanitizers)
+    if(NOT s MATCHES "^(address|undefined|leak|thread)$")
+      message(FATAL_ERROR "GRANFLOW_SANITIZE=${GRANFLOW_SANITIZE}: '${s}' is not one of address, undefined, leak, thread")
+    endif()
+  endforeach()
+  if("thread" IN_LIST granflow_sanitizers AND ("address" IN_LIST granflow_sanitizers OR "leak" IN_LIST granflow_sanitizers))
+    message(FATAL_ERROR "GRANFLOW_SANITIZE=${GRANFLOW_SANITIZE}: thread cannot be combined with address or leak")
+  endif()
+  add_compile_options(-fsanitize=${GRANFLOW_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GRANFLOW_SANITIZE})
+  if("undefined" IN_LIST granflow_sanitizers)
+    # A UBSan report aborts the program, so it fails the test that ran it.
+    add_compile_options(-fno-sanitize-recover=all)
+    add_link_options(-fno-sanitize-recover=all)
+  endif()
+  message(STATUS "granflow: sanitizers ${GRANFLOW_SANITIZE}, build type ${CMAKE_BUILD_TYPE}")
+endif()
+if(GRANFLOW_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRANFLOW_BUILD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14 (scripts/fuzz does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(GSL REQUIRED)
@@ -29,6 +82,26 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 find_library(CUBATURE_LIBRARY NAMES cubature REQUIRED)
 find_path(CUBATURE_INCLUDE_DIR NAMES cubature.h REQUIRED)
+if(GRANFLOW_TOML_HEADER_ONLY)
+  # Defined before solvers/ calls find_package(tomlplusplus): its config then keeps this target.
+  find_path(TOMLPLUSPLUS_INCLUDE_DIR NAMES toml++/toml.h REQUIRED)
+  add_library(tomlplusplus::tomlplusplus INTERFACE IMPORTED)
+  set_target_properties(tomlplusplus::tomlplusplus PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${TOMLPLUSPLUS_INCLUDE_DIR}"
+                                                              INTERFACE_COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1")
+  # As Debian builds libtomlplusplus.so (NDEBUG, g++): toml++'s internal debug assertions off. Some
+  # fire on malformed input (parser.inl: parse_key, parse_value; found by scripts/fuzz) where the
+  # shipped library goes on to a normal parse error.
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS "-DTOML_ASSERT(expr)=((void)0)")
+  if(GRANFLOW_SANITIZE MATCHES "undefined")
+    # A known bug of toml++ 3.3.0, not of granflow: is_non_ascii_horizontal_whitespace() reaches
+    # TOML_UNREACHABLE (__builtin_unreachable) for some non-ASCII characters, e.g. --set
+    # 'material.phi_deg=З' (upstream marzer/tomlplusplus issue 295, fixed after 3.3.0 by pull
+    # request 305; found by scripts/fuzz set). UBSan's "unreachable" check alone is off in the code
+    # compiled against toml++ (the solvers library, where no project code uses
+    # __builtin_unreachable); the inputs stay in tests/fuzz/corpus/ as regression cases.
+    set_property(TARGET tomlplusplus::tomlplusplus APPEND PROPERTY INTERFACE_COMPILE_OPTIONS -fno-sanitize=unreachable)
+  endif()
+endif()
 
 # The generator version (git describe), refreshed at every build, not only at configure time.
 add_custom_target(granflow_version
@@ -52,4 +125,7 @@ endif()
 if(GRANFLOW_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(GRANFLOW_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -9,7 +9,8 @@ add_executable(test_runtime
   runtime/test_model.cpp
   runtime/test_friction_angle.cpp
   runtime/test_hdf5_file.cpp
-  runtime/test_phi_interpolant.cpp)
+  runtime/test_phi_interpolant.cpp
+  runtime/test_table_tamper.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
@@ -46,3 +47,6 @@ target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/
                                     solvers/test_problem_validation.cpp solvers/test_reliability.cpp)
 target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl Eigen3::Eigen)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Thread safety (issue 12): run in every build, and under ThreadSanitizer by scripts/sanitize thread.
+add_subdirectory(threads)

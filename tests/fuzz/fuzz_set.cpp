@@ -1,0 +1,20 @@
+// libFuzzer target: one --set override, granflow::solvers::parse_scene("", "fuzz", {input}), on
+// any bytes as the text after --set. A granflow::Error (and its kinds) is the expected answer to
+// a bad override; anything else escaping, a crash, a hang (-timeout), a leak or a sanitizer
+// report is a finding. Built by scripts/fuzz (clang++-14, ASan + UBSan, GRANFLOW_BUILD_FUZZ=ON).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "granflow/Error.hpp"
+#include "granflow/solvers/Scene.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string override_text(reinterpret_cast<const char*>(data), size);
+    try {
+        const granflow::solvers::Scene s = granflow::solvers::parse_scene("", "fuzz", {override_text});
+        for (const auto& key : granflow::solvers::scene_keys()) (void)s.where(key);
+    } catch (const granflow::Error&) {
+    }
+    return 0;
+}

@@ -1,0 +1,63 @@
+// libFuzzer target: the coefficient-table loader, granflow::CoefficientTable::load(path), on any
+// bytes written to a temporary file (one per process, rewritten for every input). A table that
+// loads is then interpolated at both ends of its grid and in the middle, with its error estimate.
+// A granflow::Error (BadTable above all) is the expected answer to a bad file; anything else
+// escaping, a crash, a hang (-timeout), a leak or a sanitizer report is a finding; HDF5 itself is
+// Debian's library (not instrumented), so a crash inside it is a finding against HDF5.
+// Seeds: generated at build time by tests/fuzz/make-table-seeds from tables/savage1998.h5.
+// Built by scripts/fuzz (clang++-14, ASan + UBSan, GRANFLOW_BUILD_FUZZ=ON).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "granflow/CoefficientTable.hpp"
+#include "granflow/Error.hpp"
+
+namespace {
+
+std::string g_path;
+
+void remove_file() {
+    if (!g_path.empty()) std::remove(g_path.c_str());
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    const char* dir = std::getenv("TMPDIR");
+    std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/granflow-fuzz-table-XXXXXX";
+    std::vector<char> buf(tmpl.begin(), tmpl.end());
+    buf.push_back('\0');
+    const int fd = mkstemp(buf.data());
+    if (fd < 0) {
+        std::perror("fuzz_table: mkstemp");
+        std::abort();
+    }
+    close(fd);
+    g_path = buf.data();
+    std::atexit(remove_file);
+    return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    FILE* f = std::fopen(g_path.c_str(), "wb");
+    if (!f || (size > 0 && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) {
+        std::perror("fuzz_table: cannot write the temporary table");
+        std::abort();
+    }
+    try {
+        const granflow::CoefficientTable t = granflow::CoefficientTable::load(g_path);
+        const double lo = t.phi_min(), hi = t.phi_max();
+        const std::vector<double> phi = {lo, 0.5 * (lo + hi), hi};
+        std::vector<granflow::Coefficients> out(phi.size());
+        t.evaluate(phi, out);
+        for (double p : phi) (void)t.error_estimate(p);
+    } catch (const granflow::Error&) {
+    }
+    return 0;
+}
