@@ -12,7 +12,8 @@ add_executable(test_runtime
   runtime/test_phi_interpolant.cpp
   runtime/test_table_tamper.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
-gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# The single-bit-flip tamper study runs ~1 min on 2 busy cores: room for a slower CI machine.
+gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_executable(test_tablegen
   tablegen/test_cubature.cpp
