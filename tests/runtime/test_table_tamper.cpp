@@ -226,10 +226,10 @@ namespace {
 // header, symbol table and name heap, the first dataset's object header), at one bit each,
 // rotating; every 16th byte of the rest of the first 4 KiB; every 6th byte of the attribute
 // messages of the root group (around each attribute's name) and of the global heap of their
-// strings; and 150 bits drawn over the whole file: about 1600 loads. GRANFLOW_TAMPER_ALL=1 flips
-// every bit of the first 4 KiB instead of the first two groups (32768 loads, about 10 minutes;
-// the run of 2026-12-15 found 24416 loads with the same values and 8352 BadTable, 3 of them
-// libhdf5 crashing on a chunk size of 0; none wrong, none hanging).
+// strings; and 150 bits drawn over the whole file: about 1400 loads. GRANFLOW_TAMPER_ALL=1 flips
+// every bit of the first 4 KiB instead of the first two groups: 33434 loads, 13 minutes on a
+// busy 2-core machine on 2026-12-15, 24910 with the same values and 8524 BadTable (3 of them
+// libhdf5 crashing in the reading child on a chunk size of 0); none wrong, none hanging.
 std::vector<std::uint64_t> sweep_bits(const std::string& bytes) {
     std::vector<std::uint64_t> bits;
     auto byte = [&](std::size_t b) {
@@ -313,107 +313,129 @@ std::vector<double> answers(const CoefficientTable& t, const std::vector<double>
     _exit(0);
 }
 
-struct Runner {
-    std::string path;
-    std::size_t next = 0, end = 0;
-    pid_t pid = -1;
-    int fd = -1;
-    std::string buf, begun;  // unparsed output; the bit of the load in progress
-    std::chrono::steady_clock::time_point heard;
-};
-
-}  // namespace
-
-TEST(TableTamper, NoSingleBitFlipCrashesHangsOrServesAWrongValue) {
-    // Each flip is loaded in a worker process watched from here: a worker that dies, or says
-    // nothing for 3 x kChildWallSeconds, fails the test naming the flip; a new worker goes on
-    // from the next one. Two workers share the flips.
-    const std::string bytes = read_bytes(kShipped);
-    const std::vector<std::uint64_t> bits = sweep_bits(bytes);
-    TempDir d;
-    Runner runners[2];
-    for (int r = 0; r < 2; ++r) {
-        runners[r].path = (d.path / ("flip" + std::to_string(r) + ".h5")).string();
-        runners[r].next = r * bits.size() / 2;
-        runners[r].end = (r + 1) * bits.size() / 2;
+// Runs the flips in two worker processes watched from here: a worker that dies, or says nothing
+// for 3 x kChildWallSeconds, is a failure naming the flip it was loading, and a new worker goes on
+// from the next flip.
+class Sweep {
+public:
+    Sweep(const std::string& bytes, const std::vector<std::uint64_t>& bits, const fs::path& dir)
+        : bytes_(bytes), bits_(bits) {
+        for (int r = 0; r < 2; ++r) {
+            runners_[r].path = (dir / ("flip" + std::to_string(r) + ".h5")).string();
+            runners_[r].next = r * bits.size() / 2;
+            runners_[r].end = (r + 1) * bits.size() / 2;
+        }
     }
-    std::map<std::string, int> count;
+
+    void run() {
+        for (auto& r : runners_)
+            if (r.next < r.end) start(r);
+        while (std::any_of(std::begin(runners_), std::end(runners_), [](const Runner& r) { return r.fd >= 0; })) {
+            pollfd p[2];
+            for (int r = 0; r < 2; ++r) p[r] = {runners_[r].fd, POLLIN, 0};
+            ::poll(p, 2, 1000);
+            for (int k = 0; k < 2; ++k)
+                if (runners_[k].fd >= 0) p[k].revents ? hear(runners_[k]) : watch(runners_[k]);
+        }
+    }
+
+    std::map<std::string, int> count;  // "ok", "bad", "wrong", "other"
     std::vector<std::string> failures;
-    auto start = [&](Runner& r) {
+
+private:
+    struct Runner {
+        std::string path;
+        std::size_t next = 0, end = 0;  // the flips not yet loaded: bits_[next, end)
+        pid_t pid = -1;
+        int fd = -1;
+        std::string buf, begun;  // unparsed output; the bit of the load in progress
+        std::chrono::steady_clock::time_point heard;
+    };
+
+    void start(Runner& r) {
         int fds[2];
         ASSERT_EQ(::pipe(fds), 0);
         r.pid = ::fork();
         if (r.pid == 0) {
             ::close(fds[0]);
-            sweep_worker(r.path, bytes, bits, r.next, r.end, fds[1]);
+            sweep_worker(r.path, bytes_, bits_, r.next, r.end, fds[1]);
         }
         ::close(fds[1]);
         r.fd = fds[0];
         r.buf.clear(), r.begun.clear();
         r.heard = std::chrono::steady_clock::now();
-    };
-    auto stop = [&](Runner& r, const std::string& why) {
-        if (r.pid > 0) ::kill(r.pid, SIGKILL);
-        int status = 0;
-        if (r.pid > 0) ::waitpid(r.pid, &status, 0);
+    }
+
+    // Ends the worker; a load it had begun is a failure, and the next worker starts after it.
+    void stop(Runner& r, const std::string& why) {
+        if (r.pid > 0) {
+            ::kill(r.pid, SIGKILL);
+            ::waitpid(r.pid, nullptr, 0);
+        }
         ::close(r.fd);
         r.fd = -1, r.pid = -1;
         if (!r.begun.empty()) {
             failures.push_back("bit " + r.begun + " (byte " + std::to_string(std::stoull(r.begun) / 8) + "): " + why);
-            const auto at = std::find(bits.begin(), bits.end(), std::stoull(r.begun));
-            r.next = static_cast<std::size_t>(at - bits.begin()) + 1;
-        } else {
-            r.next = r.end;
+            ++r.next;  // past the flip that failed
+        } else if (r.next < r.end) {
+            failures.push_back("a worker stopped between loads: " + why);
         }
-    };
-    for (auto& r : runners)
         if (r.next < r.end) start(r);
-    const auto quiet = std::chrono::seconds(3 * kChildWallSeconds);
-    while (std::any_of(std::begin(runners), std::end(runners), [](const Runner& r) { return r.fd >= 0; })) {
-        pollfd p[2];
-        for (int r = 0; r < 2; ++r) p[r] = {runners[r].fd, POLLIN, 0};
-        ::poll(p, 2, 1000);
-        for (int k = 0; k < 2; ++k) {
-            Runner& r = runners[k];
-            if (r.fd < 0) continue;
-            if (p[k].revents == 0) {
-                if (std::chrono::steady_clock::now() - r.heard > quiet) {
-                    stop(r, "no answer (a hang)");
-                    if (r.next < r.end) start(r);
-                }
-                continue;
-            }
-            char buf[4096];
-            const ssize_t n = ::read(r.fd, buf, sizeof buf);
-            if (n <= 0) {  // the worker ended, or died
-                int status = 0;
-                ::waitpid(r.pid, &status, 0);
-                r.pid = -1;
-                stop(r, "the loading process " + [&] {
-                    return WIFSIGNALED(status) ? "died of signal " + std::to_string(WTERMSIG(status))
-                                               : "exited with " + std::to_string(WEXITSTATUS(status));
-                }());
-                if (r.next < r.end) start(r);
-                continue;
-            }
-            r.heard = std::chrono::steady_clock::now();
-            r.buf.append(buf, static_cast<std::size_t>(n));
-            for (std::size_t nl; (nl = r.buf.find('\n')) != std::string::npos; r.buf.erase(0, nl + 1)) {
-                const std::string line = r.buf.substr(0, nl);
-                const std::size_t sp = line.find(' ', 2);
-                if (line[0] == 'B') r.begun = line.substr(2);
-                if (line[0] != 'R') continue;
-                r.begun.clear();
-                const std::string outcome = line.substr(sp + 1);
-                ++count[outcome.substr(0, outcome.find(' '))];
-                if (outcome != "ok" && outcome != "bad") failures.push_back("bit " + line.substr(2, sp - 2) + ": " + outcome);
-            }
+    }
+
+    void watch(Runner& r) {
+        if (std::chrono::steady_clock::now() - r.heard > std::chrono::seconds(3 * kChildWallSeconds))
+            stop(r, "no answer (a hang)");
+    }
+
+    // Reads what the worker said: "B <bit>" as a load begins, "R <bit> <outcome>" as it ends.
+    void hear(Runner& r) {
+        char buf[4096];
+        const ssize_t n = ::read(r.fd, buf, sizeof buf);
+        if (n <= 0) {  // the worker ended, or died
+            int status = 0;
+            ::waitpid(r.pid, &status, 0);
+            r.pid = -1;
+            return stop(r, "the loading process " + test_status(status));  // no failure when all were done
+        }
+        r.heard = std::chrono::steady_clock::now();
+        r.buf.append(buf, static_cast<std::size_t>(n));
+        for (std::size_t nl; (nl = r.buf.find('\n')) != std::string::npos; r.buf.erase(0, nl + 1)) {
+            const std::string line = r.buf.substr(0, nl);
+            const std::size_t sp = line.find(' ', 2);
+            if (line[0] == 'B') r.begun = line.substr(2);
+            if (line[0] != 'R') continue;
+            r.begun.clear();
+            ++r.next;  // bits_[r.next] was this one
+            const std::string outcome = line.substr(sp + 1);
+            ++count[outcome.substr(0, outcome.find(' '))];
+            if (outcome != "ok" && outcome != "bad") failures.push_back("bit " + line.substr(2, sp - 2) + ": " + outcome);
         }
     }
-    EXPECT_TRUE(failures.empty()) << failures.size() << " of " << bits.size() << " flips failed; the first: " << failures.front();
-    EXPECT_EQ(count["ok"] + count["bad"], static_cast<int>(bits.size()));
-    EXPECT_GT(count["bad"], 0);
-    EXPECT_GT(count["ok"], 0);  // unused bytes and names: the same table
-    std::printf("[ flips    ] %zu single-bit flips: %d refused (BadTable), %d the same values\n", bits.size(), count["bad"],
-                count["ok"]);
+
+    static std::string test_status(int status) {
+        return WIFSIGNALED(status) ? "died of signal " + std::to_string(WTERMSIG(status))
+                                   : "exited with " + std::to_string(WEXITSTATUS(status));
+    }
+
+    const std::string& bytes_;
+    const std::vector<std::uint64_t>& bits_;
+    Runner runners_[2];
+};
+
+}  // namespace
+
+TEST(TableTamper, NoSingleBitFlipCrashesHangsOrServesAWrongValue) {
+    const std::string bytes = read_bytes(kShipped);
+    const std::vector<std::uint64_t> bits = sweep_bits(bytes);
+    TempDir d;
+    Sweep sweep(bytes, bits, d.path);
+    sweep.run();
+    EXPECT_TRUE(sweep.failures.empty()) << sweep.failures.size() << " of " << bits.size()
+                                        << " flips failed; the first: " << sweep.failures.front();
+    EXPECT_EQ(sweep.count["ok"] + sweep.count["bad"], static_cast<int>(bits.size()));
+    EXPECT_GT(sweep.count["bad"], 0);
+    EXPECT_GT(sweep.count["ok"], 0);  // unused bytes and names: the same table
+    std::printf("[ flips    ] %zu single-bit flips: %d refused (BadTable), %d the same values\n", bits.size(),
+                sweep.count["bad"], sweep.count["ok"]);
 }
