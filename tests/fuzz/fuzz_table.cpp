@@ -6,7 +6,17 @@
 // Debian's library (not instrumented), so a crash inside it is a finding against HDF5.
 // Seeds: generated at build time by tests/fuzz/make-table-seeds from tables/savage1998.h5.
 // Built by scripts/fuzz (clang++-14, ASan + UBSan, GRANFLOW_BUILD_FUZZ=ON).
+//
+// The loader reads a file in a child process (read_in_child, Hdf5File.hpp), which neither the
+// fuzzer's coverage nor the sanitizers' reports would leave: fuzzed that way, the reading code is
+// invisible and every input costs a fork of an ASan process (7 inputs/s). Where no child can be
+// had, read_in_child reads in this process, the path it takes when fork fails; this program
+// defines fork() to fail, so the reads (read_stored: Hdf5File, TableSchema, libhdf5) run here.
+// Only this executable is affected: it overrides the C library's fork for its own calls.
+#include <sys/types.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstddef>
 #include <cstdint>
@@ -17,6 +27,11 @@
 
 #include "granflow/CoefficientTable.hpp"
 #include "granflow/Error.hpp"
+
+extern "C" pid_t fork() noexcept {
+    errno = EAGAIN;
+    return -1;
+}
 
 namespace {
 
