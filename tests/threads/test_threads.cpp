@@ -1,6 +1,7 @@
 // Thread safety (issue 12): one shared object, used from several threads at once, must give
 // each thread exactly what it gives one thread alone, bit for bit:
 //   - a CoefficientTable and a CoefficientSource (table and exact): evaluate, at, error_estimate;
+//     and the table loaded by several threads at once, each its own;
 //   - a Closures and its Model: every batch call, Model::point, Model::values, nu_of_a, and the
 //     domain errors;
 //   - a ChuteProblem: solve_chute_to_tolerance, solve_chute from a start, sample, and the
@@ -191,6 +192,27 @@ TEST(Threads, SharedCoefficientSourcesAreExact) {
     expect_no_mismatch(in_threads([&](int, int& bad) {
         for (int i = 0; i < 50; ++i) bad += !same_pod(Closures(m, ModelOptions{}, table).coefficients(), ref);
     }));
+}
+
+TEST(Threads, ConcurrentLoadsOfOneTableAgree) {
+    // Each thread loads the table itself (the file is read in a child process, Hdf5File.hpp), as
+    // threads that each build their own source would.
+    const CoefficientTable& ref_table = shipped(kAllQuantities);
+    const Doubles phi = linspace(ref_table.phi_min(), ref_table.phi_max(), 500);
+    Vec<Coefficients> ref(phi.size());
+    ref_table.evaluate(phi, ref);
+    const auto bad = in_threads([&](int t, int& bad) {
+        for (int round = 0; round < 2; ++round) {
+            Vec<Coefficients> out(phi.size());
+            if ((t + round) % 2) {
+                CoefficientTable::load(GRANFLOW_DEFAULT_TABLE).evaluate(phi, out);
+            } else {
+                CoefficientSource::table().evaluate(phi, out);
+            }
+            bad += !same_pods(out, ref);
+        }
+    });
+    expect_no_mismatch(bad);
 }
 
 namespace {
