@@ -605,8 +605,6 @@ std::string unpack(const std::string& path, const std::string& reply) {
 }  // namespace
 
 std::string read_in_child(const std::string& path, const std::function<std::string()>& read) {
-    // HDF5 initialised here, once, not in every child: that is most of a child's cost (its pages).
-    quiet_hdf5();
     int out[2], err[2];
     if (::pipe2(out, O_CLOEXEC) != 0) return read();
     if (::pipe2(err, O_CLOEXEC) != 0) {
