@@ -1,4 +1,5 @@
 add_library(granflow_tablegen STATIC
+  src/FullAverage.cpp
   src/GaussianAverage.cpp
   src/PhiGrid.cpp
   src/TableVerify.cpp

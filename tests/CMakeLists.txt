@@ -19,6 +19,7 @@ add_executable(test_tablegen
   tablegen/test_cubature.cpp
   tablegen/test_extremes.cpp
   tablegen/test_first_order.cpp
+  tablegen/test_full_average.cpp
   tablegen/test_monte_carlo.cpp
   tablegen/test_phi_grid.cpp
   tablegen/test_plastic_law.cpp

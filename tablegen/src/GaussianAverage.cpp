@@ -20,6 +20,8 @@
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/tablegen/PlasticLaw.hpp"
+#include "Parallel.hpp"
+#include "Random.hpp"
 
 namespace granflow::tablegen {
 
@@ -209,13 +211,7 @@ std::uint64_t mix(std::uint64_t z) {
     return z ^ (z >> 31);
 }
 
-using RngPtr = std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)>;
-RngPtr make_rng(std::uint64_t seed) {
-    RngPtr r(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
-    if (!r) throw make_error("montecarlo: cannot allocate the GSL random number generator");
-    gsl_rng_set(r.get(), static_cast<unsigned long>(seed & 0xffffffffu) | 1ul);
-    return r;
-}
+using detail::make_rng;
 
 constexpr std::size_t kBlock = 4096;
 
@@ -250,8 +246,7 @@ CoefficientEstimate montecarlo_one(double phi, const MonteCarloOptions& o) {
 CoefficientEstimate sobol_one(double phi, const MonteCarloOptions& o) {
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
-    std::unique_ptr<gsl_qrng, decltype(&gsl_qrng_free)> q(gsl_qrng_alloc(gsl_qrng_sobol, 3), &gsl_qrng_free);
-    if (!q) throw make_error("sobol: cannot allocate the GSL Sobol generator");
+    const detail::QrngPtr q = detail::make_sobol3();
     const std::size_t per = o.samples / o.shifts;
     const std::size_t K = o.shifts;
     std::vector<double> x(3 * kBlock), f(kNc * kBlock);
@@ -263,16 +258,7 @@ CoefficientEstimate sobol_one(double phi, const MonteCarloOptions& o) {
         Moments m;
         for (std::size_t done = 0; done < per;) {
             const std::size_t n = std::min(kBlock, per - done);
-            for (std::size_t i = 0; i < n; ++i) {
-                double u[3];
-                gsl_qrng_get(q.get(), u);
-                for (int j = 0; j < 3; ++j) {
-                    double v = u[j] + shift[j];
-                    v -= std::floor(v);
-                    v = std::clamp(v, 1e-300, 1.0 - 0x1p-53);
-                    x[3 * i + j] = gsl_cdf_ugaussian_Pinv(v);
-                }
-            }
+            detail::shifted_sobol_normals(q.get(), shift, x.data(), n);
             integrand(inv_e2, x.data(), n, f.data());
             m.add(f.data(), n);
             done += n;
@@ -401,6 +387,7 @@ std::string to_string(Method m) {
 Method parse_method(const std::string& s) {
     for (Method m : {Method::Exact, Method::Cubature, Method::MonteCarlo, Method::Sobol})
         if (s == to_string(m)) return m;
+    if (s == "monte-carlo") return Method::MonteCarlo;  // the spelling of the issues and the docs' prose
     throw BadInput("method", "'" + s + "'", "exact, cubature, montecarlo, sobol", "", "is not a method");
 }
 
@@ -471,31 +458,8 @@ std::vector<CoefficientEstimate> estimate(std::span<const double> phi_deg, Metho
         }
         return exact_one(phi);
     };
-    std::atomic<std::size_t> next{0};
-    std::size_t done = 0;
-    std::mutex mtx;
-    std::exception_ptr failure;
-    auto worker = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < phi_deg.size();) {
-            try {
-                out[i] = one(phi_deg[i]);
-            } catch (...) {
-                std::lock_guard lock(mtx);
-                if (!failure) failure = std::current_exception();
-                next = phi_deg.size();
-                return;
-            }
-            std::lock_guard lock(mtx);
-            ++done;
-            if (options.progress) options.progress(done, phi_deg.size());
-        }
-    };
-    const unsigned n = std::max(1u, std::min<unsigned>(options.threads, static_cast<unsigned>(phi_deg.size())));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    detail::parallel_for(phi_deg.size(), options.threads, options.progress,
+                         [&](std::size_t i) { out[i] = one(phi_deg[i]); });
     return out;
 }
 

@@ -2,7 +2,7 @@
 //   tablegen point  --phi DEG --method exact|cubature|montecarlo|sobol ...   one JSON object
 //   tablegen table  (--phi-min A --phi-max B (--step S | --per-octave M) | --phi LIST) -o FILE.h5
 //   tablegen verify FILE.h5                                                  checks, summary
-//   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X]          (2.32) at finite <e>/eps
+//   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X] [--method M]  (2.32) in full at finite <e>/eps
 // Every error is one line "tablegen: error: ..." with status 2; the exit codes are in kExitCodes
 // (the --help footer).
 #include <unistd.h>
@@ -25,6 +25,7 @@
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
+#include "granflow/tablegen/FullAverage.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 #include "granflow/tablegen/PhiGrid.hpp"
 #include "granflow/tablegen/TableVerify.hpp"
@@ -169,7 +170,10 @@ constexpr OptionName kTableOptions[] = {
     {"scheme", "--scheme"},     {"algorithm", "--algorithm"},
     {"max_evaluations", "--max-evaluations"},
     {"samples", "--mc-samples"}, {"seed", "--seed"}};
-constexpr OptionName kAverageOptions[] = {{"phi_deg", "--phi"}, {"samples", "--samples"}, {"seed", "--seed"}};
+constexpr OptionName kAverageOptions[] = {{"phi_deg", "--phi"},         {"samples", "--samples"}, {"seed", "--seed"},
+                                          {"shifts", "--shifts"},        {"rel_tol", "--rel-tol"}, {"method", "--method"},
+                                          {"max_evaluations", "--max-evaluations"}, {"mean_xx", "--mean-xx"},
+                                          {"mean_yy", "--mean-yy"},      {"mean_xy", "--mean-xy"}};
 
 // Runs a command; a BadInput from the library leaves under the option's name (`throw;` keeps
 // its kind and fields).
@@ -323,30 +327,45 @@ int run_table(const Args& a, const CLI::App* cmd) {
     return 0;
 }
 
-// (2.32) in full at a finite mean strain rate, by Monte Carlo, beside its first-order value.
-int run_average(const Args& a) {
+// (2.32) in full at a finite mean strain rate (FullAverage.hpp), by any of three methods, beside
+// its first-order value (2.36)-(2.39).
+int run_average(const Args& a, const CLI::App* cmd) {
     const double phi = number(a.phi, "--phi", "[0.01, 90] deg");
     check_phi(phi, "--phi");
-    MonteCarloOptions o;
-    o.samples = static_cast<std::size_t>(a.samples);
-    o.seed = static_cast<std::uint64_t>(a.seed);
+    const Method m = parse_method(a.method);
+    const bool cub = m == Method::Cubature, mc = m == Method::MonteCarlo || m == Method::Sobol;
+    for (const char* opt : {"--rel-tol", "--max-evaluations"})
+        if (!cub && cmd->count(opt)) throw make_error(opt, " does not apply to --method ", a.method);
+    for (const char* opt : {"--samples", "--seed"})
+        if (!mc && cmd->count(opt)) throw make_error(opt, " does not apply to --method ", a.method);
+    if (m != Method::Sobol && cmd->count("--shifts")) throw make_error("--shifts applies to --method sobol only");
+    EstimateOptions o = options_from(a);
     const double* mean = a.mean;
-    for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(mean[k]) || std::fabs(mean[k]) > 1e6)
-            throw BadInput(k == 0 ? "--mean-xx" : k == 1 ? "--mean-yy" : "--mean-xy", mean[k], "[-1e6, 1e6]",
-                           "in units of eps");
-    const auto r = mean_stress_average(phi, std::span<const double>(&mean[0], 1), std::span<const double>(&mean[1], 1),
-                                       std::span<const double>(&mean[2], 1), o)
-                       .front();
+    const FullAveragePoint pt{phi, {mean[0], mean[1], mean[2]}};
+    const FullAverage r = full_average(std::span<const FullAveragePoint>(&pt, 1), m, o).front();
     const auto c = estimate(std::span<const double>(&phi, 1), Method::Exact).front().value;
-    // First order, (2.36) with the full response: sigma/a = -delta + J <e>/eps.
     const double ekk = mean[0] + mean[1], dif = mean[0] - mean[1];
-    json j = {{"phi_deg", phi}, {"mean_over_eps", {mean[0], mean[1], mean[2]}}, {"samples", o.samples}};
-    j["sigma_over_a"] = {{"xx", r.sxx}, {"yy", r.syy}, {"xy", r.sxy}};
-    j["stderr"] = {{"xx", r.sxx_err}, {"yy", r.syy_err}, {"xy", r.sxy_err}};
-    j["first_order"] = {{"xx", -1 + c.B * ekk + c.A_normal * dif},
-                        {"yy", -1 + c.B * ekk - c.A_normal * dif},
-                        {"xy", 2 * c.A * mean[2]}};
+    json j = {{"phi_deg", phi}, {"mean_over_eps", {{"xx", mean[0]}, {"yy", mean[1]}, {"xy", mean[2]}}},
+              {"method", to_string(m)}, {"evaluations", r.evaluations}};
+    j["error_kind"] = cub ? "bound (truncation estimate plus rounding)" : "one standard error";
+    j["sigma_over_a"] = {{"xx", r.H[0] - 1}, {"yy", r.H[1] - 1}, {"xy", r.H[2]}};
+    j["sigma_over_a_error"] = {{"xx", r.H_error[0]}, {"yy", r.H_error[1]}, {"xy", r.H_error[2]}};
+    j["mean_Delta_over_eps"] = r.E_Delta;
+    j["mean_Delta_over_eps_error"] = r.E_Delta_error;
+    j["dissipation_over_a_eps"] = r.dissipation;
+    j["dissipation_over_a_eps_error"] = r.dissipation_error;
+    // First order, (2.36) with the full response, and (2.39): gamma = a eps D.
+    j["first_order"] = {{"sigma_over_a", {{"xx", -1 + c.B * ekk + c.A_normal * dif},
+                                          {"yy", -1 + c.B * ekk - c.A_normal * dif},
+                                          {"xy", 2 * c.A * mean[2]}}},
+                        {"dissipation_over_a_eps", c.D}};
+    if (cub && !r.converged) {
+        j["error_kind"] = "estimate only: the cubature did not converge within --max-evaluations; not a bound";
+        std::cout << j.dump(2) << "\n";
+        std::cerr << "tablegen: warning: cubature did not reach --rel-tol " << a.rel_tol << " within "
+                  << a.max_evaluations << " evaluations; its error is not a bound\n";
+        return 3;
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
 }
@@ -426,13 +445,18 @@ CLI::App* add_verify(CLI::App& app, Args& a) {
 }
 
 CLI::App* add_average(CLI::App& app, Args& a) {
-    auto* c = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate, by Monte Carlo");
+    auto* c = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate; prints one JSON object");
     c->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
+    c->add_option("--method", a.method, "cubature (default) | montecarlo | sobol")->capture_default_str();
     add_real(c, "--mean-xx", a.mean[0], "<e_xx>/eps", "[-1e6, 1e6]");
     add_real(c, "--mean-yy", a.mean[1], "<e_yy>/eps", "[-1e6, 1e6]");
     add_real(c, "--mean-xy", a.mean[2], "<e_xy>/eps", "[-1e6, 1e6]");
-    add_count(c, "--samples", a.samples, "Monte Carlo samples", 100, 10'000'000'000LL, "[100, 1e10]");
+    add_real(c, "--rel-tol", a.rel_tol, "cubature relative tolerance", "[1e-12, 0.1]");
+    add_count(c, "--max-evaluations", a.max_evaluations, "cubature evaluation budget", 1000, 1'000'000'000'000LL,
+              "[1000, 1e12]");
+    add_count(c, "--samples", a.samples, "Monte Carlo / Sobol samples", 100, 10'000'000'000LL, "[100, 1e10]");
     add_count(c, "--seed", a.seed, "random seed", 0, kMaxSeed, "[0, 2^63)");
+    add_count(c, "--shifts", a.shifts, "Sobol random shifts", 2, 1024, "[2, 1024]");
     return c;
 }
 
@@ -458,7 +482,10 @@ int main(int argc, char** argv) {
         if (*point) return with_option_names(kPointOptions, [&] { return run_point(a, point); });
         if (*table) return with_option_names(kTableOptions, [&] { return run_table(a, table); });
         if (*verify) return run_verify(a);
-        if (*average) return with_option_names(kAverageOptions, [&] { return run_average(a); });
+        if (*average) {
+            if (a.method.empty()) a.method = "cubature";
+            return with_option_names(kAverageOptions, [&] { return run_average(a, average); });
+        }
     } catch (const std::exception& e) {
         std::cerr << "tablegen: error: " << e.what() << "\n";
         return 2;

@@ -190,16 +190,33 @@ TEST(TablegenCli, AnUnconvergedPointSaysItsErrorIsNoBound) {
 
 TEST(TablegenCli, AverageAtFiniteMeanStrainRate) {
     // Near zero it is the first-order response; far out, the plastic law itself (sin phi, (2.24)).
-    const auto small = tablegen("average --phi 20 --mean-xy 0.05 --samples 400000");
+    const auto small = tablegen("average --phi 20 --mean-xy 0.05 --method montecarlo --samples 400000");
     ASSERT_EQ(small.status, 0) << small.out;
     const auto js = nlohmann::json::parse(small.out);
-    EXPECT_NEAR(js["sigma_over_a"]["xy"].get<double>(), js["first_order"]["xy"].get<double>(),
-                4 * js["stderr"]["xy"].get<double>() + 0.01 * js["first_order"]["xy"].get<double>());
-    const auto far = tablegen("average --phi 20 --mean-xy 10000 --samples 1000");
+    EXPECT_EQ(js["method"], "montecarlo");
+    EXPECT_NEAR(js["sigma_over_a"]["xy"].get<double>(), js["first_order"]["sigma_over_a"]["xy"].get<double>(),
+                4 * js["sigma_over_a_error"]["xy"].get<double>() +
+                    0.01 * js["first_order"]["sigma_over_a"]["xy"].get<double>());
+    const auto far = tablegen("average --phi 20 --mean-xy 10000 --method sobol --samples 3200");
     ASSERT_EQ(far.status, 0) << far.out;
     EXPECT_NEAR(nlohmann::json::parse(far.out)["sigma_over_a"]["xy"].get<double>(), std::sin(20 * M_PI / 180), 1e-6);
+    // The default method is cubature; every documented key is there, each with its error.
+    const auto cub = tablegen("average --phi 20 --mean-xy 2.1561");
+    ASSERT_EQ(cub.status, 0) << cub.out;
+    const auto jc = nlohmann::json::parse(cub.out);
+    EXPECT_EQ(jc["method"], "cubature");
+    for (const char* k : {"mean_Delta_over_eps", "dissipation_over_a_eps"}) {
+        EXPECT_TRUE(jc[k].is_number()) << k;
+        EXPECT_TRUE(jc[std::string(k) + "_error"].is_number()) << k;
+    }
+    for (const char* c : {"xx", "yy", "xy"}) EXPECT_TRUE(jc["sigma_over_a_error"][c].is_number()) << c;
+    // 27% below first order at the simple-shear mean (docs/model.md §5), far beyond the errors.
+    EXPECT_NEAR(jc["sigma_over_a"]["xy"].get<double>(), 0.2454, 1e-4);
     const auto bad = tablegen("average --phi 20 --mean-xy 1e7");
     EXPECT_NE(bad.out.find("--mean-xy = 1e+07 is outside the allowed range [-1e6, 1e6]"), std::string::npos) << bad.out;
+    const auto wrong = tablegen("average --phi 20 --mean-xy 1 --samples 1000");
+    EXPECT_EQ(wrong.status, 2);
+    EXPECT_NE(wrong.out.find("--samples does not apply to --method cubature"), std::string::npos) << wrong.out;
 }
 
 TEST(TablegenCli, VerifyOfATableOfOneAngle) {

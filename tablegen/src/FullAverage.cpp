@@ -1,0 +1,368 @@
+#include "granflow/tablegen/FullAverage.hpp"
+
+#include <cubature.h>
+#include <gsl/gsl_randist.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/FrictionAngle.hpp"
+#include "granflow/tablegen/PlasticLaw.hpp"
+#include "Parallel.hpp"
+#include "Random.hpp"
+
+namespace granflow::tablegen {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const double kSqrt2Pi = std::sqrt(2.0 * kPi);
+const double kNormal3 = std::pow(2.0 * kPi, -1.5);  // the standard normal density at 0 in R^3
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr unsigned kNc = 4;  // H_xx, H_yy, H_xy, E_Delta
+constexpr double kInvSqrt2 = 0.70710678118654752440;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------- graded coordinates
+
+// One piece [a, b] of a coordinate, mapped from v in [0, 1] and graded toward one end by sinh
+// (toward = -1: a, +1: b, 0: uniform): near that end the spacing is alpha * width per unit v.
+// `end` says what lies at the graded end: nothing, the mean's direction, or its antipode.
+enum class End { None, Peak, Antipode };
+struct Piece {
+    double a = 0, b = 0, alpha = 0;
+    int toward = 0;
+    End end = End::None;
+};
+
+Piece graded(double a, double b, int toward, double width, End end) {
+    const double L = b - a;
+    if (toward == 0 || !(width < L)) return {a, b, 0, toward, end};
+    return {a, b, std::asinh(L / width), toward, end};
+}
+
+// x(v), dx/dv, and x minus the graded end, exactly (not as a difference of rounded numbers).
+struct Mapped {
+    double x, dx, from_end;
+};
+Mapped map(const Piece& p, double v) {
+    const double L = p.b - p.a;
+    if (p.alpha == 0) {
+        const double y = p.toward > 0 ? L * (1.0 - v) : L * v;
+        return {p.toward > 0 ? p.b - y : p.a + y, L, p.toward > 0 ? -y : y};
+    }
+    const double s = std::sinh(p.alpha), w = p.toward < 0 ? v : 1.0 - v;
+    const double y = L * std::sinh(p.alpha * w) / s, dx = L * p.alpha * std::cosh(p.alpha * w) / s;
+    return p.toward < 0 ? Mapped{p.a + y, dx, y} : Mapped{p.b - y, dx, -y};
+}
+
+// The pieces of [lo, hi] for features at `knots` (position, width, what; width = inf: none).
+// Each interval between neighbouring knots is graded toward the feature at each end; an
+// interval with one at both ends is split at its middle.
+struct Knot {
+    double at, width;
+    End what = End::None;
+};
+std::vector<Piece> pieces(std::vector<Knot> knots) {
+    std::sort(knots.begin(), knots.end(), [](const Knot& x, const Knot& y) { return x.at < y.at; });
+    std::vector<Piece> out;
+    for (std::size_t i = 0; i + 1 < knots.size(); ++i) {
+        const Knot &l = knots[i], &r = knots[i + 1];
+        if (!(r.at > l.at)) continue;
+        const bool fl = std::isfinite(l.width), fr = std::isfinite(r.width);
+        if (fl && fr) {
+            const double mid = 0.5 * (l.at + r.at);
+            out.push_back(graded(l.at, mid, -1, l.width, l.what));
+            out.push_back(graded(mid, r.at, +1, r.width, r.what));
+        } else if (fl || fr) {
+            out.push_back(fl ? graded(l.at, r.at, -1, l.width, l.what) : graded(l.at, r.at, +1, r.width, r.what));
+        } else {
+            out.push_back(graded(l.at, r.at, -1, kInf, l.what));
+        }
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------- the sphere integral
+
+// The hemisphere u.p >= 0 about the bulk axis p = +-(1, 1, 0)/sqrt2 (the side holding the mean):
+// u = sin(beta) p + cos(beta)(cos(psi) q1 + sin(psi) q2), dOmega = cos(beta) dbeta dpsi. The
+// mean's direction is at (beta_m, psi_m), its antipode at (-beta_m, psi_m + pi).
+struct Sphere {
+    double inv_e2 = 0, M = 0, beta_m = 0, psi_m = 0;
+    double m[3] = {0, 0, 0}, p[3] = {kInvSqrt2, kInvSqrt2, 0}, q1[3] = {kInvSqrt2, -kInvSqrt2, 0},
+           q2[3] = {0, 0, 1};
+    double scale[kNc] = {1, 1, 1, 1};  // each component is integrated divided by its scale
+    Piece beta, psi;                    // the box being integrated
+    std::size_t evaluations = 0;
+};
+
+// Knots of the latitude beta in [0, pi/2] and the azimuth psi: the ridge of g at the equator
+// (width sin(phi)), and the mean's direction (angular width 1/M), and its antipode.
+void box_pieces(Sphere& S, std::vector<Piece>& beta, std::vector<Piece>& psi) {
+    const double s = std::sqrt(S.inv_e2), wp = S.M > 0 ? 1.0 / S.M : kInf;
+    double mp = 0, m1 = 0, m2 = 0;
+    for (int j = 0; j < 3; ++j) mp += S.m[j] * S.p[j], m1 += S.m[j] * S.q1[j], m2 += S.m[j] * S.q2[j];
+    if (mp < 0)
+        for (double& c : S.p) c = -c;
+    S.beta_m = S.M > 0 ? std::atan2(std::fabs(mp), std::hypot(m1, m2)) : 0.0;
+    S.psi_m = S.M > 0 ? std::atan2(m2, m1) : 0.0;
+    const double bm = S.beta_m;
+    std::vector<Knot> kb{{0, s}, {0.5 * kPi, kInf}};
+    if (wp < 0.5 * kPi) {
+        if (bm < 2 * wp) kb[0].width = std::min(s, wp);
+        else if (0.5 * kPi - bm < 2 * wp) kb[1] = {0.5 * kPi, wp};
+        else kb.push_back({bm, wp, End::Peak});
+    }
+    beta = pieces(kb);
+    // Quarters of the azimuth always: Clenshaw-Curtis on a whole period samples too few angles
+    // on its first levels and can agree with itself falsely (it did, at m = 0).
+    const double wpsi = wp / std::max(std::cos(bm), wp), pm = S.psi_m;
+    const double w = wpsi < 0.5 * kPi ? wpsi : kInf;
+    psi = pieces({{pm, w, End::Peak},
+                  {pm + 0.5 * kPi, kInf},
+                  {pm + kPi, w, End::Antipode},
+                  {pm + 1.5 * kPi, kInf},
+                  {pm + 2 * kPi, w, End::Peak}});
+}
+
+// t = u.m and M^2 - t^2 = |u x m|^2 from the haversines of the angles to the mean's direction
+// (h) and to its antipode (h' = 1 - h), each from offsets that are exact where it is small: from
+// u itself, M^2 - t^2 would carry an absolute error of ~M eps... M^2 eps in the exponent.
+void shift_parts(const Sphere& S, const Mapped& b, const Mapped& ps, double& t, double& perp2) {
+    const double db = S.beta.end == End::Peak ? b.from_end : b.x - S.beta_m;
+    const double dp = S.psi.end == End::Peak ? ps.from_end : ps.x - S.psi_m;
+    const double dpa = S.psi.end == End::Antipode ? ps.from_end : ps.x - S.psi_m - kPi;
+    const double cc = std::cos(b.x) * std::cos(S.beta_m);
+    const double s1 = std::sin(0.5 * db), s2 = std::sin(0.5 * dp), s3 = std::sin(0.5 * (b.x + S.beta_m)),
+                 s4 = std::sin(0.5 * dpa);
+    const double h = s1 * s1 + cc * s2 * s2, ha = s3 * s3 + cc * s4 * s4;
+    t = S.M * (ha - h);
+    perp2 = 4.0 * S.M * S.M * h * ha;
+}
+
+int sphere_integrand(unsigned, std::size_t npt, const double* v, void* data, unsigned, double* f) {
+    auto& S = *static_cast<Sphere*>(data);
+    for (std::size_t i = 0; i < npt; ++i, f += kNc) {
+        const Mapped b = map(S.beta, v[2 * i]), ps = map(S.psi, v[2 * i + 1]);
+        const double sb = std::sin(b.x), cb = std::cos(b.x), c = cb * std::cos(ps.x), sn = cb * std::sin(ps.x);
+        double u[3], t, perp2;
+        for (int j = 0; j < 3; ++j) u[j] = sb * S.p[j] + c * S.q1[j] + sn * S.q2[j];
+        shift_parts(S, b, ps, t, perp2);
+        const StrainRate e{u[0], u[1], u[2]};
+        const PlasticStress g = plastic_stress(e, S.inv_e2);
+        const RadialParts r = radial_parts(t, perp2, S.M);
+        const double w = kNormal3 * cb * b.dx * ps.dx;
+        f[0] = w * r.odd2 * (g.mean + g.diff) / S.scale[0];
+        f[1] = w * r.odd2 * (g.mean - g.diff) / S.scale[1];
+        f[2] = w * r.odd2 * g.shear / S.scale[2];
+        f[3] = S.scale[3] > 0 ? w * r.even3 * plastic_delta(e, S.inv_e2) / S.scale[3] : 0.0;
+    }
+    S.evaluations += npt;
+    return 0;
+}
+
+// Sums pcubature over every box: val, err in the scaled components. Returns whether every
+// box met its tolerance.
+// l1: the sum over boxes of |value| (the size of the parts that cancel between boxes).
+bool integrate_boxes(Sphere& S, const std::vector<Piece>& beta, const std::vector<Piece>& psi, double rel,
+                     double abs_per_box, std::size_t budget_per_box, double* val, double* err, double* l1) {
+    std::fill(val, val + kNc, 0.0), std::fill(err, err + kNc, 0.0), std::fill(l1, l1 + kNc, 0.0);
+    bool met = true;
+    const double lo[2] = {0, 0}, hi[2] = {1, 1};
+    for (const Piece& pb : beta)
+        for (const Piece& pp : psi) {
+            S.beta = pb, S.psi = pp;
+            double v[kNc], e[kNc];
+            if (pcubature_v(kNc, sphere_integrand, &S, 2, lo, hi, budget_per_box, abs_per_box, rel, ERROR_INDIVIDUAL,
+                            v, e) != 0)
+                throw make_error("full average: pcubature failed (out of memory?)");
+            for (unsigned c = 0; c < kNc; ++c) {
+                val[c] += v[c], err[c] += e[c], l1[c] += std::fabs(v[c]);
+                met = met && e[c] <= std::max(abs_per_box, rel * std::fabs(v[c]));
+            }
+        }
+    return met;
+}
+
+FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) {
+    Sphere S;
+    S.inv_e2 = sin2_phi(pt.phi_deg);
+    S.m[0] = pt.mean.xx, S.m[1] = pt.mean.yy, S.m[2] = pt.mean.xy;
+    S.M = std::sqrt(S.m[0] * S.m[0] + S.m[1] * S.m[1] + S.m[2] * S.m[2]);
+    std::vector<Piece> beta, psi;
+    box_pieces(S, beta, psi);
+    const std::size_t nbox = beta.size() * psi.size();
+    // A first, coarse pass gives the size of each stress component: the sum over the boxes of
+    // |its integral|, which is |H_ij| itself where the integrand has one sign (H_xy along e_xy)
+    // and the size of the parts that cancel where it has not (H_xx, H_yy there vanish by
+    // symmetry), but at least 1e-3 of the largest component's. The second pass integrates every component divided by its size, to an absolute
+    // tolerance of rel_tol / boxes. E_Delta needs no first pass: Delta is a convex, even norm, so
+    // max(D, Delta(m)) <= E_Delta <= D + Delta(m) (Jensen; the triangle inequality), D = E_Delta(0).
+    double val[kNc], err[kNc], l1[kNc];
+    S.scale[3] = 0;  // not integrated in the first pass
+    integrate_boxes(S, beta, psi, 1e-3, 1e-8, 50000, val, err, l1);
+    const double l1max = std::max({l1[0], l1[1], l1[2]});
+    for (unsigned c = 0; c < 3; ++c) S.scale[c] = l1max > 0 ? std::max(l1[c], 1e-3 * l1max) : 1.0;
+    const StrainRate mean{S.m[0], S.m[1], S.m[2]};
+    S.scale[3] = std::max(exact_coefficients(pt.phi_deg).value.D, plastic_delta(mean, S.inv_e2));
+    const std::size_t used = S.evaluations;
+    const std::size_t budget = o.max_evaluations > used ? (o.max_evaluations - used) / nbox : 0;
+    const bool met = integrate_boxes(S, beta, psi, 0.0, o.rel_tol / static_cast<double>(nbox),
+                                     std::max<std::size_t>(budget, 100), val, err, l1);
+    FullAverage r;
+    r.point = pt;
+    r.method = Method::Cubature;
+    // The rules estimate truncation only; rounding is modelled as eps sqrt(N) |value|.
+    const double round = kEps * std::sqrt(static_cast<double>(S.evaluations));
+    for (unsigned c = 0; c < 3; ++c) {
+        r.H[c] = val[c] * S.scale[c];
+        r.H_error[c] = err[c] * S.scale[c] + round * std::fabs(r.H[c]);
+    }
+    r.E_Delta = val[3] * S.scale[3];
+    r.E_Delta_error = err[3] * S.scale[3] + round * r.E_Delta;
+    r.evaluations = S.evaluations;
+    r.converged = met;
+    return r;
+}
+
+// ---------------------------------------------------------------- Monte Carlo and Sobol
+
+// The sampled quantities at one strain rate x (units of eps): g_xx, g_yy, g_xy, Delta and the
+// dissipation Delta - g:m.
+constexpr unsigned kNs = 5;
+void sample(double inv_e2, const double* m, const double* x, double* f) {
+    const StrainRate e{x[0], x[1], x[2]};
+    const double delta = plastic_delta(e, inv_e2);
+    if (delta == 0.0) {  // x = 0: a null set
+        std::fill(f, f + kNs, 0.0);
+        return;
+    }
+    const PlasticStress g = plastic_stress(e, inv_e2);
+    f[0] = g.mean + g.diff, f[1] = g.mean - g.diff, f[2] = g.shear, f[3] = delta;
+    f[4] = delta - (f[0] * m[0] + f[1] * m[1] + 2.0 * f[2] * m[2]);
+}
+
+struct Sums {
+    double n = 0, s[kNs] = {}, ss[kNs] = {};
+    void add(const double* f) {
+        for (unsigned c = 0; c < kNs; ++c) s[c] += f[c], ss[c] += f[c] * f[c];
+        n += 1;
+    }
+    double mean(unsigned c) const { return s[c] / n; }
+    double stderr_of_mean(unsigned c) const {
+        return std::sqrt(std::max(0.0, (ss[c] / n - mean(c) * mean(c)) / (n - 1)));
+    }
+};
+
+FullAverage from_estimates(const FullAveragePoint& pt, Method method, const double* val, const double* err,
+                           std::size_t n) {
+    FullAverage r;
+    r.point = pt;
+    r.method = method;
+    for (unsigned c = 0; c < 3; ++c) r.H[c] = val[c], r.H_error[c] = err[c];
+    r.E_Delta = val[3], r.E_Delta_error = err[3];
+    r.dissipation = val[4], r.dissipation_error = err[4];
+    r.evaluations = n;
+    return r;
+}
+
+FullAverage montecarlo_full(const FullAveragePoint& pt, const MonteCarloOptions& o) {
+    const double inv_e2 = sin2_phi(pt.phi_deg), m[3] = {pt.mean.xx, pt.mean.yy, pt.mean.xy};
+    auto rng = detail::make_rng(stream_seed(o.seed, pt.phi_deg));
+    Sums sums;
+    for (std::size_t k = 0; k < o.samples; ++k) {
+        double x[3], f[kNs];
+        for (int j = 0; j < 3; ++j) x[j] = m[j] + gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
+        sample(inv_e2, m, x, f);
+        sums.add(f);
+    }
+    double val[kNs], err[kNs];
+    for (unsigned c = 0; c < kNs; ++c) val[c] = sums.mean(c), err[c] = sums.stderr_of_mean(c);
+    return from_estimates(pt, Method::MonteCarlo, val, err, o.samples);
+}
+
+// Randomly shifted Sobol points: each shift is an unbiased estimate; their spread is the error.
+FullAverage sobol_full(const FullAveragePoint& pt, const MonteCarloOptions& o) {
+    const double inv_e2 = sin2_phi(pt.phi_deg), m[3] = {pt.mean.xx, pt.mean.yy, pt.mean.xy};
+    auto rng = detail::make_rng(stream_seed(o.seed, pt.phi_deg));
+    const detail::QrngPtr q = detail::make_sobol3();
+    const std::size_t per = o.samples / o.shifts;
+    constexpr std::size_t kBlock = 4096;
+    Sums across;  // over the shifts' estimates
+    std::vector<double> x(3 * kBlock);
+    for (std::size_t k = 0; k < o.shifts; ++k) {
+        double shift[3];
+        for (double& s : shift) s = gsl_rng_uniform(rng.get());
+        gsl_qrng_init(q.get());
+        Sums within;
+        for (std::size_t done = 0; done < per;) {
+            const std::size_t n = std::min(kBlock, per - done);
+            detail::shifted_sobol_normals(q.get(), shift, x.data(), n);
+            for (std::size_t i = 0; i < n; ++i) {
+                double f[kNs], xi[3] = {x[3 * i] + m[0], x[3 * i + 1] + m[1], x[3 * i + 2] + m[2]};
+                sample(inv_e2, m, xi, f);
+                within.add(f);
+            }
+            done += n;
+        }
+        double est[kNs];
+        for (unsigned c = 0; c < kNs; ++c) est[c] = within.mean(c);
+        across.add(est);
+    }
+    double val[kNs], err[kNs];
+    for (unsigned c = 0; c < kNs; ++c) val[c] = across.mean(c), err[c] = across.stderr_of_mean(c);
+    return from_estimates(pt, Method::Sobol, val, err, per * o.shifts);
+}
+
+void check_points(std::span<const FullAveragePoint> points) {
+    for (const auto& p : points) {
+        check_phi(p.phi_deg);
+        const double c[3] = {p.mean.xx, p.mean.yy, p.mean.xy};
+        const char* key[3] = {"mean_xx", "mean_yy", "mean_xy"};
+        for (int j = 0; j < 3; ++j)
+            if (!(std::fabs(c[j]) <= 1e6))
+                throw BadInput(key[j], c[j], "[-1e6, 1e6]", "in units of eps; the mean strain rate must be finite");
+    }
+}
+
+}  // namespace
+
+RadialParts radial_parts(double t, double perp2, double M) {
+    const double w = std::exp(-0.5 * std::max(0.0, perp2)), w0 = std::exp(-0.5 * M * M), t2 = t * t;
+    const double erf_term = kSqrt2Pi * std::erf(t * kInvSqrt2) * w;  // odd in t, same sign as t
+    return {(1.0 + t2) * erf_term + 2.0 * t * w0, (t2 + 3.0) * t * erf_term + 2.0 * (t2 + 2.0) * w0};
+}
+
+std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, Method method,
+                                      const EstimateOptions& options) {
+    if (method == Method::Exact)
+        throw BadInput("method", "'exact'", "cubature, montecarlo, sobol", "the full average has no closed form");
+    check_points(points);
+    if (method == Method::Cubature) validate(options.cubature);
+    else validate(options.montecarlo, method);
+    granflow::detail::ensure_gsl_errors_off();
+    std::vector<FullAverage> out(points.size());
+    detail::parallel_for(points.size(), options.threads, options.progress, [&](std::size_t i) {
+        const FullAveragePoint& p = points[i];
+        if (method == Method::Cubature) {
+            out[i] = cubature_full(p, options.cubature);
+            const double m[3] = {p.mean.xx, p.mean.yy, p.mean.xy};
+            const double hm = out[i].H[0] * m[0] + out[i].H[1] * m[1] + 2.0 * out[i].H[2] * m[2];
+            out[i].dissipation = out[i].E_Delta - hm;
+            out[i].dissipation_error = out[i].E_Delta_error + std::fabs(m[0]) * out[i].H_error[0] +
+                                       std::fabs(m[1]) * out[i].H_error[1] + 2.0 * std::fabs(m[2]) * out[i].H_error[2] +
+                                       4.0 * kEps * (out[i].E_Delta + std::fabs(hm));
+        } else {
+            out[i] = method == Method::MonteCarlo ? montecarlo_full(p, options.montecarlo)
+                                                  : sobol_full(p, options.montecarlo);
+        }
+    });
+    return out;
+}
+
+}  // namespace granflow::tablegen
