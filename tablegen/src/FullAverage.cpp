@@ -1,11 +1,14 @@
 #include "granflow/tablegen/FullAverage.hpp"
 
 #include <cubature.h>
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
+#include <gsl/gsl_roots.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 
 #include "granflow/Error.hpp"
@@ -362,6 +365,71 @@ std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, 
                                                   : sobol_full(p, options.montecarlo);
         }
     });
+    return out;
+}
+
+}  // namespace granflow::tablegen
+
+namespace granflow::tablegen {
+
+namespace {
+
+struct BalanceWork {
+    double phi;
+    CubatureOptions o;
+    std::size_t evaluations = 0;
+    FullAverage last;
+};
+
+double balance_residual(double m, void* data) {
+    auto& w = *static_cast<BalanceWork*>(data);
+    w.last = cubature_full({w.phi, {0, 0, m}}, w.o);
+    w.evaluations += w.last.evaluations;
+    return 4.0 * w.last.H[2] * m - w.last.E_Delta;
+}
+
+ShearBalance balance_one(double phi, const CubatureOptions& o) {
+    BalanceWork w{phi, o};
+    gsl_function f{balance_residual, &w};
+    std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> s(
+        gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);
+    if (!s) throw make_error("shear_balance: cannot allocate the GSL root solver");
+    double lo = 1e-3, hi = 1e3;
+    if (gsl_root_fsolver_set(s.get(), &f, lo, hi) != GSL_SUCCESS)
+        throw make_error("shear_balance: 4 H_xy m - E_Delta does not change sign on [", lo, ", ", hi, "] at phi_deg = ", phi);
+    double m = 0;
+    for (int it = 0; it < 200; ++it) {
+        gsl_root_fsolver_iterate(s.get());
+        m = gsl_root_fsolver_root(s.get()), lo = gsl_root_fsolver_x_lower(s.get()), hi = gsl_root_fsolver_x_upper(s.get());
+        if (gsl_root_test_interval(lo, hi, 0, 1e-14) == GSL_SUCCESS) break;
+    }
+    // At the root: the residual's error bound over its slope bounds the root's error, and H's
+    // slope carries that into the stress ratio.
+    const FullAverage at = cubature_full({phi, {0, 0, m}}, o);
+    const double h = 1e-5 * m;
+    const double f_hi = balance_residual(m + h, &w), h_hi = w.last.H[2];
+    const double f_lo = balance_residual(m - h, &w), h_lo = w.last.H[2];
+    const double slope = (f_hi - f_lo) / (2 * h), dH = (h_hi - h_lo) / (2 * h);
+    ShearBalance r;
+    r.phi_deg = phi;
+    r.m = m;
+    r.m_error = (4.0 * at.H_error[2] * m + at.E_Delta_error) / std::fabs(slope) + (hi - lo);
+    r.stress_ratio = at.H[2];
+    r.stress_ratio_error = at.H_error[2] + std::fabs(dH) * r.m_error;
+    r.E_Delta = at.E_Delta;
+    r.evaluations = w.evaluations + at.evaluations;
+    return r;
+}
+
+}  // namespace
+
+std::vector<ShearBalance> shear_balance(std::span<const double> phi_deg, const EstimateOptions& options) {
+    check_phi(phi_deg);
+    validate(options.cubature);
+    granflow::detail::ensure_gsl_errors_off();
+    std::vector<ShearBalance> out(phi_deg.size());
+    detail::parallel_for(phi_deg.size(), options.threads, options.progress,
+                         [&](std::size_t i) { out[i] = balance_one(phi_deg[i], options.cubature); });
     return out;
 }
 

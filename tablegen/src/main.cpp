@@ -2,6 +2,7 @@
 //   tablegen point  --phi DEG --method exact|cubature|montecarlo|sobol ...   one JSON object
 //   tablegen table  (--phi-min A --phi-max B (--step S | --per-octave M) | --phi LIST) -o FILE.h5
 //   tablegen verify FILE.h5                                                  checks, summary
+//   tablegen balance --phi DEG[,DEG...]                                     simple shear, full average
 //   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X] [--method M]  (2.32) in full at finite <e>/eps
 // Every error is one line "tablegen: error: ..." with status 2; the exit codes are in kExitCodes
 // (the --help footer).
@@ -370,6 +371,29 @@ int run_average(const Args& a, const CLI::App* cmd) {
     return 0;
 }
 
+// Simple shear with the full average (FullAverage.hpp, shear_balance) beside first order (3.2).
+int run_balance(const Args& a) {
+    const std::vector<double> phi = parse_phi_list(a.phi_list);
+    EstimateOptions o = options_from(a);
+    o.threads = a.threads ? static_cast<unsigned>(a.threads) : std::max(1u, std::thread::hardware_concurrency());
+    const auto full = shear_balance(phi, o);
+    const auto first = estimate(phi, Method::Exact);
+    json rows = json::array();
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        const auto& f = full[i];
+        const auto& c = first[i].value;
+        rows.push_back({{"phi_deg", f.phi_deg},
+                        {"exy_over_eps", f.m},
+                        {"exy_over_eps_error", f.m_error},
+                        {"stress_ratio", f.stress_ratio},
+                        {"stress_ratio_error", f.stress_ratio_error},
+                        {"first_order", {{"exy_over_eps", 0.5 * std::sqrt(c.D / c.A)}, {"stress_ratio", c.stress_ratio()}}},
+                        {"evaluations", f.evaluations}});
+    }
+    std::cout << rows.dump(2) << "\n";
+    return 0;
+}
+
 int run_verify(const Args& a) {
     const unsigned threads = static_cast<unsigned>(a.threads);
     const VerifyReport r = verify_table(a.table, static_cast<std::size_t>(a.rows),
@@ -444,6 +468,15 @@ CLI::App* add_verify(CLI::App& app, Args& a) {
     return c;
 }
 
+CLI::App* add_balance(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("balance", "simple shear with the full average: 4 H_xy(m) m = E_Delta(m); prints JSON");
+    c->add_option("--phi", a.phi_list, "comma-separated, strictly increasing angles [deg], each in [0.01, 90]")
+        ->required();
+    add_real(c, "--rel-tol", a.rel_tol, "cubature relative tolerance", "[1e-12, 0.1]");
+    add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
+    return c;
+}
+
 CLI::App* add_average(CLI::App& app, Args& a) {
     auto* c = app.add_subcommand("average", "the full average (2.32) at a finite mean strain rate; prints one JSON object");
     c->add_option("--phi", a.phi, "critical-state friction angle [deg], [0.01, 90]")->required();
@@ -471,7 +504,8 @@ int main(int argc, char** argv) {
     CLI::App* table = add_table(app, a);
     CLI::App* verify = add_verify(app, a);
     CLI::App* average = add_average(app, a);
-    for (CLI::App* c : {&app, point, table, verify, average}) c->footer(kExitCodes);
+    CLI::App* balance = add_balance(app, a);
+    for (CLI::App* c : {&app, point, table, verify, average, balance}) c->footer(kExitCodes);
     try {
         try {
             app.parse(argc, argv);
@@ -482,6 +516,7 @@ int main(int argc, char** argv) {
         if (*point) return with_option_names(kPointOptions, [&] { return run_point(a, point); });
         if (*table) return with_option_names(kTableOptions, [&] { return run_table(a, table); });
         if (*verify) return run_verify(a);
+        if (*balance) return with_option_names(kTableOptions, [&] { return run_balance(a); });
         if (*average) {
             if (a.method.empty()) a.method = "cubature";
             return with_option_names(kAverageOptions, [&] { return run_average(a, average); });

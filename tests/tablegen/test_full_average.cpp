@@ -181,3 +181,21 @@ TEST(FullAverage, RefusesWhatHasNoAnswer) {
     const FullAveragePoint bad_phi{0, {0, 0, 1}};
     EXPECT_THROW(full_average(std::span<const FullAveragePoint>(&bad_phi, 1), Method::MonteCarlo), BadInput);
 }
+
+TEST(FullAverage, SimpleShearBalanceHoldsUnderMonteCarlo) {
+    // At the root of 4 H_xy(m) m = E_Delta(m), production minus dissipation evaluated by Monte
+    // Carlo is zero within its error; in first order (H_xy = 2 A m, E_Delta -> D) the same balance
+    // gives m = (D/A)^(1/2)/2 (3.2), which the full one must not reproduce (docs/model.md §5).
+    const double phi[] = {5.0, 20.0, 60.0};
+    const auto roots = shear_balance(phi);
+    for (const auto& r : roots) {
+        EXPECT_LT(r.m_error, 1e-10 * r.m);
+        const FullAverage mc = average(r.phi_deg, {0, 0, r.m}, Method::MonteCarlo, 1e-12, 2000000);
+        const double residual = 4 * mc.H[2] * r.m - mc.E_Delta;
+        EXPECT_LE(std::fabs(residual), 4.5 * (4 * r.m * mc.H_error[2] + mc.E_Delta_error)) << "phi = " << r.phi_deg;
+        const Coefficients c = exact(r.phi_deg);
+        EXPECT_GT(std::fabs(r.m - 0.5 * std::sqrt(c.D / c.A)), 0.02 * r.m) << "phi = " << r.phi_deg;
+        EXPECT_LT(r.stress_ratio, c.stress_ratio());
+        EXPECT_NEAR(r.stress_ratio, mc.H[2], 4.5 * mc.H_error[2]);
+    }
+}

@@ -64,3 +64,23 @@ struct RadialParts {
 RadialParts radial_parts(double t, double perp2, double M);
 
 }  // namespace granflow::tablegen
+
+namespace granflow::tablegen {
+
+/// Simple shear (§3) with the full average: production equals dissipation exactly,
+///   sigma_xy du/dy = gamma  <=>  4 H_xy(m) m = E_Delta(m),  m = <e_xy>/eps,
+/// which fixes m whatever nu, the shear rate or beta (as (3.2) does in first order, where it gives
+/// m = (D/A)^(1/2)/2). The stress ratio is then H_xy(m) (sigma_yy = -a).
+struct ShearBalance {
+    double phi_deg = 0;
+    double m = 0, m_error = 0;                        ///< the root, and its bound from the cubature's
+    double stress_ratio = 0, stress_ratio_error = 0;  ///< H_xy(m) = sigma_xy / (-sigma_yy)
+    double E_Delta = 0;                               ///< at the root
+    std::size_t evaluations = 0;
+};
+
+/// Batch over phi [deg]: the root by Brent's method (GSL) on [1e-3, 1e3], each value by cubature
+/// at options.cubature.rel_tol. Runs in parallel over phi.
+std::vector<ShearBalance> shear_balance(std::span<const double> phi_deg, const EstimateOptions& options = {});
+
+}  // namespace granflow::tablegen
