@@ -26,7 +26,7 @@ constexpr double kPi = std::numbers::pi;
 const double kSqrt2Pi = std::sqrt(2.0 * kPi);
 const double kNormal3 = std::pow(2.0 * kPi, -1.5);  // the standard normal density at 0 in R^3
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr unsigned kNc = 4;  // H_xx, H_yy, H_xy, E_Delta
+constexpr unsigned kNc = 5;  // H_xx, H_yy, H_xy, E_Delta, gamma/(a eps)
 constexpr double kInvSqrt2 = 0.70710678118654752440;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -99,7 +99,7 @@ struct Sphere {
     double inv_e2 = 0, M = 0, beta_m = 0, psi_m = 0;
     double m[3] = {0, 0, 0}, p[3] = {kInvSqrt2, kInvSqrt2, 0}, q1[3] = {kInvSqrt2, -kInvSqrt2, 0},
            q2[3] = {0, 0, 1};
-    double scale[kNc] = {1, 1, 1, 1};  // each component is integrated divided by its scale
+    double scale[kNc] = {1, 1, 1, 1, 1};  // each component is integrated divided by its scale
     Piece beta, psi;                    // the box being integrated
     std::size_t evaluations = 0;
 };
@@ -148,6 +148,16 @@ void shift_parts(const Sphere& S, const Mapped& b, const Mapped& ps, double& t, 
     perp2 = 4.0 * S.M * S.M * h * ha;
 }
 
+// The divergence of g, g_xx,xx + g_yy,yy + 2 g_xy,xy, at a unit u (homogeneous of degree -1):
+// with k = e_xx + e_yy, g1 = e_xx - e_yy, g2 = 2 e_xy and Delta^2 = k^2 + s^2 (g1^2 + g2^2),
+//   div g = s^2 [6 k^2 + (2 + 4 s^2) g1^2 + (2 + 2 s^2) g2^2] / Delta^3 >= 0,
+// summed so that nothing cancels (docs/full-average.md §2). By Stein's lemma, the fluctuation
+// dissipation E[g(m + z):z] = E[div g(m + z)].
+double divergence(const StrainRate& e, double delta, double s2) {
+    const double k = e.xx + e.yy, g1 = e.xx - e.yy, g2 = 2.0 * e.xy;
+    return s2 * (6.0 * k * k + (2.0 + 4.0 * s2) * g1 * g1 + (2.0 + 2.0 * s2) * g2 * g2) / (delta * delta * delta);
+}
+
 int sphere_integrand(unsigned, std::size_t npt, const double* v, void* data, unsigned, double* f) {
     auto& S = *static_cast<Sphere*>(data);
     for (std::size_t i = 0; i < npt; ++i, f += kNc) {
@@ -163,7 +173,9 @@ int sphere_integrand(unsigned, std::size_t npt, const double* v, void* data, uns
         f[0] = w * r.odd2 * (g.mean + g.diff) / S.scale[0];
         f[1] = w * r.odd2 * (g.mean - g.diff) / S.scale[1];
         f[2] = w * r.odd2 * g.shear / S.scale[2];
-        f[3] = S.scale[3] > 0 ? w * r.even3 * plastic_delta(e, S.inv_e2) / S.scale[3] : 0.0;
+        const double delta = plastic_delta(e, S.inv_e2);
+        f[3] = S.scale[3] > 0 ? w * r.even3 * delta / S.scale[3] : 0.0;
+        f[4] = w * r.even1 * divergence(e, delta, S.inv_e2) / S.scale[4];
     }
     S.evaluations += npt;
     return 0;
@@ -209,6 +221,7 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     double val[kNc], err[kNc], l1[kNc];
     S.scale[3] = 0;  // not integrated in the first pass
     integrate_boxes(S, beta, psi, 1e-3, 1e-8, 50000, val, err, l1);
+    S.scale[4] = val[4] > 0 ? val[4] : 1.0;  // positive: its own size
     const double l1max = std::max({l1[0], l1[1], l1[2]});
     for (unsigned c = 0; c < 3; ++c) S.scale[c] = l1max > 0 ? std::max(l1[c], 1e-3 * l1max) : 1.0;
     const StrainRate mean{S.m[0], S.m[1], S.m[2]};
@@ -228,6 +241,8 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     }
     r.E_Delta = val[3] * S.scale[3];
     r.E_Delta_error = err[3] * S.scale[3] + round * r.E_Delta;
+    r.dissipation = val[4] * S.scale[4];
+    r.dissipation_error = err[4] * S.scale[4] + round * r.dissipation;
     r.evaluations = S.evaluations;
     r.converged = met;
     return r;
@@ -338,7 +353,8 @@ void check_points(std::span<const FullAveragePoint> points) {
 RadialParts radial_parts(double t, double perp2, double M) {
     const double w = std::exp(-0.5 * std::max(0.0, perp2)), w0 = std::exp(-0.5 * M * M), t2 = t * t;
     const double erf_term = kSqrt2Pi * std::erf(t * kInvSqrt2) * w;  // odd in t, same sign as t
-    return {(1.0 + t2) * erf_term + 2.0 * t * w0, (t2 + 3.0) * t * erf_term + 2.0 * (t2 + 2.0) * w0};
+    return {(1.0 + t2) * erf_term + 2.0 * t * w0, (t2 + 3.0) * t * erf_term + 2.0 * (t2 + 2.0) * w0,
+            t * erf_term + 2.0 * w0};
 }
 
 std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, Method method,
@@ -354,12 +370,6 @@ std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, 
         const FullAveragePoint& p = points[i];
         if (method == Method::Cubature) {
             out[i] = cubature_full(p, options.cubature);
-            const double m[3] = {p.mean.xx, p.mean.yy, p.mean.xy};
-            const double hm = out[i].H[0] * m[0] + out[i].H[1] * m[1] + 2.0 * out[i].H[2] * m[2];
-            out[i].dissipation = out[i].E_Delta - hm;
-            out[i].dissipation_error = out[i].E_Delta_error + std::fabs(m[0]) * out[i].H_error[0] +
-                                       std::fabs(m[1]) * out[i].H_error[1] + 2.0 * std::fabs(m[2]) * out[i].H_error[2] +
-                                       4.0 * kEps * (out[i].E_Delta + std::fabs(hm));
         } else {
             out[i] = method == Method::MonteCarlo ? montecarlo_full(p, options.montecarlo)
                                                   : sobol_full(p, options.montecarlo);
@@ -385,7 +395,7 @@ double balance_residual(double m, void* data) {
     auto& w = *static_cast<BalanceWork*>(data);
     w.last = cubature_full({w.phi, {0, 0, m}}, w.o);
     w.evaluations += w.last.evaluations;
-    return 4.0 * w.last.H[2] * m - w.last.E_Delta;
+    return 2.0 * w.last.H[2] * m - w.last.dissipation;  // production - fluctuation dissipation
 }
 
 ShearBalance balance_one(double phi, const CubatureOptions& o) {
@@ -396,7 +406,7 @@ ShearBalance balance_one(double phi, const CubatureOptions& o) {
     if (!s) throw make_error("shear_balance: cannot allocate the GSL root solver");
     double lo = 1e-3, hi = 1e3;
     if (gsl_root_fsolver_set(s.get(), &f, lo, hi) != GSL_SUCCESS)
-        throw make_error("shear_balance: 4 H_xy m - E_Delta does not change sign on [", lo, ", ", hi, "] at phi_deg = ", phi);
+        throw make_error("shear_balance: 2 H_xy m - gamma/(a eps) does not change sign on [", lo, ", ", hi, "] at phi_deg = ", phi);
     double m = 0;
     for (int it = 0; it < 200; ++it) {
         gsl_root_fsolver_iterate(s.get());
@@ -413,7 +423,7 @@ ShearBalance balance_one(double phi, const CubatureOptions& o) {
     ShearBalance r;
     r.phi_deg = phi;
     r.m = m;
-    r.m_error = (4.0 * at.H_error[2] * m + at.E_Delta_error) / std::fabs(slope) + (hi - lo);
+    r.m_error = (2.0 * at.H_error[2] * m + at.dissipation_error) / std::fabs(slope) + (hi - lo);
     r.stress_ratio = at.H[2];
     r.stress_ratio_error = at.H_error[2] + std::fabs(dH) * r.m_error;
     r.E_Delta = at.E_Delta;

@@ -67,6 +67,7 @@ TEST(FullAverage, AtZeroMeanItIsTheExactDissipationCoefficient) {
         EXPECT_TRUE(r.converged);
         EXPECT_LE(std::fabs(r.E_Delta - D), r.E_Delta_error + 4e-16 * D) << "phi = " << phi;
         EXPECT_LT(r.E_Delta_error, 1e-12 * D);  // the requested tolerance
+        EXPECT_LE(std::fabs(r.dissipation - D), r.dissipation_error + 4e-16 * D) << "phi = " << phi;
         for (double h : r.H) EXPECT_EQ(h, 0.0);
     }
 }
@@ -100,6 +101,9 @@ TEST(FullAverage, LargeMeanApproachesTheRigidPlasticLaw) {
             EXPECT_LE(std::fabs(r.H[2] - h), r.H_error[2] + 2e-15 * s + 10 * s / sm4)
                 << "phi = " << phi << ", m = " << m;
             EXPECT_NEAR(r.E_Delta, e, 2e-12 * e + 10 * e / sm4) << "phi = " << phi << ", m = " << m;
+            // gamma/(a eps) = (1 + s^2)/(s m) (1 + O((s m)^-2)), from the two expansions above.
+            const double g = 4 * c / m;
+            EXPECT_NEAR(r.dissipation, g, 2e-12 * g + 10 * g / (s * m * s * m)) << "phi = " << phi << ", m = " << m;
             EXPECT_LT(r.H_error[2], 1e-12 * s);
         }
 }
@@ -137,6 +141,20 @@ TEST(FullAverage, ErrorEstimatesBoundTheTrueError) {
                 EXPECT_LE(r.H_error[2], tol * std::fabs(r.H[2]) * 1.01 + 1e-13 * std::fabs(r.H[2]));
             }
         }
+}
+
+TEST(FullAverage, DissipationTwoWaysAgree) {
+    // gamma/(a eps) is integrated as E[div g(m + z)] (Stein's lemma); it must equal E_Delta - H:m,
+    // the definition, where that difference has not lost its digits.
+    const std::pair<double, MeanStrainRate> cases[] = {
+        {20.0, {0, 0, 2.1561}}, {0.5, {0, 0, 3}}, {33.0, {0.4, -1.1, 1.7}}, {70.0, {-2.5, 0.3, 0.2}}, {90.0, {0, 0, 8}}};
+    for (const auto& [phi, m] : cases) {
+        const FullAverage r = average(phi, m);
+        const double hm = r.H[0] * m.xx + r.H[1] * m.yy + 2 * r.H[2] * m.xy;
+        const double bound = r.E_Delta_error + std::fabs(m.xx) * r.H_error[0] + std::fabs(m.yy) * r.H_error[1] +
+                             2 * std::fabs(m.xy) * r.H_error[2] + r.dissipation_error + 4e-16 * (r.E_Delta + std::fabs(hm));
+        EXPECT_LE(std::fabs(r.E_Delta - hm - r.dissipation), bound) << "phi = " << phi;
+    }
 }
 
 TEST(FullAverage, SymmetriesAndNonNegativeDissipation) {

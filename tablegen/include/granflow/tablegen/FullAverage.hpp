@@ -6,8 +6,9 @@
 //   H_ij(phi, m)    = E[g_ij(m + z)],        <sigma_ij> = a (H_ij - delta_ij)        (2.32)
 //   E_Delta(phi, m) = E[Delta(m + z)]        = <Delta>/eps, Delta of (2.30)
 //   gamma/(a eps)   = E_Delta - H:m,         H:m = H_xx m_xx + H_yy m_yy + 2 H_xy m_xy   (2.39)
+//                   = E[div g(m + z)]        (Stein's lemma; integrated so, it never cancels)
 //
-// the last being <sigma':e'> = <sigma:e> - <sigma>:<e> with sigma:e = -a e_kk + a Delta.
+// the first form being <sigma':e'> = <sigma:e> - <sigma>:<e> with sigma:e = -a e_kk + a Delta.
 // Limits (tests/tablegen/test_full_average.cpp): m -> 0 along e_xy, H_xy = 2 A m + O(m^3) and
 // E_Delta = D + 2 A m^2 + O(m^4); m -> infinity along e_xy, H_xy = sin(phi) - (1 + sin^2 phi) /
 // (4 sin(phi) m^2) + O(m^-4) and E_Delta = 2 m sin(phi) + (1 + sin^2 phi)/(2 sin(phi) m) + ....
@@ -37,7 +38,7 @@ struct FullAverage {
     std::array<double, 3> H{};        ///< H_xx, H_yy, H_xy [-]; <sigma_ij>/a = H_ij - delta_ij
     std::array<double, 3> H_error{};  ///< cubature: error bound; Monte Carlo, Sobol: one standard error
     double E_Delta = 0, E_Delta_error = 0;          ///< <Delta>/eps [-]
-    double dissipation = 0, dissipation_error = 0;  ///< gamma/(a eps) = E_Delta - H:m [-]
+    double dissipation = 0, dissipation_error = 0;  ///< gamma/(a eps) = E_Delta - H:m [-], > 0
     std::size_t evaluations = 0;  ///< integrand evaluations or samples
     bool converged = true;        ///< cubature: every component met rel_tol within the budget
 };
@@ -56,10 +57,10 @@ std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, 
 /// The shifted radial integrals of the cubature, K_n(t) = exp(-(M^2 - t^2)/2) I_n(t) with
 /// I_n(t) = int_0^inf r^n exp(-(r - t)^2/2) dr, t = u.m, M = |m|, in the odd and even parts over
 /// u -> -u that the hemisphere needs (closed forms in erf and exp, docs/full-average.md §2):
-///   odd2  = K_2(t) - K_2(-t),  even3 = K_3(t) + K_3(-t).
+///   odd2  = K_2(t) - K_2(-t),  even3 = K_3(t) + K_3(-t),  even1 = K_1(t) + K_1(-t).
 /// perp2 = M^2 - t^2 = |u x m|^2 >= 0, which the caller computes without cancellation.
 struct RadialParts {
-    double odd2, even3;
+    double odd2, even3, even1;
 };
 RadialParts radial_parts(double t, double perp2, double M);
 
@@ -68,7 +69,7 @@ RadialParts radial_parts(double t, double perp2, double M);
 namespace granflow::tablegen {
 
 /// Simple shear (§3) with the full average: production equals dissipation exactly,
-///   sigma_xy du/dy = gamma  <=>  4 H_xy(m) m = E_Delta(m),  m = <e_xy>/eps,
+///   sigma_xy du/dy = gamma  <=>  2 H_xy(m) m = gamma/(a eps)  <=>  4 H_xy(m) m = E_Delta(m),
 /// which fixes m whatever nu, the shear rate or beta (as (3.2) does in first order, where it gives
 /// m = (D/A)^(1/2)/2). The stress ratio is then H_xy(m) (sigma_yy = -a).
 struct ShearBalance {
