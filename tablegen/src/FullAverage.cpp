@@ -4,6 +4,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_roots.h>
+#include <gsl/gsl_sf_erf.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,7 @@ constexpr double kPi = std::numbers::pi;
 const double kSqrt2Pi = std::sqrt(2.0 * kPi);
 const double kNormal3 = std::pow(2.0 * kPi, -1.5);  // the standard normal density at 0 in R^3
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr unsigned kNc = 5;  // H_xx, H_yy, H_xy, E_Delta, gamma/(a eps)
+constexpr unsigned kNc = 6;  // H_xx, H_yy, H_xy, E_Delta, gamma/(a eps), sin(phi) - H_xy
 constexpr double kInvSqrt2 = 0.70710678118654752440;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -97,9 +98,11 @@ std::vector<Piece> pieces(std::vector<Knot> knots) {
 // mean's direction is at (beta_m, psi_m), its antipode at (-beta_m, psi_m + pi).
 struct Sphere {
     double inv_e2 = 0, M = 0, beta_m = 0, psi_m = 0;
+    double sign_p = 1;                            // p = sign_p (1, 1, 0)/sqrt2
+    double cb_m = 1, sb_m = 0, cp_m = 1, sp_m = 0;  // cos, sin of beta_m and psi_m, from the mean itself
     double m[3] = {0, 0, 0}, p[3] = {kInvSqrt2, kInvSqrt2, 0}, q1[3] = {kInvSqrt2, -kInvSqrt2, 0},
            q2[3] = {0, 0, 1};
-    double scale[kNc] = {1, 1, 1, 1, 1};  // each component is integrated divided by its scale
+    double scale[kNc] = {1, 1, 1, 1, 1, 1};  // each component is integrated divided by its scale
     Piece beta, psi;                    // the box being integrated
     std::size_t evaluations = 0;
 };
@@ -110,10 +113,15 @@ void box_pieces(Sphere& S, std::vector<Piece>& beta, std::vector<Piece>& psi) {
     const double s = std::sqrt(S.inv_e2), wp = S.M > 0 ? 1.0 / S.M : kInf;
     double mp = 0, m1 = 0, m2 = 0;
     for (int j = 0; j < 3; ++j) mp += S.m[j] * S.p[j], m1 += S.m[j] * S.q1[j], m2 += S.m[j] * S.q2[j];
-    if (mp < 0)
+    if (mp < 0) {
         for (double& c : S.p) c = -c;
+        S.sign_p = -1;
+    }
     S.beta_m = S.M > 0 ? std::atan2(std::fabs(mp), std::hypot(m1, m2)) : 0.0;
     S.psi_m = S.M > 0 ? std::atan2(m2, m1) : 0.0;
+    const double h12 = std::hypot(m1, m2), hm = std::hypot(h12, mp);
+    if (hm > 0) S.cb_m = h12 / hm, S.sb_m = std::fabs(mp) / hm;
+    if (h12 > 0) S.cp_m = m1 / h12, S.sp_m = m2 / h12;
     const double bm = S.beta_m;
     std::vector<Knot> kb{{0, s}, {0.5 * kPi, kInf}};
     if (wp < 0.5 * kPi) {
@@ -153,29 +161,68 @@ void shift_parts(const Sphere& S, const Mapped& b, const Mapped& ps, double& t, 
 //   div g = s^2 [6 k^2 + (2 + 4 s^2) g1^2 + (2 + 2 s^2) g2^2] / Delta^3 >= 0,
 // summed so that nothing cancels (docs/full-average.md §2). By Stein's lemma, the fluctuation
 // dissipation E[g(m + z):z] = E[div g(m + z)].
-double divergence(const StrainRate& e, double delta, double s2) {
-    const double k = e.xx + e.yy, g1 = e.xx - e.yy, g2 = 2.0 * e.xy;
+// The modes of a strain rate: k = e_xx + e_yy, g1 = e_xx - e_yy, g2 = 2 e_xy.
+struct Modes {
+    double k, g1, g2;
+};
+
+double divergence(const Modes& e, double delta, double s2) {
+    const double k = e.k, g1 = e.g1, g2 = e.g2;
     return s2 * (6.0 * k * k + (2.0 + 4.0 * s2) * g1 * g1 + (2.0 + 2.0 * s2) * g2 * g2) / (delta * delta * delta);
+}
+
+// The folded integrand of sin(phi) - H_xy = E[s - g_xy(x)], s = sin(phi): at u and -u,
+// (s - g_xy(u)) K_2(t) + (s + g_xy(u)) K_2(-t), each term >= 0 since |g_xy| <= s. The smaller
+// factor is s (k^2 + s^2 g1^2) / (Delta (Delta + s |g2|)) (Delta^2 - s^2 g2^2 = k^2 + s^2 g1^2),
+// the other 2s minus it: no cancellation. K_2(|t|) = e^{-perp2/2} (1 + t^2) sqrt(2 pi) Phi(|t|)
+// + |t| e^{-M^2/2}; K_2(-|t|) = e^{-M^2/2} [(1 + t^2)/h(|t|) - |t|] with GSL's hazard function h
+// (the inverse Mills ratio), whose bracket cancels only where e^{-M^2/2} makes it negligible.
+double shear_deficit(const Modes& e, double delta, double s2, double t, double perp2, double M) {
+    const double s = std::sqrt(s2), k = e.k, g1 = e.g1, g2 = e.g2;
+    const double small = s * (k * k + s2 * g1 * g1) / (delta * (delta + s * std::fabs(g2)));
+    const double minus = g2 >= 0 ? small : 2.0 * s - small, plus = g2 >= 0 ? 2.0 * s - small : small;
+    const double at = std::fabs(t), t2 = t * t, w0 = std::exp(-0.5 * M * M);
+    const double k_pos = std::exp(-0.5 * std::max(0.0, perp2)) * (1.0 + t2) * kSqrt2Pi * 0.5 *
+                             std::erfc(-at * kInvSqrt2) + at * w0;
+    const double k_neg = w0 * std::max(0.0, (1.0 + t2) / gsl_sf_hazard(at) - at);
+    return t >= 0 ? minus * k_pos + plus * k_neg : minus * k_neg + plus * k_pos;
+}
+
+// cos and sin of a coordinate: by angle addition from the exact cos and sin of the knot a piece
+// is graded toward (the mean's direction, its antipode, or 0) and the exact offset from it, so
+// that the modes that vanish at the mean's direction keep their relative accuracy there.
+void cos_sin(const Piece& p, const Mapped& x, double c0, double s0, double& c, double& s) {
+    if (p.end == End::None) {
+        c = std::cos(x.x), s = std::sin(x.x);
+        return;
+    }
+    const double cy = std::cos(x.from_end), sy = std::sin(x.from_end), sign = p.end == End::Antipode ? -1.0 : 1.0;
+    c = sign * (c0 * cy - s0 * sy), s = sign * (s0 * cy + c0 * sy);
 }
 
 int sphere_integrand(unsigned, std::size_t npt, const double* v, void* data, unsigned, double* f) {
     auto& S = *static_cast<Sphere*>(data);
+    const double s2 = S.inv_e2;
     for (std::size_t i = 0; i < npt; ++i, f += kNc) {
         const Mapped b = map(S.beta, v[2 * i]), ps = map(S.psi, v[2 * i + 1]);
-        const double sb = std::sin(b.x), cb = std::cos(b.x), c = cb * std::cos(ps.x), sn = cb * std::sin(ps.x);
-        double u[3], t, perp2;
-        for (int j = 0; j < 3; ++j) u[j] = sb * S.p[j] + c * S.q1[j] + sn * S.q2[j];
+        double cb, sb, cp, sp;
+        cos_sin(S.beta, b, S.cb_m, S.sb_m, cb, sb);
+        cos_sin(S.psi, ps, S.cp_m, S.sp_m, cp, sp);
+        // u = sin(beta) p + cos(beta)(cos(psi) q1 + sin(psi) q2), and p, q1, q2 are the directions
+        // of k, g1 and g2 (of lengths sqrt2, sqrt2, 2).
+        const Modes e{std::numbers::sqrt2 * S.sign_p * sb, std::numbers::sqrt2 * cb * cp, 2.0 * cb * sp};
+        const double delta = std::sqrt(e.k * e.k + s2 * (e.g1 * e.g1 + e.g2 * e.g2)), r_delta = 1.0 / delta;
+        const double mean = e.k * r_delta, diff = s2 * e.g1 * r_delta, shear = s2 * e.g2 * r_delta;
+        double t, perp2;
         shift_parts(S, b, ps, t, perp2);
-        const StrainRate e{u[0], u[1], u[2]};
-        const PlasticStress g = plastic_stress(e, S.inv_e2);
         const RadialParts r = radial_parts(t, perp2, S.M);
         const double w = kNormal3 * cb * b.dx * ps.dx;
-        f[0] = w * r.odd2 * (g.mean + g.diff) / S.scale[0];
-        f[1] = w * r.odd2 * (g.mean - g.diff) / S.scale[1];
-        f[2] = w * r.odd2 * g.shear / S.scale[2];
-        const double delta = plastic_delta(e, S.inv_e2);
+        f[0] = w * r.odd2 * (mean + diff) / S.scale[0];
+        f[1] = w * r.odd2 * (mean - diff) / S.scale[1];
+        f[2] = w * r.odd2 * shear / S.scale[2];
         f[3] = S.scale[3] > 0 ? w * r.even3 * delta / S.scale[3] : 0.0;
-        f[4] = w * r.even1 * divergence(e, delta, S.inv_e2) / S.scale[4];
+        f[4] = w * r.even1 * divergence(e, delta, s2) / S.scale[4];
+        f[5] = w * shear_deficit(e, delta, s2, t, perp2, S.M) / S.scale[5];
     }
     S.evaluations += npt;
     return 0;
@@ -221,7 +268,7 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     double val[kNc], err[kNc], l1[kNc];
     S.scale[3] = 0;  // not integrated in the first pass
     integrate_boxes(S, beta, psi, 1e-3, 1e-8, 50000, val, err, l1);
-    S.scale[4] = val[4] > 0 ? val[4] : 1.0;  // positive: its own size
+    for (unsigned c : {4u, 5u}) S.scale[c] = val[c] > 0 ? val[c] : 1.0;  // positive: its own size
     const double l1max = std::max({l1[0], l1[1], l1[2]});
     for (unsigned c = 0; c < 3; ++c) S.scale[c] = l1max > 0 ? std::max(l1[c], 1e-3 * l1max) : 1.0;
     const StrainRate mean{S.m[0], S.m[1], S.m[2]};
@@ -243,6 +290,8 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     r.E_Delta_error = err[3] * S.scale[3] + round * r.E_Delta;
     r.dissipation = val[4] * S.scale[4];
     r.dissipation_error = err[4] * S.scale[4] + round * r.dissipation;
+    r.H_xy_deficit = val[5] * S.scale[5];
+    r.H_xy_deficit_error = err[5] * S.scale[5] + round * r.H_xy_deficit;
     r.evaluations = S.evaluations;
     r.converged = met;
     return r;
@@ -250,19 +299,21 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
 
 // ---------------------------------------------------------------- Monte Carlo and Sobol
 
-// The sampled quantities at one strain rate x (units of eps): g_xx, g_yy, g_xy, Delta and the
-// dissipation Delta - g:m.
-constexpr unsigned kNs = 5;
+// The sampled quantities at one strain rate x (units of eps): g_xx, g_yy, g_xy, Delta, the
+// dissipation Delta - g:m, and sin(phi) - g_xy.
+constexpr unsigned kNs = 6;
 void sample(double inv_e2, const double* m, const double* x, double* f) {
     const StrainRate e{x[0], x[1], x[2]};
     const double delta = plastic_delta(e, inv_e2);
     if (delta == 0.0) {  // x = 0: a null set
         std::fill(f, f + kNs, 0.0);
+        f[5] = std::sqrt(inv_e2);
         return;
     }
     const PlasticStress g = plastic_stress(e, inv_e2);
     f[0] = g.mean + g.diff, f[1] = g.mean - g.diff, f[2] = g.shear, f[3] = delta;
     f[4] = delta - (f[0] * m[0] + f[1] * m[1] + 2.0 * f[2] * m[2]);
+    f[5] = std::sqrt(inv_e2) - f[2];
 }
 
 struct Sums {
@@ -285,6 +336,7 @@ FullAverage from_estimates(const FullAveragePoint& pt, Method method, const doub
     for (unsigned c = 0; c < 3; ++c) r.H[c] = val[c], r.H_error[c] = err[c];
     r.E_Delta = val[3], r.E_Delta_error = err[3];
     r.dissipation = val[4], r.dissipation_error = err[4];
+    r.H_xy_deficit = val[5], r.H_xy_deficit_error = err[5];
     r.evaluations = n;
     return r;
 }

@@ -353,6 +353,8 @@ int run_average(const Args& a, const CLI::App* cmd) {
     j["sigma_over_a_error"] = {{"xx", r.H_error[0]}, {"yy", r.H_error[1]}, {"xy", r.H_error[2]}};
     j["mean_Delta_over_eps"] = r.E_Delta;
     j["mean_Delta_over_eps_error"] = r.E_Delta_error;
+    j["yield_deficit_xy"] = r.H_xy_deficit;  // sin(phi) - sigma_xy/a, integrated as such
+    j["yield_deficit_xy_error"] = r.H_xy_deficit_error;
     j["dissipation_over_a_eps"] = r.dissipation;
     j["dissipation_over_a_eps_error"] = r.dissipation_error;
     // First order, (2.36) with the full response, and (2.39): gamma = a eps D.

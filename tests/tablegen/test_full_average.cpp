@@ -101,6 +101,9 @@ TEST(FullAverage, LargeMeanApproachesTheRigidPlasticLaw) {
             EXPECT_LE(std::fabs(r.H[2] - h), r.H_error[2] + 2e-15 * s + 10 * s / sm4)
                 << "phi = " << phi << ", m = " << m;
             EXPECT_NEAR(r.E_Delta, e, 2e-12 * e + 10 * e / sm4) << "phi = " << phi << ", m = " << m;
+            // The distance from yield, integrated as such, keeps its relative accuracy there.
+            const double d = c / (m * m);
+            EXPECT_NEAR(r.H_xy_deficit, d, 2e-12 * d + 10 * d / (s * m * s * m)) << "phi = " << phi << ", m = " << m;
             // gamma/(a eps) = (1 + s^2)/(s m) (1 + O((s m)^-2)), from the two expansions above.
             const double g = 4 * c / m;
             EXPECT_NEAR(r.dissipation, g, 2e-12 * g + 10 * g / (s * m * s * m)) << "phi = " << phi << ", m = " << m;
@@ -122,6 +125,7 @@ TEST(FullAverage, CubatureAgreesWithMonteCarloAndSobolAtHeldOutMeans) {
                 EXPECT_LE(std::fabs(r.H[k] - c.H[k]), 4.5 * r.H_error[k] + c.H_error[k] + 1e-15)
                     << to_string(method) << " H[" << k << "] at phi = " << phi;
             EXPECT_LE(std::fabs(r.E_Delta - c.E_Delta), 4.5 * r.E_Delta_error + c.E_Delta_error);
+            EXPECT_LE(std::fabs(r.H_xy_deficit - c.H_xy_deficit), 4.5 * r.H_xy_deficit_error + c.H_xy_deficit_error);
             EXPECT_LE(std::fabs(r.dissipation - c.dissipation), 4.5 * r.dissipation_error + c.dissipation_error)
                 << to_string(method) << " dissipation at phi = " << phi;
         }
@@ -143,9 +147,9 @@ TEST(FullAverage, ErrorEstimatesBoundTheTrueError) {
         }
 }
 
-TEST(FullAverage, DissipationTwoWaysAgree) {
+TEST(FullAverage, DissipationAndYieldDeficitTwoWaysAgree) {
     // gamma/(a eps) is integrated as E[div g(m + z)] (Stein's lemma); it must equal E_Delta - H:m,
-    // the definition, where that difference has not lost its digits.
+    // the definition, where that difference has not lost its digits. Likewise sin(phi) - H_xy.
     const std::pair<double, MeanStrainRate> cases[] = {
         {20.0, {0, 0, 2.1561}}, {0.5, {0, 0, 3}}, {33.0, {0.4, -1.1, 1.7}}, {70.0, {-2.5, 0.3, 0.2}}, {90.0, {0, 0, 8}}};
     for (const auto& [phi, m] : cases) {
@@ -154,6 +158,9 @@ TEST(FullAverage, DissipationTwoWaysAgree) {
         const double bound = r.E_Delta_error + std::fabs(m.xx) * r.H_error[0] + std::fabs(m.yy) * r.H_error[1] +
                              2 * std::fabs(m.xy) * r.H_error[2] + r.dissipation_error + 4e-16 * (r.E_Delta + std::fabs(hm));
         EXPECT_LE(std::fabs(r.E_Delta - hm - r.dissipation), bound) << "phi = " << phi;
+        // And the distance from yield is sin(phi) - H_xy.
+        EXPECT_LE(std::fabs(sin_phi(phi) - r.H[2] - r.H_xy_deficit), r.H_error[2] + r.H_xy_deficit_error + 4e-16)
+            << "phi = " << phi;
     }
 }
 

@@ -39,6 +39,9 @@ struct FullAverage {
     std::array<double, 3> H_error{};  ///< cubature: error bound; Monte Carlo, Sobol: one standard error
     double E_Delta = 0, E_Delta_error = 0;          ///< <Delta>/eps [-]
     double dissipation = 0, dissipation_error = 0;  ///< gamma/(a eps) = E_Delta - H:m [-], > 0
+    /// sin(phi) - H_xy, the distance from yield, integrated as such (a positive integrand), so it
+    /// keeps its relative accuracy where H_xy -> sin(phi); Monte Carlo: from the same samples.
+    double H_xy_deficit = 0, H_xy_deficit_error = 0;
     std::size_t evaluations = 0;  ///< integrand evaluations or samples
     bool converged = true;        ///< cubature: every component met rel_tol within the budget
 };
