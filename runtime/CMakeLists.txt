@@ -5,6 +5,7 @@ add_library(granflow_runtime STATIC
   src/Closures.cpp
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
+  src/FullAverageTable.cpp
   src/Model.cpp
   src/TableSchema.cpp
   src/Hdf5File.cpp

@@ -1,0 +1,81 @@
+#pragma once
+// The full Gaussian average (2.32) along e_xy at run time (issue 13; docs/full-average.md): the
+// table written by `tablegen full-table` (FullTableSchema.hpp), interpolated in 2-D.
+//
+// For a friction angle phi [deg] and a mean strain rate m = <e_xy>/eps [-] it gives
+//   H_xy            = sigma_xy / a                                        (2.32)
+//   yield_deficit   = sin(phi) - H_xy, with its own relative accuracy near yield
+//   dissipation     = gamma/(a eps) = E[sigma':e']/(a eps)                (2.39) in full
+//   E_Delta         = <Delta>/eps = dissipation + 2 H_xy m
+// and the inverse m(phi, deficit). Normal stresses along e_xy stay -a (H_xx = H_yy = 0).
+//
+// Interpolation: local Lagrange polynomials of degree `degree` in both coordinates, on the
+// table's uniform grid in u = ln(phi) + phi/phi_L and xi = asinh(m)/y_max; beyond y_max the
+// rigid-plastic limit holds to (sin(phi) m)^-2 <= 1e-11 and is evaluated in closed form.
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+struct FullAverageValues {
+    double H_xy = 0, yield_deficit = 0, dissipation = 0, E_Delta = 0;
+};
+
+class FullAverageTable {
+public:
+    /// Reads and checks a full-average table (a BadTable names what is wrong).
+    static FullAverageTable load(const std::string& path, int degree = 7);
+
+    /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.
+    FullAverageTable(double phi_min, double phi_max, std::size_t n_phi, double phi_scale, std::size_t n_xi,
+                     double y_max, std::vector<double> Q, std::vector<double> R, std::vector<double> P, int degree);
+
+    double phi_min() const { return phi_min_; }
+    double phi_max() const { return phi_max_; }
+    int degree() const { return degree_; }
+
+    /// Batch: out[i] at (phi_deg[i], m[i]); phi in [phi_min, phi_max], m >= 0 finite, else a
+    /// BadInput naming the index and value.
+    void evaluate(std::span<const double> phi_deg, std::span<const double> m, std::span<FullAverageValues> out) const;
+
+    /// The hot path, for arguments known to be in range.
+    FullAverageValues at(double phi_deg, double m) const;
+
+    /// The table at one friction angle, interpolated in phi once: a lookup in m is then 1-D (the
+    /// solvers' path, where phi is fixed for a whole solve).
+    class Slice {
+    public:
+        double phi_deg() const { return phi_; }
+        /// m >= 0 finite (not checked: the hot path).
+        FullAverageValues at(double m) const;
+
+    private:
+        friend class FullAverageTable;
+        double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0;
+        int degree_ = 0;
+        std::size_t n_xi_ = 0;
+        std::vector<double> Q_, R_, P_;  // [n_xi] at phi
+        std::vector<double> denom_;
+    };
+    /// phi in [phi_min, phi_max] (a BadInput otherwise).
+    Slice slice(double phi_deg) const;
+
+    /// The m >= 0 at which sin(phi) - H_xy = deficit, for deficit in (0, sin(phi)]; by Newton on
+    /// the interpolant in the deficit's logarithm (monotone), to a few ulp of the interpolant.
+    double m_of_deficit(double phi_deg, double deficit) const;
+
+private:
+    double cell(double x, double lo, double inv_h, std::size_t n, double* w, std::size_t& first) const;
+    double interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
+                       const double* wj) const;
+
+    double phi_min_, phi_max_, phi_scale_, u_lo_, inv_hu_, y_max_, inv_hy_;
+    std::size_t n_phi_, n_xi_;
+    std::vector<double> Q_, R_, P_;
+    int degree_;
+    std::vector<double> denom_;  // Lagrange denominators on unit-spaced nodes 0..degree
+};
+
+}  // namespace granflow

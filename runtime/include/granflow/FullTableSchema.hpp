@@ -1,0 +1,55 @@
+#pragma once
+// The schema of the full-average table (tables/full-average.h5; docs/table-format.md, "The
+// full-average table"): the version and every dataset and attribute name, for tablegen's writer,
+// `tablegen verify` and FullAverageTable::load. Written by `tablegen full-table`.
+//
+// Grid: phi_deg [n_phi] uniform in u = ln(phi) + phi/phi_L; xi [n_xi] uniform in [0, 1] with
+// m = <e_xy>/eps = sinh(y_max xi), mu = sin(phi) m. Each function is [n_phi, n_xi] f64,
+// row-major in (phi, xi):
+//   Q = H_xy (1 + mu)/(s mu),  R = (1 - H_xy/s)(1 + mu^2),  P = (gamma/(a eps))(1 + mu),  s = sin(phi),
+// with "_error" an absolute bound, "mc_" Monte Carlo (NaN at xi = 0 and 1) with "_stderr".
+#include <cstdint>
+
+namespace granflow::full_schema {
+
+/// Written by tablegen, required by every reader; another version is a BadTable.
+inline constexpr std::int64_t kVersion = 1;
+/// The value of the attribute `kind`: what the file holds (a coefficient table has none).
+inline constexpr const char* kKind = "savage1998-full-average-exy";
+
+inline constexpr const char* kPhiDeg = "phi_deg";  ///< [n_phi] f64 [deg]
+inline constexpr const char* kXi = "xi";           ///< [n_xi] f64 [-]
+inline constexpr const char* kFunctions[] = {"Q", "R", "P"};
+inline constexpr const char* kErrorSuffix = "_error";
+inline constexpr const char* kMcPrefix = "mc_";
+inline constexpr const char* kMcSuffix = "_stderr";
+
+namespace attr {
+inline constexpr const char* kSchemaVersion = "schema_version";
+inline constexpr const char* kKind = "kind";
+inline constexpr const char* kMapping = "mapping";
+inline constexpr const char* kGenerator = "generator";
+inline constexpr const char* kGeneratorVersion = "generator_version";
+inline constexpr const char* kCreatedUtc = "created_utc";
+inline constexpr const char* kRelTol = "rel_tol";
+inline constexpr const char* kMcSamples = "mc_samples";
+inline constexpr const char* kMcSeed = "mc_seed";
+inline constexpr const char* kPhiMin = "phi_min";
+inline constexpr const char* kPhiMax = "phi_max";
+inline constexpr const char* kNPhi = "n_phi";
+inline constexpr const char* kNXi = "n_xi";
+inline constexpr const char* kPhiScale = "phi_scale";  ///< phi_L [deg]: u = ln(phi) + phi/phi_L
+inline constexpr const char* kYMax = "y_max";          ///< xi = asinh(m)/y_max
+inline constexpr const char* kEvaluations = "evaluations";
+inline constexpr const char* kConverged = "converged";
+inline constexpr const char* kElapsedSeconds = "elapsed_seconds";
+inline constexpr const char* kThreads = "threads";
+}  // namespace attr
+
+/// The mapping, as the attribute `mapping` states it.
+inline constexpr const char* kMappingText =
+    "<e_xy>/eps = m = sinh(y_max xi), xi uniform in [0, 1]; phi uniform in ln(phi) + phi/phi_scale; mu = sin(phi) m; "
+    "Q = H_xy (1 + mu)/(sin(phi) mu), R = (1 - H_xy/sin(phi))(1 + mu^2), P = gamma/(a eps) (1 + mu); "
+    "E_Delta = gamma/(a eps) + 2 H_xy m";
+
+}  // namespace granflow::full_schema

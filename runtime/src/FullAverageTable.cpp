@@ -1,0 +1,334 @@
+#include "granflow/FullAverageTable.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullTableSchema.hpp"
+#include "granflow/Hdf5File.hpp"
+
+namespace granflow {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180;
+constexpr int kMaxDegree = 9;
+
+double u_of(double phi, double L) { return std::log(phi) + phi / L; }
+
+}  // namespace
+
+FullAverageTable::FullAverageTable(double phi_min, double phi_max, std::size_t n_phi, double phi_scale,
+                                   std::size_t n_xi, double y_max, std::vector<double> Q, std::vector<double> R,
+                                   std::vector<double> P, int degree)
+    : phi_min_(phi_min), phi_max_(phi_max), phi_scale_(phi_scale), y_max_(y_max), n_phi_(n_phi), n_xi_(n_xi),
+      Q_(std::move(Q)), R_(std::move(R)), P_(std::move(P)), degree_(degree) {
+    if (degree < 1 || degree > kMaxDegree) throw BadInput("degree", degree, concat("[1, ", kMaxDegree, "]"));
+    if (n_phi < static_cast<std::size_t>(degree) + 1 || n_xi < static_cast<std::size_t>(degree) + 1)
+        throw BadInput("degree", degree, concat("[1, ", std::min(n_phi, n_xi) - 1, "]"),
+                       "a stencil needs degree + 1 nodes in each direction");
+    for (const auto* f : {&Q_, &R_, &P_})
+        if (f->size() != n_phi * n_xi) throw make_error("FullAverageTable: ", f->size(), " node values, not ", n_phi * n_xi);
+    u_lo_ = u_of(phi_min, phi_scale);
+    inv_hu_ = static_cast<double>(n_phi - 1) / (u_of(phi_max, phi_scale) - u_lo_);
+    inv_hy_ = static_cast<double>(n_xi - 1) / y_max;
+    denom_.resize(degree + 1);
+    for (int a = 0; a <= degree; ++a) {
+        double d = 1;
+        for (int b = 0; b <= degree; ++b)
+            if (b != a) d *= a - b;
+        denom_[a] = 1.0 / d;
+    }
+}
+
+// The stencil of x (in node units from the first node) and its Lagrange weights w[0..degree].
+double FullAverageTable::cell(double x, double, double, std::size_t n, double* w, std::size_t& first) const {
+    const int p = degree_;
+    const double fi = std::floor(x);
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(fi) - (p - 1) / 2, 0,
+                                                        static_cast<std::ptrdiff_t>(n) - p - 1);
+    first = static_cast<std::size_t>(i);
+    const double t = x - static_cast<double>(i);  // in [0, p]
+    // w_a = prod_{b != a} (t - b) / prod_{b != a} (a - b), by prefix and suffix products.
+    double pre[kMaxDegree + 2], suf[kMaxDegree + 2];
+    pre[0] = 1, suf[p + 1] = 1;
+    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a);
+    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a);
+    for (int a = 0; a <= p; ++a) w[a] = pre[a] * suf[a + 1] * denom_[a];
+    return t;
+}
+
+double FullAverageTable::interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
+                                     const double* wj) const {
+    double sum = 0;
+    for (int a = 0; a <= degree_; ++a) {
+        const double* row = &f[(i0 + a) * n_xi_ + j0];
+        double r = 0;
+        for (int b = 0; b <= degree_; ++b) r += wj[b] * row[b];
+        sum += wi[a] * r;
+    }
+    return sum;
+}
+
+FullAverageValues FullAverageTable::at(double phi, double m) const {
+    const double s = std::sin(phi * kDegToRad), mu = s * m;
+    double wi[kMaxDegree + 1], wj[kMaxDegree + 1];
+    std::size_t i0, j0;
+    cell((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, 0, 0, n_phi_, wi, i0);
+    const double y = std::asinh(m);
+    FullAverageValues v;
+    if (y >= y_max_) {  // the rigid-plastic limit, to (s m)^-2 <= 1e-11
+        const double delta = 0.25 * (1 + s * s) / (1 + mu * mu);
+        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta, v.dissipation = (1 + s * s) / mu;
+        v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+        return v;
+    }
+    cell(y * inv_hy_, 0, 0, n_xi_, wj, j0);
+    const double delta = interpolate(R_, i0, wi, j0, wj) / (1 + mu * mu);  // 1 - H_xy/s
+    if (delta < 0.5) {
+        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
+    } else {
+        v.H_xy = s * interpolate(Q_, i0, wi, j0, wj) * mu / (1 + mu);
+        v.yield_deficit = s - v.H_xy;
+    }
+    v.dissipation = interpolate(P_, i0, wi, j0, wj) / (1 + mu);
+    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+    return v;
+}
+
+FullAverageTable::Slice FullAverageTable::slice(double phi) const {
+    if (!(phi >= phi_min_ && phi <= phi_max_))
+        throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
+    Slice sl;
+    sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_;
+    sl.degree_ = degree_, sl.n_xi_ = n_xi_, sl.denom_ = denom_;
+    double wi[kMaxDegree + 1];
+    std::size_t i0;
+    cell((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, 0, 0, n_phi_, wi, i0);
+    for (auto [src, dst] : {std::pair{&Q_, &sl.Q_}, std::pair{&R_, &sl.R_}, std::pair{&P_, &sl.P_}}) {
+        dst->assign(n_xi_, 0.0);
+        for (int a = 0; a <= degree_; ++a)
+            for (std::size_t j = 0; j < n_xi_; ++j) (*dst)[j] += wi[a] * (*src)[(i0 + a) * n_xi_ + j];
+    }
+    return sl;
+}
+
+FullAverageValues FullAverageTable::Slice::at(double m) const {
+    const double s = s_, mu = s * m, y = std::asinh(m);
+    FullAverageValues v;
+    if (y >= y_max_) {
+        const double delta = 0.25 * (1 + s * s) / (1 + mu * mu);
+        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta, v.dissipation = (1 + s * s) / mu;
+        v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+        return v;
+    }
+    const int p = degree_;
+    const double x = y * inv_hy_;
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
+                                                        static_cast<std::ptrdiff_t>(n_xi_) - p - 1);
+    const double t = x - static_cast<double>(i);
+    double pre[kMaxDegree + 2], suf[kMaxDegree + 2], w[kMaxDegree + 1];
+    pre[0] = 1, suf[p + 1] = 1;
+    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a);
+    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a);
+    double r = 0, pp = 0;
+    for (int a = 0; a <= p; ++a) {
+        w[a] = pre[a] * suf[a + 1] * denom_[a];
+        r += w[a] * R_[i + a], pp += w[a] * P_[i + a];
+    }
+    const double delta = r / (1 + mu * mu);
+    if (delta < 0.5) {
+        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
+    } else {
+        double q = 0;
+        for (int a = 0; a <= p; ++a) q += w[a] * Q_[i + a];
+        v.H_xy = s * q * mu / (1 + mu), v.yield_deficit = s - v.H_xy;
+    }
+    v.dissipation = pp / (1 + mu);
+    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+    return v;
+}
+
+void FullAverageTable::evaluate(std::span<const double> phi, std::span<const double> m,
+                                std::span<FullAverageValues> out) const {
+    if (phi.size() != m.size() || out.size() != phi.size())
+        throw make_error("FullAverageTable::evaluate: phi_deg, m and out must have one size, not ", phi.size(), ", ",
+                         m.size(), ", ", out.size());
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+        if (!(phi[i] >= phi_min_ && phi[i] <= phi_max_))
+            throw BadInput(concat("phi_deg[", i, "]"), phi[i], concat("[", phi_min_, ", ", phi_max_, "] deg"),
+                           "the range of the full-average table");
+        if (!(m[i] >= 0 && std::isfinite(m[i])))
+            throw BadInput(concat("m[", i, "]"), m[i], "[0, inf)", "<e_xy>/eps, finite and not negative");
+        out[i] = at(phi[i], m[i]);
+    }
+}
+
+double FullAverageTable::m_of_deficit(double phi, double deficit) const {
+    const double s = std::sin(phi * kDegToRad);
+    if (!(phi >= phi_min_ && phi <= phi_max_))
+        throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
+    if (!(deficit > 0 && deficit <= s))
+        throw BadInput("deficit", deficit, concat("(0, ", s, "]"),
+                       "sin(phi) - H_xy: the stress ratio lies in [0, sin(phi)); at the deficit 0 the material yields "
+                       "and m is infinite");
+    const double target = std::log(deficit);
+    // Beyond y_max the limit is closed-form: deficit = s (1 + s^2)/(4 (1 + mu^2)).
+    const double m_max = std::sinh(y_max_);
+    if (deficit <= at(phi, m_max).yield_deficit) {
+        const double mu2 = 0.25 * (1 + s * s) * s / deficit - 1;
+        return std::sqrt(std::max(mu2, 0.0)) / s;
+    }
+    // Safeguarded secant in y = asinh(m) on ln(deficit(y)) - ln(target), decreasing in y.
+    double lo = 0, hi = y_max_, flo = std::log(at(phi, 0).yield_deficit) - target, fhi = std::log(at(phi, m_max).yield_deficit) - target;
+    double y = 0.5 * (lo + hi);
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
+        y = lo + (hi - lo) * flo / (flo - fhi);
+        if (!(y > lo && y < hi)) y = 0.5 * (lo + hi);
+        const double f = std::log(at(phi, std::sinh(y)).yield_deficit) - target;
+        if (f == 0) break;
+        (f > 0 ? lo : hi) = y;
+        (f > 0 ? flo : fhi) = f;
+        // Illinois step: halve the stale end's value so the bracket shrinks from both sides.
+        if (f > 0) fhi *= 0.5;
+        else flo *= 0.5;
+    }
+    return std::sinh(y);
+}
+
+namespace {
+
+namespace fs = full_schema;
+
+// What the reading child sends back: the grid description and every dataset.
+struct StoredFull {
+    double phi_min, phi_max, phi_scale, y_max;
+    std::int64_t n_phi, n_xi, version;
+    std::string kind;
+    std::vector<double> phi, xi, value[3], error[3], mc[3], mc_stderr[3];
+};
+
+std::vector<double> read_grid_column(const Hdf5File& f, const char* name) {
+    const auto shape = f.shape(name);
+    if (shape.size() != 1 || shape[0] < 2 || shape[0] > 4096)
+        throw BadTable(f.path(), concat("dataset '", name, "' must be 1-D of 2 to 4096 values"));
+    return f.read_double(name);
+}
+
+std::vector<double> read_function(const Hdf5File& f, const std::string& name, std::size_t n_phi, std::size_t n_xi) {
+    const auto shape = f.shape(name);
+    if (shape.size() != 2 || shape[0] != n_phi || shape[1] != n_xi)
+        throw BadTable(f.path(), concat("dataset '", name, "' must have shape [", n_phi, ", ", n_xi, "]"));
+    return f.read_double(name);
+}
+
+// In the child: the checksummed datasets first, then the attributes.
+std::string read_full(const std::string& path) {
+    const Hdf5File f = Hdf5File::open_read(path);
+    ByteWriter w;
+    try {
+        const std::vector<double> phi = read_grid_column(f, fs::kPhiDeg), xi = read_grid_column(f, fs::kXi);
+        w.put(phi), w.put(xi);
+        for (const char* q : fs::kFunctions) {
+            const std::string n = q;
+            for (const std::string& d : {n, n + fs::kErrorSuffix, fs::kMcPrefix + n, fs::kMcPrefix + n + fs::kMcSuffix})
+                w.put(read_function(f, d, phi.size(), xi.size()));
+        }
+    } catch (const BadTable&) {
+        // Another kind of file (a coefficient table, say) is named as such, not by its first gap.
+        if (!f.has_attribute(fs::attr::kKind) || f.attribute_string(fs::attr::kKind) != fs::kKind)
+            throw BadTable(path, concat("is not a full-average table (its attribute '", fs::attr::kKind, "' is not '",
+                                        fs::kKind, "'; `tablegen full-table` writes one)"));
+        throw;
+    }
+    w.put(f.attribute_int(fs::attr::kSchemaVersion)), w.put(f.attribute_string(fs::attr::kKind));
+    for (const char* a : {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax})
+        w.put(f.attribute_double(a));
+    w.put(f.attribute_int(fs::attr::kNPhi)), w.put(f.attribute_int(fs::attr::kNXi));
+    return w.bytes();
+}
+
+StoredFull unpack_full(const std::string& bytes) {
+    ByteReader r(bytes);
+    StoredFull s;
+    s.phi = r.get_doubles(), s.xi = r.get_doubles();
+    for (int q = 0; q < 3; ++q)
+        s.value[q] = r.get_doubles(), s.error[q] = r.get_doubles(), s.mc[q] = r.get_doubles(),
+        s.mc_stderr[q] = r.get_doubles();
+    s.version = r.get_int(), s.kind = r.get_string();
+    s.phi_min = r.get_double(), s.phi_max = r.get_double(), s.phi_scale = r.get_double(), s.y_max = r.get_double();
+    s.n_phi = r.get_int(), s.n_xi = r.get_int();
+    return s;
+}
+
+// The grid against its description, and every value and bound finite, values positive.
+void check_full(const std::string& path, const StoredFull& s) {
+    if (s.kind != fs::kKind) throw BadTable(path, concat("is not a full-average table (kind '", s.kind, "')"));
+    if (s.version != fs::kVersion)
+        throw BadTable(path, concat("has full-average schema version ", s.version, "; this granflow reads version ",
+                                    fs::kVersion, " (regenerate it with `tablegen full-table`)"));
+    if (!(s.phi_min >= 0.01 && s.phi_min < s.phi_max && s.phi_max <= 90 && s.phi_scale > 0 && s.y_max > 0 &&
+          s.y_max <= 30) ||
+        s.n_phi != static_cast<std::int64_t>(s.phi.size()) || s.n_xi != static_cast<std::int64_t>(s.xi.size()))
+        throw BadTable(path, "its grid attributes (phi_min, phi_max, phi_scale, y_max, n_phi, n_xi) do not describe "
+                             "its phi_deg and xi");
+    const double a = u_of(s.phi_min, s.phi_scale), b = u_of(s.phi_max, s.phi_scale);
+    for (std::size_t i = 0; i < s.phi.size(); ++i) {
+        const double u = a + (b - a) * static_cast<double>(i) / static_cast<double>(s.phi.size() - 1);
+        if (!(std::fabs(u_of(s.phi[i], s.phi_scale) - u) <= 1e-12 * std::max(1.0, std::fabs(u))))
+            throw BadTable(path, concat("phi_deg[", i, "] = ", s.phi[i], " is not the grid's node"));
+    }
+    for (std::size_t j = 0; j < s.xi.size(); ++j)
+        if (s.xi[j] != static_cast<double>(j) / static_cast<double>(s.xi.size() - 1))
+            throw BadTable(path, concat("xi[", j, "] = ", s.xi[j], " is not the grid's node"));
+    for (int q = 0; q < 3; ++q)
+        for (std::size_t k = 0; k < s.value[q].size(); ++k)
+            if (!(std::isfinite(s.value[q][k]) && s.value[q][k] > 0 && std::isfinite(s.error[q][k]) &&
+                  s.error[q][k] >= 0))
+                throw BadTable(path, concat(fs::kFunctions[q], "[", k / s.xi.size(), ", ", k % s.xi.size(), "] = ",
+                                            s.value[q][k], " +- ", s.error[q][k],
+                                            ": every value must be finite and positive, every bound finite and >= 0"));
+}
+
+// What can be checked without a cubature: the m = 0 column against Carlson's A and D, the limit
+// column against the rigid-plastic limit, and each interior node against its Monte Carlo value.
+void check_full_values(const std::string& path, const StoredFull& s) {
+    const std::size_t nx = s.xi.size();
+    for (std::size_t i = 0; i < s.phi.size(); ++i) {
+        const ExactEstimate e = exact_coefficients(s.phi[i]);
+        const double sn = std::sin(s.phi[i] * kDegToRad), s2 = sn * sn;
+        const double want[3] = {2 * e.value.A / s2, 1.0, e.value.D}, tol[3] = {2 * e.error.A / s2, 0, e.error.D};
+        for (int q = 0; q < 3; ++q) {
+            const double v = s.value[q][i * nx];
+            if (!(std::fabs(v - want[q]) <= s.error[q][i * nx] + tol[q] + 8e-16 * std::fabs(want[q])))
+                throw BadTable(path, concat(fs::kFunctions[q], " at phi = ", s.phi[i], ", m = 0 is ", v, ", not ", want[q],
+                                            " (the first-order limit)"));
+        }
+        if (std::fabs(s.value[1][i * nx + nx - 1] - 0.25 * (1 + s2)) > 8e-16)
+            throw BadTable(path, concat("R at phi = ", s.phi[i], ", the last xi, is not the rigid-plastic (1 + s^2)/4"));
+        for (std::size_t j = 1; j + 1 < nx; ++j)
+            for (int q = 0; q < 3; ++q) {
+                const std::size_t k = i * nx + j;
+                if (!(std::fabs(s.value[q][k] - s.mc[q][k]) <= 6 * s.mc_stderr[q][k] + s.error[q][k]))
+                    throw BadTable(path, concat(fs::kFunctions[q], " at phi = ", s.phi[i], ", xi = ", s.xi[j], " is ",
+                                                s.value[q][k], ", more than 6 standard errors from its Monte Carlo value ",
+                                                s.mc[q][k]));
+            }
+    }
+}
+
+}  // namespace
+
+FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
+    detail::ensure_gsl_errors_off();
+    const StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
+    check_full(path, s);
+    check_full_values(path, s);
+    return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.value[0],
+                            s.value[1], s.value[2], degree);
+}
+
+}  // namespace granflow

@@ -1,0 +1,109 @@
+// The 2-D interpolation of the full-average table (FullAverageTable.hpp) against independent
+// truths: local Lagrange interpolation of degree p reproduces any polynomial of degree <= p in
+// each coordinate, exactly; the mapping and the closed-form limit beyond the table. (Its accuracy
+// against direct cubature is tests/tablegen/test_full_table.cpp.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "granflow/Error.hpp"
+#include "granflow/FullAverageTable.hpp"
+
+using namespace granflow;
+
+namespace {
+
+constexpr double kPhiMin = 0.5, kPhiMax = 90, kL = 30, kYMax = 18;
+
+double u_of(double phi) { return std::log(phi) + phi / kL; }
+
+// Node values of functions given in (u, y), with y = asinh(m) = y_max xi.
+template <class F>
+std::vector<double> nodes(std::size_t n_phi, std::size_t n_xi, F f) {
+    std::vector<double> v(n_phi * n_xi);
+    const double a = u_of(kPhiMin), b = u_of(kPhiMax);
+    for (std::size_t i = 0; i < n_phi; ++i)
+        for (std::size_t j = 0; j < n_xi; ++j)
+            v[i * n_xi + j] = f(a + (b - a) * i / (n_phi - 1.0), kYMax * j / (n_xi - 1.0));
+    return v;
+}
+
+}  // namespace
+
+TEST(FullAverageTable, ReproducesPolynomialsOfItsDegreeExactly) {
+    // Q, R and P cubic in u and y (plus a constant keeping them positive), degree 3: the
+    // interpolant is exact up to rounding wherever the stencil sits.
+    auto q = [](double u, double y) { return 3 + 0.1 * u * u * u - 0.2 * u * y + 0.01 * y * y * y; };
+    auto r = [](double u, double y) { return 2 + 0.05 * u * u - 0.01 * y * y + 0.001 * u * y * y; };
+    auto p = [](double u, double y) { return 5 + u - 0.03 * y * y * u; };
+    const std::size_t np = 13, nx = 21;
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 3);
+    for (double phi : {0.5, 0.77, 3.0, 20.0, 44.4, 89.0, 90.0})
+        for (double m : {0.0, 0.3, 2.0, 40.0, 1e5, 3e7}) {
+            const double u = u_of(phi), y = std::asinh(m), s = std::sin(phi * std::numbers::pi / 180), mu = s * m;
+            const FullAverageValues v = t.at(phi, m);
+            const double delta = r(u, y) / (1 + mu * mu);
+            const double H = delta < 0.5 ? s * (1 - delta) : s * q(u, y) * mu / (1 + mu);
+            EXPECT_NEAR(v.H_xy, H, 1e-13 * std::max(1.0, std::fabs(H))) << phi << " " << m;
+            EXPECT_NEAR(v.dissipation, p(u, y) / (1 + mu), 1e-13 * std::fabs(p(u, y)) / (1 + mu)) << phi << " " << m;
+            EXPECT_NEAR(v.E_Delta, v.dissipation + 2 * v.H_xy * m, 1e-15 * std::fabs(v.E_Delta));
+            EXPECT_NEAR(v.H_xy + v.yield_deficit, s, 4e-16 * 4);
+        }
+}
+
+TEST(FullAverageTable, BeyondTheTableTheRigidPlasticLimitHolds) {
+    auto one = [](double, double) { return 1.0; };
+    const std::size_t np = 8, nx = 8;
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, one), nodes(np, nx, one), nodes(np, nx, one), 3);
+    const double phi = 20, s = std::sin(phi * std::numbers::pi / 180), m = 1e9, mu = s * m;
+    const FullAverageValues v = t.at(phi, m);
+    EXPECT_DOUBLE_EQ(v.yield_deficit, s * 0.25 * (1 + s * s) / (1 + mu * mu));
+    EXPECT_DOUBLE_EQ(v.dissipation, (1 + s * s) / mu);
+}
+
+TEST(FullAverageTable, InverseFindsTheMeanOfAGivenDeficit) {
+    // With R = 1 + c y^2 (a smooth decreasing deficit, 1 at m = 0 as in a real table) and Q the
+    // same deficit's (Q = (1 - R/(1 + mu^2))(1 + mu)/mu), m_of_deficit inverts at() to rounding.
+    auto r = [](double, double y) { return 1 + 0.02 * y * y; };
+    auto q = [&](double u, double y) {
+        double phi = 20;  // phi of u, by Newton on ln(phi) + phi/L = u
+        for (int k = 0; k < 50; ++k) phi -= (u_of(phi) - u) / (1 / phi + 1 / kL);
+        const double mu = std::sin(phi * std::numbers::pi / 180) * std::sinh(y);
+        return mu > 0 ? (1 - r(u, y) / (1 + mu * mu)) * (1 + mu) / mu : 1.0;
+    };
+    const std::size_t np = 41, nx = 65;
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, q), 5);
+    // (At small phi this synthetic Q, which holds sin(phi(u)), is not interpolated well enough for
+    // its branch and R's to meet; a real table's meet to its accuracy.)
+    for (double phi : {20.0, 60.0, 90.0})
+        for (double m : {0.7, 3.0, 200.0, 1e5}) {
+            const double d = t.at(phi, m).yield_deficit;
+            EXPECT_NEAR(t.m_of_deficit(phi, d), m, 1e-9 * m) << phi << " " << m;
+        }
+    EXPECT_THROW(t.m_of_deficit(20, 0.0), BadInput);
+    EXPECT_THROW(t.m_of_deficit(20, 0.5), BadInput);  // above sin(20 deg)
+    std::vector<FullAverageValues> out(1);
+    const double bad_phi[] = {0.4}, ok_m[] = {1.0};
+    EXPECT_THROW(t.evaluate(bad_phi, ok_m, out), BadInput);
+}
+
+TEST(FullAverageTable, ASliceGivesTheSameValuesAsTheTable) {
+    // The slice interpolates in phi first, the table in m first: the same polynomial, so the
+    // two agree to rounding.
+    auto q = [](double u, double y) { return 1 + 0.3 * std::sin(u) * std::cos(0.2 * y); };
+    auto r = [](double u, double y) { return 1 + 0.1 * y * y + 0.05 * u; };
+    auto p = [](double u, double y) { return 2 + std::cos(u + 0.1 * y); };
+    const std::size_t np = 17, nx = 33;
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 7);
+    for (double phi : {0.5, 7.0, 33.0, 90.0}) {
+        const FullAverageTable::Slice sl = t.slice(phi);
+        for (double m : {0.0, 0.01, 1.0, 17.0, 3e4, 1e9}) {
+            const FullAverageValues a = t.at(phi, m), b = sl.at(m);
+            EXPECT_NEAR(a.H_xy, b.H_xy, 1e-14 * std::max(1e-300, std::fabs(a.H_xy)) + 1e-300) << phi << " " << m;
+            EXPECT_NEAR(a.yield_deficit, b.yield_deficit, 1e-13 * a.yield_deficit) << phi << " " << m;
+            EXPECT_NEAR(a.dissipation, b.dissipation, 1e-14 * a.dissipation) << phi << " " << m;
+        }
+    }
+    EXPECT_THROW(t.slice(95), BadInput);
+}
