@@ -1,5 +1,6 @@
 add_library(granflow_tablegen STATIC
   src/FullAverage.cpp
+  src/FullTable.cpp
   src/GaussianAverage.cpp
   src/PhiGrid.cpp
   src/TableVerify.cpp

@@ -8,6 +8,7 @@ add_executable(test_runtime
   runtime/test_exact_coefficients.cpp
   runtime/test_model.cpp
   runtime/test_friction_angle.cpp
+  runtime/test_full_average_table.cpp
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp
   runtime/test_table_tamper.cpp)
@@ -20,6 +21,7 @@ add_executable(test_tablegen
   tablegen/test_extremes.cpp
   tablegen/test_first_order.cpp
   tablegen/test_full_average.cpp
+  tablegen/test_full_table.cpp
   tablegen/test_monte_carlo.cpp
   tablegen/test_phi_grid.cpp
   tablegen/test_plastic_law.cpp

@@ -316,16 +316,20 @@ void sample(double inv_e2, const double* m, const double* x, double* f) {
     f[5] = std::sqrt(inv_e2) - f[2];
 }
 
+// Running means and variances by Welford's update: near yield g_xy varies by 1e-12 of itself,
+// and sum-of-squares minus squared sum would cancel to nothing (a zero standard error).
 struct Sums {
-    double n = 0, s[kNs] = {}, ss[kNs] = {};
+    double n = 0, mu[kNs] = {}, m2[kNs] = {};
     void add(const double* f) {
-        for (unsigned c = 0; c < kNs; ++c) s[c] += f[c], ss[c] += f[c] * f[c];
         n += 1;
+        for (unsigned c = 0; c < kNs; ++c) {
+            const double d = f[c] - mu[c];
+            mu[c] += d / n;
+            m2[c] += d * (f[c] - mu[c]);
+        }
     }
-    double mean(unsigned c) const { return s[c] / n; }
-    double stderr_of_mean(unsigned c) const {
-        return std::sqrt(std::max(0.0, (ss[c] / n - mean(c) * mean(c)) / (n - 1)));
-    }
+    double mean(unsigned c) const { return mu[c]; }
+    double stderr_of_mean(unsigned c) const { return std::sqrt(std::max(0.0, m2[c] / (n - 1) / n)); }
 };
 
 FullAverage from_estimates(const FullAveragePoint& pt, Method method, const double* val, const double* err,
@@ -395,8 +399,8 @@ void check_points(std::span<const FullAveragePoint> points) {
         const double c[3] = {p.mean.xx, p.mean.yy, p.mean.xy};
         const char* key[3] = {"mean_xx", "mean_yy", "mean_xy"};
         for (int j = 0; j < 3; ++j)
-            if (!(std::fabs(c[j]) <= 1e6))
-                throw BadInput(key[j], c[j], "[-1e6, 1e6]", "in units of eps; the mean strain rate must be finite");
+            if (!(std::fabs(c[j]) <= 1e8))
+                throw BadInput(key[j], c[j], "[-1e8, 1e8]", "in units of eps; the mean strain rate must be finite");
     }
 }
 
@@ -451,7 +455,7 @@ double balance_residual(double m, void* data) {
 }
 
 ShearBalance balance_one(double phi, const CubatureOptions& o) {
-    BalanceWork w{phi, o};
+    BalanceWork w{phi, o, 0, {}};
     gsl_function f{balance_residual, &w};
     std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> s(
         gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);

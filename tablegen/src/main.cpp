@@ -2,6 +2,7 @@
 //   tablegen point  --phi DEG --method exact|cubature|montecarlo|sobol ...   one JSON object
 //   tablegen table  (--phi-min A --phi-max B (--step S | --per-octave M) | --phi LIST) -o FILE.h5
 //   tablegen verify FILE.h5                                                  checks, summary
+//   tablegen full-table -o FILE [--n-phi N --n-xi N]                           (phi, xi) table, full average
 //   tablegen balance --phi DEG[,DEG...]                                     simple shear, full average
 //   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X] [--method M]  (2.32) in full at finite <e>/eps
 // Every error is one line "tablegen: error: ..." with status 2; the exit codes are in kExitCodes
@@ -27,6 +28,7 @@
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/tablegen/FullAverage.hpp"
+#include "granflow/tablegen/FullTable.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 #include "granflow/tablegen/PhiGrid.hpp"
 #include "granflow/tablegen/TableVerify.hpp"
@@ -90,8 +92,8 @@ struct Args {
     std::string algorithm = to_string(CubatureAlgorithm::P);
     double rel_tol = 1e-12, abs_tol = 0;
     long long max_evaluations = 20000000, samples = 1000000, seed = 1998, shifts = 16, threads = 0, rows = 7;
-    double phi_min = NAN, phi_max = NAN, step = NAN;
-    long long per_octave = 0;
+    double phi_min = NAN, phi_max = NAN, step = NAN, phi_scale = NAN, m_scale = NAN;
+    long long per_octave = 0, n_phi = 49, n_xi = 97;
     double mean[3] = {0, 0, 0};  // <e_xx>/eps, <e_yy>/eps, <e_xy>/eps
     std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
 };
@@ -342,6 +344,10 @@ int run_average(const Args& a, const CLI::App* cmd) {
     if (m != Method::Sobol && cmd->count("--shifts")) throw make_error("--shifts applies to --method sobol only");
     EstimateOptions o = options_from(a);
     const double* mean = a.mean;
+    for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(mean[k]) || std::fabs(mean[k]) > 1e6)
+            throw BadInput(k == 0 ? "--mean-xx" : k == 1 ? "--mean-yy" : "--mean-xy", mean[k], "[-1e6, 1e6]",
+                           "in units of eps");
     const FullAveragePoint pt{phi, {mean[0], mean[1], mean[2]}};
     const FullAverage r = full_average(std::span<const FullAveragePoint>(&pt, 1), m, o).front();
     const auto c = estimate(std::span<const double>(&phi, 1), Method::Exact).front().value;
@@ -393,6 +399,39 @@ int run_balance(const Args& a) {
                         {"evaluations", f.evaluations}});
     }
     std::cout << rows.dump(2) << "\n";
+    return 0;
+}
+
+// The full-average table (FullTable.hpp), written atomically.
+int run_full_table(const Args& a) {
+    EstimateOptions o = options_from(a);
+    FullTableGrid g;
+    g.phi_min = std::isnan(a.phi_min) ? g.phi_min : a.phi_min;
+    g.phi_max = std::isnan(a.phi_max) ? g.phi_max : a.phi_max;
+    g.n_phi = static_cast<std::size_t>(a.n_phi);
+    g.n_xi = static_cast<std::size_t>(a.n_xi);
+    if (!std::isnan(a.phi_scale)) g.phi_scale = a.phi_scale;
+    if (!std::isnan(a.m_scale)) g.m_scale = a.m_scale;
+    install_signal_cleanup();
+    AtomicFile out(a.out);
+    Progress bar("tablegen");
+    o.progress = [&](std::size_t done, std::size_t total) { bar(done, total); };
+    const FullTableData d = compute_full_table(g, o);
+    if (!d.converged) {
+        std::cerr << "tablegen: error: the cubature did not converge at some nodes (raise --max-evaluations); "
+                     "no table written\n";
+        return 3;
+    }
+    try {
+        write_full_table(out.temp_path(), d, o);
+    } catch (OutputError& e) {
+        e.set_path(a.out);
+        throw;
+    }
+    out.commit();
+    if (::isatty(2))
+        std::fprintf(stderr, "tablegen: wrote %s: %zu x %zu nodes, %.1f s on %u threads, %zu evaluations\n",
+                     a.out.c_str(), g.n_phi, g.n_xi, d.elapsed_seconds, o.threads, d.evaluations);
     return 0;
 }
 
@@ -470,6 +509,24 @@ CLI::App* add_verify(CLI::App& app, Args& a) {
     return c;
 }
 
+CLI::App* add_full_table(CLI::App& app, Args& a) {
+    auto* c = app.add_subcommand("full-table", "the full-average table along e_xy over (phi, xi), written atomically to HDF5");
+    add_real(c, "--phi-min", a.phi_min, "grid start (default 0.5)", "[0.01, 90] deg");
+    add_real(c, "--phi-max", a.phi_max, "grid end (default 90)", "[0.01, 90] deg");
+    add_count(c, "--n-phi", a.n_phi, "nodes in ln(phi)", 2, 4096, "[2, 4096]");
+    add_count(c, "--n-xi", a.n_xi, "nodes in xi, m = sinh(-Y ln(1 - xi))", 3, 4096, "[3, 4096]");
+    add_real(c, "--phi-scale", a.phi_scale, "phi_L: nodes uniform in ln(phi) + phi/phi_L (default 30)", "(0, 1e6] deg");
+    add_real(c, "--y-max", a.m_scale, "y_max: m = sinh(y_max xi) (default 18.2)", "(0, 19.2]");
+    add_real(c, "--rel-tol", a.rel_tol, "cubature relative tolerance", "[1e-12, 0.1]");
+    add_count(c, "--max-evaluations", a.max_evaluations, "cubature evaluation budget per node", 1000,
+              1'000'000'000'000LL, "[1000, 1e12]");
+    add_count(c, "--mc-samples", a.samples, "Monte Carlo samples per node", 100, 10'000'000'000LL, "[100, 1e10]");
+    add_count(c, "--seed", a.seed, "Monte Carlo base seed", 0, kMaxSeed, "[0, 2^63)");
+    add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
+    c->add_option("-o,--output", a.out, "output file (.h5)")->required();
+    return c;
+}
+
 CLI::App* add_balance(CLI::App& app, Args& a) {
     auto* c = app.add_subcommand("balance", "simple shear with the full average: 4 H_xy(m) m = E_Delta(m); prints JSON");
     c->add_option("--phi", a.phi_list, "comma-separated, strictly increasing angles [deg], each in [0.01, 90]")
@@ -507,7 +564,8 @@ int main(int argc, char** argv) {
     CLI::App* verify = add_verify(app, a);
     CLI::App* average = add_average(app, a);
     CLI::App* balance = add_balance(app, a);
-    for (CLI::App* c : {&app, point, table, verify, average, balance}) c->footer(kExitCodes);
+    CLI::App* full_table = add_full_table(app, a);
+    for (CLI::App* c : {&app, point, table, verify, average, balance, full_table}) c->footer(kExitCodes);
     try {
         try {
             app.parse(argc, argv);
@@ -518,6 +576,10 @@ int main(int argc, char** argv) {
         if (*point) return with_option_names(kPointOptions, [&] { return run_point(a, point); });
         if (*table) return with_option_names(kTableOptions, [&] { return run_table(a, table); });
         if (*verify) return run_verify(a);
+        if (*full_table) {
+            if (!full_table->count("--mc-samples")) a.samples = 20000;
+            return with_option_names(kTableOptions, [&] { return run_full_table(a); });
+        }
         if (*balance) return with_option_names(kTableOptions, [&] { return run_balance(a); });
         if (*average) {
             if (a.method.empty()) a.method = "cubature";

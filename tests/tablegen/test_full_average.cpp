@@ -186,7 +186,7 @@ TEST(FullAverage, SymmetriesAndNonNegativeDissipation) {
 }
 
 TEST(FullAverage, RefusesWhatHasNoAnswer) {
-    const FullAveragePoint p{20, {0, 0, 1e7}};
+    const FullAveragePoint p{20, {0, 0, 1e9}};
     EXPECT_THROW(full_average(std::span<const FullAveragePoint>(&p, 1), Method::Cubature), BadInput);
     const FullAveragePoint q{20, {NAN, 0, 1}};
     try {

@@ -53,7 +53,7 @@ struct FullAverage {
 /// size of its integrand's parts (|H_ij| itself where the integrand has one sign, as H_xy along
 /// e_xy; where it changes sign, to the size of what cancels), and never finer than 1e-3 of the
 /// largest component's size (H_xx, H_yy along e_xy, which vanish by symmetry).
-/// A BadInput names phi_deg, a mean component (finite, |m| <= 1e6) or the method (not exact).
+/// A BadInput names phi_deg, a mean component (finite, |m| <= 1e8) or the method (not exact).
 std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, Method method,
                                       const EstimateOptions& options = {});
 

@@ -1,0 +1,60 @@
+#pragma once
+// The table of the full average along e_xy (issue 13; schema in docs/table-format.md, "The
+// full-average table"). On a grid uniform in u = ln(phi) + phi/phi_L and in the mapped mean xi,
+//   m = <e_xy>/eps = sinh(-Y ln(1 - xi))  (xi = 1: the rigid-plastic limit),  mu = sin(phi) m,
+// so that the approach to the limit, in powers of 1/m^2, is a polynomial in (1 - xi)^(2Y);
+// it holds three smooth functions of (phi, xi), each O(1) with finite limits at both ends:
+//   Q = H_xy (1 + mu)/(s mu)                Q(xi = 0) = 2A/s^2,  Q(1) = 1
+//   R = (1 - H_xy/s)(1 + mu^2)              R(0) = 1,            R(1) = (1 + s^2)/4
+//   P = (gamma/(a eps)) (1 + mu)            P(0) = D,            P(1) = 1 + s^2
+// with s = sin(phi), and E_Delta = gamma/(a eps) + 2 H_xy m. Q serves H_xy far from yield, R
+// the distance from yield (so that neither loses digits), P the dissipation. The ends come from
+// the limits (FullAverage.hpp), the interior from cubature; Monte Carlo rows sit beside them.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "granflow/tablegen/GaussianAverage.hpp"
+
+namespace granflow::tablegen {
+
+struct FullTableGrid {
+    double phi_min = 0.5, phi_max = 90;  ///< [deg], 0.01 <= phi_min < phi_max <= 90
+    std::size_t n_phi = 49, n_xi = 97;   ///< nodes, each >= 2
+    double phi_scale = 30;               ///< phi_L [deg]: nodes uniform in u = ln(phi) + phi/phi_L
+    double m_scale = 18.2;               ///< y_max: xi uniform, m = sinh(y_max xi)
+};
+
+/// The nodes: phi uniform in u = ln(phi) + phi/phi_L, xi uniform in [0, 1].
+std::vector<double> full_table_phi(const FullTableGrid& g);
+std::vector<double> full_table_xi(const FullTableGrid& g);
+/// m at xi (inf at xi = 1), and u at phi.
+double full_table_m(double xi, double m_scale);
+double full_table_u(double phi_deg, double phi_scale);
+
+struct FullTableData {
+    FullTableGrid grid;
+    std::vector<double> phi_deg, xi;  ///< n_phi, n_xi
+    /// Row-major [i_phi * n_xi + j_xi]; *_error: absolute bounds (cubature and the limits).
+    std::vector<double> Q, Q_error, R, R_error, P, P_error;
+    /// Monte Carlo at the interior nodes (NaN at xi = 0 and 1), in the same normalisation, with one
+    /// standard error each.
+    std::vector<double> mc_Q, mc_Q_stderr, mc_R, mc_R_stderr, mc_P, mc_P_stderr;
+    std::size_t evaluations = 0;  ///< cubature integrand evaluations in all
+    bool converged = true;        ///< every node met rel_tol
+    double elapsed_seconds = 0;
+};
+
+/// Computes every node (parallel over nodes: options.threads, options.progress).
+FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOptions& options);
+
+
+}  // namespace granflow::tablegen
+
+namespace granflow::tablegen {
+
+/// Writes the table (full_schema, FullTableSchema.hpp) to `path` in one piece (Hdf5File: an
+/// OutputError with the system's reason if the disk refuses it). `threads` is provenance.
+void write_full_table(const std::string& path, const FullTableData& d, const EstimateOptions& options);
+
+}  // namespace granflow::tablegen

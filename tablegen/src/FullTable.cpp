@@ -1,0 +1,177 @@
+#include "granflow/tablegen/FullTable.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "granflow/Error.hpp"
+#include "granflow/FrictionAngle.hpp"
+#include "granflow/FullTableSchema.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/Version.hpp"
+#include "granflow/tablegen/FullAverage.hpp"
+#include "Parallel.hpp"
+
+namespace granflow::tablegen {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void check_grid(const FullTableGrid& g) {
+    check_phi(g.phi_min, "phi_min");
+    check_phi(g.phi_max, "phi_max");
+    if (!(g.phi_min < g.phi_max)) throw BadInput("phi_max", g.phi_max, concat("(", g.phi_min, ", 90]"), "above phi_min");
+    if (g.n_phi < 2 || g.n_phi > 4096) throw BadInput("n_phi", concat(g.n_phi), "[2, 4096]");
+    if (g.n_xi < 3 || g.n_xi > 4096) throw BadInput("n_xi", concat(g.n_xi), "[3, 4096]");
+    if (!(g.phi_scale > 0 && g.phi_scale <= 1e6)) throw BadInput("phi_scale", g.phi_scale, "(0, 1e6] deg");
+    // The last column is the rigid-plastic limit, good to (sin(phi) m)^-2 with m = sinh(y_max):
+    // y_max must put that below 1e-11 at phi_min, and m within the cubature's range (1e8).
+    const double s = std::sin(g.phi_min * std::numbers::pi / 180), least = std::asinh(std::sqrt(1e11) / s);
+    if (!(g.m_scale >= least && g.m_scale <= std::asinh(1e8)))
+        throw BadInput("y_max", g.m_scale, concat("[", least, ", ", std::asinh(1e8), "]"),
+                       "the last column is the rigid-plastic limit, exact to (sin(phi_min) sinh(y_max))^-2 <= 1e-11");
+}
+
+// The normalised functions at one interior node from a cubature (or Monte Carlo) estimate.
+struct Normalised {
+    double Q, Q_err, R, R_err, P, P_err;
+};
+Normalised normalise(const FullAverage& r, double s, double mu) {
+    const double q = (1.0 + mu) / (s * mu), rr = (1.0 + mu * mu) / s, p = 1.0 + mu;
+    return {r.H[2] * q,         r.H_error[2] * q,       r.H_xy_deficit * rr,
+            r.H_xy_deficit_error * rr, r.dissipation * p, r.dissipation_error * p};
+}
+
+}  // namespace
+
+double full_table_m(double xi, double y_max) { return std::sinh(y_max * xi); }
+
+double full_table_u(double phi, double L) { return std::log(phi) + phi / L; }
+
+std::vector<double> full_table_phi(const FullTableGrid& g) {
+    std::vector<double> phi(g.n_phi);
+    const double a = full_table_u(g.phi_min, g.phi_scale), b = full_table_u(g.phi_max, g.phi_scale);
+    for (std::size_t i = 0; i < g.n_phi; ++i) {
+        if (i == 0 || i + 1 == g.n_phi) {
+            phi[i] = i == 0 ? g.phi_min : g.phi_max;
+            continue;
+        }
+        const double u = a + (b - a) * static_cast<double>(i) / static_cast<double>(g.n_phi - 1);
+        double x = phi[i - 1];  // Newton on u(phi) = u, monotone and convex in ln(phi)
+        for (int it = 0; it < 60; ++it) {
+            const double dx = (full_table_u(x, g.phi_scale) - u) / (1.0 / x + 1.0 / g.phi_scale);
+            x -= dx;
+            if (std::fabs(dx) <= 1e-15 * x) break;
+        }
+        phi[i] = x;
+    }
+    return phi;
+}
+
+std::vector<double> full_table_xi(const FullTableGrid& g) {
+    std::vector<double> xi(g.n_xi);
+    for (std::size_t j = 0; j < g.n_xi; ++j) xi[j] = static_cast<double>(j) / static_cast<double>(g.n_xi - 1);
+    return xi;
+}
+
+FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOptions& options) {
+    check_grid(grid);
+    validate(options.cubature);
+    validate(options.montecarlo, Method::MonteCarlo);
+    const auto t0 = std::chrono::steady_clock::now();
+    FullTableData d;
+    d.grid = grid;
+    d.phi_deg = full_table_phi(grid);
+    d.xi = full_table_xi(grid);
+    const std::size_t nx = grid.n_xi, n = grid.n_phi * nx;
+    for (auto* v : {&d.Q, &d.Q_error, &d.R, &d.R_error, &d.P, &d.P_error, &d.mc_Q, &d.mc_Q_stderr, &d.mc_R,
+                    &d.mc_R_stderr, &d.mc_P, &d.mc_P_stderr})
+        v->assign(n, kNaN);
+    const auto exact = estimate(d.phi_deg, Method::Exact);
+    std::vector<std::size_t> evals(n, 0);
+    std::vector<char> ok(n, 1);
+    detail::parallel_for(n, options.threads, options.progress, [&](std::size_t k) {
+        const std::size_t i = k / nx, j = k % nx;
+        const double phi = d.phi_deg[i], s = std::sin(phi * std::numbers::pi / 180), xi = d.xi[j];
+        (void)xi;
+        const Coefficients& c = exact[i].value;
+        const Coefficients& ce = exact[i].error;
+        if (j == 0) {  // m = 0: the first-order coefficients (FullAverage.hpp, the limits)
+            d.Q[k] = 2 * c.A / (s * s), d.Q_error[k] = 2 * ce.A / (s * s);
+            d.R[k] = 1, d.R_error[k] = 0;
+            d.P[k] = c.D, d.P_error[k] = ce.D;
+            return;
+        }
+        if (j + 1 == nx) {  // m = sinh(y_max): the rigid-plastic limit, to (s m)^-2 <= 1e-11
+            const double mu = s * full_table_m(1.0, grid.m_scale);
+            d.Q[k] = (1 + mu) / mu * (1 - 0.25 * (1 + s * s) / (1 + mu * mu)), d.Q_error[k] = 0;
+            d.R[k] = 0.25 * (1 + s * s), d.R_error[k] = 0;
+            d.P[k] = (1 + s * s) * (1 + mu) / mu, d.P_error[k] = 0;
+            return;
+        }
+        const double m = full_table_m(xi, grid.m_scale), mu = s * m;
+        const FullAveragePoint pt{phi, {0, 0, m}};
+        EstimateOptions one = options;
+        one.threads = 1;
+        one.progress = nullptr;
+        const FullAverage cub = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::Cubature, one).front();
+        const FullAverage mc = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::MonteCarlo, one).front();
+        const Normalised a = normalise(cub, s, mu), b = normalise(mc, s, mu);
+        d.Q[k] = a.Q, d.Q_error[k] = a.Q_err, d.R[k] = a.R, d.R_error[k] = a.R_err, d.P[k] = a.P, d.P_error[k] = a.P_err;
+        d.mc_Q[k] = b.Q, d.mc_Q_stderr[k] = b.Q_err, d.mc_R[k] = b.R, d.mc_R_stderr[k] = b.R_err;
+        d.mc_P[k] = b.P, d.mc_P_stderr[k] = b.P_err;
+        evals[k] = cub.evaluations;
+        ok[k] = cub.converged;
+    });
+    for (std::size_t k = 0; k < n; ++k) d.evaluations += evals[k], d.converged = d.converged && ok[k];
+    d.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return d;
+}
+
+void write_full_table(const std::string& path, const FullTableData& d, const EstimateOptions& o) {
+    namespace fs = full_schema;
+    Hdf5File f = Hdf5File::create(path);
+    const std::vector<std::size_t> dims{d.grid.n_phi, d.grid.n_xi};
+    f.write(fs::kPhiDeg, d.phi_deg);
+    f.write(fs::kXi, d.xi);
+    const std::vector<double>* cols[3][4] = {{&d.Q, &d.Q_error, &d.mc_Q, &d.mc_Q_stderr},
+                                             {&d.R, &d.R_error, &d.mc_R, &d.mc_R_stderr},
+                                             {&d.P, &d.P_error, &d.mc_P, &d.mc_P_stderr}};
+    for (int q = 0; q < 3; ++q) {
+        const std::string name = fs::kFunctions[q];
+        f.write(name, *cols[q][0], dims);
+        f.write(name + fs::kErrorSuffix, *cols[q][1], dims);
+        f.write(fs::kMcPrefix + name, *cols[q][2], dims);
+        f.write(fs::kMcPrefix + name + fs::kMcSuffix, *cols[q][3], dims);
+    }
+    f.set_attribute(fs::attr::kSchemaVersion, fs::kVersion);
+    f.set_attribute(fs::attr::kKind, std::string(fs::kKind));
+    f.set_attribute(fs::attr::kMapping, std::string(fs::kMappingText));
+    f.set_attribute(fs::attr::kGenerator, std::string("granflow tablegen full-table"));
+    f.set_attribute(fs::attr::kGeneratorVersion, std::string(kGitDescribe));
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    f.set_attribute(fs::attr::kCreatedUtc, std::string(buf));
+    f.set_attribute(fs::attr::kRelTol, o.cubature.rel_tol);
+    f.set_attribute(fs::attr::kMcSamples, static_cast<std::int64_t>(o.montecarlo.samples));
+    f.set_attribute(fs::attr::kMcSeed, static_cast<std::int64_t>(o.montecarlo.seed));
+    f.set_attribute(fs::attr::kPhiMin, d.grid.phi_min);
+    f.set_attribute(fs::attr::kPhiMax, d.grid.phi_max);
+    f.set_attribute(fs::attr::kNPhi, static_cast<std::int64_t>(d.grid.n_phi));
+    f.set_attribute(fs::attr::kNXi, static_cast<std::int64_t>(d.grid.n_xi));
+    f.set_attribute(fs::attr::kPhiScale, d.grid.phi_scale);
+    f.set_attribute(fs::attr::kYMax, d.grid.m_scale);
+    f.set_attribute(fs::attr::kEvaluations, static_cast<std::int64_t>(d.evaluations));
+    f.set_attribute(fs::attr::kConverged, static_cast<std::int64_t>(d.converged));
+    f.set_attribute(fs::attr::kElapsedSeconds, d.elapsed_seconds);
+    f.set_attribute(fs::attr::kThreads, static_cast<std::int64_t>(o.threads));
+    f.close();
+}
+
+}  // namespace granflow::tablegen

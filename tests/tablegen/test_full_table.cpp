@@ -1,0 +1,102 @@
+// The full-average table end to end: `compute_full_table` (cubature, limits, Monte Carlo),
+// `write_full_table`, and `FullAverageTable::load` with its checks: the loaded table reproduces
+// a fresh direct cubature at its nodes, and a damaged or foreign file is a BadTable. (How well a
+// grid interpolates between its nodes is measured, not asserted: docs/full-average.md §6.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "../common/TestSupport.hpp"
+#include "granflow/Error.hpp"
+#include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
+#include "granflow/FullTableSchema.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/tablegen/FullAverage.hpp"
+#include "granflow/tablegen/FullTable.hpp"
+
+using namespace granflow;
+using namespace granflow::tablegen;
+
+namespace {
+
+// A small table (9 x 17 nodes over [5, 60] deg, y_max = 16): seconds to build.
+FullTableGrid small_grid() {
+    FullTableGrid g;
+    g.phi_min = 5, g.phi_max = 60, g.n_phi = 9, g.n_xi = 17, g.m_scale = 16;
+    return g;
+}
+
+EstimateOptions options() {
+    EstimateOptions o;
+    o.threads = 2;
+    o.montecarlo.samples = 20000;
+    return o;
+}
+
+const FullTableData& small_table() {
+    static const FullTableData d = compute_full_table(small_grid(), options());
+    return d;
+}
+
+std::string written(const test::TempDir& dir, const FullTableData& d, const std::string& name = "full.h5") {
+    const std::string path = (dir.path / name).string();
+    write_full_table(path, d, options());
+    return path;
+}
+
+FullAverage direct(double phi, double m) {
+    const FullAveragePoint p{phi, {0, 0, m}};
+    return full_average(std::span<const FullAveragePoint>(&p, 1), Method::Cubature).front();
+}
+
+}  // namespace
+
+TEST(FullTable, LoadedTableReproducesItsNodesAndTheirCubature) {
+    const FullTableData& d = small_table();
+    ASSERT_TRUE(d.converged);
+    test::TempDir dir;
+    const FullAverageTable t = FullAverageTable::load(written(dir, d), 3);
+    // At a node the interpolant is the node value: compare with a fresh direct cubature there.
+    for (std::size_t i : {0u, 4u, 8u})
+        for (std::size_t j : {1u, 5u, 11u, 15u}) {
+            const double phi = d.phi_deg[i], m = std::sinh(16 * d.xi[j]);
+            const FullAverage c = direct(phi, m);
+            const FullAverageValues v = t.at(phi, m);
+            EXPECT_NEAR(v.H_xy, c.H[2], 1e-11 * c.H[2]) << phi << " " << m;
+            EXPECT_NEAR(v.yield_deficit, c.H_xy_deficit, 1e-11 * c.H_xy_deficit) << phi << " " << m;
+            EXPECT_NEAR(v.dissipation, c.dissipation, 1e-11 * c.dissipation) << phi << " " << m;
+            EXPECT_NEAR(v.E_Delta, c.E_Delta, 1e-11 * c.E_Delta) << phi << " " << m;
+        }
+    // At m = 0 the first-order limits, with no cubature at all.
+    const FullAverageValues z = t.at(d.phi_deg[4], 0);
+    EXPECT_EQ(z.H_xy, 0.0);
+    EXPECT_NEAR(z.dissipation, exact_coefficients(d.phi_deg[4]).value.D, 1e-14);
+}
+
+TEST(FullTable, ADamagedOrForeignTableIsABadTable) {
+    const FullTableData& d = small_table();
+    test::TempDir dir;
+    FullTableData changed = d;
+    // 20%: beyond 6 Monte Carlo standard errors (2e4 samples) at every node of this grid; a
+    // smaller change passes the loader (docs/table-format.md says what it can detect).
+    changed.R[3 * d.grid.n_xi + 6] *= 1.2;
+    EXPECT_THROW(FullAverageTable::load(written(dir, changed, "changed.h5")), BadTable);
+    FullTableData zero = d;
+    zero.P[2 * d.grid.n_xi] *= 1.0 + 1e-9;  // the m = 0 column is Carlson's D
+    EXPECT_THROW(FullAverageTable::load(written(dir, zero, "zero.h5")), BadTable);
+    FullTableData moved = d;
+    moved.phi_deg[4] *= 1.001;
+    EXPECT_THROW(FullAverageTable::load(written(dir, moved, "moved.h5")), BadTable);
+    FullTableData nan = d;
+    nan.Q_error[7] = NAN;
+    EXPECT_THROW(FullAverageTable::load(written(dir, nan, "nan.h5")), BadTable);
+    try {  // the coefficient table is not a full-average table
+        FullAverageTable::load(GRANFLOW_DEFAULT_TABLE);
+        FAIL();
+    } catch (const BadTable& e) {
+        EXPECT_NE(std::string(e.what()).find("is not a full-average table"), std::string::npos) << e.what();
+    }
+}
