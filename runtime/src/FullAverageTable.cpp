@@ -312,7 +312,10 @@ void check_full_values(const std::string& path, const StoredFull& s) {
         for (std::size_t j = 1; j + 1 < nx; ++j)
             for (int q = 0; q < 3; ++q) {
                 const std::size_t k = i * nx + j;
-                if (!(std::fabs(s.value[q][k] - s.mc[q][k]) <= 6 * s.mc_stderr[q][k] + s.error[q][k]))
+                // 1e-12 relative for the Monte Carlo's own rounding: near yield g_xy varies by less
+                // than that, and its mean over 1e4 samples is no better (2e-13 off, measured).
+                const double slack = 6 * s.mc_stderr[q][k] + s.error[q][k] + 1e-12 * std::fabs(s.mc[q][k]);
+                if (!(std::fabs(s.value[q][k] - s.mc[q][k]) <= slack))
                     throw BadTable(path, concat(fs::kFunctions[q], " at phi = ", s.phi[i], ", xi = ", s.xi[j], " is ",
                                                 s.value[q][k], ", more than 6 standard errors from its Monte Carlo value ",
                                                 s.mc[q][k]));

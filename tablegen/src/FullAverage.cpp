@@ -31,6 +31,10 @@ constexpr unsigned kNc = 6;  // H_xx, H_yy, H_xy, E_Delta, gamma/(a eps), sin(ph
 constexpr double kInvSqrt2 = 0.70710678118654752440;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// exp(-x/2) for x >= 0, 0 where it underflows: glibc's exp takes a slow path (errno, the
+// underflow handler) there, which was 7% of the cubature's time at large m.
+inline double half_gauss(double x) { return x < 1400.0 ? std::exp(-0.5 * x) : 0.0; }
+
 // ---------------------------------------------------------------- graded coordinates
 
 // One piece [a, b] of a coordinate, mapped from v in [0, 1] and graded toward one end by sinh
@@ -100,6 +104,9 @@ struct Sphere {
     double inv_e2 = 0, M = 0, beta_m = 0, psi_m = 0;
     double sign_p = 1;                            // p = sign_p (1, 1, 0)/sqrt2
     double cb_m = 1, sb_m = 0, cp_m = 1, sp_m = 0;  // cos, sin of beta_m and psi_m, from the mean itself
+    // A mean along e_xy alone: H_xx = H_yy = 0 by symmetry (docs/full-average.md §1) and
+    // E_Delta = gamma/(a eps) + 2 H_xy m, so only H_xy, the dissipation and the deficit are integrated.
+    bool shear_only = false;
     double m[3] = {0, 0, 0}, p[3] = {kInvSqrt2, kInvSqrt2, 0}, q1[3] = {kInvSqrt2, -kInvSqrt2, 0},
            q2[3] = {0, 0, 1};
     double scale[kNc] = {1, 1, 1, 1, 1, 1};  // each component is integrated divided by its scale
@@ -123,22 +130,41 @@ void box_pieces(Sphere& S, std::vector<Piece>& beta, std::vector<Piece>& psi) {
     if (hm > 0) S.cb_m = h12 / hm, S.sb_m = std::fabs(mp) / hm;
     if (h12 > 0) S.cp_m = m1 / h12, S.sp_m = m2 / h12;
     const double bm = S.beta_m;
+    // Beyond kReach widths of the mean's direction the weight is below e^{-kReach^2/2}: a knot
+    // there ends the graded piece, so that its sinh grading spans the peak and not the empty
+    // rest of the quarter (at m = 1000 that took 257 x 257 points a box), and the tail beyond
+    // converges on the first levels.
+    constexpr double kReach = 12;
     std::vector<Knot> kb{{0, s}, {0.5 * kPi, kInf}};
+    auto reach = [](std::vector<Knot>& k, double at, double lo, double hi) {
+        if (at > lo && at < hi) k.push_back({at, kInf});
+    };
     if (wp < 0.5 * kPi) {
-        if (bm < 2 * wp) kb[0].width = std::min(s, wp);
-        else if (0.5 * kPi - bm < 2 * wp) kb[1] = {0.5 * kPi, wp};
-        else kb.push_back({bm, wp, End::Peak});
+        if (bm < 2 * wp) {
+            kb[0].width = std::min(s, wp);
+            reach(kb, bm + kReach * wp, 0, 0.5 * kPi);
+        } else if (0.5 * kPi - bm < 2 * wp) {
+            kb[1] = {0.5 * kPi, wp};
+            reach(kb, bm - kReach * wp, 0, 0.5 * kPi);
+        } else {
+            kb.push_back({bm, wp, End::Peak});
+            reach(kb, bm - kReach * wp, 0, bm), reach(kb, bm + kReach * wp, bm, 0.5 * kPi);
+        }
     }
     beta = pieces(kb);
     // Quarters of the azimuth always: Clenshaw-Curtis on a whole period samples too few angles
     // on its first levels and can agree with itself falsely (it did, at m = 0).
     const double wpsi = wp / std::max(std::cos(bm), wp), pm = S.psi_m;
     const double w = wpsi < 0.5 * kPi ? wpsi : kInf;
-    psi = pieces({{pm, w, End::Peak},
-                  {pm + 0.5 * kPi, kInf},
-                  {pm + kPi, w, End::Antipode},
-                  {pm + 1.5 * kPi, kInf},
-                  {pm + 2 * kPi, w, End::Peak}});
+    std::vector<Knot> kp{{pm, w, End::Peak},
+                         {pm + 0.5 * kPi, kInf},
+                         {pm + kPi, w, End::Antipode},
+                         {pm + 1.5 * kPi, kInf},
+                         {pm + 2 * kPi, w, End::Peak}};
+    if (kReach * w < 0.5 * kPi)
+        for (double at : {pm, pm + kPi, pm + 2 * kPi})
+            reach(kp, at - kReach * w, pm, pm + 2 * kPi), reach(kp, at + kReach * w, pm, pm + 2 * kPi);
+    psi = pieces(kp);
 }
 
 // t = u.m and M^2 - t^2 = |u x m|^2 from the haversines of the angles to the mean's direction
@@ -181,10 +207,10 @@ double shear_deficit(const Modes& e, double delta, double s2, double t, double p
     const double s = std::sqrt(s2), k = e.k, g1 = e.g1, g2 = e.g2;
     const double small = s * (k * k + s2 * g1 * g1) / (delta * (delta + s * std::fabs(g2)));
     const double minus = g2 >= 0 ? small : 2.0 * s - small, plus = g2 >= 0 ? 2.0 * s - small : small;
-    const double at = std::fabs(t), t2 = t * t, w0 = std::exp(-0.5 * M * M);
-    const double k_pos = std::exp(-0.5 * std::max(0.0, perp2)) * (1.0 + t2) * kSqrt2Pi * 0.5 *
+    const double at = std::fabs(t), t2 = t * t, w0 = half_gauss(M * M);
+    const double k_pos = half_gauss(std::max(0.0, perp2)) * (1.0 + t2) * kSqrt2Pi * 0.5 *
                              std::erfc(-at * kInvSqrt2) + at * w0;
-    const double k_neg = w0 * std::max(0.0, (1.0 + t2) / gsl_sf_hazard(at) - at);
+    const double k_neg = w0 > 0 ? w0 * std::max(0.0, (1.0 + t2) / gsl_sf_hazard(at) - at) : 0.0;
     return t >= 0 ? minus * k_pos + plus * k_neg : minus * k_neg + plus * k_pos;
 }
 
@@ -217,10 +243,10 @@ int sphere_integrand(unsigned, std::size_t npt, const double* v, void* data, uns
         shift_parts(S, b, ps, t, perp2);
         const RadialParts r = radial_parts(t, perp2, S.M);
         const double w = kNormal3 * cb * b.dx * ps.dx;
-        f[0] = w * r.odd2 * (mean + diff) / S.scale[0];
-        f[1] = w * r.odd2 * (mean - diff) / S.scale[1];
+        f[0] = S.shear_only ? 0.0 : w * r.odd2 * (mean + diff) / S.scale[0];
+        f[1] = S.shear_only ? 0.0 : w * r.odd2 * (mean - diff) / S.scale[1];
         f[2] = w * r.odd2 * shear / S.scale[2];
-        f[3] = S.scale[3] > 0 ? w * r.even3 * delta / S.scale[3] : 0.0;
+        f[3] = S.scale[3] > 0 && !S.shear_only ? w * r.even3 * delta / S.scale[3] : 0.0;
         f[4] = w * r.even1 * divergence(e, delta, s2) / S.scale[4];
         f[5] = w * shear_deficit(e, delta, s2, t, perp2, S.M) / S.scale[5];
     }
@@ -256,6 +282,7 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     S.inv_e2 = sin2_phi(pt.phi_deg);
     S.m[0] = pt.mean.xx, S.m[1] = pt.mean.yy, S.m[2] = pt.mean.xy;
     S.M = std::sqrt(S.m[0] * S.m[0] + S.m[1] * S.m[1] + S.m[2] * S.m[2]);
+    S.shear_only = S.m[0] == 0 && S.m[1] == 0;
     std::vector<Piece> beta, psi;
     box_pieces(S, beta, psi);
     const std::size_t nbox = beta.size() * psi.size();
@@ -292,6 +319,12 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
     r.dissipation_error = err[4] * S.scale[4] + round * r.dissipation;
     r.H_xy_deficit = val[5] * S.scale[5];
     r.H_xy_deficit_error = err[5] * S.scale[5] + round * r.H_xy_deficit;
+    if (S.shear_only) {
+        r.H[0] = r.H[1] = r.H_error[0] = r.H_error[1] = 0;
+        const double mxy = std::fabs(S.m[2]);
+        r.E_Delta = r.dissipation + 2 * std::fabs(r.H[2]) * mxy;  // both terms >= 0
+        r.E_Delta_error = r.dissipation_error + 2 * r.H_error[2] * mxy + 2 * kEps * r.E_Delta;
+    }
     r.evaluations = S.evaluations;
     r.converged = met;
     return r;
@@ -407,7 +440,7 @@ void check_points(std::span<const FullAveragePoint> points) {
 }  // namespace
 
 RadialParts radial_parts(double t, double perp2, double M) {
-    const double w = std::exp(-0.5 * std::max(0.0, perp2)), w0 = std::exp(-0.5 * M * M), t2 = t * t;
+    const double w = half_gauss(std::max(0.0, perp2)), w0 = half_gauss(M * M), t2 = t * t;
     const double erf_term = kSqrt2Pi * std::erf(t * kInvSqrt2) * w;  // odd in t, same sign as t
     return {(1.0 + t2) * erf_term + 2.0 * t * w0, (t2 + 3.0) * t * erf_term + 2.0 * (t2 + 2.0) * w0,
             t * erf_term + 2.0 * w0};
