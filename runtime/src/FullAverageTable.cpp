@@ -22,9 +22,10 @@ double u_of(double phi, double L) { return std::log(phi) + phi / L; }
 }  // namespace
 
 FullAverageTable::FullAverageTable(double phi_min, double phi_max, std::size_t n_phi, double phi_scale,
-                                   std::size_t n_xi, double y_max, std::vector<double> Q, std::vector<double> R,
-                                   std::vector<double> P, int degree)
-    : phi_min_(phi_min), phi_max_(phi_max), phi_scale_(phi_scale), y_max_(y_max), n_phi_(n_phi), n_xi_(n_xi),
+                                   std::size_t n_xi, double y_max, double y_scale, std::vector<double> Q,
+                                   std::vector<double> R, std::vector<double> P, int degree)
+    : phi_min_(phi_min), phi_max_(phi_max), phi_scale_(phi_scale), y_max_(y_max), y_scale_(y_scale), n_phi_(n_phi),
+      n_xi_(n_xi),
       Q_(std::move(Q)), R_(std::move(R)), P_(std::move(P)), degree_(degree) {
     if (degree < 1 || degree > kMaxDegree) throw BadInput("degree", degree, concat("[1, ", kMaxDegree, "]"));
     if (n_phi < static_cast<std::size_t>(degree) + 1 || n_xi < static_cast<std::size_t>(degree) + 1)
@@ -34,7 +35,7 @@ FullAverageTable::FullAverageTable(double phi_min, double phi_max, std::size_t n
         if (f->size() != n_phi * n_xi) throw make_error("FullAverageTable: ", f->size(), " node values, not ", n_phi * n_xi);
     u_lo_ = u_of(phi_min, phi_scale);
     inv_hu_ = static_cast<double>(n_phi - 1) / (u_of(phi_max, phi_scale) - u_lo_);
-    inv_hy_ = static_cast<double>(n_xi - 1) / y_max;
+    inv_hy_ = static_cast<double>(n_xi - 1) / std::asinh(y_max / y_scale);  // nodes per unit of c xi
     denom_.resize(degree + 1);
     for (int a = 0; a <= degree; ++a) {
         double d = 1;
@@ -86,7 +87,7 @@ FullAverageValues FullAverageTable::at(double phi, double m) const {
         v.E_Delta = v.dissipation + 2 * v.H_xy * m;
         return v;
     }
-    cell(y * inv_hy_, 0, 0, n_xi_, wj, j0);
+    cell(std::asinh(y / y_scale_) * inv_hy_, 0, 0, n_xi_, wj, j0);
     const double delta = interpolate(R_, i0, wi, j0, wj) / (1 + mu * mu);  // 1 - H_xy/s
     if (delta < 0.5) {
         v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
@@ -103,7 +104,7 @@ FullAverageTable::Slice FullAverageTable::slice(double phi) const {
     if (!(phi >= phi_min_ && phi <= phi_max_))
         throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
     Slice sl;
-    sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_;
+    sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_, sl.y_scale_ = y_scale_;
     sl.degree_ = degree_, sl.n_xi_ = n_xi_, sl.denom_ = denom_;
     double wi[kMaxDegree + 1];
     std::size_t i0;
@@ -126,7 +127,7 @@ FullAverageValues FullAverageTable::Slice::at(double m) const {
         return v;
     }
     const int p = degree_;
-    const double x = y * inv_hy_;
+    const double x = std::asinh(y / y_scale_) * inv_hy_;
     const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
                                                         static_cast<std::ptrdiff_t>(n_xi_) - p - 1);
     const double t = x - static_cast<double>(i);
@@ -205,7 +206,7 @@ namespace fs = full_schema;
 
 // What the reading child sends back: the grid description and every dataset.
 struct StoredFull {
-    double phi_min, phi_max, phi_scale, y_max;
+    double phi_min, phi_max, phi_scale, y_max, y_scale;
     std::int64_t n_phi, n_xi, version;
     std::string kind;
     std::vector<double> phi, xi, value[3], error[3], mc[3], mc_stderr[3];
@@ -245,7 +246,7 @@ std::string read_full(const std::string& path) {
         throw;
     }
     w.put(f.attribute_int(fs::attr::kSchemaVersion)), w.put(f.attribute_string(fs::attr::kKind));
-    for (const char* a : {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax})
+    for (const char* a : {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax, fs::attr::kYScale})
         w.put(f.attribute_double(a));
     w.put(f.attribute_int(fs::attr::kNPhi)), w.put(f.attribute_int(fs::attr::kNXi));
     return w.bytes();
@@ -260,6 +261,7 @@ StoredFull unpack_full(const std::string& bytes) {
         s.mc_stderr[q] = r.get_doubles();
     s.version = r.get_int(), s.kind = r.get_string();
     s.phi_min = r.get_double(), s.phi_max = r.get_double(), s.phi_scale = r.get_double(), s.y_max = r.get_double();
+    s.y_scale = r.get_double();
     s.n_phi = r.get_int(), s.n_xi = r.get_int();
     return s;
 }
@@ -271,9 +273,9 @@ void check_full(const std::string& path, const StoredFull& s) {
         throw BadTable(path, concat("has full-average schema version ", s.version, "; this granflow reads version ",
                                     fs::kVersion, " (regenerate it with `tablegen full-table`)"));
     if (!(s.phi_min >= 0.01 && s.phi_min < s.phi_max && s.phi_max <= 90 && s.phi_scale > 0 && s.y_max > 0 &&
-          s.y_max <= 30) ||
+          s.y_max <= 30 && s.y_scale > 0 && s.y_scale <= 1e3) ||
         s.n_phi != static_cast<std::int64_t>(s.phi.size()) || s.n_xi != static_cast<std::int64_t>(s.xi.size()))
-        throw BadTable(path, "its grid attributes (phi_min, phi_max, phi_scale, y_max, n_phi, n_xi) do not describe "
+        throw BadTable(path, "its grid attributes (phi_min, phi_max, phi_scale, y_max, y_scale, n_phi, n_xi) do not describe "
                              "its phi_deg and xi");
     const double a = u_of(s.phi_min, s.phi_scale), b = u_of(s.phi_max, s.phi_scale);
     for (std::size_t i = 0; i < s.phi.size(); ++i) {
@@ -330,7 +332,7 @@ FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
     const StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
     check_full(path, s);
     check_full_values(path, s);
-    return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.value[0],
+    return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
                             s.value[1], s.value[2], degree);
 }
 

@@ -27,6 +27,7 @@ void check_grid(const FullTableGrid& g) {
     if (g.n_phi < 2 || g.n_phi > 4096) throw BadInput("n_phi", concat(g.n_phi), "[2, 4096]");
     if (g.n_xi < 3 || g.n_xi > 4096) throw BadInput("n_xi", concat(g.n_xi), "[3, 4096]");
     if (!(g.phi_scale > 0 && g.phi_scale <= 1e6)) throw BadInput("phi_scale", g.phi_scale, "(0, 1e6] deg");
+    if (!(g.y_scale > 0 && g.y_scale <= 1e3)) throw BadInput("y_scale", g.y_scale, "(0, 1e3]");
     // The last column is the rigid-plastic limit, good to (sin(phi) m)^-2 with m = sinh(y_max):
     // y_max must put that below 1e-11 at phi_min, and m within the cubature's range (1e8).
     const double s = std::sin(g.phi_min * std::numbers::pi / 180), least = std::asinh(std::sqrt(1e11) / s);
@@ -47,7 +48,9 @@ Normalised normalise(const FullAverage& r, double s, double mu) {
 
 }  // namespace
 
-double full_table_m(double xi, double y_max) { return std::sinh(y_max * xi); }
+double full_table_m(double xi, double y_max, double A) {
+    return std::sinh(A * std::sinh(std::asinh(y_max / A) * xi));
+}
 
 double full_table_u(double phi, double L) { return std::log(phi) + phi / L; }
 
@@ -106,13 +109,13 @@ FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOption
             return;
         }
         if (j + 1 == nx) {  // m = sinh(y_max): the rigid-plastic limit, to (s m)^-2 <= 1e-11
-            const double mu = s * full_table_m(1.0, grid.m_scale);
+            const double mu = s * full_table_m(1.0, grid.m_scale, grid.y_scale);
             d.Q[k] = (1 + mu) / mu * (1 - 0.25 * (1 + s * s) / (1 + mu * mu)), d.Q_error[k] = 0;
             d.R[k] = 0.25 * (1 + s * s), d.R_error[k] = 0;
             d.P[k] = (1 + s * s) * (1 + mu) / mu, d.P_error[k] = 0;
             return;
         }
-        const double m = full_table_m(xi, grid.m_scale), mu = s * m;
+        const double m = full_table_m(xi, grid.m_scale, grid.y_scale), mu = s * m;
         const FullAveragePoint pt{phi, {0, 0, m}};
         EstimateOptions one = options;
         one.threads = 1;
@@ -167,6 +170,7 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
     f.set_attribute(fs::attr::kNXi, static_cast<std::int64_t>(d.grid.n_xi));
     f.set_attribute(fs::attr::kPhiScale, d.grid.phi_scale);
     f.set_attribute(fs::attr::kYMax, d.grid.m_scale);
+    f.set_attribute(fs::attr::kYScale, d.grid.y_scale);
     f.set_attribute(fs::attr::kEvaluations, static_cast<std::int64_t>(d.evaluations));
     f.set_attribute(fs::attr::kConverged, static_cast<std::int64_t>(d.converged));
     f.set_attribute(fs::attr::kElapsedSeconds, d.elapsed_seconds);

@@ -92,7 +92,7 @@ struct Args {
     std::string algorithm = to_string(CubatureAlgorithm::P);
     double rel_tol = 1e-12, abs_tol = 0;
     long long max_evaluations = 20000000, samples = 1000000, seed = 1998, shifts = 16, threads = 0, rows = 7;
-    double phi_min = NAN, phi_max = NAN, step = NAN, phi_scale = NAN, m_scale = NAN;
+    double phi_min = NAN, phi_max = NAN, step = NAN, phi_scale = NAN, m_scale = NAN, y_scale = NAN;
     long long per_octave = 0, n_phi = 49, n_xi = 97;
     double mean[3] = {0, 0, 0};  // <e_xx>/eps, <e_yy>/eps, <e_xy>/eps
     std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
@@ -412,6 +412,7 @@ int run_full_table(const Args& a) {
     g.n_xi = static_cast<std::size_t>(a.n_xi);
     if (!std::isnan(a.phi_scale)) g.phi_scale = a.phi_scale;
     if (!std::isnan(a.m_scale)) g.m_scale = a.m_scale;
+    if (!std::isnan(a.y_scale)) g.y_scale = a.y_scale;
     install_signal_cleanup();
     AtomicFile out(a.out);
     Progress bar("tablegen");
@@ -516,7 +517,8 @@ CLI::App* add_full_table(CLI::App& app, Args& a) {
     add_count(c, "--n-phi", a.n_phi, "nodes in ln(phi)", 2, 4096, "[2, 4096]");
     add_count(c, "--n-xi", a.n_xi, "nodes in xi, m = sinh(-Y ln(1 - xi))", 3, 4096, "[3, 4096]");
     add_real(c, "--phi-scale", a.phi_scale, "phi_L: nodes uniform in ln(phi) + phi/phi_L (default 30)", "(0, 1e6] deg");
-    add_real(c, "--y-max", a.m_scale, "y_max: m = sinh(y_max xi) (default 18.2)", "(0, 19.2]");
+    add_real(c, "--y-max", a.m_scale, "y_max: m = sinh(y), y in [0, y_max] (default 18.2)", "(0, 19.2]");
+    add_real(c, "--y-scale", a.y_scale, "A: y = A sinh(c xi), denser at small m (default 3)", "(0, 1e3]");
     add_real(c, "--rel-tol", a.rel_tol, "cubature relative tolerance", "[1e-12, 0.1]");
     add_count(c, "--max-evaluations", a.max_evaluations, "cubature evaluation budget per node", 1000,
               1'000'000'000'000LL, "[1000, 1e12]");

@@ -14,34 +14,36 @@ using namespace granflow;
 
 namespace {
 
-constexpr double kPhiMin = 0.5, kPhiMax = 90, kL = 30, kYMax = 18;
+constexpr double kPhiMin = 0.5, kPhiMax = 90, kL = 30, kYMax = 18, kA = 3;
 
 double u_of(double phi) { return std::log(phi) + phi / kL; }
 
-// Node values of functions given in (u, y), with y = asinh(m) = y_max xi.
+// Node values of functions given in (u, eta), the grid's coordinates: u = ln(phi) + phi/L and
+// eta = c xi = asinh(y/A), y = asinh(m), c = asinh(y_max/A).
 template <class F>
 std::vector<double> nodes(std::size_t n_phi, std::size_t n_xi, F f) {
     std::vector<double> v(n_phi * n_xi);
     const double a = u_of(kPhiMin), b = u_of(kPhiMax);
     for (std::size_t i = 0; i < n_phi; ++i)
         for (std::size_t j = 0; j < n_xi; ++j)
-            v[i * n_xi + j] = f(a + (b - a) * i / (n_phi - 1.0), kYMax * j / (n_xi - 1.0));
+            v[i * n_xi + j] = f(a + (b - a) * i / (n_phi - 1.0), std::asinh(kYMax / kA) * j / (n_xi - 1.0));
     return v;
 }
 
 }  // namespace
 
 TEST(FullAverageTable, ReproducesPolynomialsOfItsDegreeExactly) {
-    // Q, R and P cubic in u and y (plus a constant keeping them positive), degree 3: the
+    // Q, R and P cubic in u and eta (plus a constant keeping them positive), degree 3: the
     // interpolant is exact up to rounding wherever the stencil sits.
     auto q = [](double u, double y) { return 3 + 0.1 * u * u * u - 0.2 * u * y + 0.01 * y * y * y; };
     auto r = [](double u, double y) { return 2 + 0.05 * u * u - 0.01 * y * y + 0.001 * u * y * y; };
     auto p = [](double u, double y) { return 5 + u - 0.03 * y * y * u; };
     const std::size_t np = 13, nx = 21;
-    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 3);
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, kA, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 3);
     for (double phi : {0.5, 0.77, 3.0, 20.0, 44.4, 89.0, 90.0})
         for (double m : {0.0, 0.3, 2.0, 40.0, 1e5, 3e7}) {
-            const double u = u_of(phi), y = std::asinh(m), s = std::sin(phi * std::numbers::pi / 180), mu = s * m;
+            const double u = u_of(phi), y = std::asinh(std::asinh(m) / kA), s = std::sin(phi * std::numbers::pi / 180);
+            const double mu = s * m;
             const FullAverageValues v = t.at(phi, m);
             const double delta = r(u, y) / (1 + mu * mu);
             const double H = delta < 0.5 ? s * (1 - delta) : s * q(u, y) * mu / (1 + mu);
@@ -55,7 +57,7 @@ TEST(FullAverageTable, ReproducesPolynomialsOfItsDegreeExactly) {
 TEST(FullAverageTable, BeyondTheTableTheRigidPlasticLimitHolds) {
     auto one = [](double, double) { return 1.0; };
     const std::size_t np = 8, nx = 8;
-    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, one), nodes(np, nx, one), nodes(np, nx, one), 3);
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, kA, nodes(np, nx, one), nodes(np, nx, one), nodes(np, nx, one), 3);
     const double phi = 20, s = std::sin(phi * std::numbers::pi / 180), m = 1e9, mu = s * m;
     const FullAverageValues v = t.at(phi, m);
     EXPECT_DOUBLE_EQ(v.yield_deficit, s * 0.25 * (1 + s * s) / (1 + mu * mu));
@@ -69,11 +71,11 @@ TEST(FullAverageTable, InverseFindsTheMeanOfAGivenDeficit) {
     auto q = [&](double u, double y) {
         double phi = 20;  // phi of u, by Newton on ln(phi) + phi/L = u
         for (int k = 0; k < 50; ++k) phi -= (u_of(phi) - u) / (1 / phi + 1 / kL);
-        const double mu = std::sin(phi * std::numbers::pi / 180) * std::sinh(y);
+        const double mu = std::sin(phi * std::numbers::pi / 180) * std::sinh(kA * std::sinh(y));
         return mu > 0 ? (1 - r(u, y) / (1 + mu * mu)) * (1 + mu) / mu : 1.0;
     };
     const std::size_t np = 41, nx = 65;
-    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, q), 5);
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, kA, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, q), 5);
     // (At small phi this synthetic Q, which holds sin(phi(u)), is not interpolated well enough for
     // its branch and R's to meet; a real table's meet to its accuracy.)
     for (double phi : {20.0, 60.0, 90.0})
@@ -95,7 +97,7 @@ TEST(FullAverageTable, ASliceGivesTheSameValuesAsTheTable) {
     auto r = [](double u, double y) { return 1 + 0.1 * y * y + 0.05 * u; };
     auto p = [](double u, double y) { return 2 + std::cos(u + 0.1 * y); };
     const std::size_t np = 17, nx = 33;
-    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 7);
+    FullAverageTable t(kPhiMin, kPhiMax, np, kL, nx, kYMax, kA, nodes(np, nx, q), nodes(np, nx, r), nodes(np, nx, p), 7);
     for (double phi : {0.5, 7.0, 33.0, 90.0}) {
         const FullAverageTable::Slice sl = t.slice(phi);
         for (double m : {0.0, 0.01, 1.0, 17.0, 3e4, 1e9}) {

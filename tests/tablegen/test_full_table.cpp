@@ -62,7 +62,7 @@ TEST(FullTable, LoadedTableReproducesItsNodesAndTheirCubature) {
     // At a node the interpolant is the node value: compare with a fresh direct cubature there.
     for (std::size_t i : {0u, 4u, 8u})
         for (std::size_t j : {1u, 5u, 11u, 15u}) {
-            const double phi = d.phi_deg[i], m = std::sinh(16 * d.xi[j]);
+            const double phi = d.phi_deg[i], m = full_table_m(d.xi[j], 16, d.grid.y_scale);
             const FullAverage c = direct(phi, m);
             const FullAverageValues v = t.at(phi, m);
             EXPECT_NEAR(v.H_xy, c.H[2], 1e-11 * c.H[2]) << phi << " " << m;

@@ -10,7 +10,7 @@
 // and the inverse m(phi, deficit). Normal stresses along e_xy stay -a (H_xx = H_yy = 0).
 //
 // Interpolation: local Lagrange polynomials of degree `degree` in both coordinates, on the
-// table's uniform grid in u = ln(phi) + phi/phi_L and xi = asinh(m)/y_max; beyond y_max the
+// table's uniform grid in u = ln(phi) + phi/phi_L and xi (y = asinh(m) = A sinh(c xi)); beyond y_max the
 // rigid-plastic limit holds to (sin(phi) m)^-2 <= 1e-11 and is evaluated in closed form.
 #include <cstddef>
 #include <span>
@@ -29,8 +29,10 @@ public:
     static FullAverageTable load(const std::string& path, int degree = 7);
 
     /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.
+    /// The xi nodes are uniform in [0, 1]: m = sinh(y), y = y_scale sinh(c xi), c = asinh(y_max/y_scale).
     FullAverageTable(double phi_min, double phi_max, std::size_t n_phi, double phi_scale, std::size_t n_xi,
-                     double y_max, std::vector<double> Q, std::vector<double> R, std::vector<double> P, int degree);
+                     double y_max, double y_scale, std::vector<double> Q, std::vector<double> R, std::vector<double> P,
+                     int degree);
 
     double phi_min() const { return phi_min_; }
     double phi_max() const { return phi_max_; }
@@ -53,7 +55,7 @@ public:
 
     private:
         friend class FullAverageTable;
-        double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0;
+        double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0, y_scale_ = 1;
         int degree_ = 0;
         std::size_t n_xi_ = 0;
         std::vector<double> Q_, R_, P_;  // [n_xi] at phi
@@ -71,7 +73,7 @@ private:
     double interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
                        const double* wj) const;
 
-    double phi_min_, phi_max_, phi_scale_, u_lo_, inv_hu_, y_max_, inv_hy_;
+    double phi_min_, phi_max_, phi_scale_, u_lo_, inv_hu_, y_max_, y_scale_, inv_hy_;
     std::size_t n_phi_, n_xi_;
     std::vector<double> Q_, R_, P_;
     int degree_;

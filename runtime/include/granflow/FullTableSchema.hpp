@@ -4,7 +4,7 @@
 // `tablegen verify` and FullAverageTable::load. Written by `tablegen full-table`.
 //
 // Grid: phi_deg [n_phi] uniform in u = ln(phi) + phi/phi_L; xi [n_xi] uniform in [0, 1] with
-// m = <e_xy>/eps = sinh(y_max xi), mu = sin(phi) m. Each function is [n_phi, n_xi] f64,
+// m = <e_xy>/eps = sinh(y), y = A sinh(c xi), c = asinh(y_max/A) (A = y_scale), mu = sin(phi) m. Each function is [n_phi, n_xi] f64,
 // row-major in (phi, xi):
 //   Q = H_xy (1 + mu)/(s mu),  R = (1 - H_xy/s)(1 + mu^2),  P = (gamma/(a eps))(1 + mu),  s = sin(phi),
 // with "_error" an absolute bound, "mc_" Monte Carlo (NaN at xi = 0 and 1) with "_stderr".
@@ -39,7 +39,8 @@ inline constexpr const char* kPhiMax = "phi_max";
 inline constexpr const char* kNPhi = "n_phi";
 inline constexpr const char* kNXi = "n_xi";
 inline constexpr const char* kPhiScale = "phi_scale";  ///< phi_L [deg]: u = ln(phi) + phi/phi_L
-inline constexpr const char* kYMax = "y_max";          ///< xi = asinh(m)/y_max
+inline constexpr const char* kYMax = "y_max";          ///< m = sinh(y), y in [0, y_max]
+inline constexpr const char* kYScale = "y_scale";      ///< y = y_scale sinh(c xi), c = asinh(y_max/y_scale)
 inline constexpr const char* kEvaluations = "evaluations";
 inline constexpr const char* kConverged = "converged";
 inline constexpr const char* kElapsedSeconds = "elapsed_seconds";
@@ -48,7 +49,7 @@ inline constexpr const char* kThreads = "threads";
 
 /// The mapping, as the attribute `mapping` states it.
 inline constexpr const char* kMappingText =
-    "<e_xy>/eps = m = sinh(y_max xi), xi uniform in [0, 1]; phi uniform in ln(phi) + phi/phi_scale; mu = sin(phi) m; "
+    "<e_xy>/eps = m = sinh(y), y = y_scale sinh(c xi), c = asinh(y_max/y_scale), xi uniform in [0, 1]; phi uniform in ln(phi) + phi/phi_scale; mu = sin(phi) m; "
     "Q = H_xy (1 + mu)/(sin(phi) mu), R = (1 - H_xy/sin(phi))(1 + mu^2), P = gamma/(a eps) (1 + mu); "
     "E_Delta = gamma/(a eps) + 2 H_xy m";
 

@@ -22,14 +22,15 @@ struct FullTableGrid {
     double phi_min = 0.5, phi_max = 90;  ///< [deg], 0.01 <= phi_min < phi_max <= 90
     std::size_t n_phi = 49, n_xi = 97;   ///< nodes, each >= 2
     double phi_scale = 30;               ///< phi_L [deg]: nodes uniform in u = ln(phi) + phi/phi_L
-    double m_scale = 18.2;               ///< y_max: xi uniform, m = sinh(y_max xi)
+    double m_scale = 18.2;               ///< y_max: m = sinh(y), y in [0, y_max]
+    double y_scale = 3;                  ///< A: xi uniform, y = A sinh(c xi), c = asinh(y_max/A)
 };
 
 /// The nodes: phi uniform in u = ln(phi) + phi/phi_L, xi uniform in [0, 1].
 std::vector<double> full_table_phi(const FullTableGrid& g);
 std::vector<double> full_table_xi(const FullTableGrid& g);
 /// m at xi (inf at xi = 1), and u at phi.
-double full_table_m(double xi, double m_scale);
+double full_table_m(double xi, double y_max, double y_scale);
 double full_table_u(double phi_deg, double phi_scale);
 
 struct FullTableData {
