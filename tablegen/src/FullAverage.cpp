@@ -332,8 +332,8 @@ FullAverage cubature_full(const FullAveragePoint& pt, const CubatureOptions& o) 
 
 // ---------------------------------------------------------------- Monte Carlo and Sobol
 
-// The sampled quantities at one strain rate x (units of eps): g_xx, g_yy, g_xy, Delta, the
-// dissipation Delta - g:m, and sin(phi) - g_xy.
+// The sampled quantities at one strain rate x = m + z (units of eps): g_xx, g_yy, g_xy, Delta,
+// the dissipation Delta - g:m = g:z, and sin(phi) - g_xy.
 constexpr unsigned kNs = 6;
 void sample(double inv_e2, const double* m, const double* x, double* f) {
     const StrainRate e{x[0], x[1], x[2]};
@@ -345,8 +345,16 @@ void sample(double inv_e2, const double* m, const double* x, double* f) {
     }
     const PlasticStress g = plastic_stress(e, inv_e2);
     f[0] = g.mean + g.diff, f[1] = g.mean - g.diff, f[2] = g.shear, f[3] = delta;
-    f[4] = delta - (f[0] * m[0] + f[1] * m[1] + 2.0 * f[2] * m[2]);
-    f[5] = std::sqrt(inv_e2) - f[2];
+    // Delta - g:m = g:(x - m) (g:x = Delta), from the fluctuation z = x - m itself: Delta and g:m
+    // are both ~2 sin(phi) m, and their difference carried their rounding. (Its standard error
+    // there is still of order sin(phi): Monte Carlo checks the dissipation only at moderate m.)
+    const double z[3] = {x[0] - m[0], x[1] - m[1], x[2] - m[2]};
+    f[4] = f[0] * z[0] + f[1] * z[1] + 2.0 * f[2] * z[2];
+    // sin(phi) - g_xy without cancellation (as in shear_deficit): near yield the difference of
+    // the two rounded numbers was noise, 6% off at m = 1.6e7.
+    const double sn = std::sqrt(inv_e2), k = x[0] + x[1], g1 = x[0] - x[1], g2 = 2.0 * x[2];
+    const double small = sn * (k * k + inv_e2 * g1 * g1) / (delta * (delta + sn * std::fabs(g2)));
+    f[5] = g2 >= 0 ? small : 2.0 * sn - small;
 }
 
 // Running means and variances by Welford's update: near yield g_xy varies by 1e-12 of itself,
