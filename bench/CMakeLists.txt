@@ -5,3 +5,5 @@ target_link_libraries(bench_runtime PRIVATE granflow_runtime benchmark::benchmar
 set_source_files_properties(bench_runtime.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 add_executable(bench_solvers bench_solvers.cpp)
 target_link_libraries(bench_solvers PRIVATE granflow_solvers benchmark::benchmark)
+add_executable(bench_full_average bench_full_average.cpp)
+target_link_libraries(bench_full_average PRIVATE granflow_tablegen benchmark::benchmark)

@@ -7,6 +7,7 @@
 //   tablegen average --phi DEG --mean-xy X [--mean-xx X --mean-yy X] [--method M]  (2.32) in full at finite <e>/eps
 // Every error is one line "tablegen: error: ..." with status 2; the exit codes are in kExitCodes
 // (the --help footer).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -93,7 +94,7 @@ struct Args {
     double rel_tol = 1e-12, abs_tol = 0;
     long long max_evaluations = 20000000, samples = 1000000, seed = 1998, shifts = 16, threads = 0, rows = 7;
     double phi_min = NAN, phi_max = NAN, step = NAN, phi_scale = NAN, m_scale = NAN, y_scale = NAN;
-    long long per_octave = 0, n_phi = 49, n_xi = 97;
+    long long per_octave = 0, n_phi = 113, n_xi = 193;
     double mean[3] = {0, 0, 0};  // <e_xx>/eps, <e_yy>/eps, <e_xy>/eps
     std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
 };
@@ -557,6 +558,11 @@ CLI::App* add_average(CLI::App& app, Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // libcubature allocates and frees buffers of megabytes on every call; above glibc's default
+    // mmap threshold each was a fresh mapping and its page faults (36 ms a full-average node
+    // against 23 ms with these). This is the tool's own process; the libraries set nothing.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
     CLI::App app{"tablegen: coefficient tables of Savage (1998) by cubature, Monte Carlo and Carlson's integrals"};
     app.set_version_flag("--version", std::string(kGitDescribe));
     app.require_subcommand(1);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <numbers>
 
@@ -98,5 +99,26 @@ TEST(FullTable, ADamagedOrForeignTableIsABadTable) {
         FAIL();
     } catch (const BadTable& e) {
         EXPECT_NE(std::string(e.what()).find("is not a full-average table"), std::string::npos) << e.what();
+    }
+}
+
+TEST(FullTable, TheShippedTableMatchesDirectCubatureBetweenItsNodes) {
+    // tables/full-average.h5 (113 x 193 nodes, degree 9) at points off its grid, spread over
+    // phi in [0.5, 90] deg (log-uniform) and m in [0, 1.2e6], against a fresh direct cubature
+    // (1e-12): the interpolation error the table is built for, 1e-10 relative.
+    const FullAverageTable t = FullAverageTable::load(GRANFLOW_FULL_TABLE);
+    std::uint64_t state = 2026;
+    auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(state >> 11) * 0x1p-53;
+    };
+    for (int k = 0; k < 80; ++k) {
+        const double phi = 0.5 * std::pow(180.0, uniform()), m = k % 4 == 0 ? 3 * uniform() : std::sinh(14 * uniform());
+        const FullAverage c = direct(phi, m);
+        const FullAverageValues v = t.at(phi, m);
+        EXPECT_NEAR(v.H_xy, c.H[2], 1e-10 * c.H[2]) << "phi = " << phi << ", m = " << m;
+        EXPECT_NEAR(v.yield_deficit, c.H_xy_deficit, 1e-10 * c.H_xy_deficit) << "phi = " << phi << ", m = " << m;
+        EXPECT_NEAR(v.dissipation, c.dissipation, 1e-10 * c.dissipation) << "phi = " << phi << ", m = " << m;
+        EXPECT_NEAR(v.E_Delta, c.E_Delta, 1e-10 * c.E_Delta) << "phi = " << phi << ", m = " << m;
     }
 }

@@ -26,7 +26,7 @@ struct FullAverageValues {
 class FullAverageTable {
 public:
     /// Reads and checks a full-average table (a BadTable names what is wrong).
-    static FullAverageTable load(const std::string& path, int degree = 7);
+    static FullAverageTable load(const std::string& path, int degree = 9);
 
     /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.
     /// The xi nodes are uniform in [0, 1]: m = sinh(y), y = y_scale sinh(c xi), c = asinh(y_max/y_scale).

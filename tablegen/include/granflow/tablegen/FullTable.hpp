@@ -20,7 +20,7 @@ namespace granflow::tablegen {
 
 struct FullTableGrid {
     double phi_min = 0.5, phi_max = 90;  ///< [deg], 0.01 <= phi_min < phi_max <= 90
-    std::size_t n_phi = 49, n_xi = 97;   ///< nodes, each >= 2
+    std::size_t n_phi = 113, n_xi = 193; ///< nodes (the shipped grid: docs/full-average.md §6)
     double phi_scale = 30;               ///< phi_L [deg]: nodes uniform in u = ln(phi) + phi/phi_L
     double m_scale = 18.2;               ///< y_max: m = sinh(y), y in [0, y_max]
     double y_scale = 3;                  ///< A: xi uniform, y = A sinh(c xi), c = asinh(y_max/A)

@@ -1,0 +1,78 @@
+// The full-average lookups (FullAverageTable: 2-D at(), and the fixed-phi Slice) against the
+// direct cubature they replace (FullAverage.hpp), measured in the same run. The table here has
+// the shipped grid's size (113 x 193, degree 9); its node values are synthetic, since a lookup's
+// cost does not depend on them. Accuracy is docs/full-average.md §6.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "granflow/FullAverageTable.hpp"
+#include "granflow/tablegen/FullAverage.hpp"
+
+using namespace granflow;
+using namespace granflow::tablegen;
+
+namespace {
+
+const double kM[] = {0.5, 2.2, 30.0, 1000.0};
+
+const FullAverageTable& table() {
+    static const FullAverageTable t = [] {
+        const std::size_t np = 113, nx = 193;
+        std::vector<double> q(np * nx), r(np * nx), p(np * nx);
+        for (std::size_t k = 0; k < np * nx; ++k)
+            q[k] = 1 + 1e-3 * static_cast<double>(k % 7), r[k] = 0.5 + 1e-3 * static_cast<double>(k % 5), p[k] = 2;
+        return FullAverageTable(0.5, 90, np, 30, nx, 18.2, 3, q, r, p, 9);
+    }();
+    return t;
+}
+
+void BM_FullCubature(benchmark::State& state) {  // the baseline
+    const FullAveragePoint pt{20, {0, 0, kM[state.range(0)]}};
+    EstimateOptions o;
+    o.cubature.rel_tol = state.range(1) ? 1e-10 : 1e-12;
+    FullAverage r;
+    for (auto _ : state) benchmark::DoNotOptimize(r = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::Cubature, o).front());
+    state.counters["m"] = kM[state.range(0)];
+    state.counters["evaluations"] = static_cast<double>(r.evaluations);
+}
+BENCHMARK(BM_FullCubature)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond)->MinTime(0.2);
+
+// 1024 lookups spread over m (and phi for at()), per iteration.
+std::vector<double> spread(double lo, double hi) {
+    std::vector<double> v(1024);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = lo * std::pow(hi / lo, (i * 0.618034) - std::floor(i * 0.618034));
+    return v;
+}
+
+void BM_FullTableAt(benchmark::State& state) {
+    const auto& t = table();
+    const auto phi = spread(0.6, 89), m = spread(0.01, 1e5);
+    double sum = 0;
+    for (auto _ : state)
+        for (std::size_t i = 0; i < m.size(); ++i) sum += t.at(phi[i], m[i]).H_xy;
+    benchmark::DoNotOptimize(sum);
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * m.size()));
+}
+BENCHMARK(BM_FullTableAt);
+
+void BM_FullSliceAt(benchmark::State& state) {
+    const auto sl = table().slice(20);
+    const auto m = spread(0.01, 1e5);
+    double sum = 0;
+    for (auto _ : state)
+        for (double x : m) sum += sl.at(x).H_xy;
+    benchmark::DoNotOptimize(sum);
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * m.size()));
+}
+BENCHMARK(BM_FullSliceAt);
+
+void BM_FullSliceMake(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(table().slice(20));
+}
+BENCHMARK(BM_FullSliceMake)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
