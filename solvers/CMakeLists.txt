@@ -9,5 +9,6 @@ target_include_directories(granflow_solvers PUBLIC include)
 target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen PkgConfig::NETTLE)
 
 add_executable(granflow src/main.cpp)
-target_link_libraries(granflow PRIVATE granflow_solvers CLI11::CLI11 nlohmann_json::nlohmann_json)
+# granflow_tablegen: `coefficients --mean-xy --source direct` integrates the full average itself.
+target_link_libraries(granflow PRIVATE granflow_solvers granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

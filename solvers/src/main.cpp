@@ -1,5 +1,6 @@
 // granflow: the user's command.
 //   granflow coefficients --phi DEG [--source table|exact] [--table FILE]
+//   granflow coefficients --phi DEG --mean-xy M [--source table|direct] [--full-table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
 //   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--max-points N] [--no-plot]
 //   granflow figures [--out DIR] [--table FILE] [--no-plot]
@@ -26,6 +27,8 @@
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FrictionAngle.hpp"
+#include "granflow/FullAverageTable.hpp"
+#include "granflow/tablegen/FullAverage.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/Figures.hpp"
@@ -100,6 +103,50 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
         j["table_generator_version"] = t.provenance().generator_version;
         j["interpolation_degree"] = t.interpolant().degree();
     }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+}
+
+// The full average (2.32) along e_xy at m = <e_xy>/eps (docs/full-average.md), from the shipped
+// full-average table or by direct cubature: the keys of `tablegen average`.
+int run_full_average(const std::string& phi_text, double m, const std::string& source, const std::string& full_table) {
+    const auto parsed = to_double(phi_text);
+    if (!parsed) throw usage_error("--phi = '", phi_text, "' is not a number a double can hold");
+    const double phi = *parsed;
+    check_phi(phi, "--phi");
+    if (!(m >= 0 && m <= 1e6)) throw usage_error("--mean-xy = ", m, " is outside the allowed range [0, 1e6]; <e_xy>/eps");
+    nlohmann::ordered_json j{{"phi_deg", phi}, {"mean_over_eps", {{"xx", 0.0}, {"yy", 0.0}, {"xy", m}}}};
+    double H, deficit, diss, E, eH, ed, eg, eE;
+    if (source == "direct") {
+        const tablegen::FullAveragePoint pt{phi, {0, 0, m}};
+        const auto r = tablegen::full_average(std::span<const tablegen::FullAveragePoint>(&pt, 1),
+                                              tablegen::Method::Cubature).front();
+        H = r.H[2], deficit = r.H_xy_deficit, diss = r.dissipation, E = r.E_Delta;
+        eH = r.H_error[2], ed = r.H_xy_deficit_error, eg = r.dissipation_error, eE = r.E_Delta_error;
+        j["method"] = "cubature";
+        j["error_kind"] = "bound (truncation estimate plus rounding)";
+    } else if (source == "table") {
+        const FullAverageTable t = FullAverageTable::load(full_table);
+        if (!(phi >= t.phi_min() && phi <= t.phi_max()))
+            throw usage_error("--phi = ", phi, " is outside the full-average table's range [", t.phi_min(), ", ",
+                              t.phi_max(), "] deg; use --source direct");
+        const FullAverageValues v = t.at(phi, m);
+        H = v.H_xy, deficit = v.yield_deficit, diss = v.dissipation, E = v.E_Delta;
+        // The interpolation's tested accuracy (FullTable.TheShippedTableMatches..., §6 there).
+        constexpr double kTableRel = 1e-10;
+        eH = kTableRel * std::fabs(H), ed = kTableRel * deficit, eg = kTableRel * diss, eE = kTableRel * E;
+        j["method"] = "table";
+        j["error_kind"] = "1e-10 relative: the table's tested interpolation accuracy against direct cubature";
+        j["table"] = full_table;
+    } else {
+        throw usage_error("--source = '", source, "' with --mean-xy: allowed table, direct (the full average has no "
+                          "closed form)");
+    }
+    j["sigma_over_a"] = {{"xx", -1.0}, {"yy", -1.0}, {"xy", H}};
+    j["sigma_over_a_error"] = {{"xx", 0.0}, {"yy", 0.0}, {"xy", eH}};
+    j["mean_Delta_over_eps"] = E, j["mean_Delta_over_eps_error"] = eE;
+    j["yield_deficit_xy"] = deficit, j["yield_deficit_xy_error"] = ed;
+    j["dissipation_over_a_eps"] = diss, j["dissipation_over_a_eps_error"] = eg;
     std::cout << j.dump(2) << "\n";
     return 0;
 }
@@ -411,6 +458,10 @@ int main(int argc, char** argv) {
     coef->add_option("--phi", phi, "critical-state friction angle [deg], [0.01, 90]")->required();
     coef->add_option("--source", source, "table (interpolated) or exact (Carlson)")->capture_default_str();
     coef->add_option("--table", table, "coefficient table (HDF5)")->capture_default_str();
+    double mean_xy = 0;
+    std::string full_table = GRANFLOW_SOURCE_DIR "/tables/full-average.h5";
+    coef->add_option("--mean-xy", mean_xy, "the full average (2.32) at <e_xy>/eps = M instead, [0, 1e6]");
+    coef->add_option("--full-table", full_table, "full-average table (HDF5), with --mean-xy")->capture_default_str();
 
     auto* shear = app.add_subcommand("shear", "steady simple shear (§3): one state, sweeps, Figure 7");
     std::string scene, out = "granflow-out/shear";
@@ -457,6 +508,11 @@ int main(int argc, char** argv) {
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
     return reporting_errors([&] {
+        if (*coef && coef->count("--mean-xy")) {
+            if (coef->count("--table")) throw usage_error("--table does not apply with --mean-xy (see --full-table)");
+            return run_full_average(phi, mean_xy, coef->count("--source") ? source : "table", full_table);
+        }
+        if (*coef && coef->count("--full-table")) throw usage_error("--full-table applies with --mean-xy only");
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, max_points, chute_no_plot);

@@ -147,3 +147,28 @@ TEST(GranflowCli, EveryNumericOptionStatesItsRange) {
         EXPECT_NE(r.out.substr(at, line_end - at).find(range), std::string::npos) << option << "\n" << r.out;
     }
 }
+
+TEST(GranflowCli, CoefficientsAtAFiniteMeanFromTheTableAndByCubatureAgree) {
+    // --mean-xy: the full average (2.32) along e_xy, the keys of `tablegen average`; the shipped
+    // full-average table against direct cubature, within the table's 1e-10.
+    const auto t = run_granflow("coefficients --phi 20 --mean-xy 2.1561");
+    const auto d = run_granflow("coefficients --phi 20 --mean-xy 2.1561 --source direct");
+    ASSERT_EQ(t.status, 0) << t.out;
+    ASSERT_EQ(d.status, 0) << d.out;
+    const auto jt = nlohmann::json::parse(t.out), jd = nlohmann::json::parse(d.out);
+    EXPECT_EQ(jt["method"], "table");
+    EXPECT_EQ(jd["method"], "cubature");
+    for (const char* k : {"mean_Delta_over_eps", "yield_deficit_xy", "dissipation_over_a_eps"})
+        EXPECT_NEAR(jt[k].get<double>(), jd[k].get<double>(), 1e-10 * jd[k].get<double>()) << k;
+    const double h = jd["sigma_over_a"]["xy"].get<double>();
+    EXPECT_NEAR(jt["sigma_over_a"]["xy"].get<double>(), h, 1e-10 * h);
+    EXPECT_NEAR(h, 0.2454, 1e-4);  // 27% below first order (docs/model.md §5)
+    const auto exact = run_granflow("coefficients --phi 20 --mean-xy 2 --source exact");
+    EXPECT_EQ(exact.status, 2);
+    EXPECT_NE(exact.out.find("no closed form"), std::string::npos) << exact.out;
+    const auto mixed = run_granflow("coefficients --phi 20 --mean-xy 2 --table tables/savage1998.h5");
+    EXPECT_EQ(mixed.status, 2);
+    const auto negative = run_granflow("coefficients --phi 20 --mean-xy -1");
+    EXPECT_EQ(negative.status, 2);
+    EXPECT_NE(negative.out.find("[0, 1e6]"), std::string::npos) << negative.out;
+}
