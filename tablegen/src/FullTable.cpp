@@ -1,5 +1,6 @@
 #include "granflow/tablegen/FullTable.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/FullTableSchema.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/Hdf5File.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/tablegen/FullAverage.hpp"
@@ -19,6 +21,7 @@ namespace granflow::tablegen {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 void check_grid(const FullTableGrid& g) {
     check_phi(g.phi_min, "phi_min");
@@ -176,6 +179,87 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
     f.set_attribute(fs::attr::kElapsedSeconds, d.elapsed_seconds);
     f.set_attribute(fs::attr::kThreads, static_cast<std::int64_t>(o.threads));
     f.close();
+}
+
+namespace {
+
+struct StoredNodes {
+    std::vector<double> phi, xi, value[3], error[3];
+    double y_max = 0, y_scale = 0, rel_tol = 0;
+    std::string version, created;
+};
+
+std::string read_nodes(const std::string& path) {
+    namespace fs = full_schema;
+    const Hdf5File f = Hdf5File::open_read(path);
+    ByteWriter w;
+    w.put(f.read_double(fs::kPhiDeg)), w.put(f.read_double(fs::kXi));
+    for (const char* q : fs::kFunctions)
+        w.put(f.read_double(q)), w.put(f.read_double(std::string(q) + fs::kErrorSuffix));
+    w.put(f.attribute_double(fs::attr::kYMax)), w.put(f.attribute_double(fs::attr::kYScale));
+    w.put(f.attribute_double(fs::attr::kRelTol));
+    w.put(f.attribute_string(fs::attr::kGeneratorVersion)), w.put(f.attribute_string(fs::attr::kCreatedUtc));
+    return w.bytes();
+}
+
+StoredNodes unpack_nodes(const std::string& bytes) {
+    ByteReader r(bytes);
+    StoredNodes s;
+    s.phi = r.get_doubles(), s.xi = r.get_doubles();
+    for (int q = 0; q < 3; ++q) s.value[q] = r.get_doubles(), s.error[q] = r.get_doubles();
+    s.y_max = r.get_double(), s.y_scale = r.get_double(), s.rel_tol = r.get_double();
+    s.version = r.get_string(), s.created = r.get_string();
+    return s;
+}
+
+}  // namespace
+
+bool is_full_table(const std::string& path) {
+    namespace fs = full_schema;
+    const std::string kind = read_in_child(path, [&] {
+        const Hdf5File f = Hdf5File::open_read(path);
+        ByteWriter w;
+        w.put(f.has_attribute(fs::attr::kKind) ? f.attribute_string(fs::attr::kKind) : std::string());
+        return w.bytes();
+    });
+    return ByteReader(kind).get_string() == fs::kKind;
+}
+
+FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
+    (void)FullAverageTable::load(path, 1);  // every check of the loader, or a BadTable
+    const StoredNodes st = unpack_nodes(read_in_child(path, [&] { return read_nodes(path); }));
+    FullVerifyReport rep;
+    rep.path = path, rep.generator_version = st.version, rep.created_utc = st.created;
+    rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size();
+    const std::size_t nx = rep.n_xi, interior = rep.n_phi * (nx - 2);
+    std::vector<std::size_t> picks;  // interior nodes, spread by a golden-ratio stride
+    for (std::size_t k = 0; k < std::min(rows, interior); ++k)
+        picks.push_back(static_cast<std::size_t>(std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0) *
+                                                 static_cast<double>(interior)));
+    std::vector<double> mismatch(picks.size(), 0);
+    EstimateOptions o;
+    o.cubature.rel_tol = std::clamp(st.rel_tol, 1e-12, 0.1);
+    detail::parallel_for(picks.size(), std::max(1u, threads), nullptr, [&](std::size_t n) {
+        const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1, k = i * nx + j;
+        const double phi = st.phi[i], s = std::sin(phi * std::numbers::pi / 180);
+        const double m = full_table_m(st.xi[j], st.y_max, st.y_scale);
+        const FullAveragePoint pt{phi, {0, 0, m}};
+        const FullAverage c = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::Cubature, o).front();
+        const Normalised f = normalise(c, s, s * m);
+        const double fresh[3] = {f.Q, f.R, f.P}, fresh_err[3] = {f.Q_err, f.R_err, f.P_err};
+        for (int q = 0; q < 3; ++q) {
+            const double allowed = st.error[q][k] + fresh_err[q] + 4 * kEps * std::fabs(fresh[q]);
+            mismatch[n] = std::max(mismatch[n], std::fabs(st.value[q][k] - fresh[q]) / allowed);
+        }
+    });
+    for (std::size_t n = 0; n < picks.size(); ++n)
+        if (mismatch[n] >= rep.worst_mismatch) {
+            const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1;
+            rep.worst_mismatch = mismatch[n], rep.worst_phi = st.phi[i];
+            rep.worst_m = full_table_m(st.xi[j], st.y_max, st.y_scale);
+        }
+    rep.regenerated = picks.size();
+    return rep;
 }
 
 }  // namespace granflow::tablegen

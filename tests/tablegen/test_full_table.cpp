@@ -122,3 +122,26 @@ TEST(FullTable, TheShippedTableMatchesDirectCubatureBetweenItsNodes) {
         EXPECT_NEAR(v.E_Delta, c.E_Delta, 1e-10 * c.E_Delta) << "phi = " << phi << ", m = " << m;
     }
 }
+
+TEST(FullTable, VerifyCatchesWhatTheLoaderCannot) {
+    // A change of 1e-6 relative to an interior node is far inside its Monte Carlo error, so the
+    // loader accepts it; `tablegen verify` regenerates that node by cubature and refuses it.
+    FullTableGrid g = small_grid();
+    g.n_phi = 4, g.n_xi = 7;  // 20 interior nodes: every one is regenerated
+    const FullTableData d = compute_full_table(g, options());
+    test::TempDir dir;
+    const std::string good = written(dir, d, "good.h5");
+    EXPECT_TRUE(is_full_table(good));
+    EXPECT_FALSE(is_full_table(GRANFLOW_DEFAULT_TABLE));
+    const std::size_t interior = d.grid.n_phi * (d.grid.n_xi - 2);
+    const FullVerifyReport ok = verify_full_table(good, interior, 2);
+    EXPECT_TRUE(ok.ok()) << ok.worst_mismatch;
+    EXPECT_EQ(ok.regenerated, interior);
+    FullTableData changed = d;
+    changed.P[2 * d.grid.n_xi + 3] *= 1 + 1e-6;
+    const std::string bad = written(dir, changed, "changed.h5");
+    EXPECT_NO_THROW(FullAverageTable::load(bad, 3));
+    const FullVerifyReport r = verify_full_table(bad, interior, 2);
+    EXPECT_FALSE(r.ok());
+    EXPECT_GT(r.worst_mismatch, 100);
+}

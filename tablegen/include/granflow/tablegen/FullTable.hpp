@@ -59,3 +59,24 @@ namespace granflow::tablegen {
 void write_full_table(const std::string& path, const FullTableData& d, const EstimateOptions& options);
 
 }  // namespace granflow::tablegen
+
+namespace granflow::tablegen {
+
+/// Whether `path` is a full-average table (its `kind` attribute; read in a child process).
+bool is_full_table(const std::string& path);
+
+struct FullVerifyReport {
+    std::string path, generator_version, created_utc;
+    std::size_t n_phi = 0, n_xi = 0, regenerated = 0;
+    double worst_mismatch = 0;  ///< max |stored - fresh| / (stored bound + fresh bound + 4 ulp); <= 1 passes
+    double worst_phi = 0, worst_m = 0;
+    bool ok() const { return worst_mismatch <= 1; }
+};
+
+/// Loads the table with every check of FullAverageTable::load (a BadTable if one fails), then
+/// regenerates `rows` interior nodes by cubature at the table's rel_tol and compares them by
+/// value with the stored Q, R and P: what the loader cannot check (the interior has no closed
+/// form). The nodes are spread over the grid, deterministically.
+FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads);
+
+}  // namespace granflow::tablegen
