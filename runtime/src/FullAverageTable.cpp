@@ -205,12 +205,7 @@ namespace {
 namespace fs = full_schema;
 
 // What the reading child sends back: the grid description and every dataset.
-struct StoredFull {
-    double phi_min, phi_max, phi_scale, y_max, y_scale;
-    std::int64_t n_phi, n_xi, version;
-    std::string kind;
-    std::vector<double> phi, xi, value[3], error[3], mc[3], mc_stderr[3];
-};
+using StoredFull = FullTableContents;
 
 std::vector<double> read_grid_column(const Hdf5File& f, const char* name) {
     const auto shape = f.shape(name);
@@ -249,6 +244,8 @@ std::string read_full(const std::string& path) {
     for (const char* a : {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax, fs::attr::kYScale})
         w.put(f.attribute_double(a));
     w.put(f.attribute_int(fs::attr::kNPhi)), w.put(f.attribute_int(fs::attr::kNXi));
+    w.put(f.attribute_double(fs::attr::kRelTol));
+    w.put(f.attribute_string(fs::attr::kGeneratorVersion)), w.put(f.attribute_string(fs::attr::kCreatedUtc));
     return w.bytes();
 }
 
@@ -263,6 +260,7 @@ StoredFull unpack_full(const std::string& bytes) {
     s.phi_min = r.get_double(), s.phi_max = r.get_double(), s.phi_scale = r.get_double(), s.y_max = r.get_double();
     s.y_scale = r.get_double();
     s.n_phi = r.get_int(), s.n_xi = r.get_int();
+    s.rel_tol = r.get_double(), s.generator_version = r.get_string(), s.created_utc = r.get_string();
     return s;
 }
 
@@ -327,11 +325,16 @@ void check_full_values(const std::string& path, const StoredFull& s) {
 
 }  // namespace
 
-FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
+FullTableContents FullAverageTable::read_checked(const std::string& path) {
     detail::ensure_gsl_errors_off();
-    const StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
+    StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
     check_full(path, s);
     check_full_values(path, s);
+    return s;
+}
+
+FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
+    const StoredFull s = read_checked(path);
     return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
                             s.value[1], s.value[2], degree);
 }

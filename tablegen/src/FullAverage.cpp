@@ -413,18 +413,14 @@ FullAverage sobol_full(const FullAveragePoint& pt, const MonteCarloOptions& o) {
     for (std::size_t k = 0; k < o.shifts; ++k) {
         double shift[3];
         for (double& s : shift) s = gsl_rng_uniform(rng.get());
-        gsl_qrng_init(q.get());
         Sums within;
-        for (std::size_t done = 0; done < per;) {
-            const std::size_t n = std::min(kBlock, per - done);
-            detail::shifted_sobol_normals(q.get(), shift, x.data(), n);
+        detail::for_each_sobol_block(q.get(), shift, per, x, [&](const double* z, std::size_t n) {
             for (std::size_t i = 0; i < n; ++i) {
-                double f[kNs], xi[3] = {x[3 * i] + m[0], x[3 * i + 1] + m[1], x[3 * i + 2] + m[2]};
+                double f[kNs], xi[3] = {z[3 * i] + m[0], z[3 * i + 1] + m[1], z[3 * i + 2] + m[2]};
                 sample(inv_e2, m, xi, f);
                 within.add(f);
             }
-            done += n;
-        }
+        });
         double est[kNs];
         for (unsigned c = 0; c < kNs; ++c) est[c] = within.mean(c);
         across.add(est);

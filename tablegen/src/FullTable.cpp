@@ -181,39 +181,6 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
     f.close();
 }
 
-namespace {
-
-struct StoredNodes {
-    std::vector<double> phi, xi, value[3], error[3];
-    double y_max = 0, y_scale = 0, rel_tol = 0;
-    std::string version, created;
-};
-
-std::string read_nodes(const std::string& path) {
-    namespace fs = full_schema;
-    const Hdf5File f = Hdf5File::open_read(path);
-    ByteWriter w;
-    w.put(f.read_double(fs::kPhiDeg)), w.put(f.read_double(fs::kXi));
-    for (const char* q : fs::kFunctions)
-        w.put(f.read_double(q)), w.put(f.read_double(std::string(q) + fs::kErrorSuffix));
-    w.put(f.attribute_double(fs::attr::kYMax)), w.put(f.attribute_double(fs::attr::kYScale));
-    w.put(f.attribute_double(fs::attr::kRelTol));
-    w.put(f.attribute_string(fs::attr::kGeneratorVersion)), w.put(f.attribute_string(fs::attr::kCreatedUtc));
-    return w.bytes();
-}
-
-StoredNodes unpack_nodes(const std::string& bytes) {
-    ByteReader r(bytes);
-    StoredNodes s;
-    s.phi = r.get_doubles(), s.xi = r.get_doubles();
-    for (int q = 0; q < 3; ++q) s.value[q] = r.get_doubles(), s.error[q] = r.get_doubles();
-    s.y_max = r.get_double(), s.y_scale = r.get_double(), s.rel_tol = r.get_double();
-    s.version = r.get_string(), s.created = r.get_string();
-    return s;
-}
-
-}  // namespace
-
 bool is_full_table(const std::string& path) {
     namespace fs = full_schema;
     const std::string kind = read_in_child(path, [&] {
@@ -226,10 +193,9 @@ bool is_full_table(const std::string& path) {
 }
 
 FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
-    (void)FullAverageTable::load(path, 1);  // every check of the loader, or a BadTable
-    const StoredNodes st = unpack_nodes(read_in_child(path, [&] { return read_nodes(path); }));
+    const FullTableContents st = FullAverageTable::read_checked(path);  // every check of the loader
     FullVerifyReport rep;
-    rep.path = path, rep.generator_version = st.version, rep.created_utc = st.created;
+    rep.path = path, rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;
     rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size();
     const std::size_t nx = rep.n_xi, interior = rep.n_phi * (nx - 2);
     std::vector<std::size_t> picks;  // interior nodes, spread by a golden-ratio stride

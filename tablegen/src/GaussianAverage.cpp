@@ -254,15 +254,11 @@ CoefficientEstimate sobol_one(double phi, const MonteCarloOptions& o) {
     for (std::size_t k = 0; k < K; ++k) {
         double shift[3];
         for (double& s : shift) s = gsl_rng_uniform(rng.get());
-        gsl_qrng_init(q.get());
         Moments m;
-        for (std::size_t done = 0; done < per;) {
-            const std::size_t n = std::min(kBlock, per - done);
-            detail::shifted_sobol_normals(q.get(), shift, x.data(), n);
-            integrand(inv_e2, x.data(), n, f.data());
+        detail::for_each_sobol_block(q.get(), shift, per, x, [&](const double* z, std::size_t n) {
+            integrand(inv_e2, z, n, f.data());
             m.add(f.data(), n);
-            done += n;
-        }
+        });
         double* e = &est[k * (kNc + 2)];
         for (unsigned c = 0; c < kNc; ++c) e[c] = m.mean(c);
         e[kNc] = e[kB] / e[kA];

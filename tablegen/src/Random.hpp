@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "granflow/Error.hpp"
 
@@ -44,6 +45,20 @@ inline void shifted_sobol_normals(gsl_qrng* q, const double shift[3], double* x,
             v = std::clamp(v, 1e-300, 1.0 - 0x1p-53);
             x[3 * i + j] = gsl_cdf_ugaussian_Pinv(v);
         }
+    }
+}
+
+/// The `per` points of one random shift, in blocks: block(x, n) gets n points (3 n normals).
+/// `x` is the caller's buffer of 3 * block_size values.
+template <class Block>
+void for_each_sobol_block(gsl_qrng* q, const double shift[3], std::size_t per, std::vector<double>& x, Block&& block) {
+    const std::size_t block_size = x.size() / 3;
+    gsl_qrng_init(q);
+    for (std::size_t done = 0; done < per;) {
+        const std::size_t n = std::min(block_size, per - done);
+        shifted_sobol_normals(q, shift, x.data(), n);
+        block(x.data(), n);
+        done += n;
     }
 }
 

@@ -13,6 +13,7 @@
 // table's uniform grid in u = ln(phi) + phi/phi_L and xi (y = asinh(m) = A sinh(c xi)); beyond y_max the
 // rigid-plastic limit holds to (sin(phi) m)^-2 <= 1e-11 and is evaluated in closed form.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,10 +24,22 @@ struct FullAverageValues {
     double H_xy = 0, yield_deficit = 0, dissipation = 0, E_Delta = 0;
 };
 
+/// Everything a full-average table file holds (FullTableSchema.hpp), as read and checked.
+struct FullTableContents {
+    double phi_min = 0, phi_max = 0, phi_scale = 0, y_max = 0, y_scale = 0, rel_tol = 0;
+    std::int64_t n_phi = 0, n_xi = 0, version = 0;
+    std::string kind, generator_version, created_utc;
+    std::vector<double> phi, xi;
+    /// Q, R, P: [n_phi * n_xi] each, with their bounds, Monte Carlo values and standard errors.
+    std::vector<double> value[3], error[3], mc[3], mc_stderr[3];
+};
+
 class FullAverageTable {
 public:
     /// Reads and checks a full-average table (a BadTable names what is wrong).
     static FullAverageTable load(const std::string& path, int degree = 9);
+    /// The same read and checks, returning the file's contents (for `tablegen verify`).
+    static FullTableContents read_checked(const std::string& path);
 
     /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.
     /// The xi nodes are uniform in [0, 1]: m = sinh(y), y = y_scale sinh(c xi), c = asinh(y_max/y_scale).
