@@ -19,6 +19,47 @@ constexpr int kMaxDegree = 9;
 
 double u_of(double phi, double L) { return std::log(phi) + phi / L; }
 
+// The stencil of x (in node units from the first of n nodes): its first node, and the Lagrange
+// weights w[0..p] of its p + 1 nodes, w_a = prod_{b != a} (t - b) * denom[a] by prefix and suffix
+// products (t = x - first, in [0, p]).
+std::size_t stencil(double x, std::size_t n, int p, const double* denom, double* w) {
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(std::floor(x)) - (p - 1) / 2, 0,
+                                                        static_cast<std::ptrdiff_t>(n) - p - 1);
+    const double t = x - static_cast<double>(i);
+    double pre[kMaxDegree + 2], suf[kMaxDegree + 2];
+    pre[0] = 1, suf[p + 1] = 1;
+    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a);
+    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a);
+    for (int a = 0; a <= p; ++a) w[a] = pre[a] * suf[a + 1] * denom[a];
+    return static_cast<std::size_t>(i);
+}
+
+// Beyond y_max: the rigid-plastic limit, to (s m)^-2 <= 1e-11 (s = sin(phi)).
+FullAverageValues limit_values(double s, double m) {
+    const double mu = s * m, delta = 0.25 * (1 + s * s) / (1 + mu * mu);
+    FullAverageValues v;
+    v.H_xy = s * (1 - delta), v.yield_deficit = s * delta, v.dissipation = (1 + s * s) / mu;
+    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+    return v;
+}
+
+// The values from the interpolated R and P (and Q, asked for only far from yield): H_xy from the
+// relative deficit R/(1 + mu^2) where it is below 1/2, else from Q, so that neither loses digits.
+template <class Q>
+FullAverageValues combine(double s, double m, double r, Q&& q, double p) {
+    const double mu = s * m, delta = r / (1 + mu * mu);  // 1 - H_xy/s
+    FullAverageValues v;
+    if (delta < 0.5) {
+        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
+    } else {
+        v.H_xy = s * q() * mu / (1 + mu);
+        v.yield_deficit = s - v.H_xy;
+    }
+    v.dissipation = p / (1 + mu);
+    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
+    return v;
+}
+
 }  // namespace
 
 FullAverageTable::FullAverageTable(double phi_min, double phi_max, std::size_t n_phi, double phi_scale,
@@ -45,23 +86,6 @@ FullAverageTable::FullAverageTable(double phi_min, double phi_max, std::size_t n
     }
 }
 
-// The stencil of x (in node units from the first node) and its Lagrange weights w[0..degree].
-double FullAverageTable::cell(double x, double, double, std::size_t n, double* w, std::size_t& first) const {
-    const int p = degree_;
-    const double fi = std::floor(x);
-    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(fi) - (p - 1) / 2, 0,
-                                                        static_cast<std::ptrdiff_t>(n) - p - 1);
-    first = static_cast<std::size_t>(i);
-    const double t = x - static_cast<double>(i);  // in [0, p]
-    // w_a = prod_{b != a} (t - b) / prod_{b != a} (a - b), by prefix and suffix products.
-    double pre[kMaxDegree + 2], suf[kMaxDegree + 2];
-    pre[0] = 1, suf[p + 1] = 1;
-    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a);
-    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a);
-    for (int a = 0; a <= p; ++a) w[a] = pre[a] * suf[a + 1] * denom_[a];
-    return t;
-}
-
 double FullAverageTable::interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
                                      const double* wj) const {
     double sum = 0;
@@ -75,29 +99,13 @@ double FullAverageTable::interpolate(const std::vector<double>& f, std::size_t i
 }
 
 FullAverageValues FullAverageTable::at(double phi, double m) const {
-    const double s = std::sin(phi * kDegToRad), mu = s * m;
+    const double s = std::sin(phi * kDegToRad), y = std::asinh(m);
+    if (y >= y_max_) return limit_values(s, m);
     double wi[kMaxDegree + 1], wj[kMaxDegree + 1];
-    std::size_t i0, j0;
-    cell((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, 0, 0, n_phi_, wi, i0);
-    const double y = std::asinh(m);
-    FullAverageValues v;
-    if (y >= y_max_) {  // the rigid-plastic limit, to (s m)^-2 <= 1e-11
-        const double delta = 0.25 * (1 + s * s) / (1 + mu * mu);
-        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta, v.dissipation = (1 + s * s) / mu;
-        v.E_Delta = v.dissipation + 2 * v.H_xy * m;
-        return v;
-    }
-    cell(std::asinh(y / y_scale_) * inv_hy_, 0, 0, n_xi_, wj, j0);
-    const double delta = interpolate(R_, i0, wi, j0, wj) / (1 + mu * mu);  // 1 - H_xy/s
-    if (delta < 0.5) {
-        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
-    } else {
-        v.H_xy = s * interpolate(Q_, i0, wi, j0, wj) * mu / (1 + mu);
-        v.yield_deficit = s - v.H_xy;
-    }
-    v.dissipation = interpolate(P_, i0, wi, j0, wj) / (1 + mu);
-    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
-    return v;
+    const std::size_t i0 = stencil((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, n_phi_, degree_, denom_.data(), wi);
+    const std::size_t j0 = stencil(std::asinh(y / y_scale_) * inv_hy_, n_xi_, degree_, denom_.data(), wj);
+    return combine(s, m, interpolate(R_, i0, wi, j0, wj), [&] { return interpolate(Q_, i0, wi, j0, wj); },
+                   interpolate(P_, i0, wi, j0, wj));
 }
 
 FullAverageTable::Slice FullAverageTable::slice(double phi) const {
@@ -107,8 +115,7 @@ FullAverageTable::Slice FullAverageTable::slice(double phi) const {
     sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_, sl.y_scale_ = y_scale_;
     sl.degree_ = degree_, sl.n_xi_ = n_xi_, sl.denom_ = denom_;
     double wi[kMaxDegree + 1];
-    std::size_t i0;
-    cell((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, 0, 0, n_phi_, wi, i0);
+    const std::size_t i0 = stencil((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, n_phi_, degree_, denom_.data(), wi);
     for (auto [src, dst] : {std::pair{&Q_, &sl.Q_}, std::pair{&R_, &sl.R_}, std::pair{&P_, &sl.P_}}) {
         dst->assign(n_xi_, 0.0);
         for (int a = 0; a <= degree_; ++a)
@@ -118,39 +125,17 @@ FullAverageTable::Slice FullAverageTable::slice(double phi) const {
 }
 
 FullAverageValues FullAverageTable::Slice::at(double m) const {
-    const double s = s_, mu = s * m, y = std::asinh(m);
-    FullAverageValues v;
-    if (y >= y_max_) {
-        const double delta = 0.25 * (1 + s * s) / (1 + mu * mu);
-        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta, v.dissipation = (1 + s * s) / mu;
-        v.E_Delta = v.dissipation + 2 * v.H_xy * m;
-        return v;
-    }
-    const int p = degree_;
-    const double x = std::asinh(y / y_scale_) * inv_hy_;
-    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
-                                                        static_cast<std::ptrdiff_t>(n_xi_) - p - 1);
-    const double t = x - static_cast<double>(i);
-    double pre[kMaxDegree + 2], suf[kMaxDegree + 2], w[kMaxDegree + 1];
-    pre[0] = 1, suf[p + 1] = 1;
-    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a);
-    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a);
-    double r = 0, pp = 0;
-    for (int a = 0; a <= p; ++a) {
-        w[a] = pre[a] * suf[a + 1] * denom_[a];
-        r += w[a] * R_[i + a], pp += w[a] * P_[i + a];
-    }
-    const double delta = r / (1 + mu * mu);
-    if (delta < 0.5) {
-        v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
-    } else {
+    const double y = std::asinh(m);
+    if (y >= y_max_) return limit_values(s_, m);
+    double w[kMaxDegree + 1];
+    const std::size_t i = stencil(std::asinh(y / y_scale_) * inv_hy_, n_xi_, degree_, denom_.data(), w);
+    double r = 0, p = 0;
+    for (int a = 0; a <= degree_; ++a) r += w[a] * R_[i + a], p += w[a] * P_[i + a];
+    return combine(s_, m, r, [&] {
         double q = 0;
-        for (int a = 0; a <= p; ++a) q += w[a] * Q_[i + a];
-        v.H_xy = s * q * mu / (1 + mu), v.yield_deficit = s - v.H_xy;
-    }
-    v.dissipation = pp / (1 + mu);
-    v.E_Delta = v.dissipation + 2 * v.H_xy * m;
-    return v;
+        for (int a = 0; a <= degree_; ++a) q += w[a] * Q_[i + a];
+        return q;
+    }, p);
 }
 
 void FullAverageTable::evaluate(std::span<const double> phi, std::span<const double> m,
@@ -177,19 +162,20 @@ double FullAverageTable::m_of_deficit(double phi, double deficit) const {
                        "sin(phi) - H_xy: the stress ratio lies in [0, sin(phi)); at the deficit 0 the material yields "
                        "and m is infinite");
     const double target = std::log(deficit);
+    const Slice sl = slice(phi);  // phi's weights once, not at every step
     // Beyond y_max the limit is closed-form: deficit = s (1 + s^2)/(4 (1 + mu^2)).
-    const double m_max = std::sinh(y_max_);
-    if (deficit <= at(phi, m_max).yield_deficit) {
+    const double deficit_at_max = sl.at(std::sinh(y_max_)).yield_deficit;
+    if (deficit <= deficit_at_max) {
         const double mu2 = 0.25 * (1 + s * s) * s / deficit - 1;
         return std::sqrt(std::max(mu2, 0.0)) / s;
     }
     // Safeguarded secant in y = asinh(m) on ln(deficit(y)) - ln(target), decreasing in y.
-    double lo = 0, hi = y_max_, flo = std::log(at(phi, 0).yield_deficit) - target, fhi = std::log(at(phi, m_max).yield_deficit) - target;
+    double lo = 0, hi = y_max_, flo = std::log(sl.at(0).yield_deficit) - target, fhi = std::log(deficit_at_max) - target;
     double y = 0.5 * (lo + hi);
     for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
         y = lo + (hi - lo) * flo / (flo - fhi);
         if (!(y > lo && y < hi)) y = 0.5 * (lo + hi);
-        const double f = std::log(at(phi, std::sinh(y)).yield_deficit) - target;
+        const double f = std::log(sl.at(std::sinh(y)).yield_deficit) - target;
         if (f == 0) break;
         (f > 0 ? lo : hi) = y;
         (f > 0 ? flo : fhi) = f;

@@ -107,8 +107,7 @@ struct Sphere {
     // A mean along e_xy alone: H_xx = H_yy = 0 by symmetry (docs/full-average.md §1) and
     // E_Delta = gamma/(a eps) + 2 H_xy m, so only H_xy, the dissipation and the deficit are integrated.
     bool shear_only = false;
-    double m[3] = {0, 0, 0}, p[3] = {kInvSqrt2, kInvSqrt2, 0}, q1[3] = {kInvSqrt2, -kInvSqrt2, 0},
-           q2[3] = {0, 0, 1};
+    double m[3] = {0, 0, 0};
     double scale[kNc] = {1, 1, 1, 1, 1, 1};  // each component is integrated divided by its scale
     Piece beta, psi;                    // the box being integrated
     std::size_t evaluations = 0;
@@ -118,12 +117,9 @@ struct Sphere {
 // (width sin(phi)), and the mean's direction (angular width 1/M), and its antipode.
 void box_pieces(Sphere& S, std::vector<Piece>& beta, std::vector<Piece>& psi) {
     const double s = std::sqrt(S.inv_e2), wp = S.M > 0 ? 1.0 / S.M : kInf;
-    double mp = 0, m1 = 0, m2 = 0;
-    for (int j = 0; j < 3; ++j) mp += S.m[j] * S.p[j], m1 += S.m[j] * S.q1[j], m2 += S.m[j] * S.q2[j];
-    if (mp < 0) {
-        for (double& c : S.p) c = -c;
-        S.sign_p = -1;
-    }
+    // The mean along p = (1, 1, 0)/sqrt2, q1 = (1, -1, 0)/sqrt2 and q2 = (0, 0, 1).
+    const double mp = kInvSqrt2 * (S.m[0] + S.m[1]), m1 = kInvSqrt2 * (S.m[0] - S.m[1]), m2 = S.m[2];
+    if (mp < 0) S.sign_p = -1;
     S.beta_m = S.M > 0 ? std::atan2(std::fabs(mp), std::hypot(m1, m2)) : 0.0;
     S.psi_m = S.M > 0 ? std::atan2(m2, m1) : 0.0;
     const double h12 = std::hypot(m1, m2), hm = std::hypot(h12, mp);

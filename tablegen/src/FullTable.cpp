@@ -101,8 +101,7 @@ FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOption
     std::vector<char> ok(n, 1);
     detail::parallel_for(n, options.threads, options.progress, [&](std::size_t k) {
         const std::size_t i = k / nx, j = k % nx;
-        const double phi = d.phi_deg[i], s = std::sin(phi * std::numbers::pi / 180), xi = d.xi[j];
-        (void)xi;
+        const double phi = d.phi_deg[i], s = std::sin(phi * std::numbers::pi / 180);
         const Coefficients& c = exact[i].value;
         const Coefficients& ce = exact[i].error;
         if (j == 0) {  // m = 0: the first-order coefficients (FullAverage.hpp, the limits)
@@ -118,7 +117,7 @@ FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOption
             d.P[k] = (1 + s * s) * (1 + mu) / mu, d.P_error[k] = 0;
             return;
         }
-        const double m = full_table_m(xi, grid.m_scale, grid.y_scale), mu = s * m;
+        const double m = full_table_m(d.xi[j], grid.m_scale, grid.y_scale), mu = s * m;
         const FullAveragePoint pt{phi, {0, 0, m}};
         EstimateOptions one = options;
         one.threads = 1;

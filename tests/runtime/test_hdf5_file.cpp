@@ -186,11 +186,7 @@ TEST(Hdf5File, ALookupThatFailsIsNotAMissingDataset) {
 TEST(Hdf5File, AFullDiskIsOneLineNamingTheFileAndHdf5ExitsCleanly) {
     // Before: "cannot close (flush) file (file write failed: time = ...\n, filename = ...)", then
     // SIGSEGV in HDF5's atexit handler (the file id a failed H5Fclose left behind).
-    int tried = 0;
-    for (const auto how : {test::FullHow::Tmpfs, test::FullHow::FileSizeLimit}) {
-        const test::FullDisk disk(how);
-        if (!disk.ok()) continue;
-        ++tried;
+    const int tried = test::for_each_full_disk([&](const test::FullDisk& disk) {
         const std::string path = (disk.dir.path / "big.h5").string();
         const auto [status, said] = disk.run_full([&]() -> std::string {
             try {
@@ -207,7 +203,7 @@ TEST(Hdf5File, AFullDiskIsOneLineNamingTheFileAndHdf5ExitsCleanly) {
         });
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << disk.name() << ": " << test::describe_status(status);
         EXPECT_EQ(said, path + "\ncannot write '" + path + "': " + disk.reason()) << disk.name();
-    }
+    });
     if (tried == 0) GTEST_SKIP() << "no full disk could be made";
 }
 

@@ -15,6 +15,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -86,6 +87,25 @@ struct FullDisk {
         ::setrlimit(RLIMIT_FSIZE, &r);
     }
 };
+
+/// Runs check(disk) on each kind of full disk this machine can make; returns how many it could
+/// (0: the test should skip).
+inline int for_each_full_disk(const std::function<void(const FullDisk&)>& check) {
+    int tried = 0;
+    for (const auto how : {FullHow::Tmpfs, FullHow::FileSizeLimit}) {
+        const FullDisk disk(how);
+        if (!disk.ok()) continue;
+        ++tried;
+        check(disk);
+    }
+    return tried;
+}
+
+/// A failed write left nothing beside the filler the disk was filled with.
+inline void expect_only_filler(const FullDisk& disk) {
+    for (const auto& e : std::filesystem::directory_iterator(disk.dir.path))
+        EXPECT_EQ(e.path().filename(), "filler") << disk.name() << ": left " << e.path();
+}
 
 /// "exited with status 0" or "killed by signal 11 (Segmentation fault)".
 inline std::string describe_status(int status) {

@@ -332,11 +332,7 @@ TEST(TableWriter, VerifyRegeneratesEachRowAtItsStoredAngleAndComparesByValue) {
 TEST(TableWriter, AFullDiskIsOneLineNamingTheTableAndLeavesNothing) {
     TableSettings s;
     const auto rows = small_rows({20.0}, s);
-    int tried = 0;
-    for (const auto how : {test::FullHow::Tmpfs, test::FullHow::FileSizeLimit}) {
-        const test::FullDisk disk(how);
-        if (!disk.ok()) continue;
-        ++tried;
+    const int tried = test::for_each_full_disk([&](const test::FullDisk& disk) {
         const std::string path = (disk.dir.path / "t.h5").string();
         const auto [status, said] = disk.run_full([&]() -> std::string {
             try {
@@ -348,8 +344,7 @@ TEST(TableWriter, AFullDiskIsOneLineNamingTheTableAndLeavesNothing) {
         });
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << disk.name() << ": " << test::describe_status(status);
         EXPECT_EQ(said, "cannot write '" + path + "': " + disk.reason()) << disk.name();
-        for (const auto& e : fs::directory_iterator(disk.dir.path))
-            EXPECT_EQ(e.path().filename(), "filler") << disk.name() << ": left " << e.path();
-    }
+        test::expect_only_filler(disk);
+    });
     if (tried == 0) GTEST_SKIP() << "no full disk could be made";
 }

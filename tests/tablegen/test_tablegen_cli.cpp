@@ -235,11 +235,7 @@ TEST(TablegenCli, VerifyOfATableOfOneAngle) {
 TEST(TablegenCli, AFullDiskIsOneLineNamingTheTableAndNoCrash) {
     // Before: the HDF5 error stack over two lines naming the temporary, then SIGSEGV (139) in
     // libhdf5's exit handler.
-    int tried = 0;
-    for (const auto how : {test::FullHow::Tmpfs, test::FullHow::FileSizeLimit}) {
-        const test::FullDisk disk(how);
-        if (!disk.ok()) continue;
-        ++tried;
+    const int tried = test::for_each_full_disk([&](const test::FullDisk& disk) {
         const std::string out = (disk.dir.path / "one.h5").string();
         const auto [status, said] = disk.run_full([&] {
             const auto r = tablegen("table --phi 20 --mc-samples 1000 -o " + out);
@@ -247,8 +243,7 @@ TEST(TablegenCli, AFullDiskIsOneLineNamingTheTableAndNoCrash) {
         });
         ASSERT_TRUE(WIFEXITED(status)) << disk.name() << ": " << test::describe_status(status);
         EXPECT_EQ(said, "2\ntablegen: error: cannot write '" + out + "': " + disk.reason() + "\n") << disk.name();
-        for (const auto& e : std::filesystem::directory_iterator(disk.dir.path))
-            EXPECT_EQ(e.path().filename(), "filler") << disk.name() << ": left " << e.path();
-    }
+        test::expect_only_filler(disk);
+    });
     if (tried == 0) GTEST_SKIP() << "no full disk could be made: no tmpfs mount, no RLIMIT_FSIZE";
 }

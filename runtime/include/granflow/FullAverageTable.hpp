@@ -82,7 +82,6 @@ public:
     double m_of_deficit(double phi_deg, double deficit) const;
 
 private:
-    double cell(double x, double lo, double inv_h, std::size_t n, double* w, std::size_t& first) const;
     double interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
                        const double* wj) const;
 
