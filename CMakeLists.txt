@@ -112,6 +112,8 @@ add_custom_target(granflow_version
 
 # Where the shipped table lives: the default table for every command.
 set(GRANFLOW_DEFAULT_TABLE ${CMAKE_SOURCE_DIR}/tables/savage1998.h5)
+# The shipped full-average table (issue 13), read only by scenes with model.average = "full".
+set(GRANFLOW_DEFAULT_FULL_TABLE ${CMAKE_SOURCE_DIR}/tables/full-average.h5)
 
 add_subdirectory(runtime)
 add_subdirectory(tablegen)

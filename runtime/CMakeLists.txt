@@ -6,6 +6,7 @@ add_library(granflow_runtime STATIC
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
   src/FullAverageTable.cpp
+  src/ShearClosure.cpp
   src/Model.cpp
   src/TableSchema.cpp
   src/Hdf5File.cpp
@@ -15,7 +16,8 @@ add_dependencies(granflow_runtime granflow_version)
 target_include_directories(granflow_runtime PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(granflow_runtime PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granflow_runtime PUBLIC GSL::gsl nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})
-target_compile_definitions(granflow_runtime PUBLIC GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}")
+target_compile_definitions(granflow_runtime PUBLIC GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}"
+                           GRANFLOW_DEFAULT_FULL_TABLE="${GRANFLOW_DEFAULT_FULL_TABLE}")
 # The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.
 set_source_files_properties(src/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 target_link_libraries(granflow_runtime PUBLIC mvec)

@@ -47,7 +47,7 @@ gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/test_chute_grid.cpp
                                     solvers/test_chute_newton.cpp solvers/test_chute_residual.cpp solvers/test_chute_sampling.cpp
                                     solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
-                                    solvers/test_scene.cpp
+                                    solvers/test_full_closure.cpp solvers/test_scene.cpp
                                     solvers/test_simple_shear.cpp solvers/test_record.cpp
                                     solvers/test_problem_validation.cpp solvers/test_reliability.cpp)
 target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl Eigen3::Eigen)

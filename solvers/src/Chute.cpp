@@ -24,7 +24,13 @@ ChuteProblem chute_problem(const Scene& s) {
         e.add_context(concat(s.where("material.phi_deg"), ": material.phi_deg = ", s.material.phi_deg));
         throw;
     }
-    p.validate();
+    if (s.average == Scene::Average::Full) p.full_average = scene_full_average(s);
+    try {
+        p.validate();
+    } catch (BadInput& e) {
+        e.add_context(s.where(e.key()));
+        throw;
+    }
     return p;
 }
 

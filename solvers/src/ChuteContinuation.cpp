@@ -51,7 +51,7 @@ NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolutio
                "): continuation in the width finds the solution branch ending near b/d = ", b_end,
                ". There T peaks at ", Tmax / x.T_wall, " T_w inside the wall layer and nu falls to ", numin,
                " (nu0 = ", p.material.nu0, "): shear heating near the wall (tan(delta) = ", tand,
-               " against (AD)^1/2 = ", std::sqrt(p.coefficients.A * p.coefficients.D),
+               " against ", heating_threshold(p),
                ") lifts T above its wall value inside the layer, so nu falls below nu_wall there; the branch ends "
                "as nu reaches nu0, and wider channels have no steady state with nu >= nu0 for these parameters "
                "(docs/extremes.md). Last solver message: ", last_error),
@@ -62,9 +62,9 @@ NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolutio
 
 // Steps in log b, grown after a success (up to 4x), halved after a failure. A step below 0.1%
 // means the solution branch ends there: the error says where, and what the last solution looked like.
-ChuteSolution continue_in_width(const ChuteProblem& p, int points) {
+ChuteSolution continue_in_width(const ChuteProblem& p, int points, double b_start) {
     ChuteProblem q = p;
-    double b = 16;
+    double b = b_start;
     q.chute.half_width_d = b;
     ChuteSolution x = solve_chute(q, points);
     const double max_step = std::log(4.0);
@@ -85,6 +85,20 @@ ChuteSolution continue_in_width(const ChuteProblem& p, int points) {
     return x;
 }
 
+double full_start_width(const ChuteProblem& p, int points, double below_d) {
+    for (double b0 : {kFullStartWidth, 1.0, 0.5, 0.25}) {
+        if (b0 >= below_d) continue;
+        ChuteProblem q = p;
+        q.chute.half_width_d = b0;
+        try {
+            solve_chute(q, points);
+            return b0;
+        } catch (const NoConvergence&) {
+        }
+    }
+    return 0;
+}
+
 ChuteSolution coarse_start(const ChuteProblem& p, int points) {
     // From the crude start, Newton on a fine mesh is damped for many iterations (the max-norm of
     // the scaled residual rises under full steps); continuation from 201 points avoids that, so
@@ -100,3 +114,35 @@ ChuteSolution coarse_start(const ChuteProblem& p, int points) {
 }
 
 }  // namespace granflow::solvers::chute
+
+namespace granflow::solvers {
+
+double widest_channel(const ChuteProblem& p, double b_cap_d, int points) {
+    ChuteProblem q = p;
+    double b = std::min(16.0, b_cap_d);
+    if (p.full_average && !(b = chute::full_start_width(p, points, std::min(b_cap_d, chute::kFullStartWidth) * 1.0001)))
+        return 0;  // not even a narrow channel: no steady solution at all
+    q.chute.half_width_d = b;
+    ChuteSolution x;
+    try {
+        x = solve_chute(q, points);
+    } catch (const NoConvergence&) {
+        return 0;
+    }
+    double step = std::log(4.0);
+    while (b < b_cap_d && step >= 1e-3) {
+        const double next = std::min(b_cap_d, b * std::exp(step));
+        q.chute.half_width_d = next;
+        try {
+            const ChuteSolution w = chute::widen(x, next * p.material.d);
+            x = solve_chute(q, points, &w);
+            b = next;
+            step = std::min(2 * step, std::log(4.0));
+        } catch (const NoConvergence&) {
+            step *= 0.5;
+        }
+    }
+    return b;
+}
+
+}  // namespace granflow::solvers

@@ -38,8 +38,9 @@ namespace {
 
 // Between the nodes, s and u - u_s are quintic Hermite interpolants of their values, slopes and
 // curvatures at the two nodes, where the equations give them (NOTES §4):
-//     u' = -S beta s/(a A d)  (sigma_xy = mu du/dy, (2.49)),   u'' = -(S' beta s + S beta' s + S beta s')/(a A d),
-//     S' = g rho_s nu (4.7),   w s'' = beta s (D - S^2/(a^2 A))/(2 A d^2) - w' s'   (4.6), w = kappa/beta,
+//     u' = -2 beta s m/d,   u'' = -2 (beta' s m + beta s' m + beta s m')/d,   m' = (dm/dh) S'/a,
+//     S' = g rho_s nu (4.7),   w s'' = beta s B/(2 A d^2) - w' s'   (4.6), w = kappa/beta,
+// with m and B the closure's at h = S/a (first order: m = S/(2 a A), B = D - S^2/(a^2 A)),
 // with beta' = dbeta/dnu nu', w' = dw/dnu nu', nu' = dnu/dT 2 s s', and s' the derivative of the
 // quintic through the six nodes around the interval (error O(h^5)). The interpolation error,
 // O(h^6), is then below that of the nodes, so T = s^2 carries the solve's accuracy between them;
@@ -64,18 +65,20 @@ double node_slope(const std::vector<double>& y, const std::vector<double>& f, st
 }
 
 // The jets of s [m/s] and u - u_s [m/s] at node i of s, in y [m]; s' from the `nodes` nodes from j0.
-std::pair<Jet, Jet> node_jets(const ChuteProblem& p, const Model& m, const ChuteSolution& s, std::size_t i,
-                              std::size_t j0, std::size_t nodes) {
-    const double A = p.coefficients.A, D = p.coefficients.D, d = p.material.d, aAd = s.a * A * d;
+std::pair<Jet, Jet> node_jets(const ChuteProblem& p, const Model& m, const ShearClosure& sc, const ChuteSolution& s,
+                              std::size_t i, std::size_t j0, std::size_t nodes) {
+    const double A = p.coefficients.A, d = p.material.d;
     const double nu = s.nu[i], sv = s.s[i], S = s.S[i];
     const chute::Mode md = chute::mode(m, nu);
     const double ds = node_slope(s.y, s.s, i, j0, nodes);
     const double dnu = -m.da_dT(nu) / m.da_dnu(nu, s.T[i], s.a0) * 2 * sv * ds;  // nu' at a uniform
-    const double f = md.beta * sv * (D - S * S / (s.a * s.a * A)) / (2 * A * d * d);
+    const ShearPoint c = sc.at_ratio(S / s.a, s.m.size() == s.y.size() ? s.m[i] : 0.0);
+    const double f = md.beta * sv * c.B / (2 * A * d * d);
     const Jet js{sv, ds, (f - md.dw * dnu * ds) / md.w};
-    const double dS = p.chute.g * p.material.rho_s * nu;
-    const Jet ju{s.u_minus_us[i], -S * md.beta * sv / aAd,
-                 -(dS * md.beta * sv + S * md.dbeta * dnu * sv + S * md.beta * ds) / aAd};
+    // u' = -2 beta s m/d with m' = (dm/dh) S'/a (first order: m = S/(2 a A)).
+    const double dS = p.chute.g * p.material.rho_s * nu, dm = c.dm_dh * dS / s.a;
+    const Jet ju{s.u_minus_us[i], -2 * md.beta * sv * c.m / d,
+                 -2 * (md.dbeta * dnu * sv * c.m + md.beta * ds * c.m + md.beta * sv * dm) / d};
     return {js, ju};
 }
 
@@ -91,6 +94,7 @@ double quintic(double h, double t, const Jet& a, const Jet& b) {
 
 std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta) {
     const Model m = p.closure_model();
+    const ShearClosure sc = p.shear_closure();
     const double b = s.y.back();
     const std::size_t n = s.y.size(), nodes = std::min<std::size_t>(6, n);
     const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
@@ -102,8 +106,8 @@ std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, c
         const auto it = std::upper_bound(s.y.begin(), s.y.end(), y);
         const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - s.y.begin() - 1, 0), n - 2);
         const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - nodes);  // the six nodes around the interval
-        const auto [s0, u0] = node_jets(p, m, s, i, j0, nodes);
-        const auto [s1, u1] = node_jets(p, m, s, i + 1, j0, nodes);
+        const auto [s0, u0] = node_jets(p, m, sc, s, i, j0, nodes);
+        const auto [s1, u1] = node_jets(p, m, sc, s, i + 1, j0, nodes);
         const double h = s.y[i + 1] - s.y[i], t = (y - s.y[i]) / h;
         const double sv = quintic(h, t, s0, s1), T = sv * sv;
         const double guess = s.nu[i] + t * (s.nu[i + 1] - s.nu[i]);
@@ -133,6 +137,7 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
         x.s[i] = std::sqrt(x.T[i]);
         x.nu[i] = rich(coarse.nu[i], fine.nu[j], hP, hF);
         x.S[i] = rich(coarse.S[i], fine.S[j], hP, hF);
+        x.m[i] = rich(coarse.m[i], fine.m[j], hP, hF);
     }
     double est = 0, bound = 0;
     auto scalars = [](const ChuteSolution& s) {

@@ -29,11 +29,12 @@ Nu solve_nu(const Model& m, double a, double Lc, double T, double nu_c, double g
 }  // namespace
 
 ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
-    : p_(p), m_(m), g_(std::move(grid)), N_(static_cast<int>(g_.h.size())), A_(p.coefficients.A),
-      D_(p.coefficients.D), tand_(std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180)),
+    : p_(p), m_(m), g_(std::move(grid)), N_(static_cast<int>(g_.h.size())), sc_(p.shear_closure()),
+      A_(p.coefficients.A), tand_(std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180)),
       Lc_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center))),
       Lw_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_wall))),
-      Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), nu_(N_ + 1), md_(N_ + 1) {}
+      Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), nu_(N_ + 1), md_(N_ + 1),
+      sp_(N_ + 1) {}
 
 double ChuteEquations::s_wall(double a, double& ds_da) const {
     // a(nu_w, T_w) = a at a0 = a/L_c: a_T = a (1 - L_w/L_c) (2.43)-(2.44).
@@ -58,6 +59,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
             X[i] = lerp(start->s);
             X[iS + i] = lerp(start->S);
             nu_[i].nu = lerp(start->nu);
+            if (start->m.size() == start->y.size()) sp_[i].m = lerp(start->m);  // the inverse's guess
         }
         X[ia] = start->a;
         return X;
@@ -78,11 +80,12 @@ void ChuteEquations::update_nu(const std::vector<double>& Z) {
     for (int i = 0; i <= N_; ++i) {
         nu_[i] = solve_nu(m_, a, Lc_, Z[i] * Z[i], nu_c, nu_[i].nu > 0 ? nu_[i].nu : nu_c);
         md_[i] = mode(m_, nu_[i].nu);
+        sp_[i] = sc_.at_ratio(Z[iS() + i] / a, sp_[i].m);
     }
 }
 
-// ((w s')')_i - beta_i s_i K2 (D - S_i^2/(a^2 A)) for 0 < i < N (4.6), K2 = 1/(2 A d^2), w at the
-// half nodes by averaging; and their derivatives, through nu(s^2, a) in w and beta.
+// ((w s')')_i - beta_i s_i K2 B(S_i/a) for 0 < i < N (4.6), K2 = 1/(2 A d^2), w at the half nodes
+// by averaging; and their derivatives, through nu(s^2, a) in w and beta and through h = S/a in B.
 void ChuteEquations::energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const {
     const auto& h = g_.h;
     const auto& nu = nu_;
@@ -94,7 +97,7 @@ void ChuteEquations::energy_rows(const std::vector<double>& Z, std::vector<doubl
         const double hm = h[i - 1], hp = h[i], q = 2 / (hm + hp);
         const double wp = 0.5 * (md[i].w + md[i + 1].w), wm = 0.5 * (md[i].w + md[i - 1].w);
         const double gp = (Z[i + 1] - Z[i]) / hp, gm = (Z[i] - Z[i - 1]) / hm;
-        const double S = Z[iS + i], bracket = D_ - S * S / (aa * aa * A_), c = md[i].beta * K2_ * bracket;
+        const double S = Z[iS + i], bracket = sp_[i].B, dB_dh = sp_[i].dB_dh, c = md[i].beta * K2_ * bracket;
         R[i] = q * (wp * gp - wm * gm) - c * Z[i];
         if (!J) continue;
         // Through nu(s^2, a): w at i-1, i, i+1 and beta at i.
@@ -103,10 +106,10 @@ void ChuteEquations::energy_rows(const std::vector<double>& Z, std::vector<doubl
         B.U[0] = q * wp / hp + q * (0.5 * md[i + 1].dw * dnu_ds(i + 1) * gp);
         B.D[0] = -q * wp / hp - q * wm / hm - c + q * 0.5 * md[i].dw * dnu_ds(i) * (gp - gm) -
                  md[i].dbeta * dnu_ds(i) * K2_ * bracket * Z[i];
-        B.D[1] = md[i].beta * K2_ * 2 * Z[i] * S / (aa * aa * A_);
+        B.D[1] = -md[i].beta * K2_ * Z[i] * dB_dh / aa;
         const double dw_da_p = 0.5 * (md[i].dw * nu[i].dnu_da + md[i + 1].dw * nu[i + 1].dnu_da);
         const double dw_da_m = 0.5 * (md[i].dw * nu[i].dnu_da + md[i - 1].dw * nu[i - 1].dnu_da);
-        B.c[0] = q * (dw_da_p * gp - dw_da_m * gm) - Z[i] * md[i].beta * K2_ * 2 * S * S / (aa * aa * aa * A_) -
+        B.c[0] = q * (dw_da_p * gp - dw_da_m * gm) + Z[i] * md[i].beta * K2_ * dB_dh * S / (aa * aa) -
                  Z[i] * md[i].dbeta * nu[i].dnu_da * K2_ * bracket;
     }
 }
@@ -169,6 +172,9 @@ double ChuteEquations::relative_step(const std::vector<double>& dX, const std::v
 
 bool ChuteEquations::admit(std::vector<double>& Z) const {
     if (!(Z[ia()] > 0)) return false;
+    const double hmax = sc_.yield_ratio() * Z[ia()];
+    for (int i = 0; i <= N_; ++i)
+        if (!(std::fabs(Z[iS() + i]) < hmax)) return false;  // beyond yield (full average)
     for (int i = 1; i <= N_; ++i) Z[i] = std::fabs(Z[i]);
     return true;
 }
@@ -180,19 +186,22 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     out.a = X[ia()];
     out.a0 = out.a / Lc_;
     out.y = g_.y;
-    out.s.resize(N + 1), out.T.resize(N + 1), out.nu.resize(N + 1), out.S.resize(N + 1), out.u_minus_us.assign(N + 1, 0.0);
+    out.s.resize(N + 1), out.T.resize(N + 1), out.nu.resize(N + 1), out.S.resize(N + 1), out.m.resize(N + 1);
+    out.u_minus_us.assign(N + 1, 0.0);
     double mass = 0;
     for (int i = 0; i <= N; ++i) {
         out.s[i] = X[i];
         out.T[i] = X[i] * X[i];
         out.nu[i] = nu_[i].nu;
         out.S[i] = X[iS + i];
+        out.m[i] = sp_[i].m;
     }
     for (int i = 0; i < N; ++i) mass += 0.5 * h[i] * (out.nu[i] + out.nu[i + 1]);
     out.nu_mean = mass / p_.b();
     out.T_wall = out.T[N];
-    // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)); u - u_s from the wall inwards.
-    auto du = [&](int i) { return -out.S[i] * md_[i].beta * out.s[i] / (out.a * A_ * p_.material.d); };
+    // u' = -2 beta s m/d (<e_xy> = u'/2, eps = beta s/d (2.48)); first order m = S/(2 a A), so
+    // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)). u - u_s from the wall inwards.
+    auto du = [&](int i) { return -2 * md_[i].beta * out.s[i] * out.m[i] / p_.material.d; };
     for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1));
     out.dudy_wall = du(N);
     return out;

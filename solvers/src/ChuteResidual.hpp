@@ -4,11 +4,13 @@
 //
 // Unknowns X = (s_0..s_N, S_0..S_N, a), s = sqrt(T) [m/s], S = -sigma_xy [Pa], a [Pa]. Rows:
 //     s_0 = 0;
-//     ((w s')')_i - beta_i s_i (D - S_i^2/(a^2 A))/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta  (4.6);
+//     ((w s')')_i - beta_i s_i B(S_i/a)/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta            (4.6);
 //     s_N - s_w(a) = 0, with s_w^2 = T_w from a(nu_w, T_w) = a                             (4.9);
 //     S_0 = 0;  S_i - S_{i-1} - g rho_s h (nu_{i-1} + nu_i)/2 = 0,  0 < i <= N                 (4.7);
 //     S_N - a tan(delta) = 0                                                               (4.10),
 // with nu_i from a(nu_i, s_i^2) = a at a0 = a/L_c (2.47), L_c = ln((nu_inf - nu0)/(nu_inf - nu_c)).
+// B is the closure's net dissipation (ShearClosure.hpp): D - S^2/(a^2 A) at first order, or
+// E_Delta(m) - 4 H_xy(m) m with S/a = H_xy(m) for the full average (issue 13).
 // Central differences, w at the half nodes by averaging: second order on the smooth mesh.
 #include <vector>
 
@@ -53,7 +55,7 @@ public:
     /// and the border over S_N.
     double scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const override;
     double relative_step(const std::vector<double>& dX, const std::vector<double>& X) const override;
-    /// a > 0 is required; s is taken as |s|.
+    /// a > 0 is required, and for the full average |S| < a sin(phi); s is taken as |s|.
     bool admit(std::vector<double>& Z) const override;
 
     /// s_w = sqrt(T_w) at the wall for a given a, and ds_w/da.
@@ -61,6 +63,8 @@ public:
     /// nu and the modes from the last residual().
     const std::vector<Nu>& nu() const { return nu_; }
     const std::vector<Mode>& modes() const { return md_; }
+    /// The closure at the nodes from the last residual() (m = <e_xy>/eps, B, dB/dh).
+    const std::vector<ShearPoint>& closure() const { return sp_; }
     /// The profiles at X, which must be where residual() was last called: u - u_s integrated
     /// from the wall, nu_mean, T_w and du/dy at the wall.
     ChuteSolution solution(const std::vector<double>& X) const;
@@ -74,9 +78,11 @@ private:
     const Model& m_;
     Grid g_;
     int N_;
-    double A_, D_, tand_, Lc_, Lw_, Gw_, K2_;
+    ShearClosure sc_;
+    double A_, tand_, Lc_, Lw_, Gw_, K2_;
     std::vector<Nu> nu_;
     std::vector<Mode> md_;
+    std::vector<ShearPoint> sp_;
 };
 
 }  // namespace granflow::solvers::chute

@@ -19,6 +19,11 @@
 
 namespace granflow::solvers {
 
+std::string heating_threshold(const ChuteProblem& p) {
+    if (!p.full_average) return concat("(AD)^1/2 = ", std::sqrt(p.coefficients.A * p.coefficients.D));
+    return concat("the full closure's simple-shear ratio ", p.shear_closure().simple_shear_ratio());
+}
+
 namespace {
 
 // Why Newton stopped short. When some damped step needed nu below nu0, that is most likely the
@@ -41,11 +46,28 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
                Tmax, " m^2/s^2 against T_w = ", X[N] * X[N], " and nu down to ", numin,
                ", and its steps needed nu below nu0 = ", p.material.nu0,
                ", where the collisional pressure alone exceeds a. This is most likely the model's limit, not the grid's: "
-               "shear heating near the wall (tan(delta) = ", tand, " against (AD)^1/2 = ",
-               std::sqrt(p.coefficients.A * p.coefficients.D),
+               "shear heating near the wall (tan(delta) = ", tand, " against ", heating_threshold(p),
                ") raises T above its wall value inside the layer, more so the wider the channel, and nu must fall "
                "below nu_wall there (docs/extremes.md). No profile returned."),
         r.iterations, r.residual);
+}
+
+// A converged discrete solution that is not a physical profile: s (so T) zero or not finite
+// inside the channel (admit() takes |s|, so a sign change shows as a zero), nu at nu0 (the yield
+// part (2.43) is not defined below it), S not increasing, or beyond yield. Empty: physical.
+std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yield_ratio) {
+    const double nu_floor = p.material.nu0 + 1e-9 * (p.chute.nu_center - p.material.nu0);
+    for (std::size_t i = 1; i < x.y.size(); ++i) {
+        const double eta_d = (x.y.back() - x.y[i]) / p.material.d;
+        if (!(x.s[i] > 0 && std::isfinite(x.s[i])))
+            return concat("s = T^1/2 = ", x.s[i], " at ", eta_d, " d from the wall (s changes sign or vanishes inside the channel)");
+        if (!(x.nu[i] > nu_floor))
+            return concat("nu = ", x.nu[i], " at ", eta_d, " d from the wall is pinned at nu0 = ", p.material.nu0);
+        if (!(x.S[i] > x.S[i - 1]))
+            return concat("the shear stress S is not increasing toward the wall at ", eta_d, " d");
+        if (!(x.S[i] < yield_ratio * x.a)) return concat("S/a = ", x.S[i] / x.a, " at ", eta_d, " d is at or beyond yield");
+    }
+    return {};
 }
 
 }  // namespace
@@ -61,11 +83,25 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     chute::ChuteEquations eq(p, model, chute::chute_grid(p, model, points));
     std::vector<double> X = eq.initial_guess(start);
     chute::NewtonWork work;  // live until `out` is built (ChuteNewton.hpp says why)
-    const chute::NewtonResult r = chute::damped_newton(eq, X, work);
+    chute::NewtonResult r = chute::damped_newton(eq, X, work);
+    if (!r.converged && coarse.y.empty() && !start && p.full_average) {
+        // The full average's wall layer heats far more than the first order's: from the crude
+        // start Newton can stall where a solution exists. Continue in the width from a narrow
+        // channel instead; that also finds where the branch ends if it does.
+        if (const double b0 = chute::full_start_width(p, std::min(points, 201), p.chute.half_width_d); b0 > 0) {
+            coarse = chute::continue_in_width(p, std::min(points, 201), b0);
+            X = eq.initial_guess(&coarse);
+            r = chute::damped_newton(eq, X, work);
+        }
+    }
     if (!r.converged) throw newton_failure(p, eq, X, r);
     ChuteSolution out = eq.solution(X);
     out.iterations = r.iterations + coarse.iterations;  // with the continuation's, if one was made
     out.residual = r.residual;
+    if (const std::string why = unphysical(p, out, p.shear_closure().yield_ratio()); !why.empty())
+        throw NoConvergence(concat("chute: Newton converged at b/d = ", p.chute.half_width_d, " on ", points,
+                                   " points to a profile that is not physical: ", why, "; no profile returned"),
+                            r.iterations, r.residual);
     return out;
 }
 
@@ -79,6 +115,10 @@ void ChuteProblem::validate() const {
     if (!(c.wall_friction_deg > 0 && c.wall_friction_deg <= dmax + 1e-12))
         throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"),
                        "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
+    if (full_average && !(c.wall_friction_deg < dmax))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", dmax, ") deg"),
+                       "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
+                       "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
     if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
         throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
     if (!(c.nu_center < m.nu_inf))
@@ -87,6 +127,41 @@ void ChuteProblem::validate() const {
     for (auto [v, key] : {std::pair{coefficients.A, "coefficients.A"}, {coefficients.D, "coefficients.D"}})
         if (!(v > 0 && std::isfinite(v)))
             throw BadInput(key, v, "(0, inf)", "the chute needs A and D at the material's phi (NaN: not loaded)");
+    if (full_average && std::fabs(full_average->phi_deg() - m.phi_deg) > 1e-12 * m.phi_deg)
+        throw make_error("chute: the full-average slice is at phi = ", full_average->phi_deg(), " deg, the material's phi is ",
+                         m.phi_deg, " deg");
+    const DeltaRange r = delta_range();
+    if (!(r.lower_deg < r.upper_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       "no value at this phi with the first-order closure (it needs phi > 18.414 deg)",
+                       concat("at phi = ", m.phi_deg, " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " is at or above the yield ratio sin(phi) = ",
+                              std::sin(m.phi_deg * std::numbers::pi / 180),
+                              " (it is below phi = 18.414 deg), so no wall with tan(delta) <= sin(phi) makes shear heating "
+                              "beat dissipation anywhere; model.average = \"full\" stays below sin(phi) at every phi "
+                              "(docs/chute.md, 'The admissible wall friction')"),
+                       "is not admissible");
+    if (!(c.wall_friction_deg > r.lower_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
+                       concat("tan(delta) = ", std::tan(c.wall_friction_deg * std::numbers::pi / 180),
+                              " is at or below the simple-shear stress ratio ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
+                              full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
+                              ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
+                              "have to enter through the wall condition (4.9), which supplies none in this model "
+                              "(docs/chute.md, 'The admissible wall friction')"));
+}
+
+ShearClosure ChuteProblem::shear_closure() const {
+    if (full_average) return ShearClosure::full(*full_average, coefficients.A, coefficients.D);
+    return ShearClosure::first_order(coefficients.A, coefficients.D);
+}
+
+ChuteProblem::DeltaRange ChuteProblem::delta_range() const {
+    constexpr double kDeg = 180 / std::numbers::pi;
+    const double upper = std::atan(std::sin(material.phi_deg / kDeg)) * kDeg;
+    return {std::atan(shear_closure().simple_shear_ratio()) * kDeg, upper, full_average.has_value()};
 }
 
 Model ChuteProblem::closure_model() const {

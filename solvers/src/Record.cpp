@@ -86,6 +86,12 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
         {"beta", number_or_kinetic(o.beta_mode == ModelOptions::Beta::Kinetic, o.beta)},
         {"conductivity_ratio", number_or_kinetic(o.conductivity_mode == ModelOptions::Conductivity::Kinetic, o.kappa)},
         {"radial_distribution", o.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
+    r.inputs["model"]["average"] = s.average == Scene::Average::Full ? "full" : "first-order";
+    if (s.average == Scene::Average::Full) {
+        r.full_table = fs::absolute(s.full_table).lexically_normal().string();
+        r.inputs["model"]["full_table"] = r.full_table;
+        r.full_table_sha256 = sha256_file(r.full_table);
+    }
     if (!section.empty()) r.inputs[section] = section_inputs(s, section);
     r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     if (s.coefficients == CoefficientSource::Kind::Table) {
@@ -107,6 +113,7 @@ nlohmann::ordered_json to_json(const RunRecord& r) {
     j["inputs"] = r.inputs;
     j["coefficients"] = r.coefficients;
     if (!r.table.empty()) j["table"] = {{"path", r.table}, {"sha256", r.table_sha256}};
+    if (!r.full_table.empty()) j["full_table"] = {{"path", r.full_table}, {"sha256", r.full_table_sha256}};
     j["granflow_version"] = r.version;
     j["dirty"] = r.dirty;
     j["date_utc"] = r.date_utc;

@@ -103,6 +103,22 @@ const std::vector<Key>& keys() {
                  if (f.has_parent_path()) s.table = (f.parent_path() / s.table).string();
              }
          }},
+        {"model", "average",
+         [](Scene& s, auto& key, auto& n) {
+             const auto w = word(key, n, "\"first-order\" or \"full\"");
+             if (w == "first-order") s.average = Scene::Average::FirstOrder;
+             else if (w == "full") s.average = Scene::Average::Full;
+             else wrong(key, n, "one of the closures", "\"first-order\" (2.36)-(2.39), \"full\" (2.32)");
+         }},
+        {"model", "full_table",
+         [](Scene& s, auto& key, auto& n) {
+             s.full_table = word(key, n, "a path to a full-average table");
+             const auto& o = s.origin[key];
+             if (!s.full_table.empty() && s.full_table[0] != '/' && o.rfind("scene '", 0) == 0) {
+                 const std::filesystem::path f(o.substr(7, o.size() - 8));
+                 if (f.has_parent_path()) s.full_table = (f.parent_path() / s.full_table).string();
+             }
+         }},
         {"model", "beta",
          [](Scene& s, auto& key, auto& n) {
              const auto v = number_or_kinetic(key, n, "(2.52)");
@@ -335,6 +351,20 @@ CoefficientSource scene_source(const Scene& s, unsigned quantities) {
         e.add_context(concat(s.where("model.table"), ": model.table = '", s.table, "'"));
         throw;
     }
+}
+
+FullAverageTable::Slice scene_full_average(const Scene& s) {
+    try {
+        return FullAverageTable::load(s.full_table).slice(s.material.phi_deg);
+    } catch (Error& e) {
+        e.add_context(concat(s.where("model.full_table"), ": model.full_table = '", s.full_table, "'"));
+        throw;
+    }
+}
+
+ShearClosure scene_shear_closure(const Scene& s, double A, double D) {
+    if (s.average == Scene::Average::FirstOrder) return ShearClosure::first_order(A, D);
+    return ShearClosure::full(scene_full_average(s), A, D);
 }
 
 std::vector<std::string> scene_keys() {

@@ -114,6 +114,50 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const do
     return out;
 }
 
+std::vector<ShearState> solve_simple_shear(const Closures& c, const ShearClosure& sc, std::span<const double> nu,
+                                           std::span<const double> rate, std::optional<double> restitution) {
+    if (!sc.is_full()) return solve_simple_shear(c, nu, rate, restitution);
+    const std::size_t n = nu.size();
+    if (rate.size() != n)
+        throw make_error("solve_simple_shear: shear_rate.size() = ", rate.size(), " but nu.size() = ", n, " is required");
+    for (std::size_t i = 0; i < n; ++i)
+        if (!(rate[i] >= kMinRate && rate[i] <= kMaxRate))
+            throw BadInput(concat("shear_rate[", i, "]"), rate[i], "[1e-9, 1e8] 1/s");
+    // Production equals dissipation, both exact: B(m) = E_Delta - 4 H_xy m = 0 fixes m, which does
+    // not depend on nu, the rate or beta; then T^(1/2) = d (du/dy)/(2 beta m), sigma_xy = a H_xy(m).
+    const double m = sc.simple_shear_m(), d = c.material().d;
+    const ShearPoint pt = sc.at_m(m);
+    std::vector<double> beta(n), G(n), T(n), a(n), mu(n), k(n), gamma(n);
+    c.beta(nu, beta);
+    c.G(nu, G);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double s = d * rate[i] / (2 * beta[i] * m);
+        T[i] = s * s;
+        if (!(std::isfinite(T[i]) && T[i] > 0))
+            throw make_error("simple shear at nu = ", nu[i], ", shear_rate = ", rate[i], " 1/s: T = ", T[i],
+                             " m^2/s^2 from T^1/2 = d (du/dy)/(2 beta m) is not a positive finite number");
+    }
+    c.evaluate(nu, T, a, mu, k, gamma);  // a(nu, T) (2.47); mu and gamma are first order, not used
+    std::vector<ShearState> out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        ShearState& s = out[i];
+        s.nu = nu[i], s.shear_rate = rate[i], s.T = T[i], s.a = a[i];
+        s.shear_stress = a[i] * pt.h;
+        s.stress_ratio = pt.h;
+        s.exy_over_eps = m;
+        // (3.1) in full: sigma_xy du/dy against gamma = a eps (E_Delta - 2 H_xy m), eps = beta T^1/2/d.
+        const double eps = beta[i] * std::sqrt(T[i]) / d, production = s.shear_stress * rate[i];
+        const double dissipation = a[i] * eps * (pt.B + 2 * pt.h * m);
+        s.energy_residual = (production - dissipation) / dissipation;
+        if (restitution) s.kinetic_stress_ratio = kinetic_stress_ratio(G[i], *restitution);
+        if (!(std::fabs(s.energy_residual) <= kEnergyTolerance))
+            throw make_error("simple shear (full average) at nu = ", nu[i], ", shear_rate = ", rate[i],
+                             " 1/s: the energy balance is off by ", s.energy_residual, " relative (m = ", m,
+                             "); the state is not returned");
+    }
+    return out;
+}
+
 namespace {
 
 // Figure 7 over sweep_nu: (3.5) at each phi (flat in nu), and the kinetic theory at each e_r.
@@ -126,7 +170,10 @@ void figure7(const Scene& s, const CoefficientSource& source, const Closures& c,
         m.phi_deg = p;
         const Closures cp(m, s.model, source);
         r.fig7_phi_deg.push_back(p);
-        r.fig7_savage.emplace_back(v.size(), solve_simple_shear(cp, v, rate).front().stress_ratio);
+        Scene sp = s;
+        sp.material.phi_deg = p;
+        const ShearClosure sc = scene_shear_closure(sp, cp.coefficients().A, cp.coefficients().D);
+        r.fig7_savage.emplace_back(v.size(), solve_simple_shear(cp, sc, v, rate).front().stress_ratio);
     }
     std::vector<double> G(v.size());
     c.G(v, G);
@@ -144,19 +191,27 @@ ShearResult run_shear(const Scene& s) {
     // One source for the state, the sweeps and Figure 7: the table is read once.
     const CoefficientSource source = scene_source(s, kA | kD);
     const Closures c = closures_from(s, source);
+    ShearClosure sc = ShearClosure::first_order(c.coefficients().A, c.coefficients().D);
+    try {
+        sc = scene_shear_closure(s, c.coefficients().A, c.coefficients().D);
+    } catch (BadInput& e) {
+        e.add_context(s.where("material.phi_deg"));
+        throw;
+    }
     ShearResult r;
+    r.average = sc.is_full() ? "full" : "first-order";
     r.coefficients = c.coefficients();
     r.restitution = s.shear.restitution;
     const double nu = s.shear.nu, rate = s.shear.shear_rate;
-    r.state = solve_simple_shear(c, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1), r.restitution)
+    r.state = solve_simple_shear(c, sc, std::span<const double>(&nu, 1), std::span<const double>(&rate, 1), r.restitution)
                   .front();
     if (s.shear.sweep_nu) {
         const auto v = s.shear.sweep_nu->values(false);
-        r.by_nu = solve_simple_shear(c, v, std::vector<double>(v.size(), rate), r.restitution);
+        r.by_nu = solve_simple_shear(c, sc, v, std::vector<double>(v.size(), rate), r.restitution);
     }
     if (s.shear.sweep_shear_rate) {
         const auto w = s.shear.sweep_shear_rate->values(true);
-        r.by_rate = solve_simple_shear(c, std::vector<double>(w.size(), nu), w, r.restitution);
+        r.by_rate = solve_simple_shear(c, sc, std::vector<double>(w.size(), nu), w, r.restitution);
     }
     if (!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) figure7(s, source, c, r);
     return r;

@@ -107,6 +107,11 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
     return 0;
 }
 
+// How the summary line names the closure (model.average).
+const char* closure_name(const granflow::solvers::Scene& s) {
+    return s.average == granflow::solvers::Scene::Average::Full ? "full average (2.32)" : "first order (2.36)-(2.39)";
+}
+
 // The full average (2.32) along e_xy at m = <e_xy>/eps (docs/full-average.md), from the shipped
 // full-average table or by direct cubature: the keys of `tablegen average`.
 int run_full_average(const std::string& phi_text, double m, const std::string& source, const std::string& full_table) {
@@ -215,8 +220,9 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     }
     files.commit();
     const auto& st = r.state;
-    std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients)\n", s.material.phi_deg, st.nu,
-                st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table");
+    std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients, %s)\n", s.material.phi_deg, st.nu,
+                st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table",
+                closure_name(s));
     std::printf("  T = %.6g m^2/s^2   |sigma_xy| = %.6g Pa   a = -sigma_yy = %.6g Pa   ratio = %.6f   <e_xy>/eps = %.4f\n",
                 st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
     if (s.shear.restitution)
@@ -327,8 +333,8 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     files.commit();
     const auto& sol = r.run.solution;
     const double d = s.material.d;
-    std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g\n", s.material.phi_deg,
-                s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center);
+    std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g (%s)\n", s.material.phi_deg,
+                s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center, closure_name(s));
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "../../solvers/src/ChuteGrid.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;
@@ -74,14 +76,17 @@ TEST(ChuteGrid, NarrowChannelsAreUniform) {
 
 TEST(ChuteGrid, WallSpacingMatchesTheFormula) {
     // eta_1 = b sinh(alpha/N)/sinh(alpha) with alpha/sinh(alpha) = 25 L/b, L = min(d, l): about
-    // L/4 at N = 100, halving with N. phi = 0.01 deg has l = 0.004 d.
+    // L/4 at N = 100, halving with N. k/mu = 0.05 has l = 0.29 d (first order needs phi > 18.414
+    // deg, where l >= 2.5 d at the paper's k/mu = 4).
     struct Case {
-        double b, phi, delta;
+        double b, phi, delta, kappa;
     };
-    for (const Case c : {Case{40, 20, 18.88}, Case{1000, 20, 18.88}, Case{10, 0.01, 0.00999}}) {
-        const ChuteProblem p = problem(c.b, c.phi, c.delta);
+    for (const Case c : {Case{40, 20, 18.88, 4}, Case{1000, 20, 18.88, 4}, Case{10, 20, 18.88, 0.05}}) {
+        ChuteProblem p = problem(c.b, c.phi, c.delta);
+        p.model.kappa = c.kappa;
         const Model m = p.closure_model();
         const double L = std::min(p.material.d, decay_length(p, m)), alpha = alpha_of(25 * L / p.b());
+        if (c.kappa < 1) EXPECT_LT(decay_length(p, m), 0.3 * p.material.d);
         for (int N : {100, 200, 400, 1600}) {
             const Grid g = chute_grid(p, m, N + 1);
             EXPECT_NEAR(g.alpha, alpha, 1e-10 * alpha) << c.b << " " << N;
@@ -106,4 +111,25 @@ TEST(ChuteGrid, DoublingTheIntervalsHalvesEveryOne) {
             EXPECT_NEAR(f.h[2 * i] / c.h[i], 0.5, 0.5 * c.alpha / 100 + 1e-12) << b << " " << i;
         }
     }
+}
+
+TEST(ChuteGrid, TheFullAverageGradesForTheYieldGapAtTheWall) {
+    // With the full average the wall sits near yield: m = <e_xy>/eps changes by its own size over
+    // b (sin(phi) - tan(delta))/tan(delta) from the wall (9.81e-4 d at the paper's delta), and the
+    // mesh follows that length, written out here from its definition.
+    ChuteProblem p = problem(10);
+    p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    const Model m = p.closure_model();
+    const double s = std::sin(20 * std::numbers::pi / 180), t = std::tan(18.88 * std::numbers::pi / 180);
+    const double gap = p.b() * (s - t) / t;
+    EXPECT_NEAR(gap / p.material.d, 9.81e-4, 0.01e-4);
+    EXPECT_EQ(wall_length(p, m), gap);
+    const double alpha = alpha_of(25 * gap / p.b());
+    for (int N : {100, 400}) {
+        const Grid g = chute_grid(p, m, N + 1);
+        EXPECT_NEAR(g.alpha, alpha, 1e-10 * alpha);
+        EXPECT_NEAR((g.y[N] - g.y[N - 1]) / (0.25 * gap * 100 / N), 1.0, alpha * alpha / (5.0 * N * N));
+    }
+    // First order: no yield gap, the mesh is the paper's.
+    EXPECT_TRUE(std::isinf(wall_length(problem(10), problem(10).closure_model())));
 }

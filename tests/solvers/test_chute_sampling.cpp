@@ -10,6 +10,7 @@
 
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
 
 using namespace granflow;
@@ -46,8 +47,12 @@ TEST(ChuteSampling, BetweenNodesWithinTheErrorEstimate) {
     };
     ChuteProblem fig12 = problem(40);
     fig12.chute.nu_wall = 0.87;
+    ChuteProblem thin = problem(10);  // wall layers 0.3 d thick
+    thin.model.kappa = 0.05;
+    ChuteProblem full = problem(10);  // the full average: m = 156 at the wall
+    full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
     for (const Case& c : {Case{"paper b = 10d", problem(10)}, Case{"Fig. 12, b = 40d", fig12},
-                          Case{"phi = 0.5 deg", problem(10, 0.5, 0.4)}}) {
+                          Case{"k/mu = 0.05", thin}, Case{"full average, b = 10d", full}}) {
         const ChuteRun r = solve_chute_to_tolerance(c.p, 1e-8);
         const ChuteSolution& s = r.solution;
         const ChuteSolution ref = solve_chute_extrapolated(c.p, 16 * (static_cast<int>(s.y.size()) - 1) + 1).solution;
@@ -66,7 +71,22 @@ TEST(ChuteSampling, BetweenNodesWithinTheErrorEstimate) {
             linear.T = std::max(linear.T, std::fabs(lerp(s, s.T, ref.y[j]) - ref.T[j]) / Tw);
             linear.nu = std::max(linear.nu, std::fabs(lerp(s, s.nu, ref.y[j]) - ref.nu[j]) / dnu);
         }
-        const double est = r.error_estimate;
+        // The nodes' own error (every 16th reference node is one of s's): the estimate is of the
+        // scalars, and the full average's profiles at the nodes carry up to 3x it (its wall layer,
+        // where m changes by its own size over 1e-3 d). Between the nodes the samples stay within
+        // twice the larger of the two.
+        Errors at_nodes;
+        for (std::size_t k = 0; k < s.y.size(); ++k) {
+            const std::size_t j = 16 * k;
+            at_nodes.u = std::max(at_nodes.u, std::fabs(s.u_minus_us[k] - ref.u_minus_us[j]) / uc);
+            at_nodes.T = std::max(at_nodes.T, std::fabs(s.T[k] - ref.T[j]) / Tw);
+            at_nodes.nu = std::max(at_nodes.nu, std::fabs(s.nu[k] - ref.nu[j]) / dnu);
+        }
+        const double est = std::max(r.error_estimate, at_nodes.worst());
+        if (!c.p.full_average) {
+            EXPECT_LT(at_nodes.worst(), 2 * r.error_estimate) << c.name;
+        }
+        EXPECT_LT(at_nodes.worst(), 4 * r.error_estimate) << c.name;
         EXPECT_LT(e.u, 2 * est) << c.name << " estimate " << est;
         EXPECT_LT(e.T, 2 * est) << c.name << " estimate " << est;
         EXPECT_LT(e.nu, 2 * est) << c.name << " estimate " << est;

@@ -16,6 +16,7 @@
 #include "../common/TestSupport.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
 
 using namespace granflow;
@@ -282,13 +283,14 @@ double scalar_error(const ChuteSolution& x, const ChuteSolution& ref) {
 TEST(GranflowChute, RefinesUntilTheToleranceIsMet) {
     // The true error (against the extrapolation of 6401 and 12 801 points, far below 1e-12 here)
     // stays within the estimate's measured accuracy (a factor 1.5) of each tolerance, for the
-    // paper's case and for phi = 0.01 deg, whose layers are 0.02 d thick (the mesh follows the
-    // core's decay length, not d).
-    ChuteProblem tiny = paper(10);
-    tiny.coefficients = exact_coefficients(0.01).value;
-    tiny.material.phi_deg = 0.01;
-    tiny.chute.wall_friction_deg = 0.00999;
-    for (const ChuteProblem& p : {paper(10), paper(40), tiny}) {
+    // paper's case, for k/mu = 0.05, whose layers are 0.3 d thick (the mesh follows the core's
+    // decay length, not d), and for the full average, whose wall sits 1e-4 of sin(phi) from yield
+    // (the mesh follows that gap).
+    ChuteProblem thin = paper(10);
+    thin.model.kappa = 0.05;
+    ChuteProblem full = paper(10);
+    full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    for (const ChuteProblem& p : {paper(10), paper(40), thin, full}) {
         const ChuteSolution ref = solve_chute_extrapolated(p, 6401).solution;
         for (double tol : {1e-6, 1e-8, 1e-10}) {
             const ChuteRun r = solve_chute_to_tolerance(p, tol);

@@ -12,6 +12,7 @@
 #include "granflow/Closures.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
 
@@ -80,10 +81,65 @@ TEST(ExtremesShear, ClosedFormsAtEveryAngleRateSizeAndDensity) {
 }
 
 TEST(ExtremesChute, EveryExtremeAngle) {
+    // First order: below phi = 18.414 deg its simple-shear ratio (AD)^1/2 exceeds sin(phi), so no
+    // wall friction is admissible (docs/chute.md); above, every angle solves.
     for (double phi : kPhi) {
         const ChuteProblem p = chute(phi);
+        if (phi < 18.414) {
+            try {
+                p.validate();
+                ADD_FAILURE() << "phi " << phi << " accepted";
+            } catch (const BadInput& e) {
+                EXPECT_EQ(e.key(), "chute.wall_friction_deg");
+                EXPECT_NE(std::string(e.what()).find("is not admissible"), std::string::npos) << e.what();
+                EXPECT_GT(std::sqrt(p.coefficients.A * p.coefficients.D), std::sin(phi * std::numbers::pi / 180));
+            }
+            continue;
+        }
         const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
         expect_physical(p, r, "phi " + std::to_string(phi));
+    }
+}
+
+TEST(ExtremesChute, FirstOrderAdmitsAWallOnlyAbovePhi18_414) {
+    // (AD)^1/2 = sin(phi) at phi_c = 18.4143 deg (bisection on the exact coefficients, written
+    // out here): just above, the window (arctan (AD)^1/2, arctan sin(phi)] is open and solves.
+    auto gap = [](double phi) {
+        const auto c = exact_coefficients(phi).value;
+        return std::sqrt(c.A * c.D) - std::sin(phi * std::numbers::pi / 180);
+    };
+    EXPECT_GT(gap(18.4142), 0);
+    EXPECT_LT(gap(18.4144), 0);
+    ChuteProblem p = chute(18.42);
+    const auto r = p.delta_range();
+    EXPECT_LT(r.lower_deg, r.upper_deg);
+    EXPECT_FALSE(r.upper_open);
+    p.chute.wall_friction_deg = r.upper_deg;
+    expect_physical(p, solve_chute_to_tolerance(p, 1e-8), "phi 18.42");
+    EXPECT_THROW(chute(18.41).validate(), BadInput);
+}
+
+TEST(ExtremesChute, TheFullAverageAtTheEndsOfItsTable) {
+    // phi = 0.5 and 90 deg, delta 0.999 of arctan(sin phi): the wall at 1e-3 of yield. At 0.5 deg
+    // the branch ends near b = 1.09 d (continuation in b finds it and says so).
+    const FullAverageTable t = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE);
+    ChuteProblem wide = chute(0.5, 2);
+    wide.full_average = t.slice(0.5);
+    try {
+        solve_chute_to_tolerance(wide, 1e-8);
+        ADD_FAILURE() << "phi = 0.5 deg, b = 2d solved";
+    } catch (const NoConvergence& e) {
+        EXPECT_NE(std::string(e.what()).find("the solution branch ending near b/d = 1.0"), std::string::npos) << e.what();
+    }
+    for (double phi : {0.5, 90.0}) {
+        ChuteProblem p = chute(phi, 1);
+        p.full_average = t.slice(phi);
+        const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
+        expect_physical(p, r, "full, phi " + std::to_string(phi));
+        // S/a = H_xy(m) at the wall: m there from the table's own inverse.
+        const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+        const double m_w = t.m_of_deficit(phi, std::sin(phi * std::numbers::pi / 180) - tand);
+        EXPECT_NEAR(r.solution.m.back() / m_w, 1.0, 1e-6) << phi;
     }
 }
 

@@ -16,7 +16,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "granflow/Coefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
+#include "granflow/ShearClosure.hpp"
 #include "granflow/Model.hpp"
 
 namespace granflow::solvers {
@@ -24,7 +28,7 @@ namespace granflow::solvers {
 /// The channel and its wall, §4.
 struct ChuteGeometry {
     double half_width_d = 10;          ///< b/d [-], (0, 1e5]
-    double wall_friction_deg = 18.88;  ///< delta [deg], (0, arctan(sin phi)]
+    double wall_friction_deg = 18.88;  ///< delta [deg], ChuteProblem::delta_range()
     double nu_wall = 0.86;             ///< nu_w [-], (nu0, nu_center)
     double nu_center = 0.89;           ///< nu_c [-], (nu_wall, nu_inf)
     double g = 9.81;                   ///< [m/s^2], (0, 1e4]
@@ -37,6 +41,21 @@ struct ChuteProblem {
     ModelOptions model;
     Coefficients coefficients;  ///< A and D are needed (NaN: not loaded)
     ChuteGeometry chute;
+    /// model.average = "full": the full-average table at the material's phi. Then
+    /// S/a = H_xy(m) gives m, and the energy equation's bracket is E_Delta - 4 H_xy m
+    /// (ShearClosure.hpp). Empty: the paper's first order.
+    std::optional<FullAverageTable::Slice> full_average;
+
+    /// The closure along e_xy (first order or full) at the material's phi.
+    ShearClosure shear_closure() const;
+    /// The admissible wall friction, tan(delta) in (lower, upper]: lower is the simple-shear
+    /// stress ratio of the closure (below it shear heating nowhere beats dissipation), upper
+    /// sin(phi) (first order: at most; full: strictly below, where m is finite).
+    struct DeltaRange {
+        double lower_deg, upper_deg;
+        bool upper_open;
+    };
+    DeltaRange delta_range() const;
 
     /// Checks every field and the ranges that tie them together; a BadInput names the field
     /// ("chute.nu_wall", "coefficients.A") and says why where the reason is physical.
@@ -49,6 +68,7 @@ struct ChuteProblem {
 struct ChuteSolution {
     std::vector<double> y;          ///< from the centre, [m]
     std::vector<double> s, T, nu, S, u_minus_us;  ///< sqrt(T) [m/s], T [m^2/s^2], nu, S [Pa], u - u_s [m/s]
+    std::vector<double> m;          ///< <e_xy>/eps at the nodes [-] (the closure's inverse of S/a)
     double a = 0, a0 = 0, T_wall = 0, nu_mean = 0, dudy_wall = 0;
     int iterations = 0;             ///< Newton iterations, including a continuation solve's
     double residual = 0;            ///< max-norm of the discrete equations, scaled
@@ -59,6 +79,12 @@ struct ChuteSolution {
 /// another mesh, is the initial guess (interpolated); without one, more than 401 points start
 /// from a 201-point solve.
 ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start = nullptr);
+
+/// The widest half-width b/d (at most b_cap_d) for which p's steady solution exists: continuation
+/// in b from a narrow channel (2d full, 16d first order) on `points` nodes, with steps halved
+/// after a failure down to 0.1%. 0 if the narrow channel itself has none. p.chute.half_width_d
+/// is not used.
+double widest_channel(const ChuteProblem& p, double b_cap_d, int points = 101);
 
 /// Boundary-layer thicknesses from the wall [m]: where u - u_s reaches 99% of its centre value,
 /// where nu - nu_w reaches 99% of nu_c - nu_w, and where T falls to 1% of T_w.

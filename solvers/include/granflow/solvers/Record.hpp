@@ -17,6 +17,7 @@ struct RunRecord {
     nlohmann::ordered_json inputs;       ///< every resolved input: material, model, and the problem's section
     std::string coefficients;            ///< "table" or "exact"
     std::string table, table_sha256;     ///< absolute path and checksum of the table (empty for exact)
+    std::string full_table, full_table_sha256;  ///< the full-average table (model.average = "full" only)
     std::string version;                 ///< git describe of the build ("-dirty": uncommitted changes)
     bool dirty = false;
     std::string date_utc;                ///< ISO 8601, when the run started

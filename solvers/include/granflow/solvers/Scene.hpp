@@ -9,6 +9,8 @@
 
 #include "granflow/Closures.hpp"
 #include "granflow/CoefficientSource.hpp"
+#include "granflow/FullAverageTable.hpp"
+#include "granflow/ShearClosure.hpp"
 
 namespace granflow::solvers {
 
@@ -49,6 +51,11 @@ struct Scene {
     ModelOptions model;
     CoefficientSource::Kind coefficients = CoefficientSource::Kind::Table;
     std::string table = GRANFLOW_DEFAULT_TABLE;  ///< [model] table: the coefficient table file
+    /// [model] average: "first-order", the paper's closure (2.36)-(2.39), or "full", the
+    /// Gaussian average (2.32) at the flow's own <e_xy>/eps (docs/full-average.md).
+    enum class Average { FirstOrder, Full } average = Average::FirstOrder;
+    /// [model] full_table: the full-average table, opened only when average = "full".
+    std::string full_table = GRANFLOW_DEFAULT_FULL_TABLE;
     ShearScene shear;
     ChuteScene chute;
 };
@@ -63,6 +70,14 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
 /// The scene's coefficient source (table or exact), reading only `quantities` from a table;
 /// a table that cannot be read is an Error naming model.table and where it was set.
 CoefficientSource scene_source(const Scene& s, unsigned quantities);
+
+/// The full-average table at the material's phi, as a slice (average = "full" only: the first
+/// order never opens the file). An Error names model.full_table and where it was set.
+FullAverageTable::Slice scene_full_average(const Scene& s);
+
+/// The closure along e_xy the scene asks for (model.average), at the material's phi, from
+/// coefficients A and D already read.
+ShearClosure scene_shear_closure(const Scene& s, double A, double D);
 
 /// Every key a scene accepts, "section.key", for documentation and tests.
 std::vector<std::string> scene_keys();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "granflow/Closures.hpp"
+#include "granflow/ShearClosure.hpp"
 #include "granflow/solvers/Scene.hpp"
 
 namespace granflow::solvers {
@@ -36,6 +37,14 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const do
                                            std::span<const double> shear_rate,
                                            std::optional<double> restitution = std::nullopt);
 
+/// The same with the closure along e_xy the scene asks for (model.average): first order as
+/// above; full, B(m) = E_Delta - 4 H_xy m = 0 fixes m = <e_xy>/eps for every state, then
+/// T^(1/2) = d (du/dy)/(2 beta m), sigma_xy = a H_xy(m), and each state is checked against the
+/// full energy balance sigma_xy du/dy = a eps (E_Delta - 2 H_xy m).
+std::vector<ShearState> solve_simple_shear(const Closures& c, const ShearClosure& sc, std::span<const double> nu,
+                                           std::span<const double> shear_rate,
+                                           std::optional<double> restitution = std::nullopt);
+
 /// The ranges of the [material], [model] and [shear] keys the shear problem uses.
 void validate_shear(const Scene& s);
 
@@ -45,6 +54,7 @@ Closures shear_closures(const Scene& s);
 /// Everything `granflow shear` computed for a scene: the state, the sweeps, Figure 7.
 struct ShearResult {
     Coefficients coefficients;               ///< at the material's phi (A and D)
+    std::string average = "first-order";     ///< model.average: "first-order" or "full"
     std::optional<double> restitution;       ///< the kinetic-theory comparison's e_r, if asked
     ShearState state;                        ///< at shear.nu, shear.shear_rate
     std::vector<ShearState> by_nu, by_rate;  ///< shear.sweep_nu, shear.sweep_shear_rate (empty if not asked)
