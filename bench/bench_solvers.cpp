@@ -11,6 +11,7 @@
 
 #include "granflow/CoefficientTable.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/PhiInterpolant.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
@@ -102,6 +103,23 @@ void BM_ChuteTolerance(benchmark::State& state) {
     state.counters["error_estimate"] = run.error_estimate;
 }
 BENCHMARK(BM_ChuteTolerance)->ArgsProduct({{4, 6, 8, 10, 12}, {10, 40}, {33, 101}})->Unit(benchmark::kMillisecond);
+
+// The full average (issue 13) against first order, in the same run: what `granflow chute` does
+// at chute.rel_tol = 1e-8 for the paper's b = 10d (args: 0 first order, 1 full; the table and its
+// slice are loaded once, outside the loop, as a scene does once per run). Reported: time, points,
+// Newton iterations, the estimate, and the wall's <e_xy>/eps.
+void BM_ChuteClosure(benchmark::State& state) {
+    ChuteProblem p = paper(10);
+    if (state.range(0) == 1) p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    ChuteRun run;
+    for (auto _ : state) benchmark::DoNotOptimize(run = solve_chute_to_tolerance(p, 1e-8));
+    state.counters["full"] = static_cast<double>(state.range(0));
+    state.counters["points"] = static_cast<double>(run.solution.y.size());
+    state.counters["newton_iterations"] = run.solution.iterations;
+    state.counters["error_estimate"] = run.error_estimate;
+    state.counters["m_wall"] = run.solution.m.back();
+}
+BENCHMARK(BM_ChuteClosure)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Table against exact coefficients inside the solver: the same extrapolated solve (201 points)
 // with A and D from the exact evaluation, from the shipped table, or from coarse interpolants

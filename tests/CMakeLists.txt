@@ -9,6 +9,7 @@ add_executable(test_runtime
   runtime/test_model.cpp
   runtime/test_friction_angle.cpp
   runtime/test_full_average_table.cpp
+  runtime/test_shear_closure.cpp
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp
   runtime/test_table_tamper.cpp)

@@ -46,6 +46,10 @@ double slope(const FullAverageTable::Slice& sl, double m) {
 }  // namespace
 
 ShearPoint ShearClosure::full_at_m(double m, const FullAverageValues& v) const {
+    return full_point(m, v, slope(*full_, std::fabs(m)));
+}
+
+ShearPoint ShearClosure::full_point(double m, const FullAverageValues& v, double dH_dm) const {
     const double am = std::fabs(m), sg = m < 0 ? -1.0 : 1.0;
     ShearPoint p;
     p.m = m;
@@ -53,7 +57,7 @@ ShearPoint ShearClosure::full_at_m(double m, const FullAverageValues& v) const {
     p.B = v.E_Delta - 4 * v.H_xy * am;  // even in m
     // dB/dm = dE_Delta/dm - 4 H - 4 m H' with dE_Delta/dm = 2 H (g_xy = dDelta/de_xy, Euler), so
     // dB/dh = -2 H/H' - 4 m (odd in h).
-    p.dm_dh = 1 / slope(*full_, am);
+    p.dm_dh = 1 / dH_dm;
     p.dB_dh = sg * (-2 * v.H_xy * p.dm_dh - 4 * am);
     return p;
 }
@@ -65,6 +69,9 @@ ShearPoint ShearClosure::at_m(double m) const {
 
 // The inverse of deficit(m) = sin(phi) - |h| by Newton in y = asinh(m) on ln(deficit), which is
 // nearly linear in y both at small m and near yield; bracketed, so a poor guess cannot escape.
+// A step below 1e-13 relative in y (m to ~1e-13, the deficit to 2e-13: below the table's 1e-10)
+// ends it, with the point built from that iterate's own values and slope: a warm start that is
+// already the root costs one lookup and one slope.
 ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
     const double ah = std::fabs(h), t = sin_phi_ - ah, s = sin_phi_;
     if (ah == 0) return full_at_m(0.0, full_->at(0.0));
@@ -75,22 +82,20 @@ ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
         y = std::asinh(std::max(ah / (2 * A_), std::sqrt(std::max(mu2, 0.0)) / s));
     }
     double lo = 0, hi = std::numeric_limits<double>::infinity();
-    FullAverageValues v{};
+    ShearPoint p;
     for (int it = 0; it < 100; ++it) {
         const double m = std::sinh(y);
-        v = full_->at(m);
-        const double f = std::log(v.yield_deficit) - target;  // decreasing in y
+        const FullAverageValues v = full_->at(m);
+        const double f = std::log(v.yield_deficit) - target, dH = slope(*full_, m);  // f decreasing in y
+        p = full_point(m, v, dH);
         if (f == 0) break;
         (f > 0 ? lo : hi) = y;
-        const double df = -slope(*full_, m) * std::cosh(y) / v.yield_deficit;
-        double next = y - f / df;
+        double next = y + f * v.yield_deficit / (dH * std::cosh(y));
         if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * y + 1;
-        const bool done = std::fabs(next - y) <= 1e-15 * std::max(1.0, y);
+        const bool done = std::fabs(next - y) <= 1e-13 * std::max(1.0, y) || (std::isfinite(hi) && hi - lo <= 1e-15 * hi);
+        if (done) break;
         y = next;
-        if (done || hi - lo <= 1e-15 * std::max(1.0, hi)) break;
     }
-    const double m = std::sinh(y);
-    ShearPoint p = full_at_m(m, full_->at(m));
     if (h < 0) p.h = -p.h, p.m = -p.m, p.dB_dh = -p.dB_dh;  // dm/dh is even
     return p;
 }

@@ -57,6 +57,7 @@ private:
     ShearClosure(double A, double D, std::optional<FullAverageTable::Slice> s);
     ShearPoint full_at_ratio(double h, double m_guess) const;
     ShearPoint full_at_m(double m, const FullAverageValues& v) const;
+    ShearPoint full_point(double m, const FullAverageValues& v, double dH_dm) const;
 
     double A_ = 0, D_ = 0, sin_phi_ = 0;
     std::optional<FullAverageTable::Slice> full_;
