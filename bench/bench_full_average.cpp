@@ -1,7 +1,6 @@
 // The full-average lookups (FullAverageTable: 2-D at(), and the fixed-phi Slice) against the
-// direct cubature they replace (FullAverage.hpp), measured in the same run. The table here has
-// the shipped grid's size (113 x 193, degree 9); its node values are synthetic, since a lookup's
-// cost does not depend on them. Accuracy is docs/full-average.md §6.
+// direct cubature they replace (FullAverage.hpp), measured in the same run, on the shipped table
+// (113 x 193, degree 9). Accuracy is docs/full-average.md §6.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,14 +16,10 @@ namespace {
 
 const double kM[] = {0.5, 2.2, 30.0, 1000.0};
 
+// The shipped table: a slice re-tabulates to the data's own needs (64 cells an octave at 20 deg,
+// 512 at 90), so its size, and a lookup's cache behaviour, depend on the values.
 const FullAverageTable& table() {
-    static const FullAverageTable t = [] {
-        const std::size_t np = 113, nx = 193;
-        std::vector<double> q(np * nx), r(np * nx), p(np * nx);
-        for (std::size_t k = 0; k < np * nx; ++k)
-            q[k] = 1 + 1e-3 * static_cast<double>(k % 7), r[k] = 0.5 + 1e-3 * static_cast<double>(k % 5), p[k] = 2;
-        return FullAverageTable(0.5, 90, np, 30, nx, 18.2, 3, q, r, p, 9);
-    }();
+    static const FullAverageTable t = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE);
     return t;
 }
 
@@ -57,8 +52,8 @@ void BM_FullTableAt(benchmark::State& state) {
 }
 BENCHMARK(BM_FullTableAt);
 
-void BM_FullSliceAt(benchmark::State& state) {
-    const auto sl = table().slice(20);
+void BM_FullSliceAt(benchmark::State& state) {  // arg: phi [deg]
+    const auto sl = table().slice(static_cast<double>(state.range(0)));
     const auto m = spread(0.01, 1e5);
     double sum = 0;
     for (auto _ : state)
@@ -66,12 +61,12 @@ void BM_FullSliceAt(benchmark::State& state) {
     benchmark::DoNotOptimize(sum);
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * m.size()));
 }
-BENCHMARK(BM_FullSliceAt);
+BENCHMARK(BM_FullSliceAt)->Arg(20)->Arg(90);
 
-void BM_FullSliceMake(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(table().slice(20));
+void BM_FullSliceMake(benchmark::State& state) {  // arg: phi [deg]
+    for (auto _ : state) benchmark::DoNotOptimize(table().slice(static_cast<double>(state.range(0))));
 }
-BENCHMARK(BM_FullSliceMake)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FullSliceMake)->Arg(20)->Arg(90)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

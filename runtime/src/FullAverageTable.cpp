@@ -1,6 +1,8 @@
 #include "granflow/FullAverageTable.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -16,6 +18,23 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180;
 constexpr int kMaxDegree = 9;
+// How close a slice's re-tabulated grid must stay to the stored grid's interpolant, which is
+// within 3.2e-11 of direct cubature and itself only continuous (local stencils) at 1e-12: the
+// sum stays within 5e-11 of the cubature, half the 1e-10 goal.
+constexpr double kRetabulateTol = 1e-11;
+// The degree of a slice's octave grid: lower than the stored grid's 9 on many more nodes, because
+// a lookup's cost is its stencil (docs/performance.md).
+constexpr int kSliceDegree = 9;
+constexpr std::array<double, kSliceDegree + 1> kSliceDenom = [] {
+    std::array<double, kSliceDegree + 1> d{};
+    for (int a = 0; a <= kSliceDegree; ++a) {
+        double x = 1;
+        for (int b = 0; b <= kSliceDegree; ++b)
+            if (b != a) x *= a - b;
+        d[a] = 1 / x;
+    }
+    return d;
+}();
 
 double u_of(double phi, double L) { return std::log(phi) + phi / L; }
 
@@ -23,7 +42,8 @@ double u_of(double phi, double L) { return std::log(phi) + phi / L; }
 // weights w[0..p] of its p + 1 nodes, w_a = prod_{b != a} (t - b) * denom[a] by prefix and suffix
 // products (t = x - first, in [0, p]).
 std::size_t stencil(double x, std::size_t n, int p, const double* denom, double* w) {
-    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(std::floor(x)) - (p - 1) / 2, 0,
+    // x >= 0 in every use (and a rounding below 0 is clamped), so truncation is the floor.
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
                                                         static_cast<std::ptrdiff_t>(n) - p - 1);
     const double t = x - static_cast<double>(i);
     double pre[kMaxDegree + 2], suf[kMaxDegree + 2];
@@ -35,6 +55,23 @@ std::size_t stencil(double x, std::size_t n, int p, const double* denom, double*
 }
 
 // Beyond y_max: the rigid-plastic limit, to (s m)^-2 <= 1e-11 (s = sin(phi)).
+// The same stencil with the weights' derivatives dw[a] = d w_a/dx, by the prefix and suffix
+// products' own derivatives (O(p), and finite at the nodes).
+std::size_t stencil_d(double x, std::size_t n, int p, const double* denom, double* w, double* dw) {
+    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
+                                                        static_cast<std::ptrdiff_t>(n) - p - 1);
+    const double t = x - static_cast<double>(i);
+    double pre[kMaxDegree + 2], suf[kMaxDegree + 2], dpre[kMaxDegree + 2], dsuf[kMaxDegree + 2];
+    pre[0] = 1, suf[p + 1] = 1, dpre[0] = 0, dsuf[p + 1] = 0;
+    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a), dpre[a + 1] = dpre[a] * (t - a) + pre[a];
+    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a), dsuf[a] = dsuf[a + 1] * (t - a) + suf[a + 1];
+    for (int a = 0; a <= p; ++a) {
+        w[a] = pre[a] * suf[a + 1] * denom[a];
+        dw[a] = (dpre[a] * suf[a + 1] + pre[a] * dsuf[a + 1]) * denom[a];
+    }
+    return static_cast<std::size_t>(i);
+}
+
 FullAverageValues limit_values(double s, double m) {
     const double mu = s * m, delta = 0.25 * (1 + s * s) / (1 + mu * mu);
     FullAverageValues v;
@@ -47,15 +84,16 @@ FullAverageValues limit_values(double s, double m) {
 // relative deficit R/(1 + mu^2) where it is below 1/2, else from Q, so that neither loses digits.
 template <class Q>
 FullAverageValues combine(double s, double m, double r, Q&& q, double p) {
-    const double mu = s * m, delta = r / (1 + mu * mu);  // 1 - H_xy/s
+    // One division: inv = 1/((1 + mu^2)(1 + mu)).
+    const double mu = s * m, a = 1 + mu, b = 1 + mu * mu, inv = 1 / (a * b), delta = r * a * inv;  // 1 - H_xy/s
     FullAverageValues v;
     if (delta < 0.5) {
         v.H_xy = s * (1 - delta), v.yield_deficit = s * delta;
     } else {
-        v.H_xy = s * q() * mu / (1 + mu);
+        v.H_xy = s * q() * mu * b * inv;
         v.yield_deficit = s - v.H_xy;
-    }
-    v.dissipation = p / (1 + mu);
+    }  // a conditional move when q() is a plain value (Slice::at)
+    v.dissipation = p * b * inv;
     v.E_Delta = v.dissipation + 2 * v.H_xy * m;
     return v;
 }
@@ -113,29 +151,129 @@ FullAverageTable::Slice FullAverageTable::slice(double phi) const {
         throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
     Slice sl;
     sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_, sl.y_scale_ = y_scale_;
-    sl.degree_ = degree_, sl.n_xi_ = n_xi_, sl.denom_ = denom_;
+    sl.degree_ = degree_, sl.n_xi_ = n_xi_;
+    auto data = std::make_shared<Slice::Data>();
+    data->denom = denom_;
     double wi[kMaxDegree + 1];
     const std::size_t i0 = stencil((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, n_phi_, degree_, denom_.data(), wi);
-    for (auto [src, dst] : {std::pair{&Q_, &sl.Q_}, std::pair{&R_, &sl.R_}, std::pair{&P_, &sl.P_}}) {
+    for (auto [src, dst] : {std::pair{&Q_, &data->Q}, std::pair{&R_, &data->R}, std::pair{&P_, &data->P}}) {
         dst->assign(n_xi_, 0.0);
         for (int a = 0; a <= degree_; ++a)
             for (std::size_t j = 0; j < n_xi_; ++j) (*dst)[j] += wi[a] * (*src)[(i0 + a) * n_xi_ + j];
     }
+    sl.m_max_ = std::sinh(y_max_);
+    sl.d_ = data;
+    sl.retabulate(*data);
     return sl;
 }
 
-FullAverageValues FullAverageTable::Slice::at(double m) const {
+FullAverageValues FullAverageTable::Slice::reference(double m) const {
     const double y = std::asinh(m);
     if (y >= y_max_) return limit_values(s_, m);
     double w[kMaxDegree + 1];
-    const std::size_t i = stencil(std::asinh(y / y_scale_) * inv_hy_, n_xi_, degree_, denom_.data(), w);
+    const std::size_t i = stencil(std::asinh(y / y_scale_) * inv_hy_, n_xi_, degree_, d_->denom.data(), w);
     double r = 0, p = 0;
-    for (int a = 0; a <= degree_; ++a) r += w[a] * R_[i + a], p += w[a] * P_[i + a];
+    for (int a = 0; a <= degree_; ++a) r += w[a] * d_->R[i + a], p += w[a] * d_->P[i + a];
     return combine(s_, m, r, [&] {
         double q = 0;
-        for (int a = 0; a <= degree_; ++a) q += w[a] * Q_[i + a];
+        for (int a = 0; a <= degree_; ++a) q += w[a] * d_->Q[i + a];
         return q;
     }, p);
+}
+
+namespace {
+
+// x = 1 + m >= 1 split into its octave e (x in [2^e, 2^(e+1))) and the offset t = x/2^e - 1 in
+// [0, 1) by its bits: no transcendental call, and within an octave t is linear in m.
+inline std::size_t octave_of(double m, double& t) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(1 + m);
+    t = std::bit_cast<double>((bits & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull) - 1;
+    return static_cast<std::size_t>((bits >> 52) - 1023);
+}
+
+double relative_gap(const FullAverageValues& a, const FullAverageValues& b) {
+    auto rel = [](double x, double y) { return std::fabs(x - y) / std::max(std::fabs(y), 1e-300); };
+    return std::max({rel(a.H_xy, b.H_xy), rel(a.yield_deficit, b.yield_deficit), rel(a.dissipation, b.dissipation)});
+}
+
+}  // namespace
+
+FullAverageValues FullAverageTable::Slice::at(double m) const {
+    if (m >= m_max_) return limit_values(s_, m);
+    double t, w[kMaxDegree + 1];
+    const std::size_t o = octave_of(m, t), base = o * (cells_ + 1);
+    const std::size_t i = base + stencil(t * static_cast<double>(cells_), cells_ + 1, kSliceDegree, kSliceDenom.data(), w);
+    // All three dot products, then combine() picks: no branch on which one is needed (the
+    // solvers' m jump across delta = 1/2 from node to node).
+    double q = 0, r = 0, p = 0;
+    for (int a = 0; a <= kSliceDegree; ++a) q += w[a] * d_->Qz[i + a], r += w[a] * d_->Rz[i + a], p += w[a] * d_->Pz[i + a];
+    return combine(s_, m, r, [q] { return q; }, p);
+}
+
+FullAverageValues FullAverageTable::Slice::at(double m, double& dH_dm) const {
+    const double s = s_, mu = s * m;
+    if (m >= m_max_) {  // H = s (1 - c/(1 + mu^2)), c = (1 + s^2)/4
+        const double b = 1 + mu * mu;
+        dH_dm = 0.5 * (1 + s * s) * s * s * mu / (b * b);
+        return limit_values(s, m);
+    }
+    double t, w[kMaxDegree + 1], dw[kMaxDegree + 1];
+    const std::size_t o = octave_of(m, t), base = o * (cells_ + 1);
+    const std::size_t i =
+        base + stencil_d(t * static_cast<double>(cells_), cells_ + 1, kSliceDegree, kSliceDenom.data(), w, dw);
+    const Data& g = *d_;
+    double q = 0, r = 0, p = 0, dq = 0, dr = 0;
+    for (int a = 0; a <= kSliceDegree; ++a) {
+        q += w[a] * g.Qz[i + a], r += w[a] * g.Rz[i + a], p += w[a] * g.Pz[i + a];
+        dq += dw[a] * g.Qz[i + a], dr += dw[a] * g.Rz[i + a];
+    }
+    // Within octave o, m = 2^o (1 + x/cells) - 1: d/dm = (cells/2^o) d/dx.
+    const double dx_dm = static_cast<double>(cells_) / std::ldexp(1.0, static_cast<int>(o));
+    dq *= dx_dm, dr *= dx_dm;
+    const FullAverageValues v = combine(s, m, r, [q] { return q; }, p);
+    const double a1 = 1 + mu, b = 1 + mu * mu;
+    if (r / b < 0.5)  // combine's branch: H = s (1 - r/(1 + mu^2))
+        dH_dm = -s * (dr / b - r * 2 * mu * s / (b * b));
+    else  // H = s q mu/(1 + mu)
+        dH_dm = s * (dq * mu / a1 + q * s / (a1 * a1));
+    return v;
+}
+
+// Q, R, P on `cells_` uniform cells in every octave of x = 1 + m up to m_max (each octave a grid
+// of its own, cells_ + 1 nodes, stencils kept inside it: a geometric grading with no kink inside
+// a stencil), from the stored grid; beyond m_max the rigid-plastic limit's Q, R, P. The number
+// of cells is doubled from 32 until every cell's midpoint is within kRetabulateTol of reference().
+void FullAverageTable::Slice::retabulate(Data& g) {
+    double t_max;
+    const std::size_t octaves = octave_of(m_max_, t_max) + 1;
+    for (cells_ = 32;; cells_ *= 2) {
+        const std::size_t n = octaves * (cells_ + 1);
+        g.Qz.resize(n), g.Rz.resize(n), g.Pz.resize(n);
+        for (std::size_t o = 0; o < octaves; ++o)
+            for (std::size_t k = 0; k <= cells_; ++k) {
+                const double m = std::ldexp(1 + static_cast<double>(k) / static_cast<double>(cells_), static_cast<int>(o)) - 1;
+                const std::size_t at_k = o * (cells_ + 1) + k;
+                const double mu = s_ * m;
+                if (m >= m_max_) {  // the limit (FullAverageTable.hpp): R = (1 + s^2)/4, P = (1 + s^2)(1 + 1/mu)
+                    g.Rz[at_k] = 0.25 * (1 + s_ * s_), g.Pz[at_k] = (1 + s_ * s_) * (1 + 1 / mu);
+                    g.Qz[at_k] = (1 - g.Rz[at_k] / (1 + mu * mu)) * (1 + mu) / mu;
+                    continue;
+                }
+                double wx[kMaxDegree + 1];
+                const std::size_t j =
+                    stencil(std::asinh(std::asinh(m) / y_scale_) * inv_hy_, n_xi_, degree_, d_->denom.data(), wx);
+                double q = 0, r = 0, p = 0;
+                for (int a = 0; a <= degree_; ++a) q += wx[a] * d_->Q[j + a], r += wx[a] * d_->R[j + a], p += wx[a] * d_->P[j + a];
+                g.Qz[at_k] = q, g.Rz[at_k] = r, g.Pz[at_k] = p;
+            }
+        z_error_ = 0;
+        for (std::size_t o = 0; o < octaves; ++o)
+            for (std::size_t k = 0; k < cells_; ++k) {
+                const double m = std::ldexp(1 + (static_cast<double>(k) + 0.5) / static_cast<double>(cells_), static_cast<int>(o)) - 1;
+                if (m < m_max_) z_error_ = std::max(z_error_, relative_gap(at(m), reference(m)));
+            }
+        if (z_error_ <= kRetabulateTol || cells_ >= 4096) return;
+    }
 }
 
 void FullAverageTable::evaluate(std::span<const double> phi, std::span<const double> m,

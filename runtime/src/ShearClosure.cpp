@@ -30,17 +30,11 @@ double ShearClosure::yield_ratio() const { return full_ ? sin_phi_ : std::numeri
 
 namespace {
 
-// dH_xy/dm at m >= 0 by a central difference on the slice (H odd in m): of H_xy below m = 1, of
-// the yield deficit above (where H_xy's digits sit in the deficit). Relative error ~1e-8 (the
-// step's square), enough for Newton's Jacobian and for the inverse's steps, which a bracket
-// safeguards.
+// dH_xy/dm at m >= 0: the derivative of the slice's own interpolant (test: central differences).
 double slope(const FullAverageTable::Slice& sl, double m) {
-    const double dm = 1e-4 * std::max(m, 1.0);
-    if (m < 1) {
-        const double lo = m - dm, Hlo = lo >= 0 ? sl.at(lo).H_xy : -sl.at(-lo).H_xy;
-        return (sl.at(m + dm).H_xy - Hlo) / (2 * dm);
-    }
-    return (sl.at(m - dm).yield_deficit - sl.at(m + dm).yield_deficit) / (2 * dm);
+    double d;
+    sl.at(m, d);
+    return d;
 }
 
 }  // namespace
@@ -67,34 +61,35 @@ ShearPoint ShearClosure::at_m(double m) const {
     return full_at_m(m, full_->at(std::fabs(m)));
 }
 
-// The inverse of deficit(m) = sin(phi) - |h| by Newton in y = asinh(m) on ln(deficit), which is
-// nearly linear in y both at small m and near yield; bracketed, so a poor guess cannot escape.
-// A step below 1e-13 relative in y (m to ~1e-13, the deficit to 2e-13: below the table's 1e-10)
-// ends it, with the point built from that iterate's own values and slope: a warm start that is
-// already the root costs one lookup and one slope.
+// The inverse of deficit(m) = sin(phi) - |h| by Newton in m, bracketed (the deficit falls with
+// m and is convex near yield, so a step from below stays below; one that leaves the bracket is
+// replaced by bisection, geometric once both ends are positive). No transcendental call: the
+// solvers warm-start it at every node from the previous residual's m, where one or two steps
+// suffice. A step below 1e-13 relative ends it, with the point built from that iterate's own
+// values and slope.
 ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
     const double ah = std::fabs(h), t = sin_phi_ - ah, s = sin_phi_;
     if (ah == 0) return full_at_m(0.0, full_->at(0.0));
-    const double target = std::log(t);
-    double y = std::asinh(std::fabs(m_guess));
-    if (!(m_guess != 0 && std::isfinite(y))) {
+    double m = std::fabs(m_guess);
+    if (!(m > 0 && std::isfinite(m))) {
         const double mu2 = 0.25 * s * (1 + s * s) / t - 1;  // the rigid-plastic limit
-        y = std::asinh(std::max(ah / (2 * A_), std::sqrt(std::max(mu2, 0.0)) / s));
+        m = std::max(ah / (2 * A_), std::sqrt(std::max(mu2, 0.0)) / s);
     }
     double lo = 0, hi = std::numeric_limits<double>::infinity();
     ShearPoint p;
-    for (int it = 0; it < 100; ++it) {
-        const double m = std::sinh(y);
-        const FullAverageValues v = full_->at(m);
-        const double f = std::log(v.yield_deficit) - target, dH = slope(*full_, m);  // f decreasing in y
+    for (int it = 0; it < 200; ++it) {
+        double dH;
+        const FullAverageValues v = full_->at(m, dH);
+        const double g = v.yield_deficit - t;  // decreasing in m
         p = full_point(m, v, dH);
-        if (f == 0) break;
-        (f > 0 ? lo : hi) = y;
-        double next = y + f * v.yield_deficit / (dH * std::cosh(y));
-        if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * y + 1;
-        const bool done = std::fabs(next - y) <= 1e-13 * std::max(1.0, y) || (std::isfinite(hi) && hi - lo <= 1e-15 * hi);
+        if (g == 0) break;
+        (g > 0 ? lo : hi) = m;
+        double next = m + g / dH;
+        if (!(next > lo && next < hi))
+            next = !std::isfinite(hi) ? 2 * m + 1 : lo > 0 ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+        const bool done = std::fabs(next - m) <= 1e-13 * m || (std::isfinite(hi) && hi - lo <= 1e-15 * hi);
         if (done) break;
-        y = next;
+        m = next;
     }
     if (h < 0) p.h = -p.h, p.m = -p.m, p.dB_dh = -p.dB_dh;  // dm/dh is even
     return p;

@@ -123,6 +123,31 @@ TEST(FullTable, TheShippedTableMatchesDirectCubatureBetweenItsNodes) {
     }
 }
 
+TEST(FullTable, ASlicesOctaveGridMatchesDirectCubatureToo) {
+    // The solvers' Slice re-tabulates the stored grid on uniform cells per octave of 1 + m (no
+    // transcendental call per lookup). Against a fresh direct cubature at points off both grids,
+    // at the angles where the stored grid is hardest (0.5 deg) and where the slice needs the most
+    // cells (60, 90 deg: the structure near m = 4), the same 1e-10 holds.
+    const FullAverageTable t = FullAverageTable::load(GRANFLOW_FULL_TABLE);
+    std::uint64_t state = 77;
+    auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(state >> 11) * 0x1p-53;
+    };
+    for (double phi : {0.5, 7.3, 20.0, 60.0, 90.0}) {
+        const FullAverageTable::Slice sl = t.slice(phi);
+        EXPECT_LE(sl.retabulation_error(), 1e-11) << phi;
+        for (int k = 0; k < 12; ++k) {
+            const double m = k % 3 == 0 ? 2 + 4 * uniform() : std::sinh(14 * uniform());
+            const FullAverage c = direct(phi, m);
+            const FullAverageValues v = sl.at(m);
+            EXPECT_NEAR(v.H_xy, c.H[2], 1e-10 * c.H[2]) << "phi = " << phi << ", m = " << m;
+            EXPECT_NEAR(v.yield_deficit, c.H_xy_deficit, 1e-10 * c.H_xy_deficit) << "phi = " << phi << ", m = " << m;
+            EXPECT_NEAR(v.dissipation, c.dissipation, 1e-10 * c.dissipation) << "phi = " << phi << ", m = " << m;
+        }
+    }
+}
+
 TEST(FullTable, VerifyCatchesWhatTheLoaderCannot) {
     // A change of 1e-6 relative to an interior node is far inside its Monte Carlo error, so the
     // loader accepts it; `tablegen verify` regenerates that node by cubature and refuses it.

@@ -14,6 +14,7 @@
 // rigid-plastic limit holds to (sin(phi) m)^-2 <= 1e-11 and is evaluated in closed form.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -59,20 +60,41 @@ public:
     FullAverageValues at(double phi_deg, double m) const;
 
     /// The table at one friction angle, interpolated in phi once: a lookup in m is then 1-D (the
-    /// solvers' path, where phi is fixed for a whole solve).
+    /// solvers' path, where phi is fixed for a whole solve). The slice re-tabulates Q, R, P on
+    /// uniform cells in every octave of 1 + m (found from the bits of 1 + m: no transcendental
+    /// call per lookup, where the stored xi grid needs two asinh); it doubles the cells until it
+    /// matches the table's own interpolant (`reference()`) to 1e-11 relative at every cell's
+    /// midpoint.
     class Slice {
     public:
         double phi_deg() const { return phi_; }
         /// m >= 0 finite (not checked: the hot path).
         FullAverageValues at(double m) const;
+        /// The same, and dH_xy/dm from the derivative of the same interpolant (for Newton's method).
+        FullAverageValues at(double m, double& dH_dm) const;
+        /// The same from the table's stored grid in xi (two asinh per call): what at() is checked against.
+        FullAverageValues reference(double m) const;
+        /// Cells per octave of the re-tabulated grid, and its largest difference from reference()
+        /// at the cell midpoints (relative, over H_xy, the deficit and the dissipation).
+        std::size_t cells_per_octave() const { return cells_; }
+        double retabulation_error() const { return z_error_; }
 
     private:
         friend class FullAverageTable;
-        double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0, y_scale_ = 1;
+        /// The slice's grids, shared by its copies (a copy is a pointer copy: the solvers pass
+        /// slices by value); written only while the slice is made.
+        struct Data {
+            std::vector<double> Q, R, P;     // [n_xi] at phi, the stored grid
+            std::vector<double> denom;
+            std::vector<double> Qz, Rz, Pz;  // [octave * (cells + 1) + k]
+        };
+        void retabulate(Data& g);
+        double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0, y_scale_ = 1, m_max_ = 0;
         int degree_ = 0;
         std::size_t n_xi_ = 0;
-        std::vector<double> Q_, R_, P_;  // [n_xi] at phi
-        std::vector<double> denom_;
+        std::size_t cells_ = 0;
+        double z_error_ = 0;
+        std::shared_ptr<const Data> d_;
     };
     /// phi in [phi_min, phi_max] (a BadInput otherwise).
     Slice slice(double phi_deg) const;
