@@ -146,7 +146,7 @@ FullAverageValues FullAverageTable::at(double phi, double m) const {
                    interpolate(P_, i0, wi, j0, wj));
 }
 
-FullAverageTable::Slice FullAverageTable::slice(double phi) const {
+FullAverageTable::Slice FullAverageTable::make_slice(double phi, bool retabulated) const {
     if (!(phi >= phi_min_ && phi <= phi_max_))
         throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
     Slice sl;
@@ -163,9 +163,11 @@ FullAverageTable::Slice FullAverageTable::slice(double phi) const {
     }
     sl.m_max_ = std::sinh(y_max_);
     sl.d_ = data;
-    sl.retabulate(*data);
+    if (retabulated) sl.retabulate(*data);
     return sl;
 }
+
+FullAverageTable::Slice FullAverageTable::slice(double phi) const { return make_slice(phi, true); }
 
 FullAverageValues FullAverageTable::Slice::reference(double m) const {
     const double y = std::asinh(m);
@@ -300,20 +302,20 @@ double FullAverageTable::m_of_deficit(double phi, double deficit) const {
                        "sin(phi) - H_xy: the stress ratio lies in [0, sin(phi)); at the deficit 0 the material yields "
                        "and m is infinite");
     const double target = std::log(deficit);
-    const Slice sl = slice(phi);  // phi's weights once, not at every step
+    const Slice sl = make_slice(phi, false);  // phi's weights once; the stored grid (reference()) only
     // Beyond y_max the limit is closed-form: deficit = s (1 + s^2)/(4 (1 + mu^2)).
-    const double deficit_at_max = sl.at(std::sinh(y_max_)).yield_deficit;
+    const double deficit_at_max = sl.reference(std::sinh(y_max_)).yield_deficit;
     if (deficit <= deficit_at_max) {
         const double mu2 = 0.25 * (1 + s * s) * s / deficit - 1;
         return std::sqrt(std::max(mu2, 0.0)) / s;
     }
     // Safeguarded secant in y = asinh(m) on ln(deficit(y)) - ln(target), decreasing in y.
-    double lo = 0, hi = y_max_, flo = std::log(sl.at(0).yield_deficit) - target, fhi = std::log(deficit_at_max) - target;
+    double lo = 0, hi = y_max_, flo = std::log(sl.reference(0).yield_deficit) - target, fhi = std::log(deficit_at_max) - target;
     double y = 0.5 * (lo + hi);
     for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
         y = lo + (hi - lo) * flo / (flo - fhi);
         if (!(y > lo && y < hi)) y = 0.5 * (lo + hi);
-        const double f = std::log(sl.at(std::sinh(y)).yield_deficit) - target;
+        const double f = std::log(sl.reference(std::sinh(y)).yield_deficit) - target;
         if (f == 0) break;
         (f > 0 ? lo : hi) = y;
         (f > 0 ? flo : fhi) = f;

@@ -52,20 +52,34 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
         r.iterations, r.residual);
 }
 
-// A converged discrete solution that is not a physical profile: s (so T) zero or not finite
-// inside the channel (admit() takes |s|, so a sign change shows as a zero), nu at nu0 (the yield
-// part (2.43) is not defined below it), S not increasing, or beyond yield. Empty: physical.
+// A converged discrete solution that is not a physical profile: s (so T) not finite, or with an
+// interior local minimum (admit() takes |s|, so a sign change shows as a minimum at zero; the
+// physical s has none: convex where dissipation wins, concave where heating does), nu at nu0
+// (the yield part (2.43) is not defined below it), S not increasing, beyond yield, or (full) an m
+// that does not give back S/a. Empty: physical. Zeros from the centre outward are the plug's T = 0
+// (at ν_w → ν_c, b = 2000d, s underflows over most of the channel) and are accepted.
 std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yield_ratio) {
     const double nu_floor = p.material.nu0 + 1e-9 * (p.chute.nu_center - p.material.nu0);
     for (std::size_t i = 1; i < x.y.size(); ++i) {
         const double eta_d = (x.y.back() - x.y[i]) / p.material.d;
-        if (!(x.s[i] > 0 && std::isfinite(x.s[i])))
-            return concat("s = T^1/2 = ", x.s[i], " at ", eta_d, " d from the wall (s changes sign or vanishes inside the channel)");
+        if (!(x.s[i] >= 0 && std::isfinite(x.s[i]))) return concat("s = T^1/2 = ", x.s[i], " at ", eta_d, " d from the wall");
+        if (i + 1 < x.y.size() && x.s[i] <= x.s[i - 1] && x.s[i] < x.s[i + 1] && x.s[i - 1] > 1e-10 * x.s.back() &&
+            x.s[i + 1] > 1e-10 * x.s.back())
+            return concat("s = T^1/2 has an interior minimum ", x.s[i], " at ", eta_d,
+                          " d from the wall (s changes sign there, or T dips between two layers)");
         if (!(x.nu[i] > nu_floor))
             return concat("nu = ", x.nu[i], " at ", eta_d, " d from the wall is pinned at nu0 = ", p.material.nu0);
         if (!(x.S[i] > x.S[i - 1]))
             return concat("the shear stress S is not increasing toward the wall at ", eta_d, " d");
         if (!(x.S[i] < yield_ratio * x.a)) return concat("S/a = ", x.S[i] / x.a, " at ", eta_d, " d is at or beyond yield");
+        // The full closure's m must reproduce S/a: compared as deficits, which near yield carry
+        // H_xy's digits (an inverse stopped short would leave a residual that looks converged).
+        if (p.full_average) {
+            const double want = yield_ratio - x.S[i] / x.a, got = p.full_average->at(x.m[i]).yield_deficit;
+            if (!(std::fabs(got - want) <= 1e-9 * want + 1e-15))
+                return concat("at ", eta_d, " d the closure's <e_xy>/eps = ", x.m[i], " gives the yield deficit ", got,
+                              ", not sin(phi) - S/a = ", want);
+        }
     }
     return {};
 }

@@ -104,6 +104,8 @@ public:
     double m_of_deficit(double phi_deg, double deficit) const;
 
 private:
+    /// A slice; without `retabulated` only its stored grid (reference()) is usable.
+    Slice make_slice(double phi, bool retabulated) const;
     double interpolate(const std::vector<double>& f, std::size_t i0, const double* wi, std::size_t j0,
                        const double* wj) const;
 
