@@ -2,6 +2,7 @@
 plot-shear and plot-chute. Each function reads the CSV the C++ code wrote and writes one PNG
 in place: granflow runs them in its staging folder, which it moves in only when every file is whole."""
 import csv
+import math
 import os
 import textwrap
 
@@ -9,6 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 
 def read(path):
@@ -139,3 +141,193 @@ def shear_sweep_rate(csv_path, png, caption=""):
 def shear_sweep_nu(csv_path, png, caption=""):
     return _stresses(csv_path, png, "nu", False, lambda d: f"Simple shear at du/dy = {d['shear_rate'][0]:g} 1/s",
                      caption)
+
+
+# ---- Figures 13-16: the full Gaussian average (2.32) against the paper's first order (issue 13) ----
+
+def _by_phi(d, prefix):
+    """The columns prefix<phi> of a CSV as [(phi [deg], values)], in the CSV's order."""
+    return [(float(k[len(prefix):]), v) for k, v in d.items() if k.startswith(prefix)]
+
+
+def _crossing(x, f):
+    """Where f changes sign (linear between samples), or None."""
+    for i in range(1, len(x)):
+        if (f[i - 1] > 0) != (f[i] > 0):
+            return x[i - 1] + (x[i] - x[i - 1]) * f[i - 1] / (f[i - 1] - f[i])
+    return None
+
+
+def full_shear_ratio(csv_path, png, yield_phi=None, title="", caption=""):
+    """Figure 13: (a) the simple-shear stress ratio against phi, first order and full, with the
+    yield limit sin(phi); (b) both relative to sin(phi), with yield_phi [deg], where (AD)^1/2 =
+    sin(phi) (from the CSV's samples if not given); (c) <e_xy>/eps at the balance."""
+    d = read(csv_path)
+    phi = d["phi_deg"]
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
+    ax[0].loglog(phi, d["first_order"], "-", lw=2, color="C0", label="first order (AD)^½ (3.5)")
+    ax[0].loglog(phi, d["full"], "-", lw=2, color="C3", label="full average (2.32)")
+    ax[0].loglog(phi, d["sin_phi"], "--", lw=1.2, color="k", label="yield limit sin φ")
+    ax[0].set_ylabel("stress ratio |σ_xy|/a [–]")
+    ax[0].set_title("(a) stress ratio in simple shear", fontsize=9)
+    r1 = [a / s for a, s in zip(d["first_order"], d["sin_phi"])]
+    r2 = [a / s for a, s in zip(d["full"], d["sin_phi"])]
+    ax[1].semilogx(phi, r1, "-", lw=2, color="C0", label="first order (AD)^½ / sin φ")
+    ax[1].semilogx(phi, r2, "-", lw=2, color="C3", label="full / sin φ")
+    ax[1].axhline(1, ls="--", lw=1.2, color="k", label="yield")
+    cross = yield_phi if yield_phi is not None else _crossing(phi, [r - 1 for r in r1])
+    if cross is not None:
+        ax[1].axvline(cross, ls=":", lw=1, color="C0")
+        ax[1].annotate(f"first order beyond yield\nbelow φ = {cross:.3f}°", (cross, 1), xytext=(cross * 1.6, 1.3),
+                       fontsize=8, va="bottom", ha="left", arrowprops=dict(arrowstyle="->", lw=0.8, color="C0"))
+    ax[1].set_ylim(0, max(r1) * 1.08)
+    ax[1].set_ylabel("stress ratio / sin φ [–]")
+    ax[1].set_title("(b) relative to the yield limit", fontsize=9)
+    ax[2].loglog(phi, d["exy_over_eps_first"], "-", lw=2, color="C0", label="first order ½(D/A)^½ (3.2)")
+    ax[2].loglog(phi, d["exy_over_eps_full"], "-", lw=2, color="C3", label="full: 4 H_xy m = E_Δ")
+    ax[2].set_yticks([t for t in (1, 1.5, 2, 3, 5, 10, 20, 50, 100)
+                      if min(d["exy_over_eps_full"] + d["exy_over_eps_first"]) / 1.2 <= t
+                      <= 1.2 * max(d["exy_over_eps_full"] + d["exy_over_eps_first"])])
+    ax[2].yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax[2].yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax[2].set_ylabel("⟨e_xy⟩/ε at the balance [–]")
+    ax[2].set_title("(c) mean strain rate in units of the fluctuation", fontsize=9)
+    for a in ax:
+        a.set_xlabel("critical-state friction angle φ [deg]")
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3, which="both")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
+def full_average(csv_path, png, title="", caption=""):
+    """Figure 14: H_xy/sin(phi) and E_Delta against m = <e_xy>/eps at several phi (solid, full),
+    with the first order dashed (and E_Delta's small-m expansion dotted)."""
+    d = read(csv_path)
+    m = d["m"]
+    full_E, first_H = dict(_by_phi(d, "E_Delta_phi")), dict(_by_phi(d, "H_first_phi"))
+    first_E, small_E = dict(_by_phi(d, "E_first_phi")), dict(_by_phi(d, "E_small_m_phi"))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.6))
+    for k, (phi, H) in enumerate(_by_phi(d, "H_xy_phi")):
+        s, c = math.sin(math.radians(phi)), f"C{k}"
+        ax[0].loglog(m, [h / s for h in H], "-", lw=2, color=c, label=f"φ = {phi:g}°")
+        ax[0].loglog(m, [h / s for h in first_H[phi]], "--", lw=1, color=c)
+        ax[1].loglog(m, full_E[phi], "-", lw=2, color=c, label=f"φ = {phi:g}°")
+        ax[1].loglog(m, first_E[phi], "--", lw=1, color=c)
+        ax[1].loglog(m, small_E[phi], ":", lw=1.2, color=c)
+    ax[0].axhline(1, ls="-", lw=0.8, color="k")
+    ax[0].text(m[0] * 1.5, 1.12, "yield: H_xy = sin φ", fontsize=8)
+    ax[0].set_ylim(0.5 * min(min(h) / math.sin(math.radians(p)) for p, h in _by_phi(d, "H_xy_phi")), 5)
+    ax[0].plot([], [], "--", lw=1, color="0.4", label="first order 2Am (2.37)")
+    ax[0].set_ylabel("H_xy / sin φ = σ_xy / (a sin φ) [–]")
+    ax[0].set_title("(a) shear stress ratio, relative to yield", fontsize=9)
+    ax[1].set_ylim(0.5, 1e5)
+    ax[1].plot([], [], "--", lw=1, color="0.4", label="first order D + 4Am²")
+    ax[1].plot([], [], ":", lw=1.2, color="0.4", label="small m: D + 2Am²")
+    ax[1].set_ylabel("E_Δ = ⟨Δ⟩/ε [–]")
+    ax[1].set_title("(b) mean of Δ in units of the fluctuation", fontsize=9)
+    for a in ax:
+        a.set_xlabel("mean strain rate m = ⟨e_xy⟩/ε [–]")
+        a.legend(fontsize=8, loc="upper left" if a is ax[1] else "lower right")
+        a.grid(alpha=0.3, which="both")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
+def chute_closures(csv_path, png, cases_csv, title="", caption=""):
+    """Figure 15: one row per paper chute (Figures 9-12), the three panels of `chute` with the
+    first order (solid) and the full average (dashed) on the same axes; where the full average has
+    no steady solution, each panel of the row says so and where its branch ends."""
+    d, cases = read(csv_path), read(cases_csv)
+    n = len(cases["figure"])
+    fig, ax = plt.subplots(n, 3, figsize=(12, 2.9 * n), squeeze=False)
+    keys = (("u_minus_us", "u − u_s [m/s]"), ("T", "granular temperature T [m²/s²]"), ("nu", "solids fraction ν [–]"))
+    for row in range(n):
+        fig_no, b, nuw = cases["figure"][row], cases["b_d"][row], cases["nu_wall"][row]
+        solved, widest = cases["full_solved"][row] > 0.5, cases["full_widest_b_d"][row]
+        for full, style, color, label in ((0, "-", "C0", "first order"), (1, "--", "C3", "full average")):
+            pick = [i for i in range(len(d["figure"])) if d["figure"][i] == fig_no and d["full"][i] == full]
+            for a, (key, _) in zip(ax[row], keys):
+                if pick:
+                    a.plot([d["eta_over_d"][i] for i in pick], [d[key][i] for i in pick], style, lw=2, color=color,
+                           label=label)
+        for a, (_, ylabel) in zip(ax[row], keys):
+            a.set_ylabel(ylabel, fontsize=8)
+            a.grid(alpha=0.3)
+            a.set_xlim(0, b)
+            if not solved:
+                a.text(0.5, 0.5, f"full average: no steady solution\nbranch ends near b = {widest:.4g} d",
+                       transform=a.transAxes, ha="center", va="center", fontsize=8, color="C3",
+                       bbox=dict(boxstyle="round", fc="white", ec="C3", alpha=0.9))
+        ax[row][0].set_title(f"Figure {fig_no:g}: b = {b:g} d, ν_w = {nuw:g}"
+                             + ("" if solved else "  (first order only)"), fontsize=9, loc="left")
+        ax[row][0].legend(fontsize=7, loc="lower right")
+    for a in ax[-1]:
+        a.set_xlabel("distance from the wall (b − y)/d [–]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
+def _map_panel(a, d, limits, cap, points, xlim):
+    """One panel of Figure 16: each closure's admissible region (b up to its widest channel)."""
+    for full, key, color, label in ((1, "full", "C3", "full average (2.32)"), (0, "first_order", "C0", "first order")):
+        pick = [i for i in range(len(d["full"])) if d["full"][i] == full]
+        x, w = [d["delta_deg"][i] for i in pick], [d["widest_b_d"][i] for i in pick]
+        lo = limits[key]["lower_deg"]
+        if pick and d["at_cap"][pick[0]] > 0.5:  # open at its lower limit: the first sample is at the cap
+            x, w = [lo] + x, [w[0]] + w
+        a.fill_between(x, 1, w, color=color, alpha=0.25, lw=0, label=f"{label}: steady flow exists")
+        a.plot(x, w, "-", lw=1.2, color=color)
+        a.plot([d["delta_deg"][i] for i in pick if d["at_cap"][i] < 0.5],
+               [d["widest_b_d"][i] for i in pick if d["at_cap"][i] < 0.5], "o", ms=3, color=color)
+        a.plot([d["delta_deg"][i] for i in pick if d["at_cap"][i] > 0.5],
+               [d["widest_b_d"][i] for i in pick if d["at_cap"][i] > 0.5], "^", ms=4, color=color)
+        a.axvline(lo, ls="--", lw=1, color=color)
+    a.axvline(limits["full"]["upper_deg"], ls="-", lw=1, color="k")
+    a.axhline(cap, ls=":", lw=1, color="0.3")
+    for p in points:
+        a.plot(p["delta_deg"], p["b_d"], "k*", ms=9)
+        a.annotate(f"Fig. {p['figure']}", (p["delta_deg"], p["b_d"]), xytext=(-6, 0), textcoords="offset points",
+                   ha="right", va="center", fontsize=7)
+    a.set_yscale("log")
+    a.set_ylim(1, cap * 2.5)
+    a.set_xlim(*xlim)
+    a.set_xlabel("wall friction angle δ [deg]")
+    a.set_ylabel("half-width b/d [–]")
+    a.grid(alpha=0.3, which="both")
+
+
+def delta_map(csv_path, png, limits, b_cap_d, paper_points, title="", caption=""):
+    """Figure 16: the (b, delta) map: (a) both closures' windows, (b) the first order's narrow one."""
+    d = read(csv_path)
+    up, lo1, lo2 = limits["full"]["upper_deg"], limits["first_order"]["lower_deg"], limits["full"]["lower_deg"]
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.6), gridspec_kw={"width_ratios": [1.4, 1]})
+    _map_panel(ax[0], d, limits, b_cap_d, paper_points, (lo2 - 0.04 * (up - lo2), up + 0.04 * (up - lo2)))
+    _map_panel(ax[1], d, limits, b_cap_d, paper_points, (lo1 - 0.1 * (up - lo1), up + 0.1 * (up - lo1)))
+    ax[0].set_title("(a) both windows", fontsize=9)
+    ax[1].set_title("(b) the first order's window", fontsize=9)
+    top = b_cap_d * 1.15
+    ax[0].text(lo2, top, f" cap {b_cap_d:g} d (▲: reached)", fontsize=7, va="bottom")
+    for a in ax:
+        ymin = 1.3
+        a.text(up, ymin, " arctan(sin φ)", rotation=90, fontsize=7, va="bottom", ha="left")
+    ax[0].text(lo2, 1.3, f" {lo2:.3f}°: tan δ = full simple-shear ratio", rotation=90, fontsize=7, va="bottom",
+               color="C3")
+    ax[1].text(lo1, 1.3, f" {lo1:.3f}°: tan δ = (AD)^½", rotation=90, fontsize=7, va="bottom", color="C0")
+    ax[0].legend(fontsize=8, loc="upper center")
+    at = [i for i in range(len(d["full"])) if d["full"][i] == 1 and d["paper_delta"][i] == 1]
+    if at:  # where the full branch ends at the paper's delta
+        i = at[0]
+        ax[1].annotate(f"full average at δ = {d['delta_deg'][i]:g}°:\nwidest b = {d['widest_b_d'][i]:.4g} d",
+                       (d["delta_deg"][i], d["widest_b_d"][i]), xytext=(0.35, 0.22), textcoords="axes fraction",
+                       fontsize=8, color="C3", arrowprops=dict(arrowstyle="->", lw=0.8, color="C3"))
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)

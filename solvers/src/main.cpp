@@ -3,7 +3,7 @@
 //   granflow coefficients --phi DEG --mean-xy M [--source table|direct] [--full-table FILE]
 //   granflow shear --scene FILE [--set section.key=value ...] [--out DIR] [--no-plot]
 //   granflow chute --scene FILE [--set ...] [--out DIR] [--sample-eta LIST] [--points N] [--max-points N] [--no-plot]
-//   granflow figures [--out DIR] [--table FILE] [--no-plot]
+//   granflow figures [--out DIR] [--table FILE] [--full-table FILE] [--no-plot]
 //   granflow closures --scene FILE [--set ...] --nu LIST [--T LIST]
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
@@ -347,7 +347,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     return 0;
 }
 
-int run_figures_command(const std::string& out, const std::string& table, bool no_plot) {
+int run_figures_command(const std::string& out, const std::string& table, const std::string& full_table, bool no_plot) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool tty = ::isatty(2);
     auto progress = [&](int done, int total, const std::string& what) {
@@ -356,7 +356,7 @@ int run_figures_command(const std::string& out, const std::string& table, bool n
         std::fflush(stderr);
     };
     OutputSet files(out);
-    const auto run = solvers::make_figures(files, table, GRANFLOW_SOURCE_DIR "/scenes", !no_plot, progress);
+    const auto run = solvers::make_figures(files, table, GRANFLOW_SOURCE_DIR "/scenes", !no_plot, progress, full_table);
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!no_plot) {
         for (const auto& f : run.figures) files.stage(f.png);
@@ -495,11 +495,13 @@ int main(int argc, char** argv) {
     bool chute_no_plot = false;
     chute->add_flag("--no-plot", chute_no_plot, "write the data only, without the PNG figure");
 
-    auto* figs = app.add_subcommand("figures", "every figure of the paper with data (4-7, 9-12): PNG and CSV");
-    std::string fig_out = "granflow-out/figures", fig_table = GRANFLOW_DEFAULT_TABLE;
+    auto* figs = app.add_subcommand("figures", "every figure of the paper with data (4-7, 9-12) and granflow's full-average "
+                                               "figures (13-16): PNG and CSV");
+    std::string fig_out = "granflow-out/figures", fig_table = GRANFLOW_DEFAULT_TABLE, fig_full = GRANFLOW_DEFAULT_FULL_TABLE;
     bool fig_no_plot = false;
     figs->add_option("--out", fig_out, "output directory (created if missing)")->capture_default_str();
     figs->add_option("--table", fig_table, "coefficient table (HDF5)")->capture_default_str();
+    figs->add_option("--full-table", fig_full, "full-average table (HDF5), for Figures 13-16")->capture_default_str();
     figs->add_flag("--no-plot", fig_no_plot, "write the CSV data only");
 
     auto* clo = app.add_subcommand("closures", "every closure of §2 (a, mu, zeta, k, gamma, beta, k/mu) at given nu, T");
@@ -522,7 +524,7 @@ int main(int argc, char** argv) {
         if (*coef) return run_coefficients(phi, source, table, coef->count("--table") > 0);
         if (*shear) return run_shear_command(scene, sets, out, shear_no_plot);
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, max_points, chute_no_plot);
-        if (*figs) return run_figures_command(fig_out, fig_table, fig_no_plot);
+        if (*figs) return run_figures_command(fig_out, fig_table, fig_full, fig_no_plot);
         if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
         return 0;
     });
