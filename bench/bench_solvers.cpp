@@ -131,7 +131,9 @@ struct Source {
     int degree, per_octave;  // 0: exact; -1: the shipped table
 };
 const Source kSources[] = {{"exact", 0, 0}, {"shipped table", -1, 0}, {"degree 3, 8/octave", 3, 8}, {"degree 1, 8/octave", 1, 8}};
-const double kSourcePhi[] = {20.0, 23.7, 0.57, 89.0};  // 20 is a node of every grid here; the others are not
+// 20 is a node of every grid here; the others are not. First order admits a wall only above
+// phi = 18.414 deg (docs/chute.md), so no small angle.
+const double kSourcePhi[] = {20.0, 23.7, 37.3, 89.0};
 
 Coefficients coefficients_from(const Source& src, double phi) {
     if (src.degree == 0) return exact_coefficients(phi).value;
