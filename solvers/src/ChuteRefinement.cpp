@@ -118,6 +118,31 @@ std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, c
 
 namespace {
 
+// The same estimate for the profiles, at the nodes the three meshes share (every node of `lo`):
+// u - u_s over u_c - u_s, T over its largest value, nu over nu_c - nu_w, as the tests and
+// docs/chute.md measure them. The scalars alone understate it for the full average, whose wall
+// layer (where T peaks and m changes by its own size over 1e-3 d) is no scalar.
+template <class Rich>
+double profile_estimate(const ChuteSolution& lo, const ChuteSolution& coarse, const ChuteSolution& fine, Rich rich,
+                        double hM, double hP, double hF) {
+    const double f = hF * hF / (hM * hM - hF * hF);
+    double Tmax = 0;
+    for (double t : fine.T) Tmax = std::max(Tmax, t);
+    const double uc = std::max(std::fabs(fine.u_minus_us.front()), 1e-300), Tc = std::max(Tmax, 1e-300);
+    const double nc = std::max(std::fabs(fine.nu.front() - fine.nu.back()), 1e-300);
+    double est = 0;
+    for (std::size_t k = 0; k < lo.y.size(); ++k) {
+        const std::size_t c = 2 * k, g = 4 * k;
+        auto one = [&](const std::vector<double>& L, const std::vector<double>& C, const std::vector<double>& F, double sc) {
+            const double hi = rich(C[c], F[g], hP, hF), low = rich(L[k], C[c], hM, hP);
+            return std::fabs(low - hi) * f / sc;
+        };
+        est = std::max({est, one(lo.u_minus_us, coarse.u_minus_us, fine.u_minus_us, uc), one(lo.T, coarse.T, fine.T, Tc),
+                        one(lo.nu, coarse.nu, fine.nu, nc)});
+    }
+    return est;
+}
+
 // Richardson extrapolation of `coarse` (P points) and `fine` (2P - 1, every interval halved), with
 // the error estimate from `lo` (ceil(P/2) points). The scheme is second order with an error
 // expansion in even powers of h, so (4 fine - coarse)/3 at the coarse nodes is fourth order; for
@@ -153,6 +178,7 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
         *dst[k] = hi;
     }
     x.nu.back() = p.chute.nu_wall;  // exact in every solve
+    est = std::max(est, profile_estimate(lo, coarse, fine, rich, hM, hP, hF));
     // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;

@@ -179,6 +179,27 @@ bool ChuteEquations::admit(std::vector<double>& Z) const {
     return true;
 }
 
+// u'' = -(2/d)(beta' s m + beta s' m + beta s m') at node i (u' = -2 beta s m/d), with
+// beta' = dbeta/dnu nu', nu' = dnu/dT 2 s s', m' = (dm/dh) S'/a and S' = g rho_s nu (4.7); s' is
+// the derivative of the quintic through the six nodes around i (error O(h^5), as sample() uses).
+double ChuteEquations::du_slope(const ChuteSolution& x, int i) const {
+    const auto& y = g_.y;
+    const int n = std::min(6, N_ + 1), j0 = std::clamp(i - 2, 0, N_ + 1 - n);
+    double ds = 0;
+    for (int j = j0; j < j0 + n; ++j) {  // l_j'(y_i) of the Lagrange basis on nodes j0 .. j0 + n - 1
+        double w = j == i ? 0.0 : 1.0;
+        for (int k = j0; k < j0 + n; ++k) {
+            if (k == j) continue;
+            if (j == i) w += 1 / (y[i] - y[k]);
+            else w *= (k == i ? 1.0 : y[i] - y[k]) / (y[j] - y[k]);
+        }
+        ds += w * x.s[j];
+    }
+    const double sv = x.s[i], m = x.m[i], dnu = nu_[i].dnu_dT * 2 * sv * ds;
+    const double dm = sp_[i].dm_dh * p_.chute.g * p_.material.rho_s * x.nu[i] / x.a;
+    return -2 * (md_[i].dbeta * dnu * sv * m + md_[i].beta * ds * m + md_[i].beta * sv * dm) / p_.material.d;
+}
+
 ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     const int N = N_, iS = this->iS();
     const auto& h = g_.h;
@@ -202,7 +223,13 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     // u' = -2 beta s m/d (<e_xy> = u'/2, eps = beta s/d (2.48)); first order m = S/(2 a A), so
     // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)). u - u_s from the wall inwards.
     auto du = [&](int i) { return -2 * md_[i].beta * out.s[i] * out.m[i] / p_.material.d; };
-    for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1));
+    // The trapezoid rule with its end corrections h^2 (f'_i - f'_{i+1})/12 (the integral of the
+    // cubic Hermite interpolant, O(h^5) an interval): near the wall u' ~ m changes by its own size
+    // over 1e-3 d (the full average), where the plain rule's error dominated every other scalar's.
+    std::vector<double> ddu(N + 1);
+    for (int i = 0; i <= N; ++i) ddu[i] = du_slope(out, i);
+    for (int i = N - 1; i >= 0; --i)
+        out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1)) - h[i] * h[i] / 12 * (ddu[i] - ddu[i + 1]);
     out.dudy_wall = du(N);
     return out;
 }

@@ -73,6 +73,7 @@ private:
     void update_nu(const std::vector<double>& Z);
     void energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     void momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
+    double du_slope(const ChuteSolution& x, int i) const;
 
     const ChuteProblem& p_;
     const Model& m_;
