@@ -18,6 +18,7 @@
 
 #include "granflow/CoefficientTable.hpp"
 #include "granflow/Error.hpp"
+#include "granflow/Parallel.hpp"
 #include "granflow/FullAverageTable.hpp"
 #include "granflow/ShearClosure.hpp"
 #include "granflow/TableSchema.hpp"
@@ -139,7 +140,6 @@ ChuteResult chute_figure(FiguresRun& run, OutputSet& out, int number, const std:
     return r;
 }
 
-
 // ---- Figures 13-16: the full Gaussian average (2.32) against the paper's first order (issue 13) ----
 
 constexpr double kRad = std::numbers::pi / 180;  // [rad/deg]
@@ -260,34 +260,6 @@ void full_average_figure(FiguresRun& run, OutputSet& out, const FullSources& src
          "fig14-full-average.csv", "fig14-full-average.png", ""});
 }
 
-// Calls one(i) for every i in [0, n), each once, on as many threads as the machine has cores
-// (this one included); the first exception is rethrown here. Each result depends on its i
-// alone, so the output does not depend on the thread count (solve_chute is thread-safe:
-// tests/threads).
-template <class One>
-void parallel_for(std::size_t n, const One& one) {
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex mtx;
-    auto worker = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-            try {
-                one(i);
-            } catch (...) {
-                std::lock_guard lock(mtx);
-                if (!failure) failure = std::current_exception();
-                next = n;
-            }
-        }
-    };
-    const std::size_t k = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), n);
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < k; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-}
-
 // widest_channel at kMapCapD, each problem once (Figures 15 and 16 ask for the paper's
 // (delta, nu_w) more than once; b/d is not part of the question), several at a time.
 class WidestChannels {
@@ -298,7 +270,10 @@ public:
         for (const ChuteProblem& p : ps)
             if (memo_.emplace(key(p), std::numeric_limits<double>::quiet_NaN()).second) todo.push_back(&p);
         std::vector<double> b(todo.size());
-        parallel_for(todo.size(), [&](std::size_t i) { b[i] = widest_channel(*todo[i], kMapCapD, kMapPoints); });
+        // Each result depends on its problem alone, so the output does not depend on the thread
+        // count (solve_chute is thread-safe: tests/threads).
+        granflow::parallel_for(todo.size(), std::max(1u, std::thread::hardware_concurrency()), nullptr,
+                               [&](std::size_t i) { b[i] = widest_channel(*todo[i], kMapCapD, kMapPoints); });
         for (std::size_t i = 0; i < todo.size(); ++i) memo_[key(*todo[i])] = b[i];
     }
     double operator()(const ChuteProblem& p) {

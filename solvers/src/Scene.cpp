@@ -71,6 +71,16 @@ Sweep sweep(const std::string& key, const toml::node& n, const std::string& rang
     return {v[0], v[1], static_cast<int>(v[2])};
 }
 
+// A path a scene file gives, relative to that file's folder (origin "scene 'file'"); one from
+// --set stays relative to the working directory.
+std::string scene_path(const std::string& origin, std::string path) {
+    if (!path.empty() && path[0] != '/' && origin.rfind("scene '", 0) == 0) {
+        const std::filesystem::path f(origin.substr(7, origin.size() - 8));
+        if (f.has_parent_path()) path = (f.parent_path() / path).string();
+    }
+    return path;
+}
+
 // The scene's keys: section, name, and how a TOML value sets it (type checked here; ranges are
 // checked once the whole scene is known, because some depend on others).
 struct Key {
@@ -95,13 +105,7 @@ const std::vector<Key>& keys() {
          }},
         {"model", "table",
          [](Scene& s, auto& key, auto& n) {
-             s.table = word(key, n, "a path to a coefficient table");
-             // A relative path in a scene file is relative to that file's folder.
-             const auto& o = s.origin[key];
-             if (!s.table.empty() && s.table[0] != '/' && o.rfind("scene '", 0) == 0) {
-                 const std::filesystem::path f(o.substr(7, o.size() - 8));
-                 if (f.has_parent_path()) s.table = (f.parent_path() / s.table).string();
-             }
+             s.table = scene_path(s.origin[key], word(key, n, "a path to a coefficient table"));
          }},
         {"model", "average",
          [](Scene& s, auto& key, auto& n) {
@@ -112,12 +116,7 @@ const std::vector<Key>& keys() {
          }},
         {"model", "full_table",
          [](Scene& s, auto& key, auto& n) {
-             s.full_table = word(key, n, "a path to a full-average table");
-             const auto& o = s.origin[key];
-             if (!s.full_table.empty() && s.full_table[0] != '/' && o.rfind("scene '", 0) == 0) {
-                 const std::filesystem::path f(o.substr(7, o.size() - 8));
-                 if (f.has_parent_path()) s.full_table = (f.parent_path() / s.full_table).string();
-             }
+             s.full_table = scene_path(s.origin[key], word(key, n, "a path to a full-average table"));
          }},
         {"model", "beta",
          [](Scene& s, auto& key, auto& n) {

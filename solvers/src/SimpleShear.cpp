@@ -24,6 +24,16 @@ constexpr double kEnergyTolerance = 1e-12;
 
 std::string interval(double lo, double hi) { return concat("[", lo, ", ", hi, ")"); }
 
+// The batch's sizes agree and every rate is in range.
+void check_rates(std::span<const double> nu, std::span<const double> rate) {
+    if (rate.size() != nu.size())
+        throw make_error("solve_simple_shear: shear_rate.size() = ", rate.size(), " but nu.size() = ", nu.size(),
+                         " is required");
+    for (std::size_t i = 0; i < rate.size(); ++i)
+        if (!(rate[i] >= kMinRate && rate[i] <= kMaxRate))
+            throw BadInput(concat("shear_rate[", i, "]"), rate[i], "[1e-9, 1e8] 1/s");
+}
+
 void check_sweep(const Scene& s, const char* key, const Sweep& w, double lo, double hi, const std::string& range) {
     if (!(w.min >= lo && w.max < hi) && !(hi == kMaxRate && w.min >= lo && w.max <= hi))
         throw Error(concat(s.where(key), ": ", key, " = [", w.min, ", ", w.max, ", ", w.points, "] must lie in ", range),
@@ -77,11 +87,7 @@ Closures shear_closures(const Scene& s) { return closures_from(s, scene_source(s
 std::vector<ShearState> solve_simple_shear(const Closures& c, std::span<const double> nu,
                                            std::span<const double> rate, std::optional<double> restitution) {
     const std::size_t n = nu.size();
-    if (rate.size() != n)
-        throw make_error("solve_simple_shear: shear_rate.size() = ", rate.size(), " but nu.size() = ", n, " is required");
-    for (std::size_t i = 0; i < n; ++i)
-        if (!(rate[i] >= kMinRate && rate[i] <= kMaxRate))
-            throw BadInput(concat("shear_rate[", i, "]"), rate[i], "[1e-9, 1e8] 1/s");
+    check_rates(nu, rate);
     const double A = c.coefficients().A, D = c.coefficients().D, d = c.material().d;
     std::vector<double> beta(n), G(n), T(n), a(n), mu(n), k(n), gamma(n);
     c.beta(nu, beta);
@@ -118,11 +124,7 @@ std::vector<ShearState> solve_simple_shear(const Closures& c, const ShearClosure
                                            std::span<const double> rate, std::optional<double> restitution) {
     if (!sc.is_full()) return solve_simple_shear(c, nu, rate, restitution);
     const std::size_t n = nu.size();
-    if (rate.size() != n)
-        throw make_error("solve_simple_shear: shear_rate.size() = ", rate.size(), " but nu.size() = ", n, " is required");
-    for (std::size_t i = 0; i < n; ++i)
-        if (!(rate[i] >= kMinRate && rate[i] <= kMaxRate))
-            throw BadInput(concat("shear_rate[", i, "]"), rate[i], "[1e-9, 1e8] 1/s");
+    check_rates(nu, rate);
     // Production equals dissipation, both exact: B(m) = E_Delta - 4 H_xy m = 0 fixes m, which does
     // not depend on nu, the rate or beta; then T^(1/2) = d (du/dy)/(2 beta m), sigma_xy = a H_xy(m).
     const double m = sc.simple_shear_m(), d = c.material().d;

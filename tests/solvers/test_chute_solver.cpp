@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "../common/ChuteShooting.hpp"
 #include "../common/TestSupport.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
@@ -31,45 +32,15 @@ ChuteProblem paper(double b_over_d) {
     return p;
 }
 
-// nu from a(nu, T) = a by bisection, with the closures' own (2.43)-(2.46): independent of the solver's Newton.
-double nu_of(const ChuteProblem& p, double a, double a0, double T) {
-    const Material& mt = p.material;
-    double lo = mt.nu0, hi = mt.nu_inf - 1e-15;
-    for (int i = 0; i < 200; ++i) {
-        const double m = 0.5 * (lo + hi);
-        const double f = closures::a(closures::a_v(m, mt.nu0, mt.nu_inf, a0),
-                                     closures::a_T(m, T, mt.rho_s, closures::G_savage(m, mt.nu_inf))) - a;
-        (f > 0 ? hi : lo) = m;
-    }
-    return 0.5 * (lo + hi);
-}
-
-struct Shot {
-    const ChuteProblem* p;
-    double a, a0;
-};
-
 // y' = (s, s', S): s'' = beta^2 s (D - S^2/(a^2 A))/(2 kappa A d^2), S' = g rho_s nu.
 int rhs(double, const double z[], double f[], void* data) {
-    const auto& w = *static_cast<Shot*>(data);
+    const auto& w = *static_cast<test::Shot*>(data);
     const auto& p = *w.p;
     const double A = p.coefficients.A, D = p.coefficients.D, beta = p.model.beta, d = p.material.d;
     f[0] = z[1];
     f[1] = beta * beta * z[0] * (D - z[2] * z[2] / (w.a * w.a * A)) / (2 * p.model.kappa * A * d * d);
-    f[2] = p.chute.g * p.material.rho_s * nu_of(p, w.a, w.a0, z[0] * z[0]);
+    f[2] = p.chute.g * p.material.rho_s * test::nu_of(p, w.a, w.a0, z[0] * z[0]);
     return GSL_SUCCESS;
-}
-
-// Shoots from the centre with s(0) = 0, s'(0) = slope; returns (s, S) at the wall.
-std::pair<double, double> shoot(const ChuteProblem& p, double a, double slope) {
-    const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
-    Shot w{&p, a, a / Lc};
-    gsl_odeiv2_system sys{rhs, nullptr, 3, &w};
-    gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-6 * p.material.d, 1e-13, 1e-13);
-    double y = 0, z[3] = {0, slope, 0};
-    gsl_odeiv2_driver_apply(drv, &y, p.b(), z);
-    gsl_odeiv2_driver_free(drv);
-    return {z[0], z[2]};
 }
 
 }  // namespace
@@ -83,9 +54,9 @@ TEST(ChuteSolver, AgreesWithGslShootingAtSmallWidth) {
     double lo = 0, hi = 10 * fd.s.back() / p.b();
     for (int i = 0; i < 80; ++i) {
         const double m = 0.5 * (lo + hi);
-        (shoot(p, fd.a, m).first > fd.s.back() ? hi : lo) = m;
+        (test::shoot(p, fd.a, m, rhs, 1e-13).first > fd.s.back() ? hi : lo) = m;
     }
-    const auto [sb, Sb] = shoot(p, fd.a, 0.5 * (lo + hi));
+    const auto [sb, Sb] = test::shoot(p, fd.a, 0.5 * (lo + hi), rhs, 1e-13);
     EXPECT_NEAR(sb, fd.s.back(), 1e-9 * fd.s.back());
     const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
     EXPECT_NEAR(Sb, fd.a * tand, 1e-5 * fd.a * tand);  // FD error O(h^2) at 800 points
@@ -116,7 +87,7 @@ TEST(ChuteSolver, CentrelineWallAndUniformYieldSize) {
         EXPECT_NEAR(s.a, s.nu_mean * p.material.rho_s * p.chute.g * p.b() / tand, 1e-3 * s.a);  // (4.10), trapezoid mean
         // a(nu, T) = a at every node, by the closures (4.8).
         for (std::size_t i = 0; i < s.y.size(); i += 37)
-            EXPECT_NEAR(nu_of(p, s.a, s.a0, s.T[i]), s.nu[i], 1e-10) << "b " << b << " node " << i;
+            EXPECT_NEAR(test::nu_of(p, s.a, s.a0, s.T[i]), s.nu[i], 1e-10) << "b " << b << " node " << i;
         // The plug: u - u_s grows monotonically from the wall to the centre.
         for (std::size_t i = 1; i < s.y.size(); ++i) EXPECT_GE(s.u_minus_us[i - 1], s.u_minus_us[i]);
     }

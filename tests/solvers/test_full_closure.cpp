@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 
+#include "../common/ChuteShooting.hpp"
 #include "../common/TestSupport.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/ExactCoefficients.hpp"
@@ -121,27 +122,10 @@ TEST(FullChute, MomentumAndEnergyBalancesWithTheFullClosure) {
 
 namespace {
 
-struct Shot {
-    const ChuteProblem* p;
-    double a, a0;
-};
-
-double nu_of(const ChuteProblem& p, double a, double a0, double T) {
-    const Material& mt = p.material;
-    double lo = mt.nu0, hi = mt.nu_inf - 1e-15;
-    for (int i = 0; i < 200; ++i) {
-        const double x = 0.5 * (lo + hi);
-        const double f = closures::a(closures::a_v(x, mt.nu0, mt.nu_inf, a0),
-                                     closures::a_T(x, T, mt.rho_s, closures::G_savage(x, mt.nu_inf))) - a;
-        (f > 0 ? hi : lo) = x;
-    }
-    return 0.5 * (lo + hi);
-}
-
 // (s, s', S): s'' = beta^2 s (E_Delta - 4 H_xy m)/(2 kappa A d^2), S' = g rho_s nu, with m from the
 // table's inverse m_of_deficit(sin(phi) - S/a).
 int rhs(double, const double z[], double f[], void* data) {
-    const auto& w = *static_cast<Shot*>(data);
+    const auto& w = *static_cast<test::Shot*>(data);
     const auto& p = *w.p;
     const double A = p.coefficients.A, beta = p.model.beta, d = p.material.d, sn = std::sin(p.material.phi_deg * kRad);
     const double h = z[2] / w.a;
@@ -150,19 +134,8 @@ int rhs(double, const double z[], double f[], void* data) {
     const FullAverageValues v = table().at(p.material.phi_deg, m);
     f[0] = z[1];
     f[1] = beta * beta * z[0] * (v.E_Delta - 4 * v.H_xy * m) / (2 * p.model.kappa * A * d * d);
-    f[2] = p.chute.g * p.material.rho_s * nu_of(p, w.a, w.a0, z[0] * z[0]);
+    f[2] = p.chute.g * p.material.rho_s * test::nu_of(p, w.a, w.a0, z[0] * z[0]);
     return GSL_SUCCESS;
-}
-
-std::pair<double, double> shoot(const ChuteProblem& p, double a, double slope) {
-    const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
-    Shot w{&p, a, a / Lc};
-    gsl_odeiv2_system sys{rhs, nullptr, 3, &w};
-    gsl_odeiv2_driver* drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-6 * p.material.d, 1e-12, 1e-12);
-    double y = 0, z[3] = {0, slope, 0};
-    gsl_odeiv2_driver_apply(drv, &y, p.b(), z);
-    gsl_odeiv2_driver_free(drv);
-    return {z[0], z[2]};
 }
 
 }  // namespace
@@ -175,9 +148,9 @@ TEST(FullChute, AgreesWithGslShootingAtSmallWidth) {
     double lo = 0, hi = 20 * fd.s.back() / p.b();
     for (int i = 0; i < 70; ++i) {
         const double x = 0.5 * (lo + hi);
-        (shoot(p, fd.a, x).first > fd.s.back() ? hi : lo) = x;
+        (test::shoot(p, fd.a, x, rhs, 1e-12).first > fd.s.back() ? hi : lo) = x;
     }
-    const auto [sb, Sb] = shoot(p, fd.a, 0.5 * (lo + hi));
+    const auto [sb, Sb] = test::shoot(p, fd.a, 0.5 * (lo + hi), rhs, 1e-12);
     EXPECT_NEAR(sb, fd.s.back(), 1e-8 * fd.s.back());
     const double tand = std::tan(18.88 * kRad);
     EXPECT_NEAR(Sb / (fd.a * tand), 1.0, 1e-7);

@@ -102,16 +102,25 @@ TEST(FullTable, ADamagedOrForeignTableIsABadTable) {
     }
 }
 
+namespace {
+
+// Points off the grids: a 64-bit LCG (Knuth's MMIX constants), uniform in [0, 1).
+struct Uniform {
+    std::uint64_t state;
+    double operator()() {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(state >> 11) * 0x1p-53;
+    }
+};
+
+}  // namespace
+
 TEST(FullTable, TheShippedTableMatchesDirectCubatureBetweenItsNodes) {
     // tables/full-average.h5 (113 x 193 nodes, degree 9) at points off its grid, spread over
     // phi in [0.5, 90] deg (log-uniform) and m in [0, 1.2e6], against a fresh direct cubature
     // (1e-12): the interpolation error the table is built for, 1e-10 relative.
     const FullAverageTable t = FullAverageTable::load(GRANFLOW_FULL_TABLE);
-    std::uint64_t state = 2026;
-    auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<double>(state >> 11) * 0x1p-53;
-    };
+    Uniform uniform{2026};
     for (int k = 0; k < 80; ++k) {
         const double phi = 0.5 * std::pow(180.0, uniform()), m = k % 4 == 0 ? 3 * uniform() : std::sinh(14 * uniform());
         const FullAverage c = direct(phi, m);
@@ -129,11 +138,7 @@ TEST(FullTable, ASlicesOctaveGridMatchesDirectCubatureToo) {
     // at the angles where the stored grid is hardest (0.5 deg) and where the slice needs the most
     // cells (60, 90 deg: the structure near m = 4), the same 1e-10 holds.
     const FullAverageTable t = FullAverageTable::load(GRANFLOW_FULL_TABLE);
-    std::uint64_t state = 77;
-    auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<double>(state >> 11) * 0x1p-53;
-    };
+    Uniform uniform{77};
     for (double phi : {0.5, 7.3, 20.0, 60.0, 90.0}) {
         const FullAverageTable::Slice sl = t.slice(phi);
         EXPECT_LE(sl.retabulation_error(), 1e-11) << phi;
