@@ -45,4 +45,17 @@ inline std::pair<double, double> shoot(const solvers::ChuteProblem& p, double a,
     return {z[0], z[2]};
 }
 
+/// The shot whose s(b) is s_wall: bisection on s'(0) in [0, slope_max], `steps` halvings;
+/// returns (s, S) at the wall of that shot.
+inline std::pair<double, double> shoot_to_wall(const solvers::ChuteProblem& p, double a, double s_wall,
+                                               double slope_max, int steps,
+                                               int (*rhs)(double, const double[], double[], void*), double tol) {
+    double lo = 0, hi = slope_max;
+    for (int i = 0; i < steps; ++i) {
+        const double x = 0.5 * (lo + hi);
+        (shoot(p, a, x, rhs, tol).first > s_wall ? hi : lo) = x;
+    }
+    return shoot(p, a, 0.5 * (lo + hi), rhs, tol);
+}
+
 }  // namespace granflow::test

@@ -51,12 +51,7 @@ TEST(ChuteSolver, AgreesWithGslShootingAtSmallWidth) {
     // the centre velocity must agree.
     const ChuteProblem p = paper(10);
     const ChuteSolution fd = solve_chute(p, 800);
-    double lo = 0, hi = 10 * fd.s.back() / p.b();
-    for (int i = 0; i < 80; ++i) {
-        const double m = 0.5 * (lo + hi);
-        (test::shoot(p, fd.a, m, rhs, 1e-13).first > fd.s.back() ? hi : lo) = m;
-    }
-    const auto [sb, Sb] = test::shoot(p, fd.a, 0.5 * (lo + hi), rhs, 1e-13);
+    const auto [sb, Sb] = test::shoot_to_wall(p, fd.a, fd.s.back(), 10 * fd.s.back() / p.b(), 80, rhs, 1e-13);
     EXPECT_NEAR(sb, fd.s.back(), 1e-9 * fd.s.back());
     const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
     EXPECT_NEAR(Sb, fd.a * tand, 1e-5 * fd.a * tand);  // FD error O(h^2) at 800 points

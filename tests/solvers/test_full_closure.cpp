@@ -145,12 +145,7 @@ TEST(FullChute, AgreesWithGslShootingAtSmallWidth) {
     // condition S(b) = a tan(delta) must then hold, to the finite-difference error.
     const ChuteProblem p = full_chute(2);
     const ChuteSolution fd = solve_chute_extrapolated(p, 801).solution;
-    double lo = 0, hi = 20 * fd.s.back() / p.b();
-    for (int i = 0; i < 70; ++i) {
-        const double x = 0.5 * (lo + hi);
-        (test::shoot(p, fd.a, x, rhs, 1e-12).first > fd.s.back() ? hi : lo) = x;
-    }
-    const auto [sb, Sb] = test::shoot(p, fd.a, 0.5 * (lo + hi), rhs, 1e-12);
+    const auto [sb, Sb] = test::shoot_to_wall(p, fd.a, fd.s.back(), 20 * fd.s.back() / p.b(), 70, rhs, 1e-12);
     EXPECT_NEAR(sb, fd.s.back(), 1e-8 * fd.s.back());
     const double tand = std::tan(18.88 * kRad);
     EXPECT_NEAR(Sb / (fd.a * tand), 1.0, 1e-7);
