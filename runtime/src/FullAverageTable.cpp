@@ -22,19 +22,11 @@ constexpr int kMaxDegree = 9;
 // within 3.2e-11 of direct cubature and itself only continuous (local stencils) at 1e-12: the
 // sum stays within 5e-11 of the cubature, half the 1e-10 goal.
 constexpr double kRetabulateTol = 1e-11;
-// The degree of a slice's octave grid: lower than the stored grid's 9 on many more nodes, because
-// a lookup's cost is its stencil (docs/performance.md).
+// The degree of a slice's octave grid, whose cells each hold their interpolant's monomial
+// coefficients: a lookup is three Horner evaluations of degree 9, with no stencil weights to form
+// (22 ns against the weights' 32; docs/performance.md).
 constexpr int kSliceDegree = 9;
-constexpr std::array<double, kSliceDegree + 1> kSliceDenom = [] {
-    std::array<double, kSliceDegree + 1> d{};
-    for (int a = 0; a <= kSliceDegree; ++a) {
-        double x = 1;
-        for (int b = 0; b <= kSliceDegree; ++b)
-            if (b != a) x *= a - b;
-        d[a] = 1 / x;
-    }
-    return d;
-}();
+constexpr int kSliceCoefficients = kSliceDegree + 1;
 
 double u_of(double phi, double L) { return std::log(phi) + phi / L; }
 
@@ -55,23 +47,6 @@ std::size_t stencil(double x, std::size_t n, int p, const double* denom, double*
 }
 
 // Beyond y_max: the rigid-plastic limit, to (s m)^-2 <= 1e-11 (s = sin(phi)).
-// The same stencil with the weights' derivatives dw[a] = d w_a/dx, by the prefix and suffix
-// products' own derivatives (O(p), and finite at the nodes).
-std::size_t stencil_d(double x, std::size_t n, int p, const double* denom, double* w, double* dw) {
-    const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(x) - (p - 1) / 2, 0,
-                                                        static_cast<std::ptrdiff_t>(n) - p - 1);
-    const double t = x - static_cast<double>(i);
-    double pre[kMaxDegree + 2], suf[kMaxDegree + 2], dpre[kMaxDegree + 2], dsuf[kMaxDegree + 2];
-    pre[0] = 1, suf[p + 1] = 1, dpre[0] = 0, dsuf[p + 1] = 0;
-    for (int a = 0; a <= p; ++a) pre[a + 1] = pre[a] * (t - a), dpre[a + 1] = dpre[a] * (t - a) + pre[a];
-    for (int a = p; a >= 0; --a) suf[a] = suf[a + 1] * (t - a), dsuf[a] = dsuf[a + 1] * (t - a) + suf[a + 1];
-    for (int a = 0; a <= p; ++a) {
-        w[a] = pre[a] * suf[a + 1] * denom[a];
-        dw[a] = (dpre[a] * suf[a + 1] + pre[a] * dsuf[a + 1]) * denom[a];
-    }
-    return static_cast<std::size_t>(i);
-}
-
 FullAverageValues limit_values(double s, double m) {
     const double mu = s * m, delta = 0.25 * (1 + s * s) / (1 + mu * mu);
     FullAverageValues v;
@@ -200,15 +175,43 @@ double relative_gap(const FullAverageValues& a, const FullAverageValues& b) {
 
 }  // namespace
 
+namespace {
+
+// The cell of m < m_max within its octave's grid, and the offset u in [-1/2, 1/2) of m from the
+// cell's centre, in cells; `per_m` is d u/dm.
+inline std::size_t cell_of(double m, std::size_t cells, double& u, double* per_m = nullptr) {
+    double t;
+    const std::size_t o = octave_of(m, t);
+    const double x = t * static_cast<double>(cells);
+    const std::size_t k = std::min(static_cast<std::size_t>(x), cells - 1);
+    u = x - static_cast<double>(k) - 0.5;
+    // Within octave o, m = 2^o (1 + x/cells) - 1.
+    if (per_m) *per_m = static_cast<double>(cells) / std::ldexp(1.0, static_cast<int>(o));
+    return o * cells + k;
+}
+
+// c[0] + c[1] u + ... + c[9] u^9 by Horner's rule, and its derivative in u.
+inline double horner(const double* c, double u) {
+    double v = c[kSliceDegree];
+    for (int k = kSliceDegree - 1; k >= 0; --k) v = v * u + c[k];
+    return v;
+}
+inline double horner(const double* c, double u, double& dv) {
+    double v = c[kSliceDegree];
+    dv = 0;
+    for (int k = kSliceDegree - 1; k >= 0; --k) dv = dv * u + v, v = v * u + c[k];
+    return v;
+}
+
+}  // namespace
+
 FullAverageValues FullAverageTable::Slice::at(double m) const {
     if (m >= m_max_) return limit_values(s_, m);
-    double t, w[kMaxDegree + 1];
-    const std::size_t o = octave_of(m, t), base = o * (cells_ + 1);
-    const std::size_t i = base + stencil(t * static_cast<double>(cells_), cells_ + 1, kSliceDegree, kSliceDenom.data(), w);
-    // All three dot products, then combine() picks: no branch on which one is needed (the
+    double u;
+    const double* c = &d_->C[cell_of(m, cells_, u) * 3 * kSliceCoefficients];
+    // All three polynomials, then combine() picks: no branch on which one is needed (the
     // solvers' m jump across delta = 1/2 from node to node).
-    double q = 0, r = 0, p = 0;
-    for (int a = 0; a <= kSliceDegree; ++a) q += w[a] * d_->Qz[i + a], r += w[a] * d_->Rz[i + a], p += w[a] * d_->Pz[i + a];
+    const double q = horner(c, u), r = horner(c + kSliceCoefficients, u), p = horner(c + 2 * kSliceCoefficients, u);
     return combine(s_, m, r, [q] { return q; }, p);
 }
 
@@ -219,19 +222,10 @@ FullAverageValues FullAverageTable::Slice::at(double m, double& dH_dm) const {
         dH_dm = 0.5 * (1 + s * s) * s * s * mu / (b * b);
         return limit_values(s, m);
     }
-    double t, w[kMaxDegree + 1], dw[kMaxDegree + 1];
-    const std::size_t o = octave_of(m, t), base = o * (cells_ + 1);
-    const std::size_t i =
-        base + stencil_d(t * static_cast<double>(cells_), cells_ + 1, kSliceDegree, kSliceDenom.data(), w, dw);
-    const Data& g = *d_;
-    double q = 0, r = 0, p = 0, dq = 0, dr = 0;
-    for (int a = 0; a <= kSliceDegree; ++a) {
-        q += w[a] * g.Qz[i + a], r += w[a] * g.Rz[i + a], p += w[a] * g.Pz[i + a];
-        dq += dw[a] * g.Qz[i + a], dr += dw[a] * g.Rz[i + a];
-    }
-    // Within octave o, m = 2^o (1 + x/cells) - 1: d/dm = (cells/2^o) d/dx.
-    const double dx_dm = static_cast<double>(cells_) / std::ldexp(1.0, static_cast<int>(o));
-    dq *= dx_dm, dr *= dx_dm;
+    double u, du_dm, dq, dr;
+    const double* c = &d_->C[cell_of(m, cells_, u, &du_dm) * 3 * kSliceCoefficients];
+    const double q = horner(c, u, dq), r = horner(c + kSliceCoefficients, u, dr), p = horner(c + 2 * kSliceCoefficients, u);
+    dq *= du_dm, dr *= du_dm;
     const FullAverageValues v = combine(s, m, r, [q] { return q; }, p);
     const double a1 = 1 + mu, b = 1 + mu * mu;
     if (r / b < 0.5)  // combine's branch: H = s (1 - r/(1 + mu^2))
@@ -240,6 +234,52 @@ FullAverageValues FullAverageTable::Slice::at(double m, double& dH_dm) const {
         dH_dm = s * (dq * mu / a1 + q * s / (a1 * a1));
     return v;
 }
+
+namespace {
+
+// The monomial coefficients, in the offset u from the centre of cell k, of the degree-9
+// polynomial through f at the ten nodes of the cell's stencil (nodes k - 4 .. k + 5 of the
+// octave's cells + 1, kept inside it as stencil() keeps them). The cell's polynomial is the
+// Lagrange interpolant of its stencil, c = M_s f with M_s the Lagrange basis's coefficients for
+// the cell's place s = k - i0 in its stencil (4 inside an octave, 0 .. 8 at its ends).
+using CellMatrix = std::array<double, kSliceCoefficients * kSliceCoefficients>;
+
+// M_s by Newton's divided differences of each unit vector, expanded by nested multiplication.
+CellMatrix cell_matrix(std::size_t s) {
+    CellMatrix M{};
+    double x[kSliceCoefficients];
+    for (int j = 0; j < kSliceCoefficients; ++j) x[j] = static_cast<double>(j) - (static_cast<double>(s) + 0.5);
+    for (int e = 0; e < kSliceCoefficients; ++e) {
+        double dd[kSliceCoefficients] = {}, c[kSliceCoefficients] = {};
+        dd[e] = 1;
+        for (int l = 1; l < kSliceCoefficients; ++l)
+            for (int j = kSliceCoefficients - 1; j >= l; --j) dd[j] = (dd[j] - dd[j - 1]) / (x[j] - x[j - l]);
+        c[0] = dd[kSliceDegree];
+        for (int l = kSliceDegree - 1; l >= 0; --l) {  // c <- c (u - x_l) + dd_l
+            for (int j = kSliceDegree; j >= 1; --j) c[j] = c[j - 1] - x[l] * c[j];
+            c[0] = dd[l] - x[l] * c[0];
+        }
+        for (int k = 0; k < kSliceCoefficients; ++k) M[k * kSliceCoefficients + e] = c[k];
+    }
+    return M;
+}
+
+void cell_coefficients(const double* f, std::size_t cells, std::size_t k, double* c) {
+    static const std::array<CellMatrix, kSliceCoefficients - 1> M = [] {
+        std::array<CellMatrix, kSliceCoefficients - 1> m;
+        for (std::size_t s = 0; s < m.size(); ++s) m[s] = cell_matrix(s);
+        return m;
+    }();
+    const std::size_t i0 = std::min(k >= 4 ? k - 4 : 0, cells + 1 - kSliceCoefficients);
+    const CellMatrix& A = M[k - i0];
+    for (int r = 0; r < kSliceCoefficients; ++r) {
+        double v = 0;
+        for (int j = 0; j < kSliceCoefficients; ++j) v += A[r * kSliceCoefficients + j] * f[i0 + j];
+        c[r] = v;
+    }
+}
+
+}  // namespace
 
 // Q, R, P on `cells_` uniform cells in every octave of x = 1 + m up to m_max (each octave a grid
 // of its own, cells_ + 1 nodes, stencils kept inside it: a geometric grading with no kink inside
@@ -267,6 +307,15 @@ void FullAverageTable::Slice::retabulate(Data& g) {
                 double q = 0, r = 0, p = 0;
                 for (int a = 0; a <= degree_; ++a) q += wx[a] * d_->Q[j + a], r += wx[a] * d_->R[j + a], p += wx[a] * d_->P[j + a];
                 g.Qz[at_k] = q, g.Rz[at_k] = r, g.Pz[at_k] = p;
+            }
+        g.C.resize(octaves * cells_ * 3 * kSliceCoefficients);
+        for (std::size_t o = 0; o < octaves; ++o)
+            for (std::size_t k = 0; k < cells_; ++k) {
+                double* c = &g.C[(o * cells_ + k) * 3 * kSliceCoefficients];
+                const std::size_t at_o = o * (cells_ + 1);
+                cell_coefficients(&g.Qz[at_o], cells_, k, c);
+                cell_coefficients(&g.Rz[at_o], cells_, k, c + kSliceCoefficients);
+                cell_coefficients(&g.Pz[at_o], cells_, k, c + 2 * kSliceCoefficients);
             }
         z_error_ = 0;
         for (std::size_t o = 0; o < octaves; ++o)

@@ -87,6 +87,7 @@ public:
             std::vector<double> Q, R, P;     // [n_xi] at phi, the stored grid
             std::vector<double> denom;
             std::vector<double> Qz, Rz, Pz;  // [octave * (cells + 1) + k]
+            std::vector<double> C;           // per cell: Q's, R's, P's ten coefficients in the cell's offset
         };
         void retabulate(Data& g);
         double phi_ = 0, s_ = 0, inv_hy_ = 0, y_max_ = 0, y_scale_ = 1, m_max_ = 0;
