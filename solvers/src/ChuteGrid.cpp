@@ -26,9 +26,47 @@ Grid graded_grid(double b, int points, double alpha) {
     Grid g;
     g.alpha = alpha;
     g.y.resize(N + 1), g.h.resize(N);
+    g.dy.resize(N + 1), g.ddy.resize(N + 1);
     for (int i = 0; i <= N; ++i) {
         const double t = double(i) / N;
         g.y[i] = alpha > 0 ? b * (1 - std::sinh(alpha * (1 - t)) / std::sinh(alpha)) : b * t;
+        // y = b (1 - sinh(alpha (1 - i/N))/sinh(alpha)): dy/di = (b alpha/N) cosh(.)/sinh(alpha).
+        g.dy[i] = alpha > 0 ? b * alpha / N * std::cosh(alpha * (1 - t)) / std::sinh(alpha) : b / N;
+        g.ddy[i] = alpha > 0 ? -b * alpha * alpha / (double(N) * N) * std::sinh(alpha * (1 - t)) / std::sinh(alpha) : 0.0;
+    }
+    g.y[0] = 0, g.y[N] = b;
+    for (int i = 0; i < N; ++i) g.h[i] = g.y[i + 1] - g.y[i];
+    return g;
+}
+
+double log_grading(double b, double L) {
+    if (!(b > kLogWall * L)) return 0;
+    return b / (L * (kLogWall - std::log1p(b / L)));
+}
+
+Grid log_graded_grid(double b, int points, double L, double c) {
+    const int N = points - 1;
+    Grid g;
+    g.c = c;
+    g.y.resize(N + 1), g.h.resize(N), g.dy.resize(N + 1), g.ddy.resize(N + 1);
+    const double X = b + c * L * std::log1p(b / L);
+    double v = std::log1p(X / L);
+    for (int i = 0; i <= N; ++i) {
+        // eta = L (e^v - 1) with L (e^v - 1) + c L v = xi: convex and increasing in v, so Newton
+        // from above (the previous node's v, or ln(1 + X/L) at the centre) falls monotonically.
+        const double xi = X * (N - i) / N;
+        for (int k = 0; k < 100; ++k) {
+            const double ev = std::exp(v), dv = (L * (ev - 1) + c * L * v - xi) / (L * (ev + c));
+            v -= dv;
+            if (!(dv > 1e-15 * v)) break;
+        }
+        const double eta = i == N ? 0.0 : L * std::expm1(v);
+        g.y[i] = b - eta;
+        // xi = X (1 - i/N): dy/di = (X/N)/xi'(eta), d^2y/di^2 = (X/N)^2 xi''/xi'^3, with
+        // xi' = 1 + c L/(L + eta) and xi'' = -c L/(L + eta)^2.
+        const double q = X / N, d1 = 1 + c * L / (L + eta), d2 = -c * L / ((L + eta) * (L + eta));
+        g.dy[i] = q / d1;
+        g.ddy[i] = q * q * d2 / (d1 * d1 * d1);
     }
     g.y[0] = 0, g.y[N] = b;
     for (int i = 0; i < N; ++i) g.h[i] = g.y[i + 1] - g.y[i];
@@ -51,6 +89,12 @@ Grid chute_grid(const ChuteProblem& p, const Model& m, int points) {
     const int N = points - 1;
     const double b = p.b();
     const double L = std::min({p.material.d, decay_length(p, m), wall_length(p, m)});
+    if (p.full_average) {
+        // At most e^(K - 5) between b and the map's L, so that c = b/(L (K - ln(1 + b/L))) stays
+        // finite (a wall within 1e-11 of yield has a gap below 1e-10 b).
+        const double Lm = std::max(L, b / std::expm1(kLogWall - 5));
+        return log_graded_grid(b, points, Lm, log_grading(b, Lm));
+    }
     const double hw = std::min(b / N, 0.25 * L * 100.0 / N);
     return graded_grid(b, points, N * hw / b < 1 ? grading(N * hw / b) : 0.0);
 }

@@ -10,7 +10,11 @@ namespace granflow::solvers::chute {
 /// Nodes y_0 = 0 (centre) < ... < y_N = b (wall) [m] and the intervals h_i = y_{i+1} - y_i.
 struct Grid {
     std::vector<double> y, h;
+    /// The map's derivatives in the node index, dy/di and d^2y/di^2 at the nodes [m]: quadrature
+    /// in i, where the integrands are smooth, rather than in y (ChuteEquations::solution).
+    std::vector<double> dy, ddy;
     double alpha = 0;  ///< the grading of eta = b sinh(alpha (1 - t))/sinh(alpha); 0: uniform
+    double c = 0;      ///< the full average's log map, xi(eta) = eta + c L ln(1 + eta/L); 0: not used
 };
 
 /// The length over which T decays in the core, l = d (2 kappa A/(beta^2 D))^(1/2) at nu_c [m]
@@ -30,9 +34,27 @@ double grading(double r);
 /// (alpha = 0: uniform).
 Grid graded_grid(double b, int points, double alpha);
 
+/// The log map's K: its spacing is K (L + eta)/N out to eta ~ c L (about 25 L/N at the wall, the
+/// sinh map's), then uniform. Measured on the paper's full-average chute at b = 10d: K = 20, 25,
+/// 30 and 35 give estimates 5.9, 5.1, 4.8 and 5.0e-8 at 101 points (docs/full-average.md).
+inline constexpr double kLogWall = 25;
+
+/// The log map's weight c for a half-width b and wall scale L [m]: spacing K (L + eta)/N near the
+/// wall, c = b/(L (K - ln(1 + b/L))) (K = kLogWall); 0 (uniform) when b <= K L.
+double log_grading(double b, double L);
+
+/// The log map on N + 1 = points nodes: xi(eta) = eta + c L ln(1 + eta/L) at xi = (1 - i/N) xi(b),
+/// eta = b - y the distance from the wall. The node density 1 + c L/(L + eta) is 1 + c at the
+/// wall and falls to 1 (uniform) beyond eta ~ c L, unlike the sinh map, whose spacing keeps
+/// growing as alpha eta/N to the centre and so starves the core when the wall scale is small.
+/// With it the full average's wall layer (m ~ (gap + eta)^(-1/2)) has a fixed number of nodes per
+/// octave of gap + eta.
+Grid log_graded_grid(double b, int points, double L, double c);
+
 /// The chute's mesh: wall spacing about L/4 at 100 points, halving with the point count, where L
-/// is the smallest of d, the decay length and the wall length. alpha does not depend on the point count, so the
-/// mesh on 2N + 1 points halves every interval of the one on N + 1.
+/// is the smallest of d, the decay length and the wall length: the sinh map at first order, the
+/// log map for the full average (its wall length is 1e-3 d in the paper's case). Neither map
+/// depends on the point count, so the mesh on 2N + 1 points halves every interval of the one on N + 1.
 Grid chute_grid(const ChuteProblem& p, const Model& m, int points);
 
 }  // namespace granflow::solvers::chute

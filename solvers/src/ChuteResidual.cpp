@@ -223,13 +223,17 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     // u' = -2 beta s m/d (<e_xy> = u'/2, eps = beta s/d (2.48)); first order m = S/(2 a A), so
     // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)). u - u_s from the wall inwards.
     auto du = [&](int i) { return -2 * md_[i].beta * out.s[i] * out.m[i] / p_.material.d; };
-    // The trapezoid rule with its end corrections h^2 (f'_i - f'_{i+1})/12 (the integral of the
-    // cubic Hermite interpolant, O(h^5) an interval): near the wall u' ~ m changes by its own size
-    // over 1e-3 d (the full average), where the plain rule's error dominated every other scalar's.
-    std::vector<double> ddu(N + 1);
-    for (int i = 0; i <= N; ++i) ddu[i] = du_slope(out, i);
+    // The trapezoid rule with its end corrections (G'_i - G'_{i+1})/12 (the integral of the cubic
+    // Hermite interpolant, O(h^5) an interval) in the node index i, for G = u' dy/di and
+    // G' = u'' (dy/di)^2 + u' d^2y/di^2. In i, where the mesh follows the wall's scales, the
+    // integrand is smooth: near the wall u' ~ m ~ (gap + eta)^(-1/2) (the full average), whose
+    // derivatives in y grow as n!/(gap + eta)^n, but in i, on the log map, as (k/2)^n.
+    const auto& dy = g_.dy;
+    const auto& ddy = g_.ddy;
+    std::vector<double> G(N + 1), dG(N + 1);
+    for (int i = 0; i <= N; ++i) G[i] = du(i) * dy[i], dG[i] = du_slope(out, i) * dy[i] * dy[i] + du(i) * ddy[i];
     for (int i = N - 1; i >= 0; --i)
-        out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * h[i] * (du(i) + du(i + 1)) - h[i] * h[i] / 12 * (ddu[i] - ddu[i + 1]);
+        out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * (G[i] + G[i + 1]) - (dG[i] - dG[i + 1]) / 12;
     out.dudy_wall = du(N);
     return out;
 }

@@ -86,7 +86,9 @@ TEST(ChuteGrid, WallSpacingMatchesTheFormula) {
         p.model.kappa = c.kappa;
         const Model m = p.closure_model();
         const double L = std::min(p.material.d, decay_length(p, m)), alpha = alpha_of(25 * L / p.b());
-        if (c.kappa < 1) EXPECT_LT(decay_length(p, m), 0.3 * p.material.d);
+        if (c.kappa < 1) {
+            EXPECT_LT(decay_length(p, m), 0.3 * p.material.d);
+        }
         for (int N : {100, 200, 400, 1600}) {
             const Grid g = chute_grid(p, m, N + 1);
             EXPECT_NEAR(g.alpha, alpha, 1e-10 * alpha) << c.b << " " << N;
@@ -116,20 +118,53 @@ TEST(ChuteGrid, DoublingTheIntervalsHalvesEveryOne) {
 TEST(ChuteGrid, TheFullAverageGradesForTheYieldGapAtTheWall) {
     // With the full average the wall sits near yield: m = <e_xy>/eps changes by its own size over
     // b (sin(phi) - tan(delta))/tan(delta) from the wall (9.81e-4 d at the paper's delta), and the
-    // mesh follows that length, written out here from its definition.
+    // log map follows that length: xi(eta) = eta + c L ln(1 + eta/L) is uniform in the node index,
+    // c = b/(L (25 - ln(1 + b/L))), all written out here from the definitions.
     ChuteProblem p = problem(10);
     p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
     const Model m = p.closure_model();
     const double s = std::sin(20 * std::numbers::pi / 180), t = std::tan(18.88 * std::numbers::pi / 180);
-    const double gap = p.b() * (s - t) / t;
+    const double gap = p.b() * (s - t) / t, b = p.b();
     EXPECT_NEAR(gap / p.material.d, 9.81e-4, 0.01e-4);
     EXPECT_EQ(wall_length(p, m), gap);
-    const double alpha = alpha_of(25 * gap / p.b());
+    const double c = b / (gap * (25 - std::log1p(b / gap)));
+    auto xi = [&](double eta) { return eta + c * gap * std::log1p(eta / gap); };
     for (int N : {100, 400}) {
         const Grid g = chute_grid(p, m, N + 1);
-        EXPECT_NEAR(g.alpha, alpha, 1e-10 * alpha);
-        EXPECT_NEAR((g.y[N] - g.y[N - 1]) / (0.25 * gap * 100 / N), 1.0, alpha * alpha / (5.0 * N * N));
+        EXPECT_NEAR(g.c, c, 1e-12 * c);
+        ASSERT_EQ(g.y.size(), static_cast<std::size_t>(N + 1));
+        for (int i = 0; i <= N; ++i)
+            EXPECT_NEAR(xi(b - g.y[i]), xi(b) * (N - i) / N, 1e-13 * xi(b)) << N << " " << i;
+        // Near the wall the spacing is 25 (gap + eta)/N to first order in it.
+        for (int i : {N - 1, N - 5, N - 20}) {
+            const double eta = b - g.y[i + 1], h = g.h[i];
+            EXPECT_NEAR(h / (25.0 * (gap + eta) / N), 1.0, 0.2) << N << " " << i;
+        }
+        for (int i = 1; i < N; ++i) ASSERT_LT(g.h[i], g.h[i - 1]) << "spacing falls toward the wall";
     }
     // First order: no yield gap, the mesh is the paper's.
     EXPECT_TRUE(std::isinf(wall_length(problem(10), problem(10).closure_model())));
+}
+
+TEST(ChuteGrid, TheMapsDerivativesInTheNodeIndexMatchTheirNodes) {
+    // dy/di and d^2y/di^2 at the nodes of the N-point mesh (the velocity quadrature's), against
+    // central differences on the mesh with four times the intervals, whose nodes 4i +- 1 and
+    // 4i +- 2 are the map at i +- 1/4 and i +- 1/2, Richardson-extrapolated (4 D(1/4) - D(1/2))/3
+    // to fourth order. For the sinh map (first order, b = 1000d), the uniform one (b = 10d) and the log
+    // map (full average, b = 10d).
+    ChuteProblem full = problem(10);
+    full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    for (const ChuteProblem& p : {problem(1000), problem(10), full}) {
+        const Model m = p.closure_model();
+        const int N = 100;
+        const Grid g = chute_grid(p, m, N + 1), f = chute_grid(p, m, 4 * N + 1);
+        for (int i = 1; i < N; ++i) {
+            const int j = 4 * i;
+            const double d1 = (4 * (f.y[j + 1] - f.y[j - 1]) / 0.5 - (f.y[j + 2] - f.y[j - 2])) / 3;
+            const double d2 = (4 * (f.y[j + 1] - 2 * f.y[j] + f.y[j - 1]) / 0.0625 -
+                               (f.y[j + 2] - 2 * f.y[j] + f.y[j - 2]) / 0.25) / 3;
+            EXPECT_NEAR(g.dy[i], d1, 1e-6 * std::fabs(g.dy[i])) << p.b() << " " << i;
+            EXPECT_NEAR(g.ddy[i], d2, 1e-4 * std::fabs(g.dy[i]) + 1e-6 * std::fabs(g.ddy[i])) << p.b() << " " << i;
+        }
+    }
 }
