@@ -28,21 +28,6 @@ ShearClosure ShearClosure::full(FullAverageTable::Slice slice, double A, double 
 
 double ShearClosure::yield_ratio() const { return full_ ? sin_phi_ : std::numeric_limits<double>::infinity(); }
 
-namespace {
-
-// dH_xy/dm at m >= 0: the derivative of the slice's own interpolant (test: central differences).
-double slope(const FullAverageTable::Slice& sl, double m) {
-    double d;
-    sl.at(m, d);
-    return d;
-}
-
-}  // namespace
-
-ShearPoint ShearClosure::full_at_m(double m, const FullAverageValues& v) const {
-    return full_point(m, v, slope(*full_, std::fabs(m)));
-}
-
 ShearPoint ShearClosure::full_point(double m, const FullAverageValues& v, double dH_dm) const {
     const double am = std::fabs(m), sg = m < 0 ? -1.0 : 1.0;
     ShearPoint p;
@@ -51,6 +36,7 @@ ShearPoint ShearClosure::full_point(double m, const FullAverageValues& v, double
     p.B = v.E_Delta - 4 * v.H_xy * am;  // even in m
     // dB/dm = dE_Delta/dm - 4 H - 4 m H' with dE_Delta/dm = 2 H (g_xy = dDelta/de_xy, Euler), so
     // dB/dh = -2 H/H' - 4 m (odd in h).
+    p.deficit = v.yield_deficit;
     p.dm_dh = 1 / dH_dm;
     p.dB_dh = sg * (-2 * v.H_xy * p.dm_dh - 4 * am);
     return p;
@@ -58,7 +44,9 @@ ShearPoint ShearClosure::full_point(double m, const FullAverageValues& v, double
 
 ShearPoint ShearClosure::at_m(double m) const {
     if (!full_) return {2 * A_ * m, m, D_ - 4 * A_ * m * m, -4 * m, 1 / (2 * A_)};
-    return full_at_m(m, full_->at(std::fabs(m)));
+    double dH;
+    const FullAverageValues v = full_->at(std::fabs(m), dH);
+    return full_point(m, v, dH);
 }
 
 // The inverse of deficit(m) = sin(phi) - |h| by Newton in m, bracketed (the deficit falls with
@@ -69,7 +57,7 @@ ShearPoint ShearClosure::at_m(double m) const {
 // values and slope.
 ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
     const double ah = std::fabs(h), t = sin_phi_ - ah, s = sin_phi_;
-    if (ah == 0) return full_at_m(0.0, full_->at(0.0));
+    if (ah == 0) return at_m(0.0);
     double m = std::fabs(m_guess);
     if (!(m > 0 && std::isfinite(m))) {
         const double mu2 = 0.25 * s * (1 + s * s) / t - 1;  // the rigid-plastic limit

@@ -3,7 +3,7 @@
 // a damped Newton iteration on a system whose Jacobian has that form.
 //
 // Layout of an unknown vector X of size 2n + 1 (n nodes): the first unknown of every node
-// X[0..n-1] (the chute's s), the second X[n..2n-1] (S), then the border unknown X[2n] (a).
+// X[0..n-1] (the chute's s), the second X[n..2n-1] (m), then the border unknown X[2n] (a).
 #include <array>
 #include <vector>
 
@@ -11,7 +11,7 @@ namespace granflow::solvers::chute {
 
 /// The Newton matrix: per node i, the 2x2 blocks coupling (first row, second row) to the two
 /// unknowns at i - 1 (L), i (D) and i + 1 (U), the column c of the border unknown; and one border
-/// row, border_S X[2n - 1] + border_a X[2n] (for the chute: S_N - a tan(delta)).
+/// row, border_S X[2n - 1] + border_a X[2n] (for the chute: h(m_N) - tan(delta), linearised).
 struct Blocks {
     struct Node {
         double L[4] = {}, D[4] = {}, U[4] = {}, c[2] = {};  // row-major 2x2

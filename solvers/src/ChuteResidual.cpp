@@ -34,7 +34,16 @@ ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
       Lc_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center))),
       Lw_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_wall))),
       Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), nu_(N_ + 1), md_(N_ + 1),
-      sp_(N_ + 1) {}
+      sp_(N_ + 1) {
+    // The border row's scale: for the full average the wall's deficit sin(phi) - tan(delta)
+    // (3.4e-5 in the paper's case), which m_N follows from, not tan(delta).
+    if (sc_.is_full()) {
+        wall_deficit_ = std::sin(p.material.phi_deg * std::numbers::pi / 180) - tand_;
+        wall_scale_ = wall_deficit_;
+    } else {
+        wall_scale_ = tand_;
+    }
+}
 
 double ChuteEquations::s_wall(double a, double& ds_da) const {
     // a(nu_w, T_w) = a at a0 = a/L_c: a_T = a (1 - L_w/L_c) (2.43)-(2.44).
@@ -47,19 +56,22 @@ double ChuteEquations::s_wall(double a, double& ds_da) const {
 std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
     const double b = p_.b();
     const auto& y = g_.y;
-    const int iS = this->iS(), ia = this->ia();
+    const int im = this->im(), ia = this->ia();
     std::vector<double> X(size());
     if (start && start->y.size() >= 2 && start->a > 0 && std::fabs(start->y.back() - b) <= 1e-12 * b) {
-        // Warm start from another solve of the same problem, linearly interpolated.
+        // Warm start from another solve of the same problem, linearly interpolated: s, nu and S,
+        // and m from S/a by the closure's inverse (S is smooth where m ~ (gap + eta)^(-1/2) is not),
+        // from the interpolated m where the start has one.
+        const bool has_m = start->m.size() == start->y.size();
         std::size_t k = 0;
         for (int i = 0; i <= N_; ++i) {
             while (k + 2 < start->y.size() && start->y[k + 1] < y[i]) ++k;
             const double t = std::clamp((y[i] - start->y[k]) / (start->y[k + 1] - start->y[k]), 0.0, 1.0);
             auto lerp = [&](const std::vector<double>& f) { return f[k] + t * (f[k + 1] - f[k]); };
             X[i] = lerp(start->s);
-            X[iS + i] = lerp(start->S);
             nu_[i].nu = lerp(start->nu);
-            if (start->m.size() == start->y.size()) sp_[i].m = lerp(start->m);  // the inverse's guess
+            // An interpolated S/a can round past the wall's tan(delta) < sin(phi): capped there.
+            X[im + i] = sc_.at_ratio(std::min(lerp(start->S) / start->a, tand_), has_m ? lerp(start->m) : 0.0).m;
         }
         X[ia] = start->a;
         return X;
@@ -69,7 +81,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
     const double sw0 = s_wall(a, dsw);
     for (int i = 0; i <= N_; ++i) {
         X[i] = sw0 * std::pow(y[i] / b, 4);
-        X[iS + i] = p_.chute.g * p_.material.rho_s * p_.chute.nu_center * y[i];
+        X[im + i] = sc_.at_ratio(tand_ * y[i] / b).m;  // S linear: S/a = tan(delta) y/b
     }
     X[ia] = a;
     return X;
@@ -80,59 +92,66 @@ void ChuteEquations::update_nu(const std::vector<double>& Z) {
     for (int i = 0; i <= N_; ++i) {
         nu_[i] = solve_nu(m_, a, Lc_, Z[i] * Z[i], nu_c, nu_[i].nu > 0 ? nu_[i].nu : nu_c);
         md_[i] = mode(m_, nu_[i].nu);
-        sp_[i] = sc_.at_ratio(Z[iS() + i] / a, sp_[i].m);
+        sp_[i] = sc_.at_m(Z[im() + i]);
     }
 }
 
-// ((w s')')_i - beta_i s_i K2 B(S_i/a) for 0 < i < N (4.6), K2 = 1/(2 A d^2), w at the half nodes
-// by averaging; and their derivatives, through nu(s^2, a) in w and beta and through h = S/a in B.
+// ((w s')')_i - beta_i s_i K2 B(m_i) for 0 < i < N (4.6), K2 = 1/(2 A d^2), w at the half nodes
+// by averaging; and their derivatives, through nu(s^2, a) in w and beta and through m in B.
 void ChuteEquations::energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const {
     const auto& h = g_.h;
     const auto& nu = nu_;
     const auto& md = md_;
-    const double aa = Z[ia()];
-    const int iS = this->iS();
     auto dnu_ds = [&](int j) { return nu[j].dnu_dT * 2 * Z[j]; };
     for (int i = 1; i < N_; ++i) {
         const double hm = h[i - 1], hp = h[i], q = 2 / (hm + hp);
         const double wp = 0.5 * (md[i].w + md[i + 1].w), wm = 0.5 * (md[i].w + md[i - 1].w);
         const double gp = (Z[i + 1] - Z[i]) / hp, gm = (Z[i] - Z[i - 1]) / hm;
-        const double S = Z[iS + i], bracket = sp_[i].B, dB_dh = sp_[i].dB_dh, c = md[i].beta * K2_ * bracket;
+        const double bracket = sp_[i].B, c = md[i].beta * K2_ * bracket;
         R[i] = q * (wp * gp - wm * gm) - c * Z[i];
         if (!J) continue;
-        // Through nu(s^2, a): w at i-1, i, i+1 and beta at i.
+        // Through nu(s^2, a): w at i-1, i, i+1 and beta at i; dB/dm = (dB/dh)/(dm/dh).
         auto& B = J->node[i];
         B.L[0] = q * wm / hm + q * (-0.5 * md[i - 1].dw * dnu_ds(i - 1) * gm);
         B.U[0] = q * wp / hp + q * (0.5 * md[i + 1].dw * dnu_ds(i + 1) * gp);
         B.D[0] = -q * wp / hp - q * wm / hm - c + q * 0.5 * md[i].dw * dnu_ds(i) * (gp - gm) -
                  md[i].dbeta * dnu_ds(i) * K2_ * bracket * Z[i];
-        B.D[1] = -md[i].beta * K2_ * Z[i] * dB_dh / aa;
+        B.D[1] = -md[i].beta * K2_ * Z[i] * sp_[i].dB_dh / sp_[i].dm_dh;
         const double dw_da_p = 0.5 * (md[i].dw * nu[i].dnu_da + md[i + 1].dw * nu[i + 1].dnu_da);
         const double dw_da_m = 0.5 * (md[i].dw * nu[i].dnu_da + md[i - 1].dw * nu[i - 1].dnu_da);
-        B.c[0] = q * (dw_da_p * gp - dw_da_m * gm) + Z[i] * md[i].beta * K2_ * dB_dh * S / (aa * aa) -
-                 Z[i] * md[i].dbeta * nu[i].dnu_da * K2_ * bracket;
+        B.c[0] = q * (dw_da_p * gp - dw_da_m * gm) - Z[i] * md[i].dbeta * nu[i].dnu_da * K2_ * bracket;
     }
 }
 
-// S_i - S_{i-1} - g rho_s h_{i-1} (nu_{i-1} + nu_i)/2 for 0 < i <= N: (4.7) by the trapezoid rule.
+// h(m_i) - h(m_{i-1}) as the deficits' difference where both are on the positive branch: near
+// yield h carries 4 fewer digits than the deficit.
+double ChuteEquations::ratio_step(int i) const {
+    const ShearPoint &a = sp_[i - 1], &b = sp_[i];
+    if (sc_.is_full() && a.m >= 0 && b.m >= 0) return a.deficit - b.deficit;
+    return b.h - a.h;
+}
+
+// a (h(m_i) - h(m_{i-1})) - g rho_s h_{i-1} (nu_{i-1} + nu_i)/2 for 0 < i <= N: (4.7) by the
+// trapezoid rule, S = a h(m).
 void ChuteEquations::momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const {
-    const int iS = this->iS();
+    const int im = this->im();
+    const double a = Z[ia()];
     auto dnu_ds = [&](int j) { return nu_[j].dnu_dT * 2 * Z[j]; };
     for (int i = 1; i <= N_; ++i) {
-        const double f = p_.chute.g * p_.material.rho_s * g_.h[i - 1] / 2;
-        R[iS + i] = Z[iS + i] - Z[iS + i - 1] - f * (nu_[i - 1].nu + nu_[i].nu);
+        const double f = p_.chute.g * p_.material.rho_s * g_.h[i - 1] / 2, dh = ratio_step(i);
+        R[im + i] = a * dh - f * (nu_[i - 1].nu + nu_[i].nu);
         if (!J) continue;
         auto& B = J->node[i];
-        B.D[3] = 1;
-        B.L[3] = -1;
+        B.D[3] = a / sp_[i].dm_dh;
+        B.L[3] = -a / sp_[i - 1].dm_dh;
         B.L[2] = -f * dnu_ds(i - 1);
         B.D[2] = -f * dnu_ds(i);
-        B.c[1] = -f * (nu_[i - 1].dnu_da + nu_[i].dnu_da);
+        B.c[1] = dh - f * (nu_[i - 1].dnu_da + nu_[i].dnu_da);
     }
 }
 
 void ChuteEquations::residual(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) {
-    const int iS = this->iS(), ia = this->ia();
+    const int im = this->im(), ia = this->ia();
     const double aa = Z[ia];
     update_nu(Z);
     R.assign(size(), 0.0);
@@ -144,37 +163,37 @@ void ChuteEquations::residual(const std::vector<double>& Z, std::vector<double>&
     const double sw = s_wall(aa, dsw);
     R[N_] = Z[N_] - sw;  // (4.9)
     if (J) J->node[N_].D[0] = 1, J->node[N_].c[0] = -dsw;
-    R[iS] = Z[iS];  // S(0) = 0
+    R[im] = Z[im];  // m(0) = 0: S(0) = 0
     if (J) J->node[0].D[3] = 1;
     momentum_rows(Z, R, J);
-    R[ia] = Z[iS + N_] - aa * tand_;  // (4.10)
-    if (J) J->border_S = 1, J->border_a = -tand_;
+    // (4.10), S_N = a tan(delta): h(m_N) = tan(delta), as deficits for the full average.
+    const ShearPoint& w = sp_[N_];
+    R[ia] = sc_.is_full() && w.m >= 0 ? wall_deficit_ - w.deficit : w.h - tand_;
+    if (J) J->border_S = 1 / w.dm_dh, J->border_a = 0;
 }
 
 double ChuteEquations::scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const {
     const auto& h = g_.h;
-    const int iS = this->iS();
-    const double sc = std::max(Z[N_], 1e-300), Sc = std::max(Z[iS + N_], 1e-300);
+    const int im = this->im();
+    const double sc = std::max(Z[N_], 1e-300), Sc = std::max(Z[ia()] * tand_, 1e-300);
     double m = std::fabs(R[0]) / sc;
     for (int i = 1; i < N_; ++i) m = std::max(m, std::fabs(R[i]) * h[i - 1] * h[i] / sc);
     m = std::max(m, std::fabs(R[N_]) / sc);
-    for (int i = 0; i <= N_; ++i) m = std::max(m, std::fabs(R[iS + i]) / Sc);
-    return std::max(m, std::fabs(R[ia()]) / Sc);
+    m = std::max(m, std::fabs(R[im]) / std::max(std::fabs(Z[im + N_]), 1e-300));
+    for (int i = 1; i <= N_; ++i) m = std::max(m, std::fabs(R[im + i]) / Sc);
+    return std::max(m, std::fabs(R[ia()]) / wall_scale_);
 }
 
 double ChuteEquations::relative_step(const std::vector<double>& dX, const std::vector<double>& X) const {
-    const int iS = this->iS(), ia = this->ia();
+    const int im = this->im(), ia = this->ia();
     double step = std::fabs(dX[ia]) / X[ia];
-    const double sc = std::max(X[N_], 1e-300), Sc = std::max(X[iS + N_], 1e-300);
-    for (int i = 0; i <= N_; ++i) step = std::max({step, std::fabs(dX[i]) / sc, std::fabs(dX[iS + i]) / Sc});
+    const double sc = std::max(X[N_], 1e-300), mc = std::max(std::fabs(X[im + N_]), 1e-300);
+    for (int i = 0; i <= N_; ++i) step = std::max({step, std::fabs(dX[i]) / sc, std::fabs(dX[im + i]) / mc});
     return step;
 }
 
 bool ChuteEquations::admit(std::vector<double>& Z) const {
     if (!(Z[ia()] > 0)) return false;
-    const double hmax = sc_.yield_ratio() * Z[ia()];
-    for (int i = 0; i <= N_; ++i)
-        if (!(std::fabs(Z[iS() + i]) < hmax)) return false;  // beyond yield (full average)
     for (int i = 1; i <= N_; ++i) Z[i] = std::fabs(Z[i]);
     return true;
 }
@@ -201,7 +220,7 @@ double ChuteEquations::du_slope(const ChuteSolution& x, int i) const {
 }
 
 ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
-    const int N = N_, iS = this->iS();
+    const int N = N_, im = this->im();
     const auto& h = g_.h;
     ChuteSolution out;
     out.a = X[ia()];
@@ -214,8 +233,9 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
         out.s[i] = X[i];
         out.T[i] = X[i] * X[i];
         out.nu[i] = nu_[i].nu;
-        out.S[i] = X[iS + i];
-        out.m[i] = sp_[i].m;
+        out.m[i] = X[im + i];
+        // S = a h(m); near yield a (sin(phi) - deficit), which keeps the deficit's digits.
+        out.S[i] = sc_.is_full() && out.m[i] >= 0 ? out.a * (sc_.yield_ratio() - sp_[i].deficit) : out.a * sp_[i].h;
     }
     for (int i = 0; i < N; ++i) mass += 0.5 * h[i] * (out.nu[i] + out.nu[i + 1]);
     out.nu_mean = mass / p_.b();

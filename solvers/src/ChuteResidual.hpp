@@ -2,15 +2,19 @@
 // Private to the chute solver: the discrete equations of Savage (1998) §4 on a graded mesh and
 // their Jacobian in bordered block-tridiagonal form.
 //
-// Unknowns X = (s_0..s_N, S_0..S_N, a), s = sqrt(T) [m/s], S = -sigma_xy [Pa], a [Pa]. Rows:
+// Unknowns X = (s_0..s_N, m_0..m_N, a), s = sqrt(T) [m/s], m = <e_xy>/eps [-], a [Pa]; the shear
+// stress S = -sigma_xy = a h(m) [Pa], with h the closure's stress ratio (ShearClosure.hpp). Rows:
 //     s_0 = 0;
-//     ((w s')')_i - beta_i s_i B(S_i/a)/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta            (4.6);
+//     ((w s')')_i - beta_i s_i B(m_i)/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta               (4.6);
 //     s_N - s_w(a) = 0, with s_w^2 = T_w from a(nu_w, T_w) = a                             (4.9);
-//     S_0 = 0;  S_i - S_{i-1} - g rho_s h (nu_{i-1} + nu_i)/2 = 0,  0 < i <= N                 (4.7);
-//     S_N - a tan(delta) = 0                                                               (4.10),
+//     m_0 = 0;  a (h(m_i) - h(m_{i-1})) - g rho_s h (nu_{i-1} + nu_i)/2 = 0,  0 < i <= N        (4.7);
+//     h(m_N) - tan(delta) = 0                                                              (4.10),
 // with nu_i from a(nu_i, s_i^2) = a at a0 = a/L_c (2.47), L_c = ln((nu_inf - nu0)/(nu_inf - nu_c)).
-// B is the closure's net dissipation (ShearClosure.hpp): D - S^2/(a^2 A) at first order, or
-// E_Delta(m) - 4 H_xy(m) m with S/a = H_xy(m) for the full average (issue 13).
+// B is the closure's net dissipation: D - 4 A m^2 at first order (h = 2 A m), or
+// E_Delta(m) - 4 H_xy(m) m for the full average (h = H_xy(m), issue 13). With m, not S, as the
+// unknown no row inverts the closure: one table lookup per node and residual. Near yield the
+// differences of h are taken as differences of the deficit sin(phi) - h, and the wall row as
+// the deficit's, which keep the digits that h loses (4 at the paper's wall).
 // Central differences, w at the half nodes by averaging: second order on the smooth mesh.
 #include <vector>
 
@@ -39,7 +43,7 @@ public:
     const Grid& grid() const { return g_; }
     int intervals() const { return N_; }
     int size() const { return 2 * (N_ + 1) + 1; }
-    int iS() const { return N_ + 1; }     ///< index of S_0
+    int im() const { return N_ + 1; }     ///< index of m_0
     int ia() const { return size() - 1; }  ///< index of a
 
     /// The initial guess: `start` interpolated (linearly) when it is a solve of the same problem
@@ -51,11 +55,11 @@ public:
     /// last nu is the next call's Newton guess); throws where some nu would fall below nu0.
     void residual(const std::vector<double>& Z, std::vector<double>& R, Blocks* J);
     void evaluate(const std::vector<double>& X, std::vector<double>& R, Blocks& J) override { residual(X, R, &J); }
-    /// Each equation over its own size: s rows over s_N (the energy rows times h_{i-1} h_i), S rows
-    /// and the border over S_N.
+    /// Each equation over its own size: s rows over s_N (the energy rows times h_{i-1} h_i), the
+    /// momentum rows over a tan(delta), the border over the wall's deficit (full) or tan(delta).
     double scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const override;
     double relative_step(const std::vector<double>& dX, const std::vector<double>& X) const override;
-    /// a > 0 is required, and for the full average |S| < a sin(phi); s is taken as |s|.
+    /// a > 0 is required; s is taken as |s|. (Any m is below yield: no bound on it.)
     bool admit(std::vector<double>& Z) const override;
 
     /// s_w = sqrt(T_w) at the wall for a given a, and ds_w/da.
@@ -74,6 +78,7 @@ private:
     void energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     void momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     double du_slope(const ChuteSolution& x, int i) const;
+    double ratio_step(int i) const;
 
     const ChuteProblem& p_;
     const Model& m_;
@@ -81,6 +86,7 @@ private:
     int N_;
     ShearClosure sc_;
     double A_, tand_, Lc_, Lw_, Gw_, K2_;
+    double wall_deficit_ = 0, wall_scale_ = 1;
     std::vector<Nu> nu_;
     std::vector<Mode> md_;
     std::vector<ShearPoint> sp_;

@@ -55,9 +55,9 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
 // A converged discrete solution that is not a physical profile: s (so T) not finite, or with an
 // interior local minimum (admit() takes |s|, so a sign change shows as a minimum at zero; the
 // physical s has none: convex where dissipation wins, concave where heating does), nu at nu0
-// (the yield part (2.43) is not defined below it), S not increasing, beyond yield, or (full) an m
-// that does not give back S/a. Empty: physical. Zeros from the centre outward are the plug's T = 0
-// (at ν_w → ν_c, b = 2000d, s underflows over most of the channel) and are accepted.
+// (the yield part (2.43) is not defined below it), S = a h(m) not increasing, or beyond yield.
+// Empty: physical. Zeros from the centre outward are the plug's T = 0 (at ν_w → ν_c, b = 2000d,
+// s underflows over most of the channel) and are accepted.
 std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yield_ratio) {
     const double nu_floor = p.material.nu0 + 1e-9 * (p.chute.nu_center - p.material.nu0);
     for (std::size_t i = 1; i < x.y.size(); ++i) {
@@ -72,14 +72,6 @@ std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yie
         if (!(x.S[i] > x.S[i - 1]))
             return concat("the shear stress S is not increasing toward the wall at ", eta_d, " d");
         if (!(x.S[i] < yield_ratio * x.a)) return concat("S/a = ", x.S[i] / x.a, " at ", eta_d, " d is at or beyond yield");
-        // The full closure's m must reproduce S/a: compared as deficits, which near yield carry
-        // H_xy's digits (an inverse stopped short would leave a residual that looks converged).
-        if (p.full_average) {
-            const double want = yield_ratio - x.S[i] / x.a, got = p.full_average->at(x.m[i]).yield_deficit;
-            if (!(std::fabs(got - want) <= 1e-9 * want + 1e-15))
-                return concat("at ", eta_d, " d the closure's <e_xy>/eps = ", x.m[i], " gives the yield deficit ", got,
-                              ", not sin(phi) - S/a = ", want);
-        }
     }
     return {};
 }

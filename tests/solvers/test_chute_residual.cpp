@@ -18,10 +18,11 @@ using namespace granflow::solvers::chute;
 
 namespace {
 
-ChuteProblem problem(double b_over_d, bool kinetic) {
+ChuteProblem problem(double b_over_d, bool kinetic, bool full = false) {
     ChuteProblem p;
     p.coefficients = exact_coefficients(20).value;
     p.chute.half_width_d = b_over_d;
+    if (full) p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
     if (kinetic) {
         p.model.beta_mode = ModelOptions::Beta::Kinetic;
         p.model.conductivity_mode = ModelOptions::Conductivity::Kinetic;
@@ -32,7 +33,7 @@ ChuteProblem problem(double b_over_d, bool kinetic) {
 
 struct Case {
     double b;
-    bool kinetic;
+    bool kinetic, full = false;
 };
 
 class ChuteJacobian : public ::testing::TestWithParam<Case> {};
@@ -43,19 +44,21 @@ TEST_P(ChuteJacobian, MatchesCentralDifferencesOfTheResidual) {
     // At a state off the solution (a converged solve, perturbed smoothly, so every term of every
     // row is active): each entry of J against (R(X + h e_j) - R(X - h e_j))/(2h), inside the block
     // pattern and outside it (where the differences must vanish too).
-    const auto [b, kinetic] = GetParam();
-    const ChuteProblem p = problem(b, kinetic);
+    // The full average (b = 10d, the paper's wall 1e-4 of sin(phi) from yield): m spans 0 to 156
+    // and the rows take h's differences as the deficit's.
+    const auto [b, kinetic, full] = GetParam();
+    const ChuteProblem p = problem(b, kinetic, full);
     const Model m = p.closure_model();
     const int points = 41;
     const ChuteSolution s = solve_chute(p, points);
     ChuteEquations eq(p, m, chute_grid(p, m, points));
-    const int N = eq.intervals(), iS = eq.iS(), ia = eq.ia();
+    const int N = eq.intervals(), im = eq.im(), ia = eq.ia();
     std::vector<double> X(eq.size()), h(eq.size());
     for (int i = 0; i <= N; ++i) {
         const double t = s.y[i] / s.y.back();
         X[i] = s.s[i] * (1 + 0.05 * std::sin(3 * t));
-        X[iS + i] = s.S[i] * (1 - 0.03 * std::cos(2 * t));
-        h[i] = 1e-6 * s.s.back(), h[iS + i] = 1e-6 * s.S.back();
+        X[im + i] = s.m[i] * (1 - 0.03 * std::cos(2 * t));
+        h[i] = 1e-6 * s.s.back(), h[im + i] = 1e-6 * s.m.back();
     }
     X[0] = 0.01 * s.s.back();  // off the centre condition, so the s_0 column is not degenerate
     X[ia] = 1.01 * s.a, h[ia] = 1e-6 * s.a;
@@ -69,16 +72,17 @@ TEST_P(ChuteJacobian, MatchesCentralDifferencesOfTheResidual) {
         const double scale = A.row(i).cwiseAbs().maxCoeff();
         for (int j = 0; j < A.cols(); ++j) {
             EXPECT_NEAR(F(i, j), A(i, j), 1e-6 * scale)
-                << "row " << i << " column " << j << " b " << b << " kinetic " << kinetic;
+                << "row " << i << " column " << j << " b " << b << " kinetic " << kinetic << " full " << full;
         }
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(Chute, ChuteJacobian,
-                         ::testing::Values(Case{10, false}, Case{10, true}, Case{40, false}, Case{40, true}),
+                         ::testing::Values(Case{10, false}, Case{10, true}, Case{40, false}, Case{40, true},
+                                           Case{10, false, true}, Case{10, true, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                              return "b" + std::to_string(static_cast<int>(i.param.b)) + "d_" +
-                                    (i.param.kinetic ? "kinetic" : "constant");
+                                    (i.param.kinetic ? "kinetic" : "constant") + (i.param.full ? "_full" : "");
                          });
 
 TEST(ChuteResidual, NewtonWithTheJacobianConvergesQuadratically) {
@@ -109,7 +113,7 @@ TEST(ChuteResidual, VanishesOnASolveAndStatesTheWallConditions) {
     const ChuteSolution s = solve_chute(p, 101);
     ChuteEquations eq(p, m, chute_grid(p, m, 101));
     std::vector<double> X(eq.size()), R;
-    for (int i = 0; i <= eq.intervals(); ++i) X[i] = s.s[i], X[eq.iS() + i] = s.S[i];
+    for (int i = 0; i <= eq.intervals(); ++i) X[i] = s.s[i], X[eq.im() + i] = s.m[i];
     X[eq.ia()] = s.a;
     eq.residual(X, R, nullptr);
     EXPECT_LT(eq.scaled_norm(R, X), 1e-10);

@@ -10,6 +10,7 @@
 // The chute's energy equation reads ((kappa/beta) s')' = beta s B/(2 A d^2) in both, and simple
 // shear is B = 0. The paper's balance (4 A m^2 = D) is not the small-m limit of the full one
 // (6 A m^2 = D), because E_Delta = D + 2 A m^2 + ...
+#include <limits>
 #include <optional>
 #include <span>
 
@@ -24,6 +25,9 @@ struct ShearPoint {
     double B = 0;      ///< net dissipation gamma/(a eps) - 2 h m [-]
     double dB_dh = 0;  ///< dB/dh at fixed phi [-]
     double dm_dh = 0;  ///< dm/dh = 1/(dH_xy/dm) [-]
+    /// yield_ratio() - |h| to full relative precision (full: the table's sin(phi) - H_xy, which
+    /// near yield keeps the digits h loses; first order: infinity) [-]
+    double deficit = std::numeric_limits<double>::infinity();
 };
 
 class ShearClosure {
@@ -45,7 +49,7 @@ public:
     /// starting guess of the inverse m(h) (full; 0 if none) and is replaced by the root.
     void at_ratio(std::span<const double> h, std::span<ShearPoint> out) const;
     ShearPoint at_ratio(double h, double m_guess = 0) const;
-    /// The closure at m (h's sign is m's).
+    /// The closure at m (h's sign is m's): one table lookup, with its slope (full).
     ShearPoint at_m(double m) const;
 
     /// Simple shear, B(m) = 0: production equals dissipation. first order m = (D/A)^(1/2)/2,
@@ -56,7 +60,6 @@ public:
 private:
     ShearClosure(double A, double D, std::optional<FullAverageTable::Slice> s);
     ShearPoint full_at_ratio(double h, double m_guess) const;
-    ShearPoint full_at_m(double m, const FullAverageValues& v) const;
     ShearPoint full_point(double m, const FullAverageValues& v, double dH_dm) const;
 
     double A_ = 0, D_ = 0, sin_phi_ = 0;
