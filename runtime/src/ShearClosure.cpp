@@ -55,7 +55,7 @@ ShearPoint ShearClosure::at_m(double m) const {
 // solvers warm-start it at every node from the previous residual's m, where one or two steps
 // suffice. A step below 1e-13 relative ends it, with the point built from that iterate's own
 // values and slope.
-ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
+ShearPoint ShearClosure::full_at_ratio(double h, double m_guess, double step_tol) const {
     const double ah = std::fabs(h), t = sin_phi_ - ah, s = sin_phi_;
     if (ah == 0) return at_m(0.0);
     double m = std::fabs(m_guess);
@@ -75,7 +75,7 @@ ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
         double next = m + g / dH;
         if (!(next > lo && next < hi))
             next = !std::isfinite(hi) ? 2 * m + 1 : lo > 0 ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-        const bool done = std::fabs(next - m) <= 1e-13 * m || (std::isfinite(hi) && hi - lo <= 1e-15 * hi);
+        const bool done = std::fabs(next - m) <= step_tol * m || (std::isfinite(hi) && hi - lo <= 1e-15 * hi);
         if (done) break;
         m = next;
     }
@@ -83,12 +83,12 @@ ShearPoint ShearClosure::full_at_ratio(double h, double m_guess) const {
     return p;
 }
 
-ShearPoint ShearClosure::at_ratio(double h, double m_guess) const {
+ShearPoint ShearClosure::at_ratio(double h, double m_guess, double step_tol) const {
     if (!full_) return {h, h / (2 * A_), D_ - h * h / A_, -2 * h / A_, 1 / (2 * A_)};
     if (!(std::fabs(h) < sin_phi_))
         throw BadInput("h", h, concat("(-sin(phi), sin(phi)) = (", -sin_phi_, ", ", sin_phi_, ")"),
                        "the stress ratio |sigma_xy|/a of the full average stays below the yield value sin(phi)");
-    return full_at_ratio(h, m_guess);
+    return full_at_ratio(h, m_guess, step_tol);
 }
 
 void ShearClosure::at_ratio(std::span<const double> h, std::span<ShearPoint> out) const {

@@ -50,15 +50,19 @@ Grid log_graded_grid(double b, int points, double L, double c) {
     g.c = c;
     g.y.resize(N + 1), g.h.resize(N), g.dy.resize(N + 1), g.ddy.resize(N + 1);
     const double X = b + c * L * std::log1p(b / L);
-    double v = std::log1p(X / L);
+    double v = std::log1p(X / L), v1 = v;
     for (int i = 0; i <= N; ++i) {
         // eta = L (e^v - 1) with L (e^v - 1) + c L v = xi: convex and increasing in v, so Newton
-        // from above (the previous node's v, or ln(1 + X/L) at the centre) falls monotonically.
+        // from above falls monotonically, and from below its first step lands above. It starts
+        // from the line through the two previous nodes' v (at the centre from ln(1 + X/L)).
         const double xi = X * (N - i) / N;
+        const double v0 = v;
+        if (i >= 2) v = std::max(0.0, 2 * v - v1);
+        v1 = v0;
         for (int k = 0; k < 100; ++k) {
             const double ev = std::exp(v), dv = (L * (ev - 1) + c * L * v - xi) / (L * (ev + c));
             v -= dv;
-            if (!(dv > 1e-15 * v)) break;
+            if (!(std::fabs(dv) > 1e-15 * v)) break;
         }
         const double eta = i == N ? 0.0 : L * std::expm1(v);
         g.y[i] = b - eta;

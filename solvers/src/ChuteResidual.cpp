@@ -61,7 +61,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
     if (start && start->y.size() >= 2 && start->a > 0 && std::fabs(start->y.back() - b) <= 1e-12 * b) {
         // Warm start from another solve of the same problem, linearly interpolated: s, nu and S,
         // and m from S/a by the closure's inverse (S is smooth where m ~ (gap + eta)^(-1/2) is not),
-        // from the interpolated m where the start has one.
+        // from the interpolated m where the start has one; to 1e-8, Newton does the rest.
         const bool has_m = start->m.size() == start->y.size();
         std::size_t k = 0;
         for (int i = 0; i <= N_; ++i) {
@@ -71,7 +71,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
             X[i] = lerp(start->s);
             nu_[i].nu = lerp(start->nu);
             // An interpolated S/a can round past the wall's tan(delta) < sin(phi): capped there.
-            X[im + i] = sc_.at_ratio(std::min(lerp(start->S) / start->a, tand_), has_m ? lerp(start->m) : 0.0).m;
+            X[im + i] = sc_.at_ratio(std::min(lerp(start->S) / start->a, tand_), has_m ? lerp(start->m) : 0.0, 1e-8).m;
         }
         X[ia] = start->a;
         return X;
@@ -81,7 +81,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
     const double sw0 = s_wall(a, dsw);
     for (int i = 0; i <= N_; ++i) {
         X[i] = sw0 * std::pow(y[i] / b, 4);
-        X[im + i] = sc_.at_ratio(tand_ * y[i] / b).m;  // S linear: S/a = tan(delta) y/b
+        X[im + i] = sc_.at_ratio(tand_ * y[i] / b, 0.0, 1e-8).m;  // S linear: S/a = tan(delta) y/b
     }
     X[ia] = a;
     return X;

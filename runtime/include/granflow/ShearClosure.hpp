@@ -48,7 +48,9 @@ public:
     /// Batch: the closure at ratios h[i], |h[i]| < yield_ratio(). out[i].m on entry is the
     /// starting guess of the inverse m(h) (full; 0 if none) and is replaced by the root.
     void at_ratio(std::span<const double> h, std::span<ShearPoint> out) const;
-    ShearPoint at_ratio(double h, double m_guess = 0) const;
+    /// step_tol: the inverse stops at a Newton step in m below step_tol m (a solver's initial
+    /// guess needs far less than the default).
+    ShearPoint at_ratio(double h, double m_guess = 0, double step_tol = 1e-13) const;
     /// The closure at m (h's sign is m's): one table lookup, with its slope (full).
     ShearPoint at_m(double m) const;
 
@@ -59,7 +61,7 @@ public:
 
 private:
     ShearClosure(double A, double D, std::optional<FullAverageTable::Slice> s);
-    ShearPoint full_at_ratio(double h, double m_guess) const;
+    ShearPoint full_at_ratio(double h, double m_guess, double step_tol) const;
     ShearPoint full_point(double m, const FullAverageValues& v, double dH_dm) const;
 
     double A_ = 0, D_ = 0, sin_phi_ = 0;
