@@ -28,7 +28,9 @@ void expect_refused(const ChuteProblem& p, const std::string& key, const std::st
         ADD_FAILURE() << "no error for " << key;
     } catch (const BadInput& e) {
         EXPECT_EQ(e.key(), key) << e.what();
-        if (!says.empty()) EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        if (!says.empty()) {
+            EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        }
     }
 }
 
