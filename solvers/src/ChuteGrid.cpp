@@ -1,6 +1,7 @@
 #include "ChuteGrid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -75,6 +76,29 @@ Grid log_graded_grid(double b, int points, double L, double c) {
     g.y[0] = 0, g.y[N] = b;
     for (int i = 0; i < N; ++i) g.h[i] = g.y[i + 1] - g.y[i];
     return g;
+}
+
+double at_midpoint(const std::vector<double>& f, std::size_t i) {
+    const std::size_t n = f.size();
+    if (n < 6) return 0.5 * (f[i] + f[i + 1]);
+    // The weights at x = j0 + o + 1/2 for the stencil j0 .. j0 + 5, o = 0 .. 4 (o = 2 inside:
+    // (3, -25, 150, 150, -25, 3)/256).
+    static const std::array<std::array<double, 6>, 5> w = [] {
+        std::array<std::array<double, 6>, 5> r{};
+        for (int o = 0; o < 5; ++o)
+            for (int j = 0; j < 6; ++j) {
+                double v = 1;
+                for (int k = 0; k < 6; ++k)
+                    if (k != j) v *= (o + 0.5 - k) / (j - k);
+                r[o][j] = v;
+            }
+        return r;
+    }();
+    const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - 6);
+    const auto& c = w[i - j0];
+    double v = 0;
+    for (int j = 0; j < 6; ++j) v += c[j] * f[j0 + j];
+    return v;
 }
 
 double wall_length(const ChuteProblem& p, const Model& m) {

@@ -51,6 +51,11 @@ double log_grading(double b, double L);
 /// octave of gap + eta.
 Grid log_graded_grid(double b, int points, double L, double c);
 
+/// f at the node index i + 1/2 (0 <= i < n - 1, n = f.size()) by the Lagrange interpolant through
+/// the six nodes around it (kept inside 0 .. n - 1), error O(h^6) on a smooth map; linear below
+/// six nodes. Nested meshes put every new node there.
+double at_midpoint(const std::vector<double>& f, std::size_t i);
+
 /// The chute's mesh: wall spacing about L/4 at 100 points, halving with the point count, where L
 /// is the smallest of d, the decay length and the wall length: the sinh map at first order, the
 /// log map for the full average (its wall length is 1e-3 d in the paper's case). Neither map

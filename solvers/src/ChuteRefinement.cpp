@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "ChuteGrid.hpp"
 #include "ChuteResidual.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
@@ -187,13 +188,40 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
 
 }  // namespace
 
+namespace {
+
+// The start for the next refinement (every interval of x halved) from x and the solve before it,
+// `coarser` (x's intervals doubled): the scheme's error is c h^2 + O(h^4), so the next solve is
+// about x - (coarser - x)/4 at x's nodes, the difference taken to x's other nodes by sixth-order
+// interpolation in the node index (chute::at_midpoint). initial_guess() then interpolates it to
+// the new nodes the same way: Newton starts within O(h^4) and converges in one step where it
+// took two.
+ChuteSolution predict(const ChuteSolution& coarser, const ChuteSolution& x) {
+    ChuteSolution g = x;
+    if (coarser.y.size() * 2 - 1 != x.y.size()) return g;  // not nested: x alone
+    using F = std::vector<double> ChuteSolution::*;
+    for (F f : {&ChuteSolution::s, &ChuteSolution::S, &ChuteSolution::nu, &ChuteSolution::m}) {
+        const std::vector<double>& c = coarser.*f;
+        if (c.size() != coarser.y.size()) continue;
+        for (std::size_t i = 0; i < x.y.size(); ++i) {
+            const double ci = i % 2 == 0 ? c[i / 2] : chute::at_midpoint(c, i / 2);
+            (g.*f)[i] = (x.*f)[i] + ((x.*f)[i] - ci) / 4;
+        }
+    }
+    g.a = x.a + (x.a - coarser.a) / 4;
+    return g;
+}
+
+}  // namespace
+
 ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
     if (points < 16) throw BadInput("points", points, "[16, inf)");
     // Three solves, each starting from the one before: on ceil(P/2), P and 2P - 1 points, with the
     // same grading, so h scales as 1/(N - 1) and the fine mesh halves every interval of the P mesh.
     const ChuteSolution lo = solve_chute(p, (points + 1) / 2);
     const ChuteSolution coarse = solve_chute(p, points, &lo);
-    const ChuteSolution fine = solve_chute(p, 2 * points - 1, &coarse);
+    const ChuteSolution start = predict(lo, coarse);
+    const ChuteSolution fine = solve_chute(p, 2 * points - 1, &start);
     ChuteRun r = combine(p, lo, coarse, fine);
     r.solution.iterations = lo.iterations + coarse.iterations + fine.iterations;
     r.layers = boundary_layers(r.solution);
@@ -207,7 +235,8 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
     // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
     ChuteSolution lo = solve_chute(p, (start_points + 1) / 2);
     ChuteSolution coarse = solve_chute(p, start_points, &lo);
-    ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &coarse);
+    const ChuteSolution first = predict(lo, coarse);
+    ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &first);
     int iterations = lo.iterations + coarse.iterations + fine.iterations;
     for (;;) {
         ChuteRun r = combine(p, lo, coarse, fine);
@@ -226,7 +255,8 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
                                 iterations, r.error_estimate);
         lo = std::move(coarse);
         coarse = std::move(fine);
-        fine = solve_chute(p, next, &coarse);
+        const ChuteSolution start = predict(lo, coarse);
+        fine = solve_chute(p, next, &start);
         iterations += fine.iterations;
     }
 }

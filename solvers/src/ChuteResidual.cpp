@@ -59,19 +59,27 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
     const int im = this->im(), ia = this->ia();
     std::vector<double> X(size());
     if (start && start->y.size() >= 2 && start->a > 0 && std::fabs(start->y.back() - b) <= 1e-12 * b) {
-        // Warm start from another solve of the same problem, linearly interpolated: s, nu and S,
-        // and m from S/a by the closure's inverse (S is smooth where m ~ (gap + eta)^(-1/2) is not),
-        // from the interpolated m where the start has one; to 1e-8, Newton does the rest.
+        // Warm start from another solve of the same problem, interpolated: s, nu and S, and m from
+        // S/a by the closure's inverse (S is smooth where m ~ (gap + eta)^(-1/2) is not), from the
+        // interpolated m where the start has one; to 1e-8, Newton does the rest.
+        // On a mesh that halves every interval of the start's (refinement), the new nodes are
+        // midpoints in the node index: sixth-order interpolation there, so that one Newton step
+        // suffices from a start that is itself accurate (`predict` in ChuteRefinement.cpp).
         const bool has_m = start->m.size() == start->y.size();
+        const bool nested = N_ % 2 == 0 && start->y.size() == static_cast<std::size_t>(N_ / 2 + 1) &&
+                            std::fabs(start->y[1] - y[2]) <= 1e-12 * b;
         std::size_t k = 0;
         for (int i = 0; i <= N_; ++i) {
             while (k + 2 < start->y.size() && start->y[k + 1] < y[i]) ++k;
             const double t = std::clamp((y[i] - start->y[k]) / (start->y[k + 1] - start->y[k]), 0.0, 1.0);
-            auto lerp = [&](const std::vector<double>& f) { return f[k] + t * (f[k + 1] - f[k]); };
-            X[i] = lerp(start->s);
-            nu_[i].nu = lerp(start->nu);
+            auto value = [&](const std::vector<double>& f) {
+                if (!nested) return f[k] + t * (f[k + 1] - f[k]);
+                return i % 2 == 0 ? f[i / 2] : at_midpoint(f, i / 2);
+            };
+            X[i] = value(start->s);
+            nu_[i].nu = value(start->nu);
             // An interpolated S/a can round past the wall's tan(delta) < sin(phi): capped there.
-            X[im + i] = sc_.at_ratio(std::min(lerp(start->S) / start->a, tand_), has_m ? lerp(start->m) : 0.0, 1e-8).m;
+            X[im + i] = sc_.at_ratio(std::min(value(start->S) / start->a, tand_), has_m ? value(start->m) : 0.0, 1e-8).m;
         }
         X[ia] = start->a;
         return X;
