@@ -80,8 +80,11 @@ void solve_blocks(const Blocks& J, const std::vector<double>& rhs, std::vector<d
 namespace {
 
 // The damped step from X along dX: halve until the scaled residual falls below `res` (and the
-// trial is in the domain). True, with X, R and J moved to the trial, if one was accepted: the
-// accepted trial's residual and Jacobian serve the next iteration (swapped in, not recomputed).
+// trial is in the domain). Below o.accept the full step is taken as it is (pure Newton): there
+// the scaled residual sits at its rounding floor and no longer sees a smooth error in X (the
+// energy rows are scaled by h^2), which the step still removes. True, with X, R and J moved to
+// the trial, if one was accepted: the accepted trial's residual and Jacobian serve the next
+// iteration (swapped in, not recomputed).
 bool damped_step(NewtonSystem& f, std::vector<double>& X, NewtonWork& s, double& res, bool& left_domain,
                  const NewtonOptions& o) {
     const std::size_t n = X.size();
@@ -96,7 +99,7 @@ bool damped_step(NewtonSystem& f, std::vector<double>& X, NewtonWork& s, double&
             continue;
         }
         const double r2 = f.scaled_norm(s.R2, s.Z);
-        if (r2 < res) {
+        if (r2 < res || (res < o.accept && r2 < o.accept)) {
             X.swap(s.Z), s.R.swap(s.R2), std::swap(s.J, s.J2);
             res = r2;
             return true;
@@ -115,8 +118,10 @@ NewtonResult damped_newton(NewtonSystem& f, std::vector<double>& X, NewtonWork& 
     f.evaluate(X, s.R, s.J);
     double res = f.scaled_norm(s.R, X);
     r.history.push_back(res);
+    // At least one step: a start below the tolerance (a good warm start on a fine mesh) can still
+    // be off by a smooth error the scaled residual does not see; the step tells.
     int it = 0;
-    for (; it < o.max_iterations && !(res < o.tolerance); ++it) {
+    for (; it < o.max_iterations && (it == 0 || !(res < o.tolerance)); ++it) {
         for (std::size_t i = 0; i < n; ++i) s.neg[i] = -s.R[i];
         solve_blocks(s.J, s.neg, s.dX, s.blocks);
         // A Newton step below 1e-13 of the solution is rounding: X is converged. (On fine meshes

@@ -88,6 +88,22 @@ TEST(ChuteSolver, CentrelineWallAndUniformYieldSize) {
     }
 }
 
+TEST(ChuteSolver, AWarmStartBelowTheToleranceIsStillSolved) {
+    // A start off the discrete solution by a smooth 1e-9 of s_w: on 3201 points the energy rows,
+    // scaled by h^2, show it far below the 1e-13 tolerance, so Newton must still take its step
+    // (the refinements' predicted starts are that good). The truth is the converged solve.
+    const ChuteProblem p = paper(10);
+    const ChuteSolution x = solve_chute(p, 3201);
+    ChuteSolution start = x;
+    const double b = x.y.back(), sw = x.s.back();
+    for (std::size_t i = 1; i + 1 < x.y.size(); ++i) start.s[i] += 1e-9 * sw * std::sin(std::numbers::pi * x.y[i] / b);
+    const ChuteSolution y = solve_chute(p, 3201, &start);
+    EXPECT_GE(y.iterations, 1);
+    double worst = 0;
+    for (std::size_t i = 0; i < x.y.size(); ++i) worst = std::max(worst, std::fabs(y.s[i] - x.s[i]) / sw);
+    EXPECT_LT(worst, 1e-12);
+}
+
 TEST(ChuteSolver, RefusesTooFewPoints) { EXPECT_THROW(solve_chute(paper(10), 5), Error); }
 
 class ChuteBalances : public ::testing::TestWithParam<int> {};
