@@ -78,8 +78,13 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
             };
             X[i] = value(start->s);
             nu_[i].nu = value(start->nu);
-            // An interpolated S/a can round past the wall's tan(delta) < sin(phi): capped there.
-            X[im + i] = sc_.at_ratio(std::min(value(start->S) / start->a, tand_), has_m ? value(start->m) : 0.0, 1e-8).m;
+            // On a nested mesh m itself is interpolated to sixth order in the node index (smooth
+            // there even where m ~ (gap + eta)^(-1/2)); otherwise from S/a, which a linear
+            // interpolation keeps better than m. An interpolated S/a can round past the wall's
+            // tan(delta) < sin(phi): capped there.
+            X[im + i] = nested && has_m ? value(start->m)
+                                        : sc_.at_ratio(std::min(value(start->S) / start->a, tand_),
+                                                       has_m ? value(start->m) : 0.0, 1e-8).m;
         }
         X[ia] = start->a;
         return X;
