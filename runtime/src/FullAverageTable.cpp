@@ -290,15 +290,15 @@ void FullAverageTable::Slice::retabulate(Data& g) {
     const std::size_t octaves = octave_of(m_max_, t_max) + 1;
     for (cells_ = 32;; cells_ *= 2) {
         const std::size_t n = octaves * (cells_ + 1);
-        g.Qz.resize(n), g.Rz.resize(n), g.Pz.resize(n);
+        std::vector<double> Qz(n), Rz(n), Pz(n);  // at the octave grids' nodes, [octave * (cells + 1) + k]
         for (std::size_t o = 0; o < octaves; ++o)
             for (std::size_t k = 0; k <= cells_; ++k) {
                 const double m = std::ldexp(1 + static_cast<double>(k) / static_cast<double>(cells_), static_cast<int>(o)) - 1;
                 const std::size_t at_k = o * (cells_ + 1) + k;
                 const double mu = s_ * m;
                 if (m >= m_max_) {  // the limit (FullAverageTable.hpp): R = (1 + s^2)/4, P = (1 + s^2)(1 + 1/mu)
-                    g.Rz[at_k] = 0.25 * (1 + s_ * s_), g.Pz[at_k] = (1 + s_ * s_) * (1 + 1 / mu);
-                    g.Qz[at_k] = (1 - g.Rz[at_k] / (1 + mu * mu)) * (1 + mu) / mu;
+                    Rz[at_k] = 0.25 * (1 + s_ * s_), Pz[at_k] = (1 + s_ * s_) * (1 + 1 / mu);
+                    Qz[at_k] = (1 - Rz[at_k] / (1 + mu * mu)) * (1 + mu) / mu;
                     continue;
                 }
                 double wx[kMaxDegree + 1];
@@ -306,16 +306,16 @@ void FullAverageTable::Slice::retabulate(Data& g) {
                     stencil(std::asinh(std::asinh(m) / y_scale_) * inv_hy_, n_xi_, degree_, d_->denom.data(), wx);
                 double q = 0, r = 0, p = 0;
                 for (int a = 0; a <= degree_; ++a) q += wx[a] * d_->Q[j + a], r += wx[a] * d_->R[j + a], p += wx[a] * d_->P[j + a];
-                g.Qz[at_k] = q, g.Rz[at_k] = r, g.Pz[at_k] = p;
+                Qz[at_k] = q, Rz[at_k] = r, Pz[at_k] = p;
             }
         g.C.resize(octaves * cells_ * 3 * kSliceCoefficients);
         for (std::size_t o = 0; o < octaves; ++o)
             for (std::size_t k = 0; k < cells_; ++k) {
                 double* c = &g.C[(o * cells_ + k) * 3 * kSliceCoefficients];
                 const std::size_t at_o = o * (cells_ + 1);
-                cell_coefficients(&g.Qz[at_o], cells_, k, c);
-                cell_coefficients(&g.Rz[at_o], cells_, k, c + kSliceCoefficients);
-                cell_coefficients(&g.Pz[at_o], cells_, k, c + 2 * kSliceCoefficients);
+                cell_coefficients(&Qz[at_o], cells_, k, c);
+                cell_coefficients(&Rz[at_o], cells_, k, c + kSliceCoefficients);
+                cell_coefficients(&Pz[at_o], cells_, k, c + 2 * kSliceCoefficients);
             }
         z_error_ = 0;
         for (std::size_t o = 0; o < octaves; ++o)

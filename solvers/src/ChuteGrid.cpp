@@ -101,6 +101,21 @@ double at_midpoint(const std::vector<double>& f, std::size_t i) {
     return v;
 }
 
+double node_slope(const std::vector<double>& y, const std::vector<double>& f, std::size_t i, std::size_t j0,
+                  std::size_t m) {
+    double d = 0;
+    for (std::size_t j = j0; j < j0 + m; ++j) {
+        double w = j == i ? 0.0 : 1.0;  // l_j'(y_i)
+        for (std::size_t k = j0; k < j0 + m; ++k) {
+            if (k == j) continue;
+            if (j == i) w += 1 / (y[i] - y[k]);
+            else w *= (k == i ? 1.0 : y[i] - y[k]) / (y[j] - y[k]);
+        }
+        d += w * f[j];
+    }
+    return d;
+}
+
 double wall_length(const ChuteProblem& p, const Model& m) {
     if (!p.full_average) return std::numeric_limits<double>::infinity();
     const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);

@@ -56,6 +56,16 @@ Grid log_graded_grid(double b, int points, double L, double c);
 /// six nodes. Nested meshes put every new node there.
 double at_midpoint(const std::vector<double>& f, std::size_t i);
 
+/// f, given on a mesh, at node i of the mesh that halves its every interval: f[i/2] at even i,
+/// at_midpoint(f, i/2) at odd i.
+inline double on_refined(const std::vector<double>& f, std::size_t i) {
+    return i % 2 == 0 ? f[i / 2] : at_midpoint(f, i / 2);
+}
+
+/// d/dy at y[i] of the polynomial through f at the nodes j0 .. j0 + m - 1 (Lagrange form).
+double node_slope(const std::vector<double>& y, const std::vector<double>& f, std::size_t i, std::size_t j0,
+                  std::size_t m);
+
 /// The chute's mesh: wall spacing about L/4 at 100 points, halving with the point count, where L
 /// is the smallest of d, the decay length and the wall length: the sinh map at first order, the
 /// log map for the full average (its wall length is 1e-3 d in the paper's case). Neither map

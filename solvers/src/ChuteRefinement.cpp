@@ -50,28 +50,13 @@ struct Jet {
     double f, df, ddf;  // value, first and second derivative in y
 };
 
-// d/dy at y[i] of the polynomial through f at the nodes j0 .. j0 + m - 1 (Lagrange form).
-double node_slope(const std::vector<double>& y, const std::vector<double>& f, std::size_t i, std::size_t j0, std::size_t m) {
-    double d = 0;
-    for (std::size_t j = j0; j < j0 + m; ++j) {
-        double w = j == i ? 0.0 : 1.0;  // l_j'(y_i)
-        for (std::size_t k = j0; k < j0 + m; ++k) {
-            if (k == j) continue;
-            if (j == i) w += 1 / (y[i] - y[k]);
-            else w *= (k == i ? 1.0 : y[i] - y[k]) / (y[j] - y[k]);
-        }
-        d += w * f[j];
-    }
-    return d;
-}
-
 // The jets of s [m/s] and u - u_s [m/s] at node i of s, in y [m]; s' from the `nodes` nodes from j0.
 std::pair<Jet, Jet> node_jets(const ChuteProblem& p, const Model& m, const ShearClosure& sc, const ChuteSolution& s,
                               std::size_t i, std::size_t j0, std::size_t nodes) {
     const double A = p.coefficients.A, d = p.material.d;
     const double nu = s.nu[i], sv = s.s[i], S = s.S[i];
     const chute::Mode md = chute::mode(m, nu);
-    const double ds = node_slope(s.y, s.s, i, j0, nodes);
+    const double ds = chute::node_slope(s.y, s.s, i, j0, nodes);
     const double dnu = -m.da_dT(nu) / m.da_dnu(nu, s.T[i], s.a0) * 2 * sv * ds;  // nu' at a uniform
     const ShearPoint c = sc.at_ratio(S / s.a, s.m.size() == s.y.size() ? s.m[i] : 0.0);
     const double f = md.beta * sv * c.B / (2 * A * d * d);
@@ -204,7 +189,7 @@ ChuteSolution predict(const ChuteSolution& coarser, const ChuteSolution& x) {
         const std::vector<double>& c = coarser.*f;
         if (c.size() != coarser.y.size()) continue;
         for (std::size_t i = 0; i < x.y.size(); ++i) {
-            const double ci = i % 2 == 0 ? c[i / 2] : chute::at_midpoint(c, i / 2);
+            const double ci = chute::on_refined(c, i);
             (g.*f)[i] = (x.*f)[i] + ((x.*f)[i] - ci) / 4;
         }
     }

@@ -74,7 +74,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
             const double t = std::clamp((y[i] - start->y[k]) / (start->y[k + 1] - start->y[k]), 0.0, 1.0);
             auto value = [&](const std::vector<double>& f) {
                 if (!nested) return f[k] + t * (f[k + 1] - f[k]);
-                return i % 2 == 0 ? f[i / 2] : at_midpoint(f, i / 2);
+                return on_refined(f, i);
             };
             X[i] = value(start->s);
             nu_[i].nu = value(start->nu);
@@ -215,18 +215,8 @@ bool ChuteEquations::admit(std::vector<double>& Z) const {
 // beta' = dbeta/dnu nu', nu' = dnu/dT 2 s s', m' = (dm/dh) S'/a and S' = g rho_s nu (4.7); s' is
 // the derivative of the quintic through the six nodes around i (error O(h^5), as sample() uses).
 double ChuteEquations::du_slope(const ChuteSolution& x, int i) const {
-    const auto& y = g_.y;
     const int n = std::min(6, N_ + 1), j0 = std::clamp(i - 2, 0, N_ + 1 - n);
-    double ds = 0;
-    for (int j = j0; j < j0 + n; ++j) {  // l_j'(y_i) of the Lagrange basis on nodes j0 .. j0 + n - 1
-        double w = j == i ? 0.0 : 1.0;
-        for (int k = j0; k < j0 + n; ++k) {
-            if (k == j) continue;
-            if (j == i) w += 1 / (y[i] - y[k]);
-            else w *= (k == i ? 1.0 : y[i] - y[k]) / (y[j] - y[k]);
-        }
-        ds += w * x.s[j];
-    }
+    const double ds = node_slope(g_.y, x.s, i, j0, n);
     const double sv = x.s[i], m = x.m[i], dnu = nu_[i].dnu_dT * 2 * sv * ds;
     const double dm = sp_[i].dm_dh * p_.chute.g * p_.material.rho_s * x.nu[i] / x.a;
     return -2 * (md_[i].dbeta * dnu * sv * m + md_[i].beta * ds * m + md_[i].beta * sv * dm) / p_.material.d;

@@ -86,7 +86,6 @@ public:
         struct Data {
             std::vector<double> Q, R, P;     // [n_xi] at phi, the stored grid
             std::vector<double> denom;
-            std::vector<double> Qz, Rz, Pz;  // [octave * (cells + 1) + k]
             std::vector<double> C;           // per cell: Q's, R's, P's ten coefficients in the cell's offset
         };
         void retabulate(Data& g);
