@@ -211,17 +211,6 @@ bool ChuteEquations::admit(std::vector<double>& Z) const {
     return true;
 }
 
-// u'' = -(2/d)(beta' s m + beta s' m + beta s m') at node i (u' = -2 beta s m/d), with
-// beta' = dbeta/dnu nu', nu' = dnu/dT 2 s s', m' = (dm/dh) S'/a and S' = g rho_s nu (4.7); s' is
-// the derivative of the quintic through the six nodes around i (error O(h^5), as sample() uses).
-double ChuteEquations::du_slope(const ChuteSolution& x, int i) const {
-    const int n = std::min(6, N_ + 1), j0 = std::clamp(i - 2, 0, N_ + 1 - n);
-    const double ds = node_slope(g_.y, x.s, i, j0, n);
-    const double sv = x.s[i], m = x.m[i], dnu = nu_[i].dnu_dT * 2 * sv * ds;
-    const double dm = sp_[i].dm_dh * p_.chute.g * p_.material.rho_s * x.nu[i] / x.a;
-    return -2 * (md_[i].dbeta * dnu * sv * m + md_[i].beta * ds * m + md_[i].beta * sv * dm) / p_.material.d;
-}
-
 ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     const int N = N_, im = this->im();
     const auto& h = g_.h;
@@ -246,17 +235,17 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     // u' = -2 beta s m/d (<e_xy> = u'/2, eps = beta s/d (2.48)); first order m = S/(2 a A), so
     // u' = -S beta s/(a A d) (sigma_xy = mu du/dy, (2.49)). u - u_s from the wall inwards.
     auto du = [&](int i) { return -2 * md_[i].beta * out.s[i] * out.m[i] / p_.material.d; };
-    // The trapezoid rule with its end corrections (G'_i - G'_{i+1})/12 (the integral of the cubic
-    // Hermite interpolant, O(h^5) an interval) in the node index i, for G = u' dy/di and
-    // G' = u'' (dy/di)^2 + u' d^2y/di^2. In i, where the mesh follows the wall's scales, the
-    // integrand is smooth: near the wall u' ~ m ~ (gap + eta)^(-1/2) (the full average), whose
-    // derivatives in y grow as n!/(gap + eta)^n, but in i, on the log map, as (k/2)^n.
+    // The trapezoid rule in the node index i, for G = u' dy/di. In i, where the mesh follows the
+    // wall's scales, the integrand is smooth: near the wall u' ~ m ~ (gap + eta)^(-1/2) (the full
+    // average), whose derivatives in y grow as n!/(gap + eta)^n, but in i, on the log map, as
+    // (k/2)^n. Its error expands in even powers of 1/N (Euler-Maclaurin), as the discrete
+    // equations' does, so Richardson's columns remove it with theirs. (End corrections with a
+    // Lagrange slope, O(h^4) on one mesh, put odd powers into the expansion: the sixth-order
+    // estimate of u was then 3.5x optimistic with thin layers.)
     const auto& dy = g_.dy;
-    const auto& ddy = g_.ddy;
-    std::vector<double> G(N + 1), dG(N + 1);
-    for (int i = 0; i <= N; ++i) G[i] = du(i) * dy[i], dG[i] = du_slope(out, i) * dy[i] * dy[i] + du(i) * ddy[i];
-    for (int i = N - 1; i >= 0; --i)
-        out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * (G[i] + G[i + 1]) - (dG[i] - dG[i + 1]) / 12;
+    std::vector<double> G(N + 1);
+    for (int i = 0; i <= N; ++i) G[i] = du(i) * dy[i];
+    for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * (G[i] + G[i + 1]);
     out.dudy_wall = du(N);
     return out;
 }

@@ -77,7 +77,6 @@ private:
     void update_nu(const std::vector<double>& Z);
     void energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     void momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
-    double du_slope(const ChuteSolution& x, int i) const;
     double ratio_step(int i) const;
 
     const ChuteProblem& p_;
