@@ -1,5 +1,5 @@
-// Richardson extrapolation of three chute solves, refinement to a tolerance, and what is read off
-// a solution: its boundary layers and its values between the nodes.
+// Richardson extrapolation of three chute solves, refinement to a tolerance, and the boundary
+// layers of a solution.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,73 +33,6 @@ BoundaryLayers boundary_layers(const ChuteSolution& s) {
     const double uc = s.u_minus_us.front(), nuw = s.nu.back(), nuc = s.nu.front();
     return {crossing(s, s.u_minus_us, 0.99 * uc), crossing(s, s.nu, nuw + 0.99 * (nuc - nuw)),
             crossing(s, s.T, 0.01 * s.T_wall)};
-}
-
-namespace {
-
-// Between the nodes, s and u - u_s are quintic Hermite interpolants of their values, slopes and
-// curvatures at the two nodes, where the equations give them (NOTES §4):
-//     u' = -2 beta s m/d,   u'' = -2 (beta' s m + beta s' m + beta s m')/d,   m' = (dm/dh) S'/a,
-//     S' = g rho_s nu (4.7),   w s'' = beta s B/(2 A d^2) - w' s'   (4.6), w = kappa/beta,
-// with m and B the closure's at h = S/a (first order: m = S/(2 a A), B = D - S^2/(a^2 A)),
-// with beta' = dbeta/dnu nu', w' = dw/dnu nu', nu' = dnu/dT 2 s s', and s' the derivative of the
-// quintic through the six nodes around the interval (error O(h^5)). The interpolation error,
-// O(h^6), is then below that of the nodes, so T = s^2 carries the solve's accuracy between them;
-// nu follows exactly from a(nu, T) = a (2.47) at a0 = a/L_c.
-struct Jet {
-    double f, df, ddf;  // value, first and second derivative in y
-};
-
-// The jets of s [m/s] and u - u_s [m/s] at node i of s, in y [m]; s' from the `nodes` nodes from j0.
-std::pair<Jet, Jet> node_jets(const ChuteProblem& p, const Model& m, const ShearClosure& sc, const ChuteSolution& s,
-                              std::size_t i, std::size_t j0, std::size_t nodes) {
-    const double A = p.coefficients.A, d = p.material.d;
-    const double nu = s.nu[i], sv = s.s[i], S = s.S[i];
-    const chute::Mode md = chute::mode(m, nu);
-    const double ds = chute::node_slope(s.y, s.s, i, j0, nodes);
-    const double dnu = -m.da_dT(nu) / m.da_dnu(nu, s.T[i], s.a0) * 2 * sv * ds;  // nu' at a uniform
-    const ShearPoint c = sc.at_ratio(S / s.a, s.m.size() == s.y.size() ? s.m[i] : 0.0);
-    const double f = md.beta * sv * c.B / (2 * A * d * d);
-    const Jet js{sv, ds, (f - md.dw * dnu * ds) / md.w};
-    // u' = -2 beta s m/d with m' = (dm/dh) S'/a (first order: m = S/(2 a A)).
-    const double dS = p.chute.g * p.material.rho_s * nu, dm = c.dm_dh * dS / s.a;
-    const Jet ju{s.u_minus_us[i], -2 * md.beta * sv * c.m / d,
-                 -2 * (md.dbeta * dnu * sv * c.m + md.beta * ds * c.m + md.beta * sv * dm) / d};
-    return {js, ju};
-}
-
-// Quintic Hermite on an interval of length h at t = (y - y_0)/h in [0, 1].
-double quintic(double h, double t, const Jet& a, const Jet& b) {
-    const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
-    return (1 - 10 * t3 + 15 * t4 - 6 * t5) * a.f + (t - 6 * t3 + 8 * t4 - 3 * t5) * h * a.df +
-           0.5 * (t2 - 3 * t3 + 3 * t4 - t5) * h * h * a.ddf + (10 * t3 - 15 * t4 + 6 * t5) * b.f +
-           (-4 * t3 + 7 * t4 - 3 * t5) * h * b.df + 0.5 * (t3 - 2 * t4 + t5) * h * h * b.ddf;
-}
-
-}  // namespace
-
-std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta) {
-    const Model m = p.closure_model();
-    const ShearClosure sc = p.shear_closure();
-    const double b = s.y.back();
-    const std::size_t n = s.y.size(), nodes = std::min<std::size_t>(6, n);
-    const double Lc = std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center));
-    std::vector<ChuteSample> out;
-    for (double e : eta) {
-        if (!(e >= 0 && e <= b))
-            throw BadInput("eta", concat(e, " m"), concat("[0, ", b, "] m, the channel from the wall (0) to the centre"));
-        const double y = b - e;
-        const auto it = std::upper_bound(s.y.begin(), s.y.end(), y);
-        const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - s.y.begin() - 1, 0), n - 2);
-        const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - nodes);  // the six nodes around the interval
-        const auto [s0, u0] = node_jets(p, m, sc, s, i, j0, nodes);
-        const auto [s1, u1] = node_jets(p, m, sc, s, i + 1, j0, nodes);
-        const double h = s.y[i + 1] - s.y[i], t = (y - s.y[i]) / h;
-        const double sv = quintic(h, t, s0, s1), T = sv * sv;
-        const double guess = s.nu[i] + t * (s.nu[i + 1] - s.nu[i]);
-        out.push_back({e, quintic(h, t, u0, u1), T, m.nu_of_a(s.a, T, s.a / Lc, p.chute.nu_center, guess).nu});
-    }
-    return out;
 }
 
 namespace {
