@@ -1,8 +1,9 @@
-// Richardson extrapolation of three chute solves, refinement to a tolerance, and the boundary
-// layers of a solution.
+// Richardson extrapolation of three chute solves (and Romberg's next column with a fourth),
+// refinement to a tolerance, and the boundary layers of a solution.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include "ChuteGrid.hpp"
@@ -101,6 +102,75 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
     // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;
+    r.levels = {static_cast<int>(lo.y.size()), static_cast<int>(coarse.y.size()), static_cast<int>(fine.y.size())};
+    return r;
+}
+
+// Romberg's next column from a fourth, coarser solve: with `lower` on ceil(M/2) points below
+// lo (M), coarse (P) and fine (F), every mesh halving the one before, the fourth-order values
+// R(M, P) and R(P, F) combine to sixth order, (16 R(P, F) - R(M, P))/15, at the M nodes, and the
+// same from (lower, M, P) estimates its error: for errors c h^6, /63. The correction to the
+// fourth-order profiles is smooth (their h^4 error), so it is taken to the P nodes by sixth-order
+// interpolation in the node index: the result stays on the P nodes, within the estimate of them.
+// The scheme's error expands in even powers of h (the velocity quadrature included), and the
+// column is trusted only where that expansion shows: the fourth-order estimates of the two
+// triples must fall by 8-32x (16x for h^4 errors), and the sixth-order one must be smaller.
+// Otherwise std::nullopt: refine instead.
+std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lower, const ChuteSolution& lo,
+                                const ChuteSolution& coarse, const ChuteSolution& fine, const ChuteRun& upper) {
+    const std::size_t nL = lower.y.size(), nM = lo.y.size(), nP = coarse.y.size();
+    if (2 * nL - 1 != nM || 2 * nM - 1 != nP || 2 * nP - 1 != fine.y.size()) return std::nullopt;
+    const double ratio = combine(p, lower, lo, coarse).error_estimate / upper.error_estimate;
+    if (!(ratio >= 8 && ratio <= 32)) return std::nullopt;
+    auto r4 = [](double c, double f) { return (4 * f - c) / 3; };     // h^2 out
+    auto r6 = [](double c, double f) { return (16 * f - c) / 15; };  // h^4 out
+    // Sixth order at lower's node k from levels 0..3 at their nodes k, 2k, 4k, 8k (and from 0..2).
+    auto column = [&](double x0, double x1, double x2, double x3) {
+        return std::pair{r6(r4(x1, x2), r4(x2, x3)), r6(r4(x0, x1), r4(x1, x2))};
+    };
+    ChuteRun r = upper;  // the fourth-order profiles on the P nodes
+    ChuteSolution& x = r.solution;
+    double Tmax = 0;
+    for (double t : fine.T) Tmax = std::max(Tmax, t);
+    const double uc = std::max(std::fabs(fine.u_minus_us.front()), 1e-300), Tc = std::max(Tmax, 1e-300);
+    const double nc = std::max(std::fabs(fine.nu.front() - fine.nu.back()), 1e-300);
+    using F = std::vector<double> ChuteSolution::*;
+    double est = 0;
+    for (auto [f, scale] : {std::pair<F, double>{&ChuteSolution::u_minus_us, uc}, {&ChuteSolution::T, Tc},
+                            {&ChuteSolution::nu, nc}, {&ChuteSolution::S, 0.0}, {&ChuteSolution::m, 0.0}}) {
+        const auto &f0 = lower.*f, &f1 = lo.*f, &f2 = coarse.*f, &f3 = fine.*f;
+        std::vector<double> corr(nM);  // sixth minus fourth order at the M nodes
+        for (std::size_t j = 0; j < nM; ++j) {
+            const double x3 = r4(f2[2 * j], f3[4 * j]);
+            corr[j] = r6(r4(f1[j], f2[2 * j]), x3) - x3;
+        }
+        for (std::size_t i = 0; i < nP; ++i) (x.*f)[i] += chute::on_refined(corr, i);
+        if (scale == 0) continue;  // S and m follow the rest; the estimate is of u, T and nu
+        for (std::size_t k = 0; k < nL; ++k) {
+            const auto [hi, low] = column(f0[k], f1[2 * k], f2[4 * k], f3[8 * k]);
+            est = std::max(est, std::fabs(low - hi) / 63 / scale);
+        }
+    }
+    for (std::size_t i = 0; i < nP; ++i) x.T[i] = std::max(0.0, x.T[i]), x.s[i] = std::sqrt(x.T[i]);
+    x.nu.back() = p.chute.nu_wall;
+    auto scalars = [](const ChuteSolution& s) {
+        return std::array<double, 6>{s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
+    };
+    const auto c0 = scalars(lower), c1 = scalars(lo), c2 = scalars(coarse), c3 = scalars(fine);
+    std::array<double*, 6> dst{&x.a, &x.a0, &x.nu_mean, &x.T_wall, &x.dudy_wall, &x.u_minus_us.front()};
+    double bound = 0;
+    for (std::size_t k = 0; k < dst.size(); ++k) {
+        const auto [hi, low] = column(c0[k], c1[k], c2[k], c3[k]);
+        const double scale = std::max(std::fabs(hi), 1e-300);
+        est = std::max(est, std::fabs(low - hi) / 63 / scale);
+        bound = std::max(bound, std::fabs(hi - c3[k]) / scale);
+        *dst[k] = hi;
+    }
+    if (!(est < upper.error_estimate)) return std::nullopt;
+    r.error_estimate = std::max(est, 1e-13);
+    r.error_bound = bound;
+    r.order = 6;
+    r.levels = {static_cast<int>(nL), static_cast<int>(nM), static_cast<int>(nP), static_cast<int>(fine.y.size())};
     return r;
 }
 
@@ -151,18 +221,31 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
         throw BadInput("chute.rel_tol", rel_tol, "[1e-12, 1e-2]");
     if (start_points < 16) throw BadInput("points", start_points, "[16, inf)");
     // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
+    // Where the fourth-order estimate misses the tolerance, Romberg's next column is tried first:
+    // it needs one more solve, on the coarsest mesh (ceil(P/4) points, a sixteenth of the next
+    // refinement's), or none once a refinement has been made.
     ChuteSolution lo = solve_chute(p, (start_points + 1) / 2);
     ChuteSolution coarse = solve_chute(p, start_points, &lo);
     const ChuteSolution first = predict(lo, coarse);
     ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &first);
+    std::optional<ChuteSolution> lower;
     int iterations = lo.iterations + coarse.iterations + fine.iterations;
+    auto done = [&](ChuteRun r) {
+        r.solution.iterations = iterations;
+        r.layers = boundary_layers(r.solution);  // once, for the accepted solution
+        return r;
+    };
     for (;;) {
-        ChuteRun r = combine(p, lo, coarse, fine);
-        if (r.error_estimate <= rel_tol) {
-            r.solution.iterations = iterations;
-            r.layers = boundary_layers(r.solution);  // once, for the accepted solution
-            return r;
+        const ChuteRun r = combine(p, lo, coarse, fine);
+        if (r.error_estimate <= rel_tol) return done(r);
+        const int below = (static_cast<int>(lo.y.size()) + 1) / 2;
+        if (!lower && below >= 9 && 2 * below - 1 == static_cast<int>(lo.y.size())) {
+            lower = solve_chute(p, below, &lo);
+            iterations += lower->iterations;
         }
+        if (lower)
+            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, r); r6 && r6->error_estimate <= rel_tol)
+                return done(*r6);
         const int next = 2 * static_cast<int>(fine.y.size()) - 1;
         if (next > max_points)
             throw NoConvergence(concat("chute: the estimated relative error ", r.error_estimate, " at ", coarse.y.size(),
@@ -171,6 +254,7 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
                                        ", phi = ", p.material.phi_deg,
                                        " deg); no profile returned. Raise chute.rel_tol or --max-points."),
                                 iterations, r.error_estimate);
+        lower = std::move(lo);
         lo = std::move(coarse);
         coarse = std::move(fine);
         const ChuteSolution start = predict(lo, coarse);

@@ -111,7 +111,9 @@ nlohmann::ordered_json chute_summary(const ChuteResult& r, const RunRecord& rec)
     j["delta_T_d"] = r.run.layers.T / d;
     j["grid_points"] = sol.y.size();
     j["grid_points_fine"] = 2 * sol.y.size() - 1;
-    j["grid_points_estimate"] = (sol.y.size() + 1) / 2;
+    j["grid_points_estimate"] = r.run.levels.empty() ? (sol.y.size() + 1) / 2 : r.run.levels.front();
+    j["grid_points_levels"] = r.run.levels;
+    j["extrapolation_order"] = r.run.order;
     j["error_estimate"] = r.run.error_estimate;
     j["error_bound"] = r.run.error_bound;
     j["rel_tol"] = r.rel_tol;

@@ -339,10 +339,12 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),
                 r.run.layers.u / d, r.run.layers.nu / d, r.run.layers.T / d);
-    std::printf("  %zu points (and %zu, %zu): estimated relative error %.1e <= rel_tol %.0e (bound %.1e), %d Newton "
-                "iterations\n",
-                sol.y.size(), 2 * sol.y.size() - 1, (sol.y.size() + 1) / 2, r.run.error_estimate, s.chute.rel_tol,
-                r.run.error_bound, sol.iterations);
+    std::string levels;
+    for (int n : r.run.levels) levels += (levels.empty() ? "" : ", ") + std::to_string(n);
+    std::printf("  %zu points (order %d from %s): estimated relative error %.1e <= rel_tol %.0e (bound %.1e), %d "
+                "Newton iterations\n",
+                sol.y.size(), r.run.order, levels.c_str(), r.run.error_estimate, s.chute.rel_tol, r.run.error_bound,
+                sol.iterations);
     print_files(out, files);
     return 0;
 }

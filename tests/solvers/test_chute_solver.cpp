@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "../common/ChuteShooting.hpp"
 #include "../common/TestSupport.hpp"
@@ -283,14 +285,56 @@ TEST(GranflowChute, RefinesUntilTheToleranceIsMet) {
     }
 }
 
+TEST(GranflowChute, TheSixthOrderColumnMeetsItsEstimate) {
+    // Where the fourth-order estimate misses 1e-8 at 101 points, a fourth solve on 26 points
+    // gives Romberg's sixth-order column. Against the extrapolation of 1601 and 3201 points (error
+    // below 1e-12 here), at every node of the result and for the scalars, with the estimate's
+    // normalisation (u over u_c, T over its largest value, nu over nu_c - nu_w): the estimate
+    // is within a factor 1.5 of the true error, both ways, for the full average at 5, 10 and
+    // 15 d, for thin layers (k/mu = 0.05), Figure 12 and a 1000d channel.
+    std::vector<std::pair<std::string, ChuteProblem>> cases;
+    for (double b : {5.0, 10.0, 15.0}) {
+        ChuteProblem full = paper(b);
+        full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+        cases.emplace_back("full " + std::to_string(b), full);
+    }
+    ChuteProblem thin = paper(10), fig12 = paper(40);
+    thin.model.kappa = 0.05;
+    fig12.chute.nu_wall = 0.87;
+    cases.emplace_back("k/mu = 0.05", thin);
+    cases.emplace_back("Fig. 12", fig12);
+    cases.emplace_back("1000d", paper(1000));
+    for (const auto& [name, p] : cases) {
+        const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
+        ASSERT_EQ(r.order, 6) << name;
+        EXPECT_EQ(r.levels, (std::vector<int>{26, 51, 101, 201})) << name;
+        const ChuteSolution& x = r.solution;
+        const ChuteSolution ref = solve_chute_extrapolated(p, 1601).solution;
+        ASSERT_EQ(ref.y.size(), 16 * (x.y.size() - 1) + 1);
+        double e = scalar_error(x, ref), Tmax = 0;
+        for (double t : ref.T) Tmax = std::max(Tmax, t);
+        const double uc = ref.u_minus_us.front(), dnu = ref.nu.front() - ref.nu.back();
+        for (std::size_t i = 0; i < x.y.size(); ++i) {
+            const std::size_t j = 16 * i;
+            e = std::max({e, std::fabs(x.u_minus_us[i] - ref.u_minus_us[j]) / uc,
+                          std::fabs(x.T[i] - ref.T[j]) / Tmax, std::fabs(x.nu[i] - ref.nu[j]) / dnu});
+        }
+        EXPECT_LT(e, 1.5 * r.error_estimate) << name;
+        EXPECT_GT(e, r.error_estimate / 1.5) << name;
+        EXPECT_GT(r.error_bound, e) << name;
+    }
+}
+
 TEST(GranflowChute, ATolerancePastThePointLimitIsAClearError) {
     try {
-        solve_chute_to_tolerance(paper(10), 1e-12, 101, 1000);
+        // 33 points and its refinement reach about 1e-6 (fourth order) and 1e-9 (sixth, with a
+        // 9-point solve); the next refinement, 129 points, is past the limit.
+        solve_chute_to_tolerance(paper(10), 1e-12, 33, 100);
         FAIL() << "no error";
     } catch (const Error& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("is above chute.rel_tol = 1e-12"), std::string::npos) << m;
-        EXPECT_NE(m.find("exceeds the limit of 1000"), std::string::npos) << m;
+        EXPECT_NE(m.find("exceeds the limit of 100"), std::string::npos) << m;
     }
     EXPECT_THROW(solve_chute_to_tolerance(paper(10), 0.0), Error);
 }

@@ -320,7 +320,7 @@ struct ChuteOutcome {
     ChuteOutcome(const ChuteProblem& p, double rel_tol) : run(solve_chute_to_tolerance(p, rel_tol)) {
         coarse = solve_chute(p, 61, &run.solution);
         samples = sample(p, run.solution, {0.0, 0.5 * p.material.d, 2.5 * p.material.d, 0.5 * p.b()});
-        unreachable = error_of([&] { solve_chute_to_tolerance(p, 1e-12, 101, 400); });
+        unreachable = error_of([&] { solve_chute_to_tolerance(p, 1e-12, 33, 100); });
     }
 
     static int mismatches(const ChuteSolution& a, const ChuteSolution& b) {

@@ -101,8 +101,10 @@ std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, c
 
 struct ChuteRun {
     ChuteSolution solution;     ///< Richardson-extrapolated from `points` and 2 points - 1 nodes
-    double error_estimate = 0;  ///< relative, of the extrapolated scalars: from a third, coarser solve
+    double error_estimate = 0;  ///< relative, of the extrapolated scalars and profiles: from a coarser solve
     double error_bound = 0;     ///< relative: |extrapolated - fine|, the fine solve's own error (conservative)
+    int order = 4;              ///< of the extrapolation: 4 (Richardson), 6 (Romberg's next column)
+    std::vector<int> levels;    ///< the solves' point counts, coarsest first (3 for order 4, 4 for 6)
     BoundaryLayers layers;
 };
 
@@ -113,7 +115,9 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
 
 /// Refines from `start_points` (P, then 2P - 1, ...) until the error estimate of
 /// solve_chute_extrapolated is at most rel_tol; a NoConvergence, naming the estimate reached, if
-/// that would need more than max_points.
+/// that would need more than max_points. Before each refinement it tries the sixth-order
+/// (Romberg) extrapolation with a fourth, coarser solve (ceil(P/4) points at first), where the
+/// fourth-order estimates show the h^4 regime; the result is on the P nodes either way.
 ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points = 101,
                                   int max_points = 200001);
 
