@@ -15,15 +15,47 @@ namespace granflow::solvers {
 
 namespace {
 
-// The first distance from the wall where f(eta) crosses `level`, linearly between nodes.
+// The Lagrange polynomial through v at the six nodes j0 .. j0 + 5, at the node index t.
+double lagrange6(const std::vector<double>& v, std::size_t j0, double t) {
+    double sum = 0;
+    for (std::size_t j = 0; j < 6; ++j) {
+        double w = 1;
+        for (std::size_t k = 0; k < 6; ++k)
+            if (k != j) w *= (t - static_cast<double>(j0 + k)) / (static_cast<double>(j) - static_cast<double>(k));
+        sum += w * v[j0 + j];
+    }
+    return sum;
+}
+
+// The first distance from the wall where f(eta) crosses `level`: bracketed between two nodes,
+// then the root of the polynomial through the six nodes around them in the node index, where
+// the profiles are smooth (error O(h^6), not the O(h^2) of a straight line, which missed by up
+// to 0.1 d at 1000d on 101 points), by Illinois regula falsi; y from the same polynomial of the
+// mesh. Straight lines below six nodes.
 double crossing(const ChuteSolution& s, const std::vector<double>& f, double level) {
     const double b = s.y.back();
-    for (std::size_t i = s.y.size() - 1; i-- > 0;) {
+    const std::size_t n = s.y.size();
+    for (std::size_t i = n - 1; i-- > 0;) {
         const double f1 = f[i + 1], f0 = f[i];
-        if ((f1 - level) * (f0 - level) <= 0 && f0 != f1) {
-            const double y = s.y[i + 1] + (level - f1) / (f0 - f1) * (s.y[i] - s.y[i + 1]);
-            return b - y;
+        if (!((f1 - level) * (f0 - level) <= 0 && f0 != f1)) continue;
+        if (n < 6) return b - (s.y[i + 1] + (level - f1) / (f0 - f1) * (s.y[i] - s.y[i + 1]));
+        const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - 6);
+        double lo = static_cast<double>(i), hi = lo + 1, glo = f0 - level, ghi = f1 - level, t = lo;
+        for (int k = 0, side = 0; k < 60 && hi - lo > 1e-13; ++k) {
+            t = std::clamp(hi - ghi * (hi - lo) / (ghi - glo), lo, hi);
+            const double g = lagrange6(f, j0, t) - level;
+            if (std::fabs(g) <= 1e-15 * std::fabs(f0 - f1)) break;
+            if ((g < 0) == (glo < 0)) {
+                lo = t, glo = g;
+                if (side == -1) ghi /= 2;  // Illinois: halve the end that stays
+                side = -1;
+            } else {
+                hi = t, ghi = g;
+                if (side == 1) glo /= 2;
+                side = 1;
+            }
         }
+        return b - lagrange6(s.y, j0, t);
     }
     return b;  // never crosses inside the half-width: the layer fills it
 }

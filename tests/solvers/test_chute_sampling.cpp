@@ -144,3 +144,39 @@ TEST(ChuteSampling, RefusesDistancesOutsideTheChannel) {
         }
     }
 }
+
+TEST(ChuteSampling, BoundaryLayersAreWhereTheSamplesCrossTheirLevels) {
+    // The layer thicknesses, from the polynomial through six nodes in the node index, against
+    // bisection on eta of the samples (each interval's ODE, shot: a second method) to 1e-12 d.
+    // Within 1e-3 of the local node spacing everywhere (measured: 1e-10 d at the paper's 10d,
+    // 1.4e-4 d at 1000d, where the nodes are metres apart in the core); a straight line between
+    // the nodes missed by up to 0.1 d at 1000d.
+    ChuteProblem fig12 = problem(40), full = problem(10);
+    fig12.chute.nu_wall = 0.87;
+    full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    for (const ChuteProblem& p : {problem(10), problem(1000), fig12, full}) {
+        const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
+        const ChuteSolution& s = r.solution;
+        const double d = p.material.d, got[3] = {r.layers.u, r.layers.nu, r.layers.T};
+        const double level[3] = {0.99 * s.u_minus_us.front(), s.nu.back() + 0.99 * (s.nu.front() - s.nu.back()),
+                                 0.01 * s.T_wall};
+        for (int w = 0; w < 3; ++w) {
+            auto f = [&](double eta) {
+                const ChuteSample x = sample(p, s, {eta})[0];
+                return (w == 0 ? x.u_minus_us : w == 1 ? x.nu : x.T) - level[w];
+            };
+            // The local spacing: the node interval that holds the layer's edge.
+            const auto it = std::upper_bound(s.y.begin(), s.y.end(), p.b() - got[w]);
+            const double h = *it - *(it - 1);
+            double lo = std::max(0.0, got[w] - h), hi = std::min(p.b(), got[w] + h), flo = f(lo);
+            ASSERT_LT(flo * f(hi), 0) << p.chute.half_width_d << " layer " << w;
+            while (hi - lo > 1e-12 * d) {
+                const double m = 0.5 * (lo + hi), fm = f(m);
+                ((fm < 0) == (flo < 0) ? lo : hi) = m;
+                if ((fm < 0) == (flo < 0)) flo = fm;
+            }
+            EXPECT_NEAR(got[w], 0.5 * (lo + hi), 1e-3 * h) << p.chute.half_width_d << " layer " << w << ", h = " << h / d
+                                                            << " d";
+        }
+    }
+}
