@@ -27,13 +27,12 @@ Grid graded_grid(double b, int points, double alpha) {
     Grid g;
     g.alpha = alpha;
     g.y.resize(N + 1), g.h.resize(N);
-    g.dy.resize(N + 1), g.ddy.resize(N + 1);
+    g.dy.resize(N + 1);
     for (int i = 0; i <= N; ++i) {
         const double t = double(i) / N;
         g.y[i] = alpha > 0 ? b * (1 - std::sinh(alpha * (1 - t)) / std::sinh(alpha)) : b * t;
         // y = b (1 - sinh(alpha (1 - i/N))/sinh(alpha)): dy/di = (b alpha/N) cosh(.)/sinh(alpha).
         g.dy[i] = alpha > 0 ? b * alpha / N * std::cosh(alpha * (1 - t)) / std::sinh(alpha) : b / N;
-        g.ddy[i] = alpha > 0 ? -b * alpha * alpha / (double(N) * N) * std::sinh(alpha * (1 - t)) / std::sinh(alpha) : 0.0;
     }
     g.y[0] = 0, g.y[N] = b;
     for (int i = 0; i < N; ++i) g.h[i] = g.y[i + 1] - g.y[i];
@@ -49,7 +48,7 @@ Grid log_graded_grid(double b, int points, double L, double c) {
     const int N = points - 1;
     Grid g;
     g.c = c;
-    g.y.resize(N + 1), g.h.resize(N), g.dy.resize(N + 1), g.ddy.resize(N + 1);
+    g.y.resize(N + 1), g.h.resize(N), g.dy.resize(N + 1);
     const double X = b + c * L * std::log1p(b / L);
     double v = std::log1p(X / L), v1 = v;
     for (int i = 0; i <= N; ++i) {
@@ -67,34 +66,48 @@ Grid log_graded_grid(double b, int points, double L, double c) {
         }
         const double eta = i == N ? 0.0 : L * std::expm1(v);
         g.y[i] = b - eta;
-        // xi = X (1 - i/N): dy/di = (X/N)/xi'(eta), d^2y/di^2 = (X/N)^2 xi''/xi'^3, with
-        // xi' = 1 + c L/(L + eta) and xi'' = -c L/(L + eta)^2.
-        const double q = X / N, d1 = 1 + c * L / (L + eta), d2 = -c * L / ((L + eta) * (L + eta));
-        g.dy[i] = q / d1;
-        g.ddy[i] = q * q * d2 / (d1 * d1 * d1);
+        // xi = X (1 - i/N): dy/di = (X/N)/xi'(eta), with xi' = 1 + c L/(L + eta).
+        g.dy[i] = X / N / (1 + c * L / (L + eta));
     }
     g.y[0] = 0, g.y[N] = b;
     for (int i = 0; i < N; ++i) g.h[i] = g.y[i + 1] - g.y[i];
     return g;
 }
 
+namespace {
+
+// The six Lagrange weights at offset t from the stencil's first node (nodes at 0 .. 5).
+std::array<double, 6> weights6(double t) {
+    std::array<double, 6> w{};
+    for (int j = 0; j < 6; ++j) {
+        double v = 1;
+        for (int k = 0; k < 6; ++k)
+            if (k != j) v *= (t - k) / (j - k);
+        w[j] = v;
+    }
+    return w;
+}
+
+}  // namespace
+
+double lagrange6(const std::vector<double>& f, std::size_t j0, double t) {
+    const auto w = weights6(t);
+    double v = 0;
+    for (int j = 0; j < 6; ++j) v += w[j] * f[j0 + j];
+    return v;
+}
+
 double at_midpoint(const std::vector<double>& f, std::size_t i) {
     const std::size_t n = f.size();
     if (n < 6) return 0.5 * (f[i] + f[i + 1]);
-    // The weights at x = j0 + o + 1/2 for the stencil j0 .. j0 + 5, o = 0 .. 4 (o = 2 inside:
-    // (3, -25, 150, 150, -25, 3)/256).
+    // The weights at o + 1/2 for the stencil place o = 0 .. 4 (o = 2 inside: (3, -25, 150, 150,
+    // -25, 3)/256), computed once.
     static const std::array<std::array<double, 6>, 5> w = [] {
         std::array<std::array<double, 6>, 5> r{};
-        for (int o = 0; o < 5; ++o)
-            for (int j = 0; j < 6; ++j) {
-                double v = 1;
-                for (int k = 0; k < 6; ++k)
-                    if (k != j) v *= (o + 0.5 - k) / (j - k);
-                r[o][j] = v;
-            }
+        for (int o = 0; o < 5; ++o) r[o] = weights6(o + 0.5);
         return r;
     }();
-    const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - 6);
+    const std::size_t j0 = stencil_start(i, n, 6);
     const auto& c = w[i - j0];
     double v = 0;
     for (int j = 0; j < 6; ++j) v += c[j] * f[j0 + j];

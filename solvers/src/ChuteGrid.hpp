@@ -1,5 +1,7 @@
 #pragma once
 // Private to the chute solver: the mesh across the half-width, graded toward the wall.
+#include <algorithm>
+#include <cstddef>
 #include <vector>
 
 #include "granflow/Model.hpp"
@@ -10,9 +12,9 @@ namespace granflow::solvers::chute {
 /// Nodes y_0 = 0 (centre) < ... < y_N = b (wall) [m] and the intervals h_i = y_{i+1} - y_i.
 struct Grid {
     std::vector<double> y, h;
-    /// The map's derivatives in the node index, dy/di and d^2y/di^2 at the nodes [m]: quadrature
-    /// in i, where the integrands are smooth, rather than in y (ChuteEquations::solution).
-    std::vector<double> dy, ddy;
+    /// The map's derivative in the node index, dy/di at the nodes [m]: quadrature in i, where the
+    /// integrands are smooth, rather than in y (ChuteEquations::solution).
+    std::vector<double> dy;
     double alpha = 0;  ///< the grading of eta = b sinh(alpha (1 - t))/sinh(alpha); 0: uniform
     double c = 0;      ///< the full average's log map, xi(eta) = eta + c L ln(1 + eta/L); 0: not used
 };
@@ -50,6 +52,16 @@ double log_grading(double b, double L);
 /// With it the full average's wall layer (m ~ (gap + eta)^(-1/2)) has a fixed number of nodes per
 /// octave of gap + eta.
 Grid log_graded_grid(double b, int points, double L, double c);
+
+/// The first node of the k-node stencil around node (or interval) i of an n-node mesh: two
+/// nodes before it, kept inside 0 .. n - 1 (k <= n).
+inline std::size_t stencil_start(std::size_t i, std::size_t n, std::size_t k) {
+    return std::min(i >= 2 ? i - 2 : 0, n - k);
+}
+
+/// The Lagrange polynomial through f at the six nodes j0 .. j0 + 5, at the node index j0 + t
+/// (t in [0, 5] inside the stencil).
+double lagrange6(const std::vector<double>& f, std::size_t j0, double t);
 
 /// f at the node index i + 1/2 (0 <= i < n - 1, n = f.size()) by the Lagrange interpolant through
 /// the six nodes around it (kept inside 0 .. n - 1), error O(h^6) on a smooth map; linear below

@@ -15,18 +15,6 @@ namespace granflow::solvers {
 
 namespace {
 
-// The Lagrange polynomial through v at the six nodes j0 .. j0 + 5, at the node index t.
-double lagrange6(const std::vector<double>& v, std::size_t j0, double t) {
-    double sum = 0;
-    for (std::size_t j = 0; j < 6; ++j) {
-        double w = 1;
-        for (std::size_t k = 0; k < 6; ++k)
-            if (k != j) w *= (t - static_cast<double>(j0 + k)) / (static_cast<double>(j) - static_cast<double>(k));
-        sum += w * v[j0 + j];
-    }
-    return sum;
-}
-
 // The first distance from the wall where f(eta) crosses `level`: bracketed between two nodes,
 // then the root of the polynomial through the six nodes around them in the node index, where
 // the profiles are smooth (error O(h^6), not the O(h^2) of a straight line, which missed by up
@@ -39,11 +27,13 @@ double crossing(const ChuteSolution& s, const std::vector<double>& f, double lev
         const double f1 = f[i + 1], f0 = f[i];
         if (!((f1 - level) * (f0 - level) <= 0 && f0 != f1)) continue;
         if (n < 6) return b - (s.y[i + 1] + (level - f1) / (f0 - f1) * (s.y[i] - s.y[i + 1]));
-        const std::size_t j0 = std::min(i >= 2 ? i - 2 : 0, n - 6);
-        double lo = static_cast<double>(i), hi = lo + 1, glo = f0 - level, ghi = f1 - level, t = lo;
+        // In the stencil's own coordinate, the interval is [o, o + 1].
+        const std::size_t j0 = chute::stencil_start(i, n, 6);
+        const double o = static_cast<double>(i - j0);
+        double lo = o, hi = o + 1, glo = f0 - level, ghi = f1 - level, t = lo;
         for (int k = 0, side = 0; k < 60 && hi - lo > 1e-13; ++k) {
             t = std::clamp(hi - ghi * (hi - lo) / (ghi - glo), lo, hi);
-            const double g = lagrange6(f, j0, t) - level;
+            const double g = chute::lagrange6(f, j0, t) - level;
             if (std::fabs(g) <= 1e-15 * std::fabs(f0 - f1)) break;
             if ((g < 0) == (glo < 0)) {
                 lo = t, glo = g;
@@ -55,7 +45,7 @@ double crossing(const ChuteSolution& s, const std::vector<double>& f, double lev
                 side = 1;
             }
         }
-        return b - lagrange6(s.y, j0, t);
+        return b - chute::lagrange6(s.y, j0, t);
     }
     return b;  // never crosses inside the half-width: the layer fills it
 }
@@ -70,18 +60,34 @@ BoundaryLayers boundary_layers(const ChuteSolution& s) {
 
 namespace {
 
+// The summary scalars the estimates cover, and where they live in a solution.
+std::array<double, 6> scalars(const ChuteSolution& s) {
+    return {s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
+}
+std::array<double*, 6> scalar_fields(ChuteSolution& s) {
+    return {&s.a, &s.a0, &s.nu_mean, &s.T_wall, &s.dudy_wall, &s.u_minus_us.front()};
+}
+
+// The profiles' scales in the estimates: u - u_s over u_c - u_s, T over its largest value, nu
+// over nu_c - nu_w, as the tests and docs/chute.md measure them.
+struct ProfileScales {
+    double u, T, nu;
+};
+ProfileScales profile_scales(const ChuteSolution& fine) {
+    double Tmax = 0;
+    for (double t : fine.T) Tmax = std::max(Tmax, t);
+    return {std::max(std::fabs(fine.u_minus_us.front()), 1e-300), std::max(Tmax, 1e-300),
+            std::max(std::fabs(fine.nu.front() - fine.nu.back()), 1e-300)};
+}
+
 // The same estimate for the profiles, at the nodes the three meshes share (every node of `lo`):
-// u - u_s over u_c - u_s, T over its largest value, nu over nu_c - nu_w, as the tests and
-// docs/chute.md measure them. The scalars alone understate it for the full average, whose wall
-// layer (where T peaks and m changes by its own size over 1e-3 d) is no scalar.
+// profile_scales(). The scalars alone understate it for the full average, whose wall layer
+// (where T peaks and m changes by its own size over 1e-3 d) is no scalar.
 template <class Rich>
 double profile_estimate(const ChuteSolution& lo, const ChuteSolution& coarse, const ChuteSolution& fine, Rich rich,
                         double hM, double hP, double hF) {
     const double f = hF * hF / (hM * hM - hF * hF);
-    double Tmax = 0;
-    for (double t : fine.T) Tmax = std::max(Tmax, t);
-    const double uc = std::max(std::fabs(fine.u_minus_us.front()), 1e-300), Tc = std::max(Tmax, 1e-300);
-    const double nc = std::max(std::fabs(fine.nu.front() - fine.nu.back()), 1e-300);
+    const ProfileScales sc = profile_scales(fine);
     double est = 0;
     for (std::size_t k = 0; k < lo.y.size(); ++k) {
         const std::size_t c = 2 * k, g = 4 * k;
@@ -89,8 +95,8 @@ double profile_estimate(const ChuteSolution& lo, const ChuteSolution& coarse, co
             const double hi = rich(C[c], F[g], hP, hF), low = rich(L[k], C[c], hM, hP);
             return std::fabs(low - hi) * f / sc;
         };
-        est = std::max({est, one(lo.u_minus_us, coarse.u_minus_us, fine.u_minus_us, uc), one(lo.T, coarse.T, fine.T, Tc),
-                        one(lo.nu, coarse.nu, fine.nu, nc)});
+        est = std::max({est, one(lo.u_minus_us, coarse.u_minus_us, fine.u_minus_us, sc.u),
+                        one(lo.T, coarse.T, fine.T, sc.T), one(lo.nu, coarse.nu, fine.nu, sc.nu)});
     }
     return est;
 }
@@ -117,11 +123,8 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
         x.m[i] = rich(coarse.m[i], fine.m[j], hP, hF);
     }
     double est = 0, bound = 0;
-    auto scalars = [](const ChuteSolution& s) {
-        return std::array<double, 6>{s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
-    };
     const auto cl = scalars(lo), cc = scalars(coarse), cf = scalars(fine);
-    std::array<double*, 6> dst{&x.a, &x.a0, &x.nu_mean, &x.T_wall, &x.dudy_wall, &x.u_minus_us.front()};
+    const auto dst = scalar_fields(x);
     for (std::size_t k = 0; k < dst.size(); ++k) {
         const double hi = rich(cc[k], cf[k], hP, hF), low = rich(cl[k], cc[k], hM, hP);
         const double scale = std::max(std::fabs(hi), 1e-300);
@@ -146,13 +149,15 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
 // interpolation in the node index: the result stays on the P nodes, within the estimate of them.
 // The scheme's error expands in even powers of h (the velocity quadrature included), and the
 // column is trusted only where that expansion shows: the fourth-order estimates of the two
-// triples must fall by 8-32x (16x for h^4 errors), and the sixth-order one must be smaller.
-// Otherwise std::nullopt: refine instead.
+// triples (`lower_estimate` and upper's) must fall by 8-32x (16x for h^4 errors), and the
+// sixth-order one must be at least 4x smaller than the fourth-order one (it is 100-3000x in the
+// cases of docs/chute.md). Otherwise std::nullopt: refine instead.
 std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lower, const ChuteSolution& lo,
-                                const ChuteSolution& coarse, const ChuteSolution& fine, const ChuteRun& upper) {
+                                const ChuteSolution& coarse, const ChuteSolution& fine, const ChuteRun& upper,
+                                double lower_estimate) {
     const std::size_t nL = lower.y.size(), nM = lo.y.size(), nP = coarse.y.size();
     if (2 * nL - 1 != nM || 2 * nM - 1 != nP || 2 * nP - 1 != fine.y.size()) return std::nullopt;
-    const double ratio = combine(p, lower, lo, coarse).error_estimate / upper.error_estimate;
+    const double ratio = lower_estimate / upper.error_estimate;
     if (!(ratio >= 8 && ratio <= 32)) return std::nullopt;
     auto r4 = [](double c, double f) { return (4 * f - c) / 3; };     // h^2 out
     auto r6 = [](double c, double f) { return (16 * f - c) / 15; };  // h^4 out
@@ -162,14 +167,11 @@ std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lowe
     };
     ChuteRun r = upper;  // the fourth-order profiles on the P nodes
     ChuteSolution& x = r.solution;
-    double Tmax = 0;
-    for (double t : fine.T) Tmax = std::max(Tmax, t);
-    const double uc = std::max(std::fabs(fine.u_minus_us.front()), 1e-300), Tc = std::max(Tmax, 1e-300);
-    const double nc = std::max(std::fabs(fine.nu.front() - fine.nu.back()), 1e-300);
+    const ProfileScales sc = profile_scales(fine);
     using F = std::vector<double> ChuteSolution::*;
     double est = 0;
-    for (auto [f, scale] : {std::pair<F, double>{&ChuteSolution::u_minus_us, uc}, {&ChuteSolution::T, Tc},
-                            {&ChuteSolution::nu, nc}, {&ChuteSolution::S, 0.0}, {&ChuteSolution::m, 0.0}}) {
+    for (auto [f, scale] : {std::pair<F, double>{&ChuteSolution::u_minus_us, sc.u}, {&ChuteSolution::T, sc.T},
+                            {&ChuteSolution::nu, sc.nu}, {&ChuteSolution::S, 0.0}, {&ChuteSolution::m, 0.0}}) {
         const auto &f0 = lower.*f, &f1 = lo.*f, &f2 = coarse.*f, &f3 = fine.*f;
         std::vector<double> corr(nM);  // sixth minus fourth order at the M nodes
         for (std::size_t j = 0; j < nM; ++j) {
@@ -185,11 +187,8 @@ std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lowe
     }
     for (std::size_t i = 0; i < nP; ++i) x.T[i] = std::max(0.0, x.T[i]), x.s[i] = std::sqrt(x.T[i]);
     x.nu.back() = p.chute.nu_wall;
-    auto scalars = [](const ChuteSolution& s) {
-        return std::array<double, 6>{s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
-    };
     const auto c0 = scalars(lower), c1 = scalars(lo), c2 = scalars(coarse), c3 = scalars(fine);
-    std::array<double*, 6> dst{&x.a, &x.a0, &x.nu_mean, &x.T_wall, &x.dudy_wall, &x.u_minus_us.front()};
+    const auto dst = scalar_fields(x);
     double bound = 0;
     for (std::size_t k = 0; k < dst.size(); ++k) {
         const auto [hi, low] = column(c0[k], c1[k], c2[k], c3[k]);
@@ -198,7 +197,7 @@ std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lowe
         bound = std::max(bound, std::fabs(hi - c3[k]) / scale);
         *dst[k] = hi;
     }
-    if (!(est < upper.error_estimate)) return std::nullopt;
+    if (!(est <= upper.error_estimate / 4)) return std::nullopt;
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;
     r.order = 6;
@@ -234,8 +233,32 @@ ChuteSolution predict(const ChuteSolution& coarser, const ChuteSolution& x) {
 
 }  // namespace
 
+namespace {
+
+// The fourth-order estimate, checked against its own order once the triple below it is known:
+// for errors b h^q the estimates fall 2^q-fold per doubling, so with an observed fall r < 16
+// the error is the difference of the two extrapolations over r - 1, 15/(r - 1) times the h^4
+// estimate (5x where the error is second order: nu_c within 1e-6 of nu_inf, docs/chute.md).
+// Never lowered; left alone near the rounding floor, where the fall means nothing.
+double with_observed_order(double estimate, double lower_estimate) {
+    if (!(estimate > 1e-12)) return estimate;
+    const double fall = std::max(lower_estimate / estimate, 1.5);
+    return fall < 16 ? estimate * 15 / (fall - 1) : estimate;
+}
+
+// The point counts the drivers accept: odd, so that ceil(P/2), P and 2P - 1 nest (each mesh
+// halves every interval of the one before, node k of one is node 2k of the next).
+void check_points(int points) {
+    if (points < 17 || points % 2 == 0)
+        throw BadInput("points", points, "odd integers >= 17",
+                       "the coarser and finer solves of the extrapolation must share nodes: ceil(P/2), P and 2P - 1 "
+                       "points nest only for odd P");
+}
+
+}  // namespace
+
 ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
-    if (points < 16) throw BadInput("points", points, "[16, inf)");
+    check_points(points);
     // Three solves, each starting from the one before: on ceil(P/2), P and 2P - 1 points, with the
     // same grading, so h scales as 1/(N - 1) and the fine mesh halves every interval of the P mesh.
     const ChuteSolution lo = solve_chute(p, (points + 1) / 2);
@@ -251,7 +274,7 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
 ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points, int max_points) {
     if (!(rel_tol >= 1e-12 && rel_tol <= 1e-2))
         throw BadInput("chute.rel_tol", rel_tol, "[1e-12, 1e-2]");
-    if (start_points < 16) throw BadInput("points", start_points, "[16, inf)");
+    check_points(start_points);
     // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
     // Where the fourth-order estimate misses the tolerance, Romberg's next column is tried first:
     // it needs one more solve, on the coarsest mesh (ceil(P/4) points, a sixteenth of the next
@@ -261,32 +284,49 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
     const ChuteSolution first = predict(lo, coarse);
     ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &first);
     std::optional<ChuteSolution> lower;
+    double lower_estimate = 0;  // the fourth-order estimate of (lower, lo, coarse)
     int iterations = lo.iterations + coarse.iterations + fine.iterations;
     auto done = [&](ChuteRun r) {
         r.solution.iterations = iterations;
         r.layers = boundary_layers(r.solution);  // once, for the accepted solution
         return r;
     };
-    for (;;) {
-        const ChuteRun r = combine(p, lo, coarse, fine);
+    for (bool tried = false;;) {  // tried: the coarsest solve, below lo
+        ChuteRun r = combine(p, lo, coarse, fine);
+        const double raw = r.error_estimate;
+        if (lower) r.error_estimate = with_observed_order(raw, lower_estimate);
         if (r.error_estimate <= rel_tol) return done(r);
         const int below = (static_cast<int>(lo.y.size()) + 1) / 2;
-        if (!lower && below >= 9 && 2 * below - 1 == static_cast<int>(lo.y.size())) {
-            lower = solve_chute(p, below, &lo);
-            iterations += lower->iterations;
+        if (!tried && below >= 9) {  // the coarsest solve, once: a failure there only rules the column out
+            tried = true;
+            try {
+                lower = solve_chute(p, below, &lo);
+                iterations += lower->iterations;
+                lower_estimate = combine(p, *lower, lo, coarse).error_estimate;
+                r.error_estimate = with_observed_order(raw, lower_estimate);
+            } catch (const NoConvergence&) {
+                lower.reset();
+            }
         }
-        if (lower)
-            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, r); r6 && r6->error_estimate <= rel_tol)
-                return done(*r6);
+        double best = r.error_estimate;
+        int best_order = 4;
+        if (lower) {
+            ChuteRun four = r;
+            four.error_estimate = raw;  // the column's guard compares the h^4 estimates themselves
+            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, four, lower_estimate)) {
+                if (r6->error_estimate <= rel_tol) return done(*r6);
+                best = r6->error_estimate, best_order = 6;
+            }
+        }
         const int next = 2 * static_cast<int>(fine.y.size()) - 1;
         if (next > max_points)
-            throw NoConvergence(concat("chute: the estimated relative error ", r.error_estimate, " at ", coarse.y.size(),
-                                       " points is above chute.rel_tol = ", rel_tol, ", and the next refinement (", next,
-                                       " points) exceeds the limit of ", max_points, " (b/d = ", p.chute.half_width_d,
-                                       ", phi = ", p.material.phi_deg,
+            throw NoConvergence(concat("chute: the estimated relative error ", best, " (order ", best_order, ") at ",
+                                       coarse.y.size(), " points is above chute.rel_tol = ", rel_tol,
+                                       ", and the next refinement (", next, " points) exceeds the limit of ", max_points,
+                                       " (b/d = ", p.chute.half_width_d, ", phi = ", p.material.phi_deg,
                                        " deg); no profile returned. Raise chute.rel_tol or --max-points."),
-                                iterations, r.error_estimate);
-        lower = std::move(lo);
+                                iterations, best);
+        lower = std::move(lo), lower_estimate = raw;
         lo = std::move(coarse);
         coarse = std::move(fine);
         const ChuteSolution start = predict(lo, coarse);

@@ -3,8 +3,8 @@
 //   ChuteResidual      the discrete equations and their bordered block-tridiagonal Jacobian;
 //   ChuteNewton        the block solve (solve_blocks) and the damped Newton iteration;
 //   ChuteContinuation  the coarse start: continuation in the half-width, or a 201-point solve.
-// ChuteRefinement builds on solve_chute: Richardson extrapolation, refinement to a tolerance, the
-// boundary layers and sample().
+// ChuteRefinement builds on solve_chute: Richardson extrapolation, Romberg's sixth-order column,
+// refinement to a tolerance and the boundary layers; ChuteSampling: sample() between the nodes.
 #include "granflow/solvers/ChuteSolver.hpp"
 
 #include <algorithm>

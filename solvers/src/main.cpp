@@ -310,7 +310,10 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
 
 int run_chute_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
                       const std::string& eta, long long points, long long max_points, bool no_plot) {
-    if (points < 16 || points > 200001) throw BadInput("--points", static_cast<double>(points), "[16, 200001]");
+    if (points < 17 || points > 200001 || points % 2 == 0)
+        throw BadInput("--points", static_cast<double>(points), "odd integers in [17, 200001]",
+                       "the extrapolation's coarser and finer meshes, ceil(N/2) and 2N - 1 points, share the nodes "
+                       "of N only for odd N");
     if (max_points < points || max_points > 1000001)
         throw BadInput("--max-points", static_cast<double>(max_points), concat("[--points = ", points, ", 1000001]"));
     const auto s = solvers::load_scene(scene, sets);
@@ -490,7 +493,7 @@ int main(int argc, char** argv) {
     chute->add_option("--sample-eta", eta,
                       "comma-separated distances from the wall, eta/d, each in [0, b/d], to sample the profiles at");
     chute->add_option("--points", points,
-                      "starting grid points across the half-width, [16, 200001]; refined until chute.rel_tol is met")
+                      "starting grid points across the half-width, odd, [17, 200001]; refined until chute.rel_tol is met")
         ->capture_default_str();
     chute->add_option("--max-points", max_points, "the most grid points refinement may use, [--points, 1000001]")
         ->capture_default_str();

@@ -146,11 +146,11 @@ TEST(ChuteGrid, TheFullAverageGradesForTheYieldGapAtTheWall) {
     EXPECT_TRUE(std::isinf(wall_length(problem(10), problem(10).closure_model())));
 }
 
-TEST(ChuteGrid, TheMapsDerivativesInTheNodeIndexMatchTheirNodes) {
-    // dy/di and d^2y/di^2 at the nodes of the N-point mesh (the velocity quadrature's), against
-    // central differences on the mesh with four times the intervals, whose nodes 4i +- 1 and
-    // 4i +- 2 are the map at i +- 1/4 and i +- 1/2, Richardson-extrapolated (4 D(1/4) - D(1/2))/3
-    // to fourth order. For the sinh map (first order, b = 1000d), the uniform one (b = 10d) and the log
+TEST(ChuteGrid, TheMapsDerivativeInTheNodeIndexMatchesItsNodes) {
+    // dy/di at the nodes of the N-point mesh (the velocity quadrature's), against central
+    // differences on the mesh with four times the intervals, whose nodes 4i +- 1 and 4i +- 2 are
+    // the map at i +- 1/4 and i +- 1/2, Richardson-extrapolated (4 D(1/4) - D(1/2))/3 to fourth
+    // order. For the sinh map (first order, b = 1000d), the uniform one (b = 10d) and the log
     // map (full average, b = 10d).
     ChuteProblem full = problem(10);
     full.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
@@ -161,10 +161,7 @@ TEST(ChuteGrid, TheMapsDerivativesInTheNodeIndexMatchTheirNodes) {
         for (int i = 1; i < N; ++i) {
             const int j = 4 * i;
             const double d1 = (4 * (f.y[j + 1] - f.y[j - 1]) / 0.5 - (f.y[j + 2] - f.y[j - 2])) / 3;
-            const double d2 = (4 * (f.y[j + 1] - 2 * f.y[j] + f.y[j - 1]) / 0.0625 -
-                               (f.y[j + 2] - 2 * f.y[j] + f.y[j - 2]) / 0.25) / 3;
             EXPECT_NEAR(g.dy[i], d1, 1e-6 * std::fabs(g.dy[i])) << p.b() << " " << i;
-            EXPECT_NEAR(g.ddy[i], d2, 1e-4 * std::fabs(g.dy[i]) + 1e-6 * std::fabs(g.ddy[i])) << p.b() << " " << i;
         }
     }
 }

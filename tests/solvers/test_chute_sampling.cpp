@@ -107,6 +107,14 @@ TEST(ChuteSampling, AtTheNodesAndTheWall) {
         // nu from a(nu, T) = a, where the node's nu is extrapolated: equal to the solve's accuracy.
         EXPECT_NEAR(got[i].nu, s.nu[i], 2 * r.error_estimate) << i;
     }
+    // Just off the nodes the shots start (or land) there: continuous to the shot's accuracy.
+    for (std::size_t i = 1; i + 1 < s.y.size(); ++i) {
+        const double eps = 1e-12 * (s.y[i + 1] - s.y[i - 1]), eta = p.b() - s.y[i];
+        for (const ChuteSample& x : sample(p, s, {eta - eps, eta + eps})) {
+            EXPECT_NEAR(x.u_minus_us, s.u_minus_us[i], 1e-10 * s.u_minus_us.front()) << i;
+            EXPECT_NEAR(x.T, s.T[i], 1e-10 * s.T_wall) << i;
+        }
+    }
     const auto wall = sample(p, s, {0.0});
     EXPECT_EQ(wall[0].u_minus_us, 0.0);
     EXPECT_NEAR(wall[0].T, s.T_wall, 1e-14 * s.T_wall);
@@ -114,6 +122,37 @@ TEST(ChuteSampling, AtTheNodesAndTheWall) {
     const auto centre = sample(p, s, {p.b()});
     EXPECT_EQ(centre[0].u_minus_us, s.u_minus_us.front());
     EXPECT_NEAR(centre[0].nu, p.chute.nu_center, 1e-12);
+}
+
+TEST(ChuteSampling, CoarseMeshesOfWideChannelsSampleEverywhere) {
+    // At 2000d from 33 points the core's intervals are 80-200 d against a decay length of 2.6 d:
+    // s grows by e^30 across one. Shot in (ln s, s'/s) the samples stay within twice the run's
+    // estimate of a 16x finer solve at every one of its nodes; a shot in s overflowed the range of
+    // T that a(nu, T) = a can hold and threw at 10 of the 64 midpoints. One solve on 33 points
+    // at 1000d (no extrapolation) samples at every midpoint too.
+    const ChuteProblem p = problem(2000);
+    const ChuteRun r = solve_chute_to_tolerance(p, 1e-6, 33);
+    const ChuteSolution& s = r.solution;
+    const ChuteSolution ref = solve_chute_extrapolated(p, 16 * (static_cast<int>(s.y.size()) - 1) + 1).solution;
+    std::vector<double> eta;
+    for (double y : ref.y) eta.push_back(p.b() - y);
+    const auto got = sample(p, s, eta);
+    const double uc = s.u_minus_us.front(), Tw = s.T_wall, dnu = p.chute.nu_center - p.chute.nu_wall;
+    Errors e;
+    for (std::size_t j = 0; j < ref.y.size(); ++j) {
+        e.u = std::max(e.u, std::fabs(got[j].u_minus_us - ref.u_minus_us[j]) / uc);
+        e.T = std::max(e.T, std::fabs(got[j].T - ref.T[j]) / Tw);
+        e.nu = std::max(e.nu, std::fabs(got[j].nu - ref.nu[j]) / dnu);
+    }
+    EXPECT_LT(e.worst(), 2 * r.error_estimate) << e.u << " " << e.T << " " << e.nu;
+    const ChuteSolution one = solve_chute(problem(1000), 33);
+    std::vector<double> mid;
+    for (std::size_t i = 0; i + 1 < one.y.size(); ++i) mid.push_back(problem(1000).b() - 0.5 * (one.y[i] + one.y[i + 1]));
+    std::vector<ChuteSample> x;
+    ASSERT_NO_THROW(x = sample(problem(1000), one, mid));
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        EXPECT_TRUE(x[i].T >= std::min(one.T[i], one.T[i + 1]) && x[i].T <= std::max(one.T[i], one.T[i + 1])) << i;
+    }
 }
 
 TEST(ChuteSampling, IsSmoothAcrossTheNodes) {

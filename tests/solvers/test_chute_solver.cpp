@@ -108,6 +108,22 @@ TEST(ChuteSolver, AWarmStartBelowTheToleranceIsStillSolved) {
 
 TEST(ChuteSolver, RefusesTooFewPoints) { EXPECT_THROW(solve_chute(paper(10), 5), Error); }
 
+TEST(GranflowChute, TheExtrapolationsRefuseMeshesThatDoNotNest) {
+    // ceil(P/2), P and 2P - 1 points share nodes only for odd P: 100 would pair nodes at different
+    // places and report an estimate of 1e-3 where the error is 1e-8.
+    for (int P : {100, 15}) {
+        for (int driver = 0; driver < 2; ++driver) {
+            try {
+                driver ? (void)solve_chute_to_tolerance(paper(40), 1e-8, P) : (void)solve_chute_extrapolated(paper(40), P);
+                ADD_FAILURE() << P << " accepted";
+            } catch (const BadInput& e) {
+                EXPECT_EQ(e.key(), "points");
+                EXPECT_NE(std::string(e.what()).find("odd integers >= 17"), std::string::npos) << e.what();
+            }
+        }
+    }
+}
+
 class ChuteBalances : public ::testing::TestWithParam<int> {};
 
 TEST_P(ChuteBalances, MomentumAndEnergyBalancesHoldOnTheSolution) {
@@ -158,6 +174,10 @@ TEST(GranflowChute, CommandWritesTheDocumentedOutputs) {
                           "delta_u_d", "delta_nu_d", "delta_T_d", "grid_points", "error_estimate", "error_bound", "iterations"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_LE(j["error_estimate"].get<double>(), j["error_bound"].get<double>());
+    // The paper's 10d case meets 1e-8 at fourth order on 51/101/201 points (docs/chute.md).
+    EXPECT_EQ(j["extrapolation_order"], 4);
+    EXPECT_EQ(j["grid_points_levels"], nlohmann::json::array({51, 101, 201}));
+    EXPECT_EQ(j["grid_points_estimate"], 51);
     // At the wall S = a tan(delta) (4.9) and u' = -S beta s/(aAd), so <e_xy>/eps = tan(delta)/(2A).
     const double A = exact_coefficients(20.0).value.A;
     EXPECT_NEAR(j["exy_over_eps_wall"].get<double>(), std::tan(18.88 * std::numbers::pi / 180) / (2 * A), 1e-6);
@@ -325,6 +345,25 @@ TEST(GranflowChute, TheSixthOrderColumnMeetsItsEstimate) {
     }
 }
 
+TEST(GranflowChute, OutsideTheH4RegimeTheEstimateFollowsTheObservedOrder) {
+    // With nu_c 1e-6 below nu_inf (G ~ 1/(nu_inf - nu) at the centre) the extrapolated error
+    // falls only 3.5-3.8x per doubling, second order, and the h^4 estimate alone is 5x optimistic
+    // (measured: 4.7e-11 against 2.4e-10 at 801 points). Once the triple below is known the
+    // estimate is scaled by 15/(fall - 1), and the sixth-order column, whose guard needs a fall
+    // of 8-32x, is never used: the run stops at fourth order on 1601 points, with its true error
+    // (against 12 801 points, extrapolated) within the tolerance and within 1.5x of the estimate.
+    ChuteProblem p = paper(2);
+    p.chute.nu_center = p.material.nu_inf - 1e-6;
+    const ChuteRun r = solve_chute_to_tolerance(p, 1e-10);
+    EXPECT_EQ(r.order, 4);
+    EXPECT_EQ(r.levels, (std::vector<int>{801, 1601, 3201}));
+    const ChuteSolution ref = solve_chute_extrapolated(p, 12801).solution;
+    const double e = scalar_error(r.solution, ref);
+    EXPECT_LE(e, 1e-10);
+    EXPECT_LT(e, 1.5 * r.error_estimate);
+    EXPECT_GT(e, r.error_estimate / 1.5);
+}
+
 TEST(GranflowChute, ATolerancePastThePointLimitIsAClearError) {
     try {
         // 33 points and its refinement reach about 1e-6 (fourth order) and 1e-9 (sixth, with a
@@ -335,6 +374,7 @@ TEST(GranflowChute, ATolerancePastThePointLimitIsAClearError) {
         const std::string m = e.what();
         EXPECT_NE(m.find("is above chute.rel_tol = 1e-12"), std::string::npos) << m;
         EXPECT_NE(m.find("exceeds the limit of 100"), std::string::npos) << m;
+        EXPECT_NE(m.find("(order 6)"), std::string::npos) << "the better, sixth-order estimate: " << m;
     }
     EXPECT_THROW(solve_chute_to_tolerance(paper(10), 0.0), Error);
 }

@@ -45,11 +45,13 @@ void expect_physical(const ChuteProblem& p, const ChuteRun& r, const std::string
         EXPECT_GE(s.nu[i], p.material.nu0) << what;
         EXPECT_LE(s.nu[i], p.chute.nu_center + 1e-9) << what;
         EXPECT_GE(s.T[i], 0) << what;
-        // Monotone to the run's accuracy: the sixth-order (Romberg) correction, interpolated to
-        // every other node, leaves rises of 2e-12 of u_c in the 2000d plug (estimate 4e-9), where
-        // successive nodes of u differ by less than that.
+        // Monotone, to a thousandth of the run's accuracy: the sixth-order (Romberg) correction,
+        // interpolated to every other node, leaves rises of 2e-12 of u_c in the 2000d plug
+        // (estimate 4.3e-9), where successive nodes of u differ by less than that.
         if (i > 0) {
-            EXPECT_LE(s.u_minus_us[i], s.u_minus_us[i - 1] + r.error_estimate * std::fabs(s.u_minus_us.front())) << what;
+            EXPECT_LE(s.u_minus_us[i],
+                      s.u_minus_us[i - 1] + std::max(1e-12, 1e-3 * r.error_estimate) * std::fabs(s.u_minus_us.front()))
+                << what;
         }
     }
     const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);

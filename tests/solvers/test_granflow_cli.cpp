@@ -135,7 +135,7 @@ TEST(GranflowCli, UsageErrorsHaveOneFormAndExitTwo) {
 }
 
 TEST(GranflowCli, EveryNumericOptionStatesItsRange) {
-    for (auto [cmd, option, range] : {std::tuple{"chute", "--points", "[16, 200001]"},
+    for (auto [cmd, option, range] : {std::tuple{"chute", "--points", "odd, [17, 200001]"},
                                       {"chute", "--max-points", "[--points, 1000001]"},
                                       {"chute", "--sample-eta", "[0, b/d]"},
                                       {"coefficients", "--phi", "[0.01, 90]"}}) {

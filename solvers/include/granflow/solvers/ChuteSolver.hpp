@@ -97,10 +97,13 @@ BoundaryLayers boundary_layers(const ChuteSolution& s);
 struct ChuteSample {
     double eta, u_minus_us, T, nu;
 };
+/// Between two nodes, the two-point problem of (4.6)-(4.7) with s fixed at both, solved by
+/// shooting (GSL rk8pd), u integrated alongside: the nodes' accuracy between them. At a node, its
+/// values. A BadInput for eta outside [0, b]; a NoConvergence if a shot cannot meet the far node.
 std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta);
 
 struct ChuteRun {
-    ChuteSolution solution;     ///< Richardson-extrapolated from `points` and 2 points - 1 nodes
+    ChuteSolution solution;     ///< extrapolated (Richardson, or Romberg from four solves), on `points` nodes
     double error_estimate = 0;  ///< relative, of the extrapolated scalars and profiles: from a coarser solve
     double error_bound = 0;     ///< relative: |extrapolated - fine|, the fine solve's own error (conservative)
     int order = 4;              ///< of the extrapolation: 4 (Richardson), 6 (Romberg's next column)
@@ -110,7 +113,8 @@ struct ChuteRun {
 
 /// Solves on ceil(points/2), `points` and 2 points - 1 nodes (each starting from the one before),
 /// extrapolates the last two (Richardson, fourth order), estimates the extrapolated error from
-/// the first two and measures the boundary layers.
+/// the first two and measures the boundary layers. `points` must be odd (>= 17), for the meshes
+/// to nest; a BadInput otherwise.
 ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
 
 /// Refines from `start_points` (P, then 2P - 1, ...) until the error estimate of
