@@ -4,14 +4,33 @@ project(granflow VERSION 0.1.0 LANGUAGES C CXX)
 # granflow: Savage (1998) slow dense granular flow — coefficient tables, runtime closures, solvers.
 # Layers: runtime/ (lightweight library) <- tablegen/ (offline tool) ; solvers/ use runtime/.
 
+# Works as a top-level project and as a subproject (add_subdirectory): every path below is
+# PROJECT_* or CMAKE_CURRENT_*, the C++20 requirement is on the targets (target_compile_features),
+# and nothing here changes the parent's executables' output directory or build type.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries also go into the Python module
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+include(GNUInstallDirs)
 
-option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# GRANFLOW_RUNTIME_ONLY: just granflow::runtime (coefficients, tables, closures), with GSL and
+# HDF5; none of CLI11, toml++, cubature, Eigen, nlohmann-json or nettle, no tools, no tests.
+option(GRANFLOW_RUNTIME_ONLY "Build only granflow::runtime (needs GSL and HDF5 only)" OFF)
+if(GRANFLOW_RUNTIME_ONLY)
+  set(granflow_full_build OFF)
+else()
+  set(granflow_full_build ${PROJECT_IS_TOP_LEVEL})
+endif()
+option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suites" ${granflow_full_build})
+option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark programs" ${granflow_full_build})
+option(GRANFLOW_INSTALL "Install the libraries, headers, tables, CMake package and pkg-config file" ${PROJECT_IS_TOP_LEVEL})
+if(GRANFLOW_RUNTIME_ONLY AND (GRANFLOW_BUILD_TESTS OR GRANFLOW_BUILD_BENCH))
+  message(FATAL_ERROR "GRANFLOW_RUNTIME_ONLY builds no tests or benchmarks (they need the solvers and tablegen)")
+endif()
 
 # Reliability builds (issue 12), all off by default; scripts/sanitize and scripts/fuzz use them.
 #   GRANFLOW_SANITIZE   sanitizers for every target: "address,undefined" (ASan + UBSan, any UBSan
@@ -34,7 +53,7 @@ option(GRANFLOW_TOML_HEADER_ONLY "Compile toml++ into the project from its heade
 
 set(CMAKE_C_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C flags of the Sanitize build type")
 set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C++ flags of the Sanitize build type")
-if(NOT CMAKE_BUILD_TYPE)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   if(granflow_instrumented)
     set(CMAKE_BUILD_TYPE Sanitize CACHE STRING "Build type" FORCE)
   else()
@@ -73,9 +92,10 @@ if(GRANFLOW_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-find_package(PkgConfig REQUIRED)
 find_package(GSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT GRANFLOW_RUNTIME_ONLY)
+find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
@@ -102,22 +122,31 @@ if(GRANFLOW_TOML_HEADER_ONLY)
     set_property(TARGET tomlplusplus::tomlplusplus APPEND PROPERTY INTERFACE_COMPILE_OPTIONS -fno-sanitize=unreachable)
   endif()
 endif()
+endif()  # NOT GRANFLOW_RUNTIME_ONLY
 
 # The generator version (git describe), refreshed at every build, not only at configure time.
 add_custom_target(granflow_version
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/granflow/Version.hpp
-          -DFALLBACK=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/Version.cmake
-  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/granflow/Version.hpp
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/granflow/Version.hpp
+          -DFALLBACK=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/granflow/Version.hpp
   COMMENT "granflow version header")
 
-# Where the shipped table lives: the default table for every command.
-set(GRANFLOW_DEFAULT_TABLE ${CMAKE_SOURCE_DIR}/tables/savage1998.h5)
+# The shipped tables. The libraries find them when the program runs (runtime/src/DataFiles.cpp:
+# $GRANFLOW_TABLE, the installed data directory, this source tree); the tests and benchmarks
+# name them directly.
+set(GRANFLOW_DEFAULT_TABLE ${PROJECT_SOURCE_DIR}/tables/savage1998.h5)
 # The shipped full-average table (issue 13), read only by scenes with model.average = "full".
-set(GRANFLOW_DEFAULT_FULL_TABLE ${CMAKE_SOURCE_DIR}/tables/full-average.h5)
+set(GRANFLOW_DEFAULT_FULL_TABLE ${PROJECT_SOURCE_DIR}/tables/full-average.h5)
+set(GRANFLOW_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/granflow)
 
 add_subdirectory(runtime)
-add_subdirectory(tablegen)
-add_subdirectory(solvers)
+if(NOT GRANFLOW_RUNTIME_ONLY)
+  add_subdirectory(tablegen)
+  add_subdirectory(solvers)
+endif()
+if(GRANFLOW_INSTALL)
+  include(cmake/Install.cmake)
+endif()
 
 if(GRANFLOW_BUILD_TESTS)
   enable_testing()

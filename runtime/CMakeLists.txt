@@ -1,8 +1,11 @@
+# granflow::runtime: the coefficient tables, exact coefficients, closures and the full-average
+# table. Needs GSL and HDF5 only.
 add_library(granflow_runtime STATIC
   src/CoefficientTable.cpp
   src/Coefficients.cpp
   src/CoefficientSource.cpp
   src/Closures.cpp
+  src/DataFiles.cpp
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
   src/FullAverageTable.cpp
@@ -12,12 +15,17 @@ add_library(granflow_runtime STATIC
   src/Hdf5File.cpp
   src/PhiInterpolant.cpp
   src/AtomicFile.cpp)
+add_library(granflow::runtime ALIAS granflow_runtime)
+set_target_properties(granflow_runtime PROPERTIES EXPORT_NAME runtime)
 add_dependencies(granflow_runtime granflow_version)
-target_include_directories(granflow_runtime PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_include_directories(granflow_runtime PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granflow_runtime PUBLIC GSL::gsl nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES})
-target_compile_definitions(granflow_runtime PUBLIC GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}"
-                           GRANFLOW_DEFAULT_FULL_TABLE="${GRANFLOW_DEFAULT_FULL_TABLE}")
+target_compile_features(granflow_runtime PUBLIC cxx_std_20)
+target_include_directories(granflow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                            PRIVATE ${PROJECT_BINARY_DIR}/generated ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(granflow_runtime PUBLIC GSL::gsl PRIVATE ${HDF5_C_LIBRARIES})
+# Where DataFiles.cpp looks for the shipped tables at run time (private: no public header uses it).
+set_source_files_properties(src/DataFiles.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GRANFLOW_INSTALL_DATADIR=\"${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}\";GRANFLOW_SOURCE_TABLES=\"${PROJECT_SOURCE_DIR}/tables\"")
 # The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.
 set_source_files_properties(src/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 target_link_libraries(granflow_runtime PUBLIC mvec)

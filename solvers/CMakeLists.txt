@@ -5,10 +5,19 @@ find_package(tomlplusplus REQUIRED)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteContinuation.cpp src/ChuteGrid.cpp src/ChuteNewton.cpp src/ChuteResidual.cpp src/ChuteSolver.cpp src/ChuteRefinement.cpp src/ChuteSampling.cpp src/Figures.cpp src/Record.cpp src/Scene.cpp
   src/SimpleShear.cpp src/Writers.cpp)
-target_include_directories(granflow_solvers PUBLIC include)
-target_link_libraries(granflow_solvers PUBLIC granflow_runtime PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen PkgConfig::NETTLE)
+add_library(granflow::solvers ALIAS granflow_solvers)
+add_dependencies(granflow_solvers granflow_version)
+set_target_properties(granflow_solvers PROPERTIES EXPORT_NAME solvers)
+target_include_directories(granflow_solvers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                            PRIVATE ${PROJECT_BINARY_DIR}/generated)
+# Header-only Eigen is a build-time need only; nettle and toml++ are linked by name once installed.
+target_link_libraries(granflow_solvers PUBLIC granflow_runtime nlohmann_json::nlohmann_json
+                      PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
+                              $<INSTALL_INTERFACE:nettle>)
 
 add_executable(granflow src/main.cpp)
 # granflow_tablegen: `coefficients --mean-xy --source direct` integrates the full average itself.
 target_link_libraries(granflow PRIVATE granflow_solvers granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(granflow PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

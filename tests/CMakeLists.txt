@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# The shipped tables by name, for the tests (the libraries find them at run time instead).
+add_library(granflow_test_paths INTERFACE)
+target_compile_definitions(granflow_test_paths INTERFACE GRANFLOW_DEFAULT_TABLE="${GRANFLOW_DEFAULT_TABLE}"
+                                                         GRANFLOW_DEFAULT_FULL_TABLE="${GRANFLOW_DEFAULT_FULL_TABLE}")
+target_include_directories(granflow_test_paths INTERFACE ${PROJECT_BINARY_DIR}/generated)
+
 # One binary per module; one file per concept.
 add_executable(test_runtime
   runtime/test_atomic_file.cpp
@@ -13,7 +19,7 @@ add_executable(test_runtime
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp
   runtime/test_table_tamper.cpp)
-target_link_libraries(test_runtime PRIVATE granflow_runtime GTest::gtest_main)
+target_link_libraries(test_runtime PRIVATE granflow_test_paths granflow_runtime GTest::gtest_main)
 # The single-bit-flip tamper study runs ~1 min on 2 busy cores: room for a slower CI machine.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -29,7 +35,7 @@ add_executable(test_tablegen
   tablegen/test_shipped_table.cpp
   tablegen/test_table_writer.cpp
   tablegen/test_tablegen_cli.cpp)
-target_link_libraries(test_tablegen PRIVATE granflow_tablegen GTest::gtest_main nlohmann_json::nlohmann_json GSL::gsl)
+target_link_libraries(test_tablegen PRIVATE granflow_test_paths granflow_tablegen GTest::gtest_main nlohmann_json::nlohmann_json GSL::gsl)
 target_compile_definitions(test_tablegen PRIVATE GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>"
                                             GRANFLOW_FULL_TABLE="${PROJECT_SOURCE_DIR}/tables/full-average.h5")
 add_dependencies(test_tablegen tablegen)
@@ -37,10 +43,10 @@ gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The shipped table is readable outside the project: h5py from Debian's /usr/bin/python3.
 add_test(NAME h5py.reads_shipped_table
-         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-table-h5py ${GRANFLOW_DEFAULT_TABLE})
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-table-h5py ${GRANFLOW_DEFAULT_TABLE})
 
 add_executable(test_solvers solvers/test_granflow_cli.cpp)
-target_link_libraries(test_solvers PRIVATE granflow_runtime GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_runtime GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:granflow>"
                                                 GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
 add_dependencies(test_solvers granflow tablegen)
@@ -51,8 +57,8 @@ target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/
                                     solvers/test_full_closure.cpp solvers/test_scene.cpp
                                     solvers/test_simple_shear.cpp solvers/test_record.cpp
                                     solvers/test_problem_validation.cpp solvers/test_reliability.cpp)
-target_link_libraries(test_solvers PRIVATE granflow_solvers GSL::gsl Eigen3::Eigen)
-target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_solvers GSL::gsl Eigen3::Eigen)
+target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Thread safety (issue 12): run in every build, and under ThreadSanitizer by scripts/sanitize thread.
 add_subdirectory(threads)

@@ -1,5 +1,7 @@
 #include "granflow/CoefficientSource.hpp"
 
+#include "granflow/DataFiles.hpp"
+
 #include <vector>
 
 #include "granflow/Error.hpp"
@@ -10,7 +12,7 @@ namespace granflow {
 CoefficientSource CoefficientSource::table(const std::string& path, unsigned quantities) {
     CoefficientSource s;
     s.kind_ = Kind::Table;
-    s.table_ = std::make_shared<const CoefficientTable>(CoefficientTable::load(path, quantities));
+    s.table_ = std::make_shared<const CoefficientTable>(CoefficientTable::load(find_table(path), quantities));
     return s;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FullTableSchema.hpp"
@@ -509,7 +510,7 @@ FullTableContents FullAverageTable::read_checked(const std::string& path) {
 }
 
 FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
-    const StoredFull s = read_checked(path);
+    const StoredFull s = read_checked(find_full_table(path));
     return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
                             s.value[1], s.value[2], degree);
 }

@@ -1,3 +1,4 @@
+#include "granflow/DataFiles.hpp"
 #include "granflow/solvers/Figures.hpp"
 
 #include <algorithm>
@@ -499,9 +500,10 @@ void delta_map_figure(FiguresRun& run, OutputSet& out, const std::vector<PaperCh
 
 }  // namespace
 
-FiguresRun make_figures(OutputSet& out, const std::string& table, const std::string& scenes_dir, bool plots,
+FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std::string& scenes_dir, bool plots,
                         const std::function<void(int, int, const std::string&)>& progress,
-                        const std::string& full_table) {
+                        const std::string& full_table_path) {
+    const std::string table = find_table(table_path), full_table = find_full_table(full_table_path);
     const std::pair<int, const char*> chutes[] = {{9, "fig09-chute-b10"},
                                                   {10, "fig10-chute-b20"},
                                                   {11, "fig11-chute-b40"},

@@ -1,3 +1,4 @@
+#include "granflow/DataFiles.hpp"
 #include "granflow/solvers/Record.hpp"
 
 #include <nettle/sha2.h>
@@ -88,14 +89,14 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
         {"radial_distribution", o.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
     r.inputs["model"]["average"] = s.average == Scene::Average::Full ? "full" : "first-order";
     if (s.average == Scene::Average::Full) {
-        r.full_table = fs::absolute(s.full_table).lexically_normal().string();
+        r.full_table = fs::absolute(find_full_table(s.full_table)).lexically_normal().string();
         r.inputs["model"]["full_table"] = r.full_table;
         r.full_table_sha256 = sha256_file(r.full_table);
     }
     if (!section.empty()) r.inputs[section] = section_inputs(s, section);
     r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     if (s.coefficients == CoefficientSource::Kind::Table) {
-        r.table = fs::absolute(s.table).lexically_normal().string();
+        r.table = fs::absolute(find_table(s.table)).lexically_normal().string();
         r.inputs["model"]["table"] = r.table;
         r.table_sha256 = sha256_file(r.table);
     }

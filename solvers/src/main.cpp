@@ -22,6 +22,7 @@
 #include <sstream>
 #include <iostream>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/CoefficientsJson.hpp"
 #include "granflow/Error.hpp"
@@ -73,6 +74,10 @@ void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coeffi
         j["jacobian_error"].push_back({E[jidx(i, 0)], E[jidx(i, 1)], E[jidx(i, 2)]});
     }
 }
+
+// Where the shipped tables are looked for when no path is given (DataFiles.hpp).
+const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, the installed data directory, the source tree";
+const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, the installed data directory, the source tree";
 
 int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table,
                      bool table_given) {
@@ -132,6 +137,7 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
         j["error_kind"] = "bound (truncation estimate plus rounding)";
     } else if (source == "table") {
         const FullAverageTable t = FullAverageTable::load(full_table);
+        const std::string path = find_full_table(full_table);
         if (!(phi >= t.phi_min() && phi <= t.phi_max()))
             throw usage_error("--phi = ", phi, " is outside the full-average table's range [", t.phi_min(), ", ",
                               t.phi_max(), "] deg; use --source direct");
@@ -142,7 +148,7 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
         eH = kTableRel * std::fabs(H), ed = kTableRel * deficit, eg = kTableRel * diss, eE = kTableRel * E;
         j["method"] = "table";
         j["error_kind"] = "1e-10 relative: the table's tested interpolation accuracy against direct cubature";
-        j["table"] = full_table;
+        j["table"] = path;
     } else {
         throw usage_error("--source = '", source, "' with --mean-xy: allowed table, direct (the full average has no "
                           "closed form)");
@@ -370,7 +376,7 @@ int run_figures_command(const std::string& out, const std::string& table, const 
     files.commit();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::filesystem::path base(out);
-    std::printf("Savage (1998) figures from %s, in %.1f s:\n", table.c_str(), sec);
+    std::printf("Savage (1998) figures from %s, in %.1f s:\n", find_table(table).c_str(), sec);
     for (const auto& f : run.figures)
         std::printf("  Figure %2d  %s%s\n", f.number, (base / (no_plot ? f.csv : f.png)).c_str(),
                     no_plot ? "" : concat("  (data: ", f.csv, ")").c_str());
@@ -465,14 +471,15 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     auto* coef = app.add_subcommand("coefficients", "A, A_normal, B, D, zeta/mu and (AD)^1/2 at one phi, as JSON");
-    std::string phi, source = "table", table = GRANFLOW_DEFAULT_TABLE;
+    std::string phi, source = "table", table;  // empty: the shipped tables, found at run time (DataFiles.hpp)
     coef->add_option("--phi", phi, "critical-state friction angle [deg], [0.01, 90]")->required();
     coef->add_option("--source", source, "table (interpolated) or exact (Carlson)")->capture_default_str();
-    coef->add_option("--table", table, "coefficient table (HDF5)")->capture_default_str();
+    coef->add_option("--table", table, "coefficient table (HDF5); default: the shipped one, " + kTableSearch);
     double mean_xy = 0;
-    std::string full_table = GRANFLOW_SOURCE_DIR "/tables/full-average.h5";
+    std::string full_table;
     coef->add_option("--mean-xy", mean_xy, "the full average (2.32) at <e_xy>/eps = M instead, [0, 1e6]");
-    coef->add_option("--full-table", full_table, "full-average table (HDF5), with --mean-xy")->capture_default_str();
+    coef->add_option("--full-table", full_table, "full-average table (HDF5), with --mean-xy; default: the shipped one, " +
+                                                     kFullTableSearch);
 
     auto* shear = app.add_subcommand("shear", "steady simple shear (§3): one state, sweeps, Figure 7");
     std::string scene, out = "granflow-out/shear";
@@ -502,11 +509,11 @@ int main(int argc, char** argv) {
 
     auto* figs = app.add_subcommand("figures", "every figure of the paper with data (4-7, 9-12) and granflow's full-average "
                                                "figures (13-16): PNG and CSV");
-    std::string fig_out = "granflow-out/figures", fig_table = GRANFLOW_DEFAULT_TABLE, fig_full = GRANFLOW_DEFAULT_FULL_TABLE;
+    std::string fig_out = "granflow-out/figures", fig_table, fig_full;
     bool fig_no_plot = false;
     figs->add_option("--out", fig_out, "output directory (created if missing)")->capture_default_str();
-    figs->add_option("--table", fig_table, "coefficient table (HDF5)")->capture_default_str();
-    figs->add_option("--full-table", fig_full, "full-average table (HDF5), for Figures 13-16")->capture_default_str();
+    figs->add_option("--table", fig_table, "coefficient table (HDF5); default: the shipped one, " + kTableSearch);
+    figs->add_option("--full-table", fig_full, "full-average table (HDF5), for Figures 13-16; default: " + kFullTableSearch);
     figs->add_flag("--no-plot", fig_no_plot, "write the CSV data only");
 
     auto* clo = app.add_subcommand("closures", "every closure of §2 (a, mu, zeta, k, gamma, beta, k/mu) at given nu, T");

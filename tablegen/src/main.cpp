@@ -23,6 +23,7 @@
 #include <span>
 #include <thread>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/AtomicFile.hpp"
 #include "granflow/CoefficientsJson.hpp"
 #include "granflow/Error.hpp"
@@ -96,7 +97,7 @@ struct Args {
     double phi_min = NAN, phi_max = NAN, step = NAN, phi_scale = NAN, m_scale = NAN, y_scale = NAN;
     long long per_octave = 0, n_phi = 113, n_xi = 193;
     double mean[3] = {0, 0, 0};  // <e_xx>/eps, <e_yy>/eps, <e_xy>/eps
-    std::string phi_list, out, table = GRANFLOW_DEFAULT_TABLE;
+    std::string phi_list, out, table;  // verify's table; empty: the shipped one (find_table)
 };
 
 constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
@@ -450,8 +451,9 @@ int run_verify_full(const Args& a, unsigned threads) {
     return r.ok() ? 0 : 1;
 }
 
-int run_verify(const Args& a) {
+int run_verify(Args a) {
     const unsigned threads = static_cast<unsigned>(a.threads);
+    a.table = find_table(a.table);
     if (is_full_table(a.table))
         return run_verify_full(a, threads ? threads : std::max(1u, std::thread::hardware_concurrency()));
     const VerifyReport r = verify_table(a.table, static_cast<std::size_t>(a.rows),
@@ -520,7 +522,8 @@ CLI::App* add_table(CLI::App& app, Args& a) {
 
 CLI::App* add_verify(CLI::App& app, Args& a) {
     auto* c = app.add_subcommand("verify", "check a table and regenerate some of its rows; prints a summary");
-    c->add_option("table", a.table, "table file")->capture_default_str();
+    c->add_option("table", a.table,
+                  "table file (default: the shipped one: $GRANFLOW_TABLE, the installed data directory, the source tree)");
     add_count(c, "--rows", a.rows, "rows to regenerate and compare", 0, 100000, "[0, 100000]");
     add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
     return c;

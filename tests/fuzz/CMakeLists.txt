@@ -13,7 +13,7 @@ target_link_libraries(fuzz_set PRIVATE granflow_solvers)
 target_link_libraries(fuzz_table PRIVATE granflow_runtime)
 
 # The table seeds, made from the shipped table at build time (never committed as binaries).
-set(table_seeds ${CMAKE_BINARY_DIR}/fuzz-seeds/table)
+set(table_seeds ${PROJECT_BINARY_DIR}/fuzz-seeds/table)
 add_custom_command(OUTPUT ${table_seeds}/small-load.h5
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/make-table-seeds ${GRANFLOW_DEFAULT_TABLE} ${table_seeds}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make-table-seeds ${GRANFLOW_DEFAULT_TABLE}

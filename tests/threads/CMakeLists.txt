@@ -3,5 +3,5 @@
 # It runs in every build (label "threads"); scripts/sanitize thread builds and runs it under
 # ThreadSanitizer, where a data race fails it.
 add_executable(test_threads test_threads.cpp)
-target_link_libraries(test_threads PRIVATE granflow_solvers GTest::gtest_main Threads::Threads)
+target_link_libraries(test_threads PRIVATE granflow_test_paths granflow_solvers GTest::gtest_main Threads::Threads)
 gtest_discover_tests(test_threads DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS threads)

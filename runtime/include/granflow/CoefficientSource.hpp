@@ -13,8 +13,9 @@ namespace granflow {
 class CoefficientSource {
 public:
     enum class Kind { Table, Exact };
-    /// The table at `path` (default: the shipped table), reading only `quantities`.
-    static CoefficientSource table(const std::string& path = GRANFLOW_DEFAULT_TABLE, unsigned quantities = kAllQuantities);
+    /// The table at `path` (empty: the shipped table, found at run time by find_table(),
+    /// DataFiles.hpp), reading only `quantities`.
+    static CoefficientSource table(const std::string& path = {}, unsigned quantities = kAllQuantities);
     static CoefficientSource exact();
     /// Parses "table" or "exact"; an Error names the allowed values.
     static Kind parse_kind(const std::string& s);

@@ -37,8 +37,9 @@ struct FullTableContents {
 
 class FullAverageTable {
 public:
-    /// Reads and checks a full-average table (a BadTable names what is wrong).
-    static FullAverageTable load(const std::string& path, int degree = 9);
+    /// Reads and checks a full-average table (a BadTable names what is wrong); an empty `path`
+    /// is the shipped one, found at run time by find_full_table() (DataFiles.hpp).
+    static FullAverageTable load(const std::string& path = {}, int degree = 9);
     /// The same read and checks, returning the file's contents (for `tablegen verify`).
     static FullTableContents read_checked(const std::string& path);
 

@@ -45,6 +45,6 @@ struct FiguresRun {
 /// `progress(done, total, what)` is called before each step.
 FiguresRun make_figures(OutputSet& out, const std::string& table, const std::string& scenes_dir, bool plots = true,
                         const std::function<void(int, int, const std::string&)>& progress = {},
-                        const std::string& full_table = GRANFLOW_DEFAULT_FULL_TABLE);
+                        const std::string& full_table = {});
 
 }  // namespace granflow::solvers

@@ -50,12 +50,13 @@ struct Scene {
     Material material;
     ModelOptions model;
     CoefficientSource::Kind coefficients = CoefficientSource::Kind::Table;
-    std::string table = GRANFLOW_DEFAULT_TABLE;  ///< [model] table: the coefficient table file
+    std::string table;  ///< [model] table: the coefficient table file (empty: the shipped one, find_table())
     /// [model] average: "first-order", the paper's closure (2.36)-(2.39), or "full", the
     /// Gaussian average (2.32) at the flow's own <e_xy>/eps (docs/full-average.md).
     enum class Average { FirstOrder, Full } average = Average::FirstOrder;
-    /// [model] full_table: the full-average table, opened only when average = "full".
-    std::string full_table = GRANFLOW_DEFAULT_FULL_TABLE;
+    /// [model] full_table: the full-average table, opened only when average = "full" (empty: the
+    /// shipped one, find_full_table()).
+    std::string full_table;
     ShearScene shear;
     ChuteScene chute;
 };
