@@ -11,6 +11,7 @@ add_executable(test_runtime
   runtime/test_atomic_file.cpp
   runtime/test_closures.cpp
   runtime/test_coefficient_table.cpp
+  runtime/test_data_files.cpp
   runtime/test_exact_coefficients.cpp
   runtime/test_model.cpp
   runtime/test_friction_angle.cpp

@@ -1,0 +1,77 @@
+// Where the shipped tables are found at run time (DataFiles.hpp): an explicit path, then the
+// environment variable, then the installed data directory, then the source tree.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "../common/TestSupport.hpp"
+#include "granflow/DataFiles.hpp"
+#include "granflow/Error.hpp"
+
+using namespace granflow;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Sets an environment variable for the scope, restoring what was there.
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const std::string& value) : name_(name) {
+        if (const char* v = std::getenv(name)) old_ = v, had_ = true;
+        ::setenv(name, value.c_str(), 1);
+    }
+    ~ScopedEnv() { had_ ? (void)::setenv(name_, old_.c_str(), 1) : (void)::unsetenv(name_); }
+
+private:
+    const char* name_;
+    std::string old_;
+    bool had_ = false;
+};
+
+}  // namespace
+
+TEST(DataFiles, AnExplicitPathIsUsedAsGiven) {
+    EXPECT_EQ(find_table("/nowhere/mine.h5"), "/nowhere/mine.h5");
+    EXPECT_EQ(find_full_table("rel/full.h5"), "rel/full.h5");
+}
+
+TEST(DataFiles, TheEnvironmentComesBeforeTheInstalledAndSourceTables) {
+    test::TempDir d;
+    const fs::path mine = d.path / "my-table.h5";
+    std::ofstream(mine) << "x";
+    const ScopedEnv env("GRANFLOW_TABLE", mine.string());
+    EXPECT_EQ(find_table(), mine.string());
+    const auto places = table_search_path("savage1998.h5", "GRANFLOW_TABLE");
+    ASSERT_EQ(places.size(), 3u);
+    EXPECT_EQ(places[0], mine.string());
+    EXPECT_EQ(fs::path(places[1]).filename(), "savage1998.h5");
+    EXPECT_EQ(fs::path(places[1]).parent_path().filename(), "granflow");  // <prefix>/share/granflow
+    EXPECT_EQ(fs::path(places[2]).parent_path().filename(), "tables");    // the source tree
+}
+
+TEST(DataFiles, WithoutTheEnvironmentTheShippedTablesAreFound) {
+    // The build tree's (or an install's): the tables this library was built with.
+    const ScopedEnv env("GRANFLOW_TABLE", "");
+    const ScopedEnv full("GRANFLOW_FULL_TABLE", "");
+    EXPECT_TRUE(fs::is_regular_file(find_table()));
+    EXPECT_TRUE(fs::is_regular_file(find_full_table()));
+    EXPECT_EQ(fs::path(find_table()).filename(), "savage1998.h5");
+}
+
+TEST(DataFiles, AMissingFileNamesEveryPlaceTried) {
+    const ScopedEnv env("GRANFLOW_NO_SUCH_TABLE", "/nowhere/x.h5");
+    try {
+        find_data_file("no-such-table.h5", "GRANFLOW_NO_SUCH_TABLE");
+        FAIL() << "found";
+    } catch (const BadTable& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(e.file(), "no-such-table.h5");
+        EXPECT_NE(m.find("/nowhere/x.h5"), std::string::npos) << m;
+        EXPECT_NE(m.find("share/granflow/no-such-table.h5"), std::string::npos) << m;
+        EXPECT_NE(m.find("tables/no-such-table.h5"), std::string::npos) << m;
+        EXPECT_NE(m.find("Set GRANFLOW_NO_SUCH_TABLE"), std::string::npos) << m;
+    }
+}
