@@ -6,6 +6,7 @@ add_library(granflow_runtime STATIC
   src/CoefficientSource.cpp
   src/Closures.cpp
   src/DataFiles.cpp
+  src/ErrorHandlers.cpp
   src/ExactCoefficients.cpp
   src/FrictionAngle.cpp
   src/FullAverageTable.cpp

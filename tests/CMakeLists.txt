@@ -12,6 +12,7 @@ add_executable(test_runtime
   runtime/test_closures.cpp
   runtime/test_coefficient_table.cpp
   runtime/test_data_files.cpp
+  runtime/test_error_handlers.cpp
   runtime/test_exact_coefficients.cpp
   runtime/test_model.cpp
   runtime/test_friction_angle.cpp
@@ -21,6 +22,9 @@ add_executable(test_runtime
   runtime/test_phi_interpolant.cpp
   runtime/test_table_tamper.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_test_paths granflow_runtime GTest::gtest_main)
+# test_error_handlers calls HDF5 and GSL itself, as a host program would.
+target_include_directories(test_runtime PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_runtime PRIVATE ${HDF5_C_LIBRARIES} GSL::gsl)
 # The single-bit-flip tamper study runs ~1 min on 2 busy cores: room for a slower CI machine.
 gtest_discover_tests(test_runtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/ExactCoefficients.hpp"
 
 #include <gsl/gsl_errno.h>
@@ -12,13 +13,6 @@
 #include "granflow/FrictionAngle.hpp"
 
 namespace granflow {
-
-namespace detail {
-void ensure_gsl_errors_off() {
-    static std::once_flag once;
-    std::call_once(once, [] { gsl_set_error_handler_off(); });
-}
-}  // namespace detail
 
 namespace {
 
@@ -77,7 +71,7 @@ void exact_coefficients(std::span<const double> phi_deg, std::span<ExactEstimate
     if (out.size() != phi_deg.size())
         throw make_error("exact_coefficients: out.size() = ", out.size(),
                          " but phi_deg.size() = ", phi_deg.size(), " is required");
-    detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     for (std::size_t i = 0; i < phi_deg.size(); ++i) out[i] = exact_one(phi_deg[i]);
 }
 

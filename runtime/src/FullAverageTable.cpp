@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/FullAverageTable.hpp"
 
 #include <algorithm>
@@ -502,7 +503,7 @@ void check_full_values(const std::string& path, const StoredFull& s) {
 }  // namespace
 
 FullTableContents FullAverageTable::read_checked(const std::string& path) {
-    detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
     check_full(path, s);
     check_full_values(path, s);

@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/Hdf5File.hpp"
 
 #include <fcntl.h>
@@ -49,10 +50,7 @@ std::string problem(const std::string& what, const std::string& object) {
     return (object.empty() ? what : "'" + object + "': " + what) + hdf5_message();
 }
 
-void quiet_hdf5() {
-    static std::once_flag once;
-    std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
-}
+
 
 // Owns one HDF5 identifier.
 class Id {
@@ -105,6 +103,7 @@ constexpr std::size_t kImageIncrement = std::size_t{1} << 20;
 }  // namespace
 
 struct Hdf5File::Impl {
+    Hdf5ErrorsQuiet quiet;  // HDF5's printing off while the file is open, the program's back after
     std::string path;
     hid_t file = -1;
     int fd = -1;  // a file being written: the file on disk, filled from the in-memory image at close
@@ -295,7 +294,6 @@ Hdf5File& Hdf5File::operator=(Hdf5File&&) noexcept = default;
 Hdf5File::~Hdf5File() = default;
 
 Hdf5File Hdf5File::create(const std::string& path) {
-    quiet_hdf5();
     auto p = std::make_unique<Impl>();
     p->path = path;
     // HDF5 builds the file in memory (its core driver, no backing store) and close() writes it.
@@ -312,7 +310,6 @@ Hdf5File Hdf5File::create(const std::string& path) {
 }
 
 Hdf5File Hdf5File::open_read(const std::string& path) {
-    quiet_hdf5();
     auto p = std::make_unique<Impl>();
     p->path = path;
     std::error_code ec;

@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/ShearClosure.hpp"
 
 #include <algorithm>
@@ -98,7 +99,7 @@ void ShearClosure::at_ratio(std::span<const double> h, std::span<ShearPoint> out
 
 double ShearClosure::simple_shear_m() const {
     if (!full_) return 0.5 * std::sqrt(D_ / A_);
-    detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent.
     double hi = 1;
     while (at_m(hi).B > 0) hi *= 2;

@@ -19,6 +19,7 @@
 
 #include "ChuteGrid.hpp"
 #include "ChuteResidual.hpp"
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
@@ -231,7 +232,7 @@ private:
 }  // namespace
 
 std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta) {
-    detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     const Shared sh{p, s, p.closure_model(), p.shear_closure(), std::max(std::fabs(s.S.back()), 1e-300),
                     std::max(std::fabs(s.u_minus_us.front()), 1e-300), *std::max_element(s.T.begin(), s.T.end())};
     const double b = s.y.back();

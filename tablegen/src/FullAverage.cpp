@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/tablegen/FullAverage.hpp"
 
 #include <cubature.h>
@@ -453,7 +454,7 @@ std::vector<FullAverage> full_average(std::span<const FullAveragePoint> points, 
     check_points(points);
     if (method == Method::Cubature) validate(options.cubature);
     else validate(options.montecarlo, method);
-    granflow::detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     std::vector<FullAverage> out(points.size());
     detail::parallel_for(points.size(), options.threads, options.progress, [&](std::size_t i) {
         const FullAveragePoint& p = points[i];
@@ -525,7 +526,7 @@ ShearBalance balance_one(double phi, const CubatureOptions& o) {
 std::vector<ShearBalance> shear_balance(std::span<const double> phi_deg, const EstimateOptions& options) {
     check_phi(phi_deg);
     validate(options.cubature);
-    granflow::detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     std::vector<ShearBalance> out(phi_deg.size());
     detail::parallel_for(phi_deg.size(), options.threads, options.progress,
                          [&](std::size_t i) { out[i] = balance_one(phi_deg[i], options.cubature); });

@@ -1,3 +1,4 @@
+#include "granflow/ErrorHandlers.hpp"
 #include "granflow/tablegen/GaussianAverage.hpp"
 
 #include <cubature.h>
@@ -333,7 +334,7 @@ std::vector<StressAverage> mean_stress_average(double phi, std::span<const doubl
     if (mxx.size() != myy.size() || mxx.size() != mxy.size())
         throw make_error("mean_stress_average: mean_xx, mean_yy and mean_xy must have one size, not ", mxx.size(),
                          ", ", myy.size(), ", ", mxy.size());
-    granflow::detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
     std::vector<StressSums> sums(mxx.size());
@@ -355,7 +356,7 @@ StressAverage mean_stress_slope(double phi, const double dir[3], double delta, c
     check_phi(phi);
     validate(o, Method::MonteCarlo);
     if (!(delta > 0 && delta < 1)) throw BadInput("delta", delta, "(0, 1)");
-    granflow::detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
     StressSums sums;
@@ -442,7 +443,7 @@ std::vector<CoefficientEstimate> estimate(std::span<const double> phi_deg, Metho
     check_phi(phi_deg);
     if (method == Method::Cubature) validate(options.cubature);
     if (method == Method::MonteCarlo || method == Method::Sobol) validate(options.montecarlo, method);
-    granflow::detail::ensure_gsl_errors_off();
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
 
     std::vector<CoefficientEstimate> out(phi_deg.size());
     auto one = [&](double phi) {

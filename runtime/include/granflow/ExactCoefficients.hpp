@@ -20,9 +20,4 @@ void exact_coefficients(std::span<const double> phi_deg, std::span<ExactEstimate
 /// The batch of one.
 ExactEstimate exact_coefficients(double phi_deg);
 
-namespace detail {
-/// GSL must report, not abort: turns its error handler off once per process.
-void ensure_gsl_errors_off();
-}  // namespace detail
-
 }  // namespace granflow
