@@ -14,6 +14,15 @@ install(TARGETS ${granflow_targets} EXPORT granflowTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${granflow_header_dirs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${GRANFLOW_DEFAULT_TABLE} ${GRANFLOW_DEFAULT_FULL_TABLE} DESTINATION ${GRANFLOW_INSTALL_DATADIR})
+# The libraries look for the tables in the data directory of the prefix they were configured
+# with (runtime/src/DataFiles.cpp). `cmake --install --prefix P` to another prefix moves the
+# files but not that: say so.
+install(CODE "
+  if(NOT \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"${CMAKE_INSTALL_PREFIX}\")
+    message(WARNING \"granflow: installing to \${CMAKE_INSTALL_PREFIX}, but the libraries were configured for \"
+                    \"${CMAKE_INSTALL_PREFIX} and will look for the tables in ${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}. \"
+                    \"Configure with -DCMAKE_INSTALL_PREFIX=\${CMAKE_INSTALL_PREFIX}, or set GRANFLOW_TABLE at run time.\")
+  endif()")
 
 set(granflow_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/granflow)
 # What granflow::solvers links that a consumer must find (a runtime-only package asks for none).
@@ -25,8 +34,14 @@ if(NOT GRANFLOW_RUNTIME_ONLY)
   endif()
 endif()
 install(EXPORT granflowTargets NAMESPACE granflow:: DESTINATION ${granflow_cmake_dir})
+if(GRANFLOW_RUNTIME_ONLY)
+  set(GRANFLOW_CONFIG_HAS_SOLVERS FALSE)
+else()
+  set(GRANFLOW_CONFIG_HAS_SOLVERS TRUE)
+endif()
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/granflowConfig.cmake.in
-                              ${PROJECT_BINARY_DIR}/granflowConfig.cmake INSTALL_DESTINATION ${granflow_cmake_dir})
+                              ${PROJECT_BINARY_DIR}/granflowConfig.cmake INSTALL_DESTINATION ${granflow_cmake_dir}
+                              PATH_VARS GRANFLOW_INSTALL_DATADIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/granflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/granflowConfig.cmake ${PROJECT_BINARY_DIR}/granflowConfigVersion.cmake
         DESTINATION ${granflow_cmake_dir})

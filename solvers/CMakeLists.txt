@@ -12,8 +12,14 @@ target_include_directories(granflow_solvers PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                             PRIVATE ${PROJECT_BINARY_DIR}/generated)
 # Header-only Eigen is a build-time need only; nettle and toml++ are linked by name once installed.
+# toml++ compiled in from its headers (GRANFLOW_TOML_HEADER_ONLY) is a build-time need only too.
+if(GRANFLOW_TOML_HEADER_ONLY)
+  set(granflow_toml $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+else()
+  set(granflow_toml tomlplusplus::tomlplusplus)
+endif()
 target_link_libraries(granflow_solvers PUBLIC granflow_runtime nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
+                      PRIVATE ${granflow_toml} $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
                               $<INSTALL_INTERFACE:nettle>)
 
 add_executable(granflow src/main.cpp)

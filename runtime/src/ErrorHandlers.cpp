@@ -9,29 +9,42 @@ namespace granflow {
 
 namespace {
 
-// One count per kind, under one lock: the first scope saves the program's state and sets
-// granflow's, the last puts the program's back. The lock is taken twice per scope (tens of ns),
-// so scopes sit at the entry points that call GSL or HDF5, not in per-point kernels.
-std::mutex gsl_lock, hdf5_lock;
-int gsl_depth = 0, hdf5_depth = 0;
+// GSL's handler is one process-wide pointer: one count under one lock. The first scope saves
+// the program's handler and sets GSL's "off" one, learning its address; the last puts the
+// program's back, unless the program set another meanwhile (then that one stays). The lock is
+// taken twice per scope (tens of ns), so scopes sit at the entry points that call GSL, not in
+// per-point kernels.
+std::mutex gsl_lock;
+int gsl_depth = 0;
 gsl_error_handler_t* gsl_saved = nullptr;
-H5E_auto2_t hdf5_saved_func = nullptr;
-void* hdf5_saved_data = nullptr;
+gsl_error_handler_t* gsl_off = nullptr;
+
+// HDF5 (Debian builds it thread-safe, H5_HAVE_THREADSAFE) keeps an error stack, and its
+// automatic printing, per thread: a count and the saved function per thread, no lock (so a
+// fork() while another thread is inside a scope cannot leave a lock taken in the child).
+thread_local int hdf5_depth = 0;
+thread_local H5E_auto2_t hdf5_saved_func = nullptr;
+thread_local void* hdf5_saved_data = nullptr;
 
 }  // namespace
 
 GslErrorsOff::GslErrorsOff() {
     const std::lock_guard<std::mutex> l(gsl_lock);
-    if (gsl_depth++ == 0) gsl_saved = gsl_set_error_handler_off();
+    if (gsl_depth++ == 0) {
+        gsl_saved = gsl_set_error_handler_off();
+        gsl_off = gsl_set_error_handler_off();  // returns the "off" handler just set
+    }
 }
 
 GslErrorsOff::~GslErrorsOff() {
     const std::lock_guard<std::mutex> l(gsl_lock);
-    if (--gsl_depth == 0) gsl_set_error_handler(gsl_saved);
+    if (--gsl_depth == 0) {
+        gsl_error_handler_t* now = gsl_set_error_handler(gsl_saved);
+        if (now != gsl_off) gsl_set_error_handler(now);  // the program set its own meanwhile
+    }
 }
 
 Hdf5ErrorsQuiet::Hdf5ErrorsQuiet() {
-    const std::lock_guard<std::mutex> l(hdf5_lock);
     if (hdf5_depth++ == 0) {
         H5Eget_auto2(H5E_DEFAULT, &hdf5_saved_func, &hdf5_saved_data);
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -39,8 +52,12 @@ Hdf5ErrorsQuiet::Hdf5ErrorsQuiet() {
 }
 
 Hdf5ErrorsQuiet::~Hdf5ErrorsQuiet() {
-    const std::lock_guard<std::mutex> l(hdf5_lock);
-    if (--hdf5_depth == 0) H5Eset_auto2(H5E_DEFAULT, hdf5_saved_func, hdf5_saved_data);
+    if (--hdf5_depth == 0) {
+        H5E_auto2_t now = nullptr;
+        void* now_data = nullptr;
+        H5Eget_auto2(H5E_DEFAULT, &now, &now_data);
+        if (now == nullptr) H5Eset_auto2(H5E_DEFAULT, hdf5_saved_func, hdf5_saved_data);  // else: the program's
+    }
 }
 
 }  // namespace granflow

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <new>
 
 #include "granflow/Error.hpp"
@@ -103,7 +104,8 @@ constexpr std::size_t kImageIncrement = std::size_t{1} << 20;
 }  // namespace
 
 struct Hdf5File::Impl {
-    Hdf5ErrorsQuiet quiet;  // HDF5's printing off while the file is open, the program's back after
+    // HDF5's printing off while the file is open (reset by close()), the thread's own back after.
+    std::optional<Hdf5ErrorsQuiet> quiet{std::in_place};
     std::string path;
     hid_t file = -1;
     int fd = -1;  // a file being written: the file on disk, filled from the in-memory image at close
@@ -412,10 +414,15 @@ std::string Hdf5File::attribute_string(const std::string& name) const { return i
 
 void Hdf5File::close() {
     if (!impl_ || impl_->file < 0) return;
-    if (impl_->fd >= 0) return impl_->finish_write();
+    if (impl_->fd >= 0) {
+        impl_->finish_write();
+        impl_->quiet.reset();
+        return;
+    }
     const herr_t st = H5Fclose(impl_->file);
     impl_->file = -1;
     if (st < 0) impl_->fail("cannot close file", "");
+    impl_->quiet.reset();
 }
 
 }  // namespace granflow

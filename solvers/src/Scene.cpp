@@ -105,7 +105,9 @@ const std::vector<Key>& keys() {
          }},
         {"model", "table",
          [](Scene& s, auto& key, auto& n) {
-             s.table = scene_path(s.origin[key], word(key, n, "a path to a coefficient table"));
+             const auto w = word(key, n, "a path to a coefficient table");
+             if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.table out for the shipped table)");
+             s.table = scene_path(s.origin[key], w);
          }},
         {"model", "average",
          [](Scene& s, auto& key, auto& n) {
@@ -116,7 +118,9 @@ const std::vector<Key>& keys() {
          }},
         {"model", "full_table",
          [](Scene& s, auto& key, auto& n) {
-             s.full_table = scene_path(s.origin[key], word(key, n, "a path to a full-average table"));
+             const auto w = word(key, n, "a path to a full-average table");
+             if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.full_table out for the shipped table)");
+             s.full_table = scene_path(s.origin[key], w);
          }},
         {"model", "beta",
          [](Scene& s, auto& key, auto& n) {
@@ -347,7 +351,8 @@ CoefficientSource scene_source(const Scene& s, unsigned quantities) {
     try {
         return CoefficientSource::table(s.table, quantities);
     } catch (Error& e) {
-        e.add_context(concat(s.where("model.table"), ": model.table = '", s.table, "'"));
+        e.add_context(s.table.empty() ? std::string("the shipped coefficient table (model.table not set)")
+                                      : concat(s.where("model.table"), ": model.table = '", s.table, "'"));
         throw;
     }
 }
@@ -356,7 +361,8 @@ FullAverageTable::Slice scene_full_average(const Scene& s) {
     try {
         return FullAverageTable::load(s.full_table).slice(s.material.phi_deg);
     } catch (Error& e) {
-        e.add_context(concat(s.where("model.full_table"), ": model.full_table = '", s.full_table, "'"));
+        e.add_context(s.full_table.empty() ? std::string("the shipped full-average table (model.full_table not set)")
+                                           : concat(s.where("model.full_table"), ": model.full_table = '", s.full_table, "'"));
         throw;
     }
 }

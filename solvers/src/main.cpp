@@ -136,8 +136,8 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
         j["method"] = "cubature";
         j["error_kind"] = "bound (truncation estimate plus rounding)";
     } else if (source == "table") {
-        const FullAverageTable t = FullAverageTable::load(full_table);
         const std::string path = find_full_table(full_table);
+        const FullAverageTable t = FullAverageTable::load(path);
         if (!(phi >= t.phi_min() && phi <= t.phi_max()))
             throw usage_error("--phi = ", phi, " is outside the full-average table's range [", t.phi_min(), ", ",
                               t.phi_max(), "] deg; use --source direct");

@@ -42,14 +42,20 @@ TEST(DataFiles, TheEnvironmentComesBeforeTheInstalledAndSourceTables) {
     test::TempDir d;
     const fs::path mine = d.path / "my-table.h5";
     std::ofstream(mine) << "x";
-    const ScopedEnv env("GRANFLOW_TABLE", mine.string());
-    EXPECT_EQ(find_table(), mine.string());
+    {
+        const ScopedEnv env("GRANFLOW_TABLE", mine.string());
+        EXPECT_EQ(find_table(), mine.string());
+        EXPECT_EQ(find_table("/explicit.h5"), "/explicit.h5");  // an explicit path comes first
+        // A variable naming a missing file is that file, not a fall-through to the shipped one.
+        const ScopedEnv typo("GRANFLOW_TABLE", (d.path / "typo.h5").string());
+        EXPECT_EQ(find_table(), (d.path / "typo.h5").string());
+    }
+    const ScopedEnv unset("GRANFLOW_TABLE", "");
     const auto places = table_search_path("savage1998.h5", "GRANFLOW_TABLE");
-    ASSERT_EQ(places.size(), 3u);
-    EXPECT_EQ(places[0], mine.string());
-    EXPECT_EQ(fs::path(places[1]).filename(), "savage1998.h5");
-    EXPECT_EQ(fs::path(places[1]).parent_path().filename(), "granflow");  // <prefix>/share/granflow
-    EXPECT_EQ(fs::path(places[2]).parent_path().filename(), "tables");    // the source tree
+    ASSERT_EQ(places.size(), 2u);
+    EXPECT_EQ(fs::path(places[0]).filename(), "savage1998.h5");
+    EXPECT_EQ(fs::path(places[0]).parent_path().filename(), "granflow");  // <prefix>/share/granflow
+    EXPECT_EQ(fs::path(places[1]).parent_path().filename(), "tables");    // the source tree
 }
 
 TEST(DataFiles, WithoutTheEnvironmentTheShippedTablesAreFound) {
@@ -62,16 +68,14 @@ TEST(DataFiles, WithoutTheEnvironmentTheShippedTablesAreFound) {
 }
 
 TEST(DataFiles, AMissingFileNamesEveryPlaceTried) {
-    const ScopedEnv env("GRANFLOW_NO_SUCH_TABLE", "/nowhere/x.h5");
     try {
         find_data_file("no-such-table.h5", "GRANFLOW_NO_SUCH_TABLE");
         FAIL() << "found";
     } catch (const BadTable& e) {
         const std::string m = e.what();
         EXPECT_EQ(e.file(), "no-such-table.h5");
-        EXPECT_NE(m.find("/nowhere/x.h5"), std::string::npos) << m;
         EXPECT_NE(m.find("share/granflow/no-such-table.h5"), std::string::npos) << m;
         EXPECT_NE(m.find("tables/no-such-table.h5"), std::string::npos) << m;
-        EXPECT_NE(m.find("Set GRANFLOW_NO_SUCH_TABLE"), std::string::npos) << m;
+        EXPECT_NE(m.find("$GRANFLOW_NO_SUCH_TABLE is not set; set GRANFLOW_NO_SUCH_TABLE"), std::string::npos) << m;
     }
 }

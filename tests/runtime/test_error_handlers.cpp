@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "../common/TestSupport.hpp"
 #include "granflow/CoefficientSource.hpp"
@@ -21,6 +22,11 @@ namespace {
 int gsl_calls = 0;
 void host_gsl_handler(const char*, const char*, int, int) { ++gsl_calls; }
 herr_t host_hdf5_printer(hid_t, void*) { return 0; }
+
+bool H5is_library_threadsafe_ok() {
+    hbool_t ts = false;
+    return H5is_library_threadsafe(&ts) >= 0 && ts;
+}
 
 }  // namespace
 
@@ -67,4 +73,28 @@ TEST(ErrorHandlers, TheHostsHdf5PrintingIsBackAfterAFileIsClosed) {
     EXPECT_EQ(after, &host_hdf5_printer);
     EXPECT_EQ(after_data, &tag);
     H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+}
+
+TEST(ErrorHandlers, AHandlerTheHostSetsDuringAScopeStays) {
+    gsl_error_handler_t* before = gsl_set_error_handler(nullptr);
+    {
+        const GslErrorsOff off;
+        gsl_set_error_handler(&host_gsl_handler);  // e.g. from a progress callback
+    }
+    EXPECT_EQ(gsl_set_error_handler(before), &host_gsl_handler);
+}
+
+TEST(ErrorHandlers, Hdf5PrintingIsPerThread) {
+    // Debian's HDF5 is thread-safe: each thread has its own error stack and printing. A file
+    // open in this thread leaves another thread's printing as that thread had it.
+    test::TempDir d;
+    Hdf5File f = Hdf5File::create((d.path / "x.h5").string());
+    H5E_auto2_t other = nullptr;
+    void* other_data = nullptr;
+    H5E_auto2_t mine = reinterpret_cast<H5E_auto2_t>(1);
+    std::thread([&] { H5Eget_auto2(H5E_DEFAULT, &other, &other_data); }).join();
+    H5Eget_auto2(H5E_DEFAULT, &mine, nullptr);
+    EXPECT_EQ(mine, nullptr);
+    if (H5is_library_threadsafe_ok()) EXPECT_NE(other, nullptr) << "the other thread's default printer";
+    f.close();
 }

@@ -6,10 +6,11 @@
 
 namespace granflow {
 
-/// The places searched for a shipped table, in order: `explicit_path` if not empty (returned as
-/// given, even if missing: the loader then says so); the environment variable `env` if set and
-/// not empty; the installed data directory (<prefix>/share/granflow, the prefix of the
-/// installation the library came from); the source tree the library was built from (tables/).
+/// The places searched for a shipped table, in order: `explicit_path` if not empty, else the
+/// environment variable `env` if set and not empty (either is the only place then, returned as
+/// given even if missing: the loader says so); else the installed data directory
+/// (CMAKE_INSTALL_PREFIX/share/granflow as configured: docs/cpp.md) and the source tree the
+/// library was built from (tables/).
 std::vector<std::string> table_search_path(const std::string& file, const char* env, const std::string& explicit_path = {});
 
 /// The first of table_search_path that exists. A BadTable naming every place tried when none
