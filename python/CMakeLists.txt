@@ -1,0 +1,27 @@
+# The Python module (issue 14): pybind11 from Debian (pybind11-dev) for /usr/bin/python3. The
+# importable package is build/python/granflow/ (PYTHONPATH=build/python); cmake --install puts
+# it in the prefix's Python site directory, <prefix>/lib/python3.X/site-packages (the posix_prefix
+# scheme: PYTHONPATH=<prefix>/lib/python3.X/site-packages).
+# Debian's interpreter (numpy, scipy, pytest from apt), not the first python3 on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+pybind11_add_module(granflow_python MODULE src/module.cpp)
+set_target_properties(granflow_python PROPERTIES OUTPUT_NAME _granflow
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/granflow)
+target_link_libraries(granflow_python PRIVATE granflow_solvers)
+configure_file(granflow/__init__.py ${PROJECT_BINARY_DIR}/python/granflow/__init__.py COPYONLY)
+if(GRANFLOW_INSTALL)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                          "import sysconfig; print(sysconfig.get_path('purelib', 'posix_prefix', {'base': '', 'platbase': ''}).lstrip('/'))"
+                  OUTPUT_VARIABLE granflow_python_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+  install(TARGETS granflow_python LIBRARY DESTINATION ${granflow_python_site}/granflow)
+  install(FILES granflow/__init__.py DESTINATION ${granflow_python_site}/granflow)
+endif()
+if(GRANFLOW_BUILD_TESTS)
+  # pytest (python3-pytest) against the same independent truths as the C++ tests.
+  add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 120)
+endif()

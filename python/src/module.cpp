@@ -1,0 +1,195 @@
+// granflow's Python module (issue 14): the runtime's coefficients and closures, batch-first, numpy
+// arrays in and out (inputs are read in place when they are C-contiguous doubles; outputs are
+// numpy arrays that the C++ batch calls fill directly). A scalar in gives floats out.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "granflow/Closures.hpp"
+#include "granflow/CoefficientSource.hpp"
+#include "granflow/DataFiles.hpp"
+#include "granflow/Error.hpp"
+
+namespace py = pybind11;
+using namespace granflow;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+PyObject* error_type = nullptr;  // granflow.Error, a ValueError; lives as long as the process
+
+const char* kind_name(Error::Kind k) {
+    switch (k) {
+        case Error::Kind::BadInput: return "BadInput";
+        case Error::Kind::NoConvergence: return "NoConvergence";
+        case Error::Kind::BadTable: return "BadTable";
+        case Error::Kind::Output: return "Output";
+        default: return "General";
+    }
+}
+
+// granflow.Error with the C++ error's fields: key, value, allowed (None unless a BadInput), kind.
+void raise_error(const Error& e) {
+    py::object inst = py::reinterpret_borrow<py::object>(error_type)(e.what());
+    const auto* bad = dynamic_cast<const BadInput*>(&e);
+    inst.attr("kind") = kind_name(e.kind());
+    inst.attr("key") = bad ? py::object(py::str(bad->key())) : py::object(py::none());
+    inst.attr("value") = bad ? py::object(py::str(bad->value())) : py::object(py::none());
+    inst.attr("allowed") = bad ? py::object(py::str(bad->allowed())) : py::object(py::none());
+    PyErr_SetObject(error_type, inst.ptr());
+}
+
+// A flat view of x; `scalar` when x was a Python number (0-d).
+struct Input {
+    Array a;
+    bool scalar;
+    std::span<const double> span() const { return {a.data(), static_cast<std::size_t>(a.size())}; }
+};
+
+Input input(const py::handle& x, const char* name) {
+    Array a = Array::ensure(x);
+    if (!a) throw BadInput(name, std::string(py::str(x)), "a number or an array of numbers");
+    return {a, a.ndim() == 0};
+}
+
+// An output shaped like `like`, and its span.
+Array output_like(const Input& like) {
+    return like.scalar ? Array(std::vector<py::ssize_t>{1}) : Array(like.a.request().shape);
+}
+std::span<double> span(Array& a) { return {a.mutable_data(), static_cast<std::size_t>(a.size())}; }
+py::object result(Array a, bool scalar) { return scalar ? py::object(py::float_(a.at(0))) : py::object(a); }
+
+// The coefficient source for "table" (cached per path: a load reads and checks the file) or
+// "exact". Called with the GIL held, so the cache needs no lock of its own.
+const CoefficientSource& source_for(const std::string& source, const std::string& table) {
+    static const CoefficientSource exact = CoefficientSource::exact();
+    if (source == "exact") return exact;
+    if (source != "table") throw BadInput("source", "'" + source + "'", "\"table\", \"exact\"");
+    static std::map<std::string, CoefficientSource> tables;
+    const std::string path = find_table(table);
+    auto it = tables.find(path);
+    if (it == tables.end()) it = tables.emplace(path, CoefficientSource::table(path)).first;
+    return it->second;
+}
+
+// coefficients(phi_deg, source, table): {"A", "A_normal", "B", "D", "error": {same keys}}.
+py::dict py_coefficients(const py::handle& phi, const std::string& source, const std::string& table) {
+    const Input in = input(phi, "phi_deg");
+    const CoefficientSource& src = source_for(source, table);
+    std::vector<Coefficients> v(in.span().size()), e(v.size());
+    src.evaluate(in.span(), v, e);
+    py::dict out, err;
+    const std::pair<const char*, double Coefficients::*> fields[] = {
+        {"A", &Coefficients::A}, {"A_normal", &Coefficients::A_normal}, {"B", &Coefficients::B}, {"D", &Coefficients::D}};
+    for (auto [name, f] : fields) {
+        Array x = output_like(in), dx = output_like(in);
+        auto sx = span(x), sdx = span(dx);
+        for (std::size_t i = 0; i < v.size(); ++i) sx[i] = v[i].*f, sdx[i] = e[i].*f;
+        out[name] = result(x, in.scalar);
+        err[name] = result(dx, in.scalar);
+    }
+    out["error"] = err;
+    return out;
+}
+
+// A material from a dict of the scene's [material] keys (absent keys: the paper's values).
+Material material_of(const py::dict& d) {
+    Material m;
+    const std::pair<const char*, double Material::*> keys[] = {{"phi_deg", &Material::phi_deg}, {"rho_s", &Material::rho_s},
+                                                               {"d", &Material::d},             {"nu0", &Material::nu0},
+                                                               {"nu_inf", &Material::nu_inf},   {"a0", &Material::a0}};
+    for (auto [k, v] : d) {
+        const std::string key = py::str(k);
+        bool known = false;
+        for (auto [name, f] : keys)
+            if (key == name) m.*f = v.cast<double>(), known = true;
+        if (!known) throw BadInput("material." + key, std::string(py::str(v)), "keys phi_deg, rho_s, d, nu0, nu_inf, a0");
+    }
+    return m;
+}
+
+// Model options from a dict of the scene's [model] keys; `source` and `table` are returned too.
+ModelOptions model_of(const py::dict& d, std::string& source, std::string& table) {
+    ModelOptions o;
+    for (auto [k, v] : d) {
+        const std::string key = py::str(k);
+        const bool text = py::isinstance<py::str>(v);
+        if (key == "beta") {
+            if (text && v.cast<std::string>() == "kinetic") o.beta_mode = ModelOptions::Beta::Kinetic;
+            else o.beta = v.cast<double>();
+        } else if (key == "conductivity_ratio") {
+            if (text && v.cast<std::string>() == "kinetic") o.conductivity_mode = ModelOptions::Conductivity::Kinetic;
+            else o.kappa = v.cast<double>();
+        } else if (key == "radial_distribution") {
+            const std::string r = v.cast<std::string>();
+            if (r != "savage" && r != "jenkins") throw BadInput("model.radial_distribution", "'" + r + "'", "\"savage\", \"jenkins\"");
+            o.radial = r == "savage" ? ModelOptions::Radial::Savage : ModelOptions::Radial::Jenkins;
+        } else if (key == "coefficients") {
+            source = v.cast<std::string>();
+        } else if (key == "table") {
+            table = v.cast<std::string>();
+        } else {
+            throw BadInput("model." + key, std::string(py::str(v)),
+                           "keys beta, conductivity_ratio, radial_distribution, coefficients, table");
+        }
+    }
+    return o;
+}
+
+// closures(material, model, nu, T): {"a", "mu", "k", "gamma"} at each (nu, T); a scalar of either
+// is taken with every element of the other.
+py::dict py_closures(const py::dict& material, const py::dict& model, const py::handle& nu, const py::handle& T) {
+    std::string source = "table", table;
+    const Material m = material_of(material);
+    const ModelOptions o = model_of(model, source, table);
+    const Closures c(m, o, source_for(source, table));
+    Input x = input(nu, "nu"), t = input(T, "T");
+    const std::size_t n = std::max(x.span().size(), t.span().size());
+    auto widen = [&](Input& in, const char* name) {
+        if (in.span().size() == n) return;
+        if (in.span().size() != 1) throw BadInput(name, concat(in.span().size(), " values"), concat("1 or ", n, " (as the other)"));
+        Array w(std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)});
+        std::fill_n(w.mutable_data(), n, in.span()[0]);
+        in = {w, false};
+    };
+    widen(x, "nu"), widen(t, "T");
+    const Input& shape = x.scalar ? t : x;
+    Array a = output_like(shape), mu = output_like(shape), k = output_like(shape), g = output_like(shape);
+    c.evaluate(x.span(), t.span(), span(a), span(mu), span(k), span(g));
+    const bool scalar = x.scalar && t.scalar;
+    py::dict out;
+    out["a"] = result(a, scalar), out["mu"] = result(mu, scalar), out["k"] = result(k, scalar), out["gamma"] = result(g, scalar);
+    return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_granflow, m) {
+    m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
+    error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, nullptr);
+    m.attr("Error") = py::reinterpret_borrow<py::object>(error_type);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const Error& e) {
+            raise_error(e);
+        }
+    });
+    m.def("coefficients", &py_coefficients, py::arg("phi_deg"), py::arg("source") = "table", py::arg("table") = "",
+          "A, A_normal, B, D (and their error estimates under 'error') at phi_deg [deg], a number or an array, from "
+          "the table (interpolated; the shipped one unless `table` names another) or the exact Carlson evaluation");
+    m.def("closures", &py_closures, py::arg("material") = py::dict(), py::arg("model") = py::dict(), py::arg("nu"),
+          py::arg("T"),
+          "a [Pa], mu [Pa s], k [Pa s] and gamma [W/m^3] of Savage (1998) §2 at solids fraction nu and T [m^2/s^2] "
+          "(numbers or arrays); material and model take the scene's [material] and [model] keys");
+    m.def("find_table", [](const std::string& p) { return find_table(p); }, py::arg("path") = "",
+          "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the installed data directory, the source tree");
+    m.def("find_full_table", [](const std::string& p) { return find_full_table(p); }, py::arg("path") = "",
+          "the full-average table that will be read, found as find_table finds the coefficient table");
+}
