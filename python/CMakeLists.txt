@@ -14,14 +14,23 @@ set_target_properties(granflow_python PROPERTIES OUTPUT_NAME _granflow
 target_link_libraries(granflow_python PRIVATE granflow_solvers)
 configure_file(granflow/__init__.py ${PROJECT_BINARY_DIR}/python/granflow/__init__.py COPYONLY)
 if(GRANFLOW_INSTALL)
+  # An extension module: platlib of the posix_prefix scheme, lib/python3.X/site-packages
+  # (Debian's own /usr/local uses dist-packages: set GRANFLOW_PYTHON_SITEDIR for that).
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
-                          "import sysconfig; print(sysconfig.get_path('purelib', 'posix_prefix', {'base': '', 'platbase': ''}).lstrip('/'))"
-                  OUTPUT_VARIABLE granflow_python_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+                          "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', {'base': '', 'platbase': ''}).lstrip('/'))"
+                  OUTPUT_VARIABLE granflow_python_default_site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR granflow_python_default_site STREQUAL "")
+    message(FATAL_ERROR "granflow: cannot ask ${Python3_EXECUTABLE} for its site directory (sysconfig)")
+  endif()
+  set(GRANFLOW_PYTHON_SITEDIR ${granflow_python_default_site} CACHE STRING
+      "Where cmake --install puts the Python package, relative to the prefix")
+  set(granflow_python_site ${GRANFLOW_PYTHON_SITEDIR})
   install(TARGETS granflow_python LIBRARY DESTINATION ${granflow_python_site}/granflow)
   install(FILES granflow/__init__.py DESTINATION ${granflow_python_site}/granflow)
 endif()
 if(GRANFLOW_BUILD_TESTS)
   # pytest (python3-pytest) against the same independent truths as the C++ tests.
-  add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                      --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 120)
 endif()

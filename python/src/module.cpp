@@ -1,10 +1,13 @@
 // granflow's Python module (issue 14): the runtime's coefficients and closures, batch-first, numpy
-// arrays in and out (inputs are read in place when they are C-contiguous doubles; outputs are
-// numpy arrays that the C++ batch calls fill directly). A scalar in gives floats out.
+// arrays in and out. Inputs are read in place when they are aligned C-contiguous float64 (others
+// are converted once); the closures' outputs are numpy arrays the C++ batch call fills directly,
+// the coefficients' are copied out of one batch of structs. A Python number in gives floats out.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
 #include <span>
 #include <string>
@@ -53,9 +56,23 @@ struct Input {
 };
 
 Input input(const py::handle& x, const char* name) {
-    Array a = Array::ensure(x);
-    if (!a) throw BadInput(name, std::string(py::str(x)), "a number or an array of numbers");
-    return {a, a.ndim() == 0};
+    const py::array raw = py::array::ensure(x);
+    const char k = raw ? raw.dtype().kind() : 'O';
+    if (!raw || (k != 'f' && k != 'i' && k != 'u'))
+        throw BadInput(name, std::string(py::repr(x)), "a real number or an array of real numbers", {},
+                       "is not a real number or an array of them");
+    return {Array::ensure(raw), raw.ndim() == 0};
+}
+
+// A number or a word from a dict value, as a BadInput naming `key` when it is neither.
+double number_of(const std::string& key, const py::handle& v) {
+    if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v))
+        throw BadInput(key, std::string(py::repr(v)), "a number", {}, "is not a number");
+    return v.cast<double>();
+}
+std::string word_of(const std::string& key, const py::handle& v, const std::string& allowed) {
+    if (!py::isinstance<py::str>(v)) throw BadInput(key, std::string(py::repr(v)), allowed, {}, "is not a string");
+    return v.cast<std::string>();
 }
 
 // An output shaped like `like`, and its span.
@@ -71,8 +88,8 @@ const CoefficientSource& source_for(const std::string& source, const std::string
     static const CoefficientSource exact = CoefficientSource::exact();
     if (source == "exact") return exact;
     if (source != "table") throw BadInput("source", "'" + source + "'", "\"table\", \"exact\"");
-    static std::map<std::string, CoefficientSource> tables;
-    const std::string path = find_table(table);
+    static std::map<std::string, CoefficientSource> tables;  // by absolute path: a chdir must not matter
+    const std::string path = std::filesystem::absolute(find_table(table)).lexically_normal().string();
     auto it = tables.find(path);
     if (it == tables.end()) it = tables.emplace(path, CoefficientSource::table(path)).first;
     return it->second;
@@ -83,7 +100,12 @@ py::dict py_coefficients(const py::handle& phi, const std::string& source, const
     const Input in = input(phi, "phi_deg");
     const CoefficientSource& src = source_for(source, table);
     std::vector<Coefficients> v(in.span().size()), e(v.size());
-    src.evaluate(in.span(), v, e);
+    try {
+        src.evaluate(in.span(), v, e);
+    } catch (BadInput& x) {
+        if (in.scalar) x.rename("phi_deg");  // not phi_deg[0]: the caller gave one number
+        throw;
+    }
     py::dict out, err;
     const std::pair<const char*, double Coefficients::*> fields[] = {
         {"A", &Coefficients::A}, {"A_normal", &Coefficients::A_normal}, {"B", &Coefficients::B}, {"D", &Coefficients::D}};
@@ -108,8 +130,10 @@ Material material_of(const py::dict& d) {
         const std::string key = py::str(k);
         bool known = false;
         for (auto [name, f] : keys)
-            if (key == name) m.*f = v.cast<double>(), known = true;
-        if (!known) throw BadInput("material." + key, std::string(py::str(v)), "keys phi_deg, rho_s, d, nu0, nu_inf, a0");
+            if (key == name) m.*f = number_of("material." + key, v), known = true;
+        if (!known)
+            throw BadInput("material." + key, std::string(py::repr(v)), "the keys phi_deg, rho_s, d, nu0, nu_inf, a0", {},
+                           "is not a key of [material]");
     }
     return m;
 }
@@ -118,25 +142,37 @@ Material material_of(const py::dict& d) {
 ModelOptions model_of(const py::dict& d, std::string& source, std::string& table) {
     ModelOptions o;
     for (auto [k, v] : d) {
-        const std::string key = py::str(k);
+        const std::string key = "model." + std::string(py::str(k));
         const bool text = py::isinstance<py::str>(v);
-        if (key == "beta") {
-            if (text && v.cast<std::string>() == "kinetic") o.beta_mode = ModelOptions::Beta::Kinetic;
-            else o.beta = v.cast<double>();
-        } else if (key == "conductivity_ratio") {
-            if (text && v.cast<std::string>() == "kinetic") o.conductivity_mode = ModelOptions::Conductivity::Kinetic;
-            else o.kappa = v.cast<double>();
-        } else if (key == "radial_distribution") {
-            const std::string r = v.cast<std::string>();
-            if (r != "savage" && r != "jenkins") throw BadInput("model.radial_distribution", "'" + r + "'", "\"savage\", \"jenkins\"");
+        if (key == "model.beta" || key == "model.conductivity_ratio") {
+            const bool beta = key == "model.beta";
+            if (text) {
+                if (v.cast<std::string>() != "kinetic")
+                    throw BadInput(key, std::string(py::repr(v)), "a number > 0 or \"kinetic\"");
+                if (beta) o.beta_mode = ModelOptions::Beta::Kinetic;
+                else o.conductivity_mode = ModelOptions::Conductivity::Kinetic;
+            } else {
+                (beta ? o.beta : o.kappa) = number_of(key, v);
+            }
+        } else if (key == "model.radial_distribution") {
+            const std::string r = word_of(key, v, "\"savage\", \"jenkins\"");
+            if (r != "savage" && r != "jenkins") throw BadInput(key, "'" + r + "'", "\"savage\", \"jenkins\"");
             o.radial = r == "savage" ? ModelOptions::Radial::Savage : ModelOptions::Radial::Jenkins;
-        } else if (key == "coefficients") {
-            source = v.cast<std::string>();
-        } else if (key == "table") {
-            table = v.cast<std::string>();
+        } else if (key == "model.coefficients") {
+            source = word_of(key, v, "\"table\", \"exact\"");
+            if (source != "table" && source != "exact") throw BadInput(key, "'" + source + "'", "\"table\", \"exact\"");
+        } else if (key == "model.table") {
+            table = word_of(key, v, "a path");
+        } else if (key == "model.average") {
+            const std::string a = word_of(key, v, "\"first-order\"");
+            if (a != "first-order")
+                throw BadInput(key, "'" + a + "'", "\"first-order\"",
+                               "the closures of (2.36)-(2.39) are the first-order ones; the full average is a property "
+                               "of the shear solvers (docs/full-average.md)");
         } else {
-            throw BadInput("model." + key, std::string(py::str(v)),
-                           "keys beta, conductivity_ratio, radial_distribution, coefficients, table");
+            throw BadInput(key, std::string(py::repr(v)),
+                           "the keys beta, conductivity_ratio, radial_distribution, coefficients, table, average", {},
+                           "is not a key of [model] for the closures");
         }
     }
     return o;
@@ -150,19 +186,33 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
     const ModelOptions o = model_of(model, source, table);
     const Closures c(m, o, source_for(source, table));
     Input x = input(nu, "nu"), t = input(T, "T");
-    const std::size_t n = std::max(x.span().size(), t.span().size());
-    auto widen = [&](Input& in, const char* name) {
+    // Shapes: equal, or one input a single value (a number or size 1) taken with every element of
+    // the other, whose shape the outputs have. Anything else is refused, not paired flat.
+    auto shape_of = [](const Input& in) {
+        return in.scalar ? std::vector<py::ssize_t>{} : std::vector<py::ssize_t>(in.a.shape(), in.a.shape() + in.a.ndim());
+    };
+    const bool x_one = x.span().size() == 1, t_one = t.span().size() == 1;
+    if (!x_one && !t_one && shape_of(x) != shape_of(t))
+        throw BadInput("T", concat(t.span().size(), " values in the shape given"),
+                       "one value, or nu's shape", "each T goes with the nu at the same place");
+    const Input shape = !x_one || t_one ? x : t;  // the one whose shape the outputs take
+    const std::size_t n = shape.span().size();
+    auto widen = [&](Input& in) {
         if (in.span().size() == n) return;
-        if (in.span().size() != 1) throw BadInput(name, concat(in.span().size(), " values"), concat("1 or ", n, " (as the other)"));
         Array w(std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)});
         std::fill_n(w.mutable_data(), n, in.span()[0]);
         in = {w, false};
     };
-    widen(x, "nu"), widen(t, "T");
-    const Input& shape = x.scalar ? t : x;
+    widen(x), widen(t);
     Array a = output_like(shape), mu = output_like(shape), k = output_like(shape), g = output_like(shape);
-    c.evaluate(x.span(), t.span(), span(a), span(mu), span(k), span(g));
-    const bool scalar = x.scalar && t.scalar;
+    try {
+        c.evaluate(x.span(), t.span(), span(a), span(mu), span(k), span(g));
+    } catch (BadInput& e) {
+        if (x.scalar && e.key().starts_with("nu")) e.rename("nu");
+        if (t.scalar && e.key().starts_with("T")) e.rename("T");
+        throw;
+    }
+    const bool scalar = shape.scalar;
     py::dict out;
     out["a"] = result(a, scalar), out["mu"] = result(mu, scalar), out["k"] = result(k, scalar), out["gamma"] = result(g, scalar);
     return out;
@@ -172,7 +222,10 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
 
 PYBIND11_MODULE(_granflow, m) {
     m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
-    error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, nullptr);
+    py::dict fields;  // an Error raised from Python has them too
+    fields["kind"] = "General", fields["key"] = py::none(), fields["value"] = py::none(), fields["allowed"] = py::none();
+    error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, fields.ptr());
+    if (!error_type) throw py::error_already_set();
     m.attr("Error") = py::reinterpret_borrow<py::object>(error_type);
     py::register_exception_translator([](std::exception_ptr p) {
         try {

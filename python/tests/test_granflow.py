@@ -1,8 +1,8 @@
 #!/usr/bin/python3
-"""The Python module against independent truths (Debian's /usr/bin/python3, numpy, scipy):
-the coefficients as the Gaussian averages of Savage (1998) (2.32) integrated here over the unit
-sphere with scipy, and the closures of §2 written out from the paper's equations. Never the C++
-outputs."""
+"""The Python module against independent truths (Debian's /usr/bin/python3, numpy, scipy): the
+coefficients' closed forms at 90 and 45 deg, and at any angle the sphere averages integrated here
+with scipy (the same eigen-reduction of (2.30) as the C++, but no Carlson integrals); the
+closures of §2 written out from the paper's equations. Never the C++ outputs."""
 import math
 
 import numpy as np
@@ -41,7 +41,23 @@ def test_coefficients_are_the_gaussian_averages(phi, source):
     for k, v in want.items():
         assert isinstance(got[k], float)
         assert got[k] == pytest.approx(v, rel=1e-9), k
-        assert 0 <= got["error"][k] < 1e-9 * v  # the estimate is an estimate of a small error
+        # the estimate is small, and with the quadrature's own 1e-12 it covers the difference
+        assert 0 <= got["error"][k] < 1e-9 * v
+        assert abs(got[k] - v) <= got["error"][k] + 1e-11 * v, k
+
+
+def test_coefficients_closed_forms():
+    # 90 deg (e = 1): A = (sqrt2 - asinh 1)/sqrt(pi), B = A_normal = (1.5 asinh 1 - sqrt2/2)/sqrt(pi),
+    # D = 2 (sqrt2 + asinh 1)/sqrt(pi); 45 deg: B = 1/sqrt(2 pi), A = B/2 (docs/carlson-reduction.md).
+    r, s, h = math.sqrt(math.pi), math.sqrt(2), math.asinh(1)
+    c = granflow.coefficients(90.0, source="exact")
+    assert c["A"] == pytest.approx((s - h) / r, rel=1e-14)
+    assert c["B"] == pytest.approx((1.5 * h - 0.5 * s) / r, rel=1e-14)
+    assert c["A_normal"] == pytest.approx(c["B"], rel=1e-14)
+    assert c["D"] == pytest.approx(2 * (s + h) / r, rel=1e-14)
+    c = granflow.coefficients(45.0)
+    assert c["B"] == pytest.approx(1 / math.sqrt(2 * math.pi), rel=1e-12)
+    assert c["A"] == pytest.approx(c["B"] / 2, rel=1e-12)
 
 
 def test_coefficients_are_batch_first_with_numpy_in_and_out():
@@ -50,8 +66,9 @@ def test_coefficients_are_batch_first_with_numpy_in_and_out():
     assert isinstance(got["A"], np.ndarray) and got["A"].shape == (2, 2)
     for i, p in np.ndenumerate(phi):
         assert got["D"][i] == granflow.coefficients(float(p))["D"]
-    # (3.5): the simple-shear stress ratio (AD)^1/2 is 0.33784 at 20 deg, below sin(20 deg) = 0.34202
-    assert math.sqrt(got["A"][0, 0] * got["D"][0, 0]) == pytest.approx(0.337836, abs=1e-6)
+    assert granflow.coefficients([20, 45])["B"].shape == (2,)          # a list of ints
+    assert granflow.coefficients(phi[:, 0])["A"][1] == got["A"][1, 0]  # a strided view
+    assert granflow.coefficients(np.array([]))["A"].shape == (0,)
 
 
 def G_savage(nu, nu_inf):
@@ -62,20 +79,34 @@ def G_savage(nu, nu_inf):
 def test_closures_are_the_papers_equations():
     nu = np.array([0.76, 0.8, 0.85, 0.89])
     T = np.array([1e-4, 1e-3, 0.1, 2.0])
-    mat = {"phi_deg": 20.0, "rho_s": 2500.0, "d": 0.002, "nu0": 0.75, "nu_inf": 0.9, "a0": 10.0}
-    got = granflow.closures(mat, {"beta": 0.25, "conductivity_ratio": 4.0}, nu, T)
-    A, D = (coefficients_by_quadrature(20.0)[k] for k in ("A", "D"))
-    G = G_savage(nu, 0.9)
-    a = 10.0 * np.log((0.9 - 0.75) / (0.9 - nu)) + 2500.0 * nu * (1 + 2 * G) * T  # (2.43)-(2.47)
-    mu = a * A * 0.002 / (0.25 * np.sqrt(T))                                          # (2.49)
-    gamma = a * 0.25 * np.sqrt(T) * D / 0.002                                         # (2.54)
-    np.testing.assert_allclose(got["a"], a, rtol=1e-12)
-    np.testing.assert_allclose(got["mu"], mu, rtol=1e-9)
-    np.testing.assert_allclose(got["k"], 4.0 * mu, rtol=1e-9)
-    np.testing.assert_allclose(got["gamma"], gamma, rtol=1e-9)
-    one = granflow.closures(mat, {}, 0.85, 0.1)  # scalars in, floats out; a scalar T broadcasts
-    assert isinstance(one["a"], float) and one["a"] == pytest.approx(got["a"][2], rel=1e-15)
-    assert granflow.closures(mat, {}, nu, 0.1)["a"].shape == (4,)
+    mat = {"phi_deg": 25.0, "rho_s": 2500.0, "d": 0.002, "nu0": 0.72, "nu_inf": 0.92, "a0": 6.0}
+    for radial, nu_inf in (("savage", 0.92), ("jenkins", 1.0)):
+        model = {"beta": 0.3, "conductivity_ratio": 3.0, "radial_distribution": radial, "coefficients": "exact"}
+        got = granflow.closures(mat, model, nu, T)
+        A, D = (coefficients_by_quadrature(25.0)[k] for k in ("A", "D"))
+        G = G_savage(nu, nu_inf)  # (2.46), or Jenkins' (2.45) = (2.46) at nu_inf = 1
+        a = 6.0 * np.log((0.92 - 0.72) / (0.92 - nu)) + 2500.0 * nu * (1 + 2 * G) * T  # (2.43)-(2.47)
+        mu = a * A * 0.002 / (0.3 * np.sqrt(T))                                         # (2.49)
+        gamma = a * 0.3 * np.sqrt(T) * D / 0.002                                        # (2.54)
+        np.testing.assert_allclose(got["a"], a, rtol=1e-12)
+        np.testing.assert_allclose(got["mu"], mu, rtol=1e-9)
+        np.testing.assert_allclose(got["k"], 3.0 * mu, rtol=1e-9)
+        np.testing.assert_allclose(got["gamma"], gamma, rtol=1e-9)
+
+
+def test_closures_broadcast_one_value_and_refuse_mismatched_shapes():
+    mat = {"phi_deg": 20.0}
+    T = np.full((2, 3), 1e-3)
+    one = granflow.closures(mat, {}, 0.85, 1e-3)
+    assert isinstance(one["a"], float)
+    assert granflow.closures(mat, {}, 0.85, T)["a"].shape == (2, 3)      # a number of nu, T in 2-D
+    assert granflow.closures(mat, {}, T * 850, 1e-3)["mu"].shape == (2, 3)  # the other way round
+    wide = granflow.closures(mat, {}, np.array([0.85]), T)["a"]            # size 1 broadcasts too
+    assert wide.shape == (2, 3) and np.all(wide == one["a"])
+    assert granflow.closures(mat, {}, np.array([]), 1e-3)["a"].shape == (0,)
+    with pytest.raises(granflow.Error) as e:
+        granflow.closures(mat, {}, np.full(3, 0.85), np.full((3, 1), 1e-3))
+    assert e.value.key == "T"
 
 
 def test_errors_are_value_errors_with_the_key_value_and_range():
@@ -83,18 +114,32 @@ def test_errors_are_value_errors_with_the_key_value_and_range():
         granflow.coefficients(0.001)
     assert isinstance(e.value, ValueError)
     assert e.value.kind == "BadInput"
-    assert e.value.key == "phi_deg[0]" and "0.001" in e.value.value and "90" in e.value.allowed  # the element
+    assert e.value.key == "phi_deg" and "0.001" in e.value.value and "90" in e.value.allowed
     with pytest.raises(granflow.Error) as e:
-        granflow.closures({"rho_s": -1.0}, {}, 0.8, 1e-3)
-    assert e.value.key == "material.rho_s" and e.value.value == "-1"
+        granflow.coefficients([20.0, 0.001])
+    assert e.value.key == "phi_deg[1]"  # in a batch, the element
+    for material, key in (({"rho_s": -1.0}, "material.rho_s"), ({"density": 1.0}, "material.density"),
+                          ({"rho_s": "abc"}, "material.rho_s")):
+        with pytest.raises(granflow.Error) as e:
+            granflow.closures(material, {}, 0.8, 1e-3)
+        assert e.value.key == key
+    for model, key in (({"beta": "fast"}, "model.beta"), ({"coefficients": "guess"}, "model.coefficients"),
+                       ({"average": "full"}, "model.average")):
+        with pytest.raises(granflow.Error) as e:
+            granflow.closures({}, model, 0.8, 1e-3)
+        assert e.value.key == key
     with pytest.raises(granflow.Error) as e:
-        granflow.closures({"density": 1.0}, {}, 0.8, 1e-3)
-    assert e.value.key == "material.density"
+        granflow.coefficients("twenty")
+    assert e.value.key == "phi_deg"
     with pytest.raises(granflow.Error) as e:
         granflow.coefficients(20.0, table="/nowhere/table.h5")
     assert e.value.kind == "BadTable" and e.value.key is None
+    mine = granflow.Error("raised in Python")
+    assert mine.kind == "General" and mine.key is None
 
 
-def test_the_shipped_table_is_found():
+def test_the_shipped_table_is_found(monkeypatch):
+    monkeypatch.delenv("GRANFLOW_TABLE", raising=False)
+    monkeypatch.delenv("GRANFLOW_FULL_TABLE", raising=False)
     assert granflow.find_table().endswith("savage1998.h5")
     assert granflow.find_full_table().endswith("full-average.h5")
