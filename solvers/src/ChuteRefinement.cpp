@@ -148,16 +148,16 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
 // fourth-order profiles is smooth (their h^4 error), so it is taken to the P nodes by sixth-order
 // interpolation in the node index: the result stays on the P nodes, within the estimate of them.
 // The scheme's error expands in even powers of h (the velocity quadrature included), and the
-// column is trusted only where that expansion shows: the fourth-order estimates of the two
-// triples (`lower_estimate` and upper's) must fall by 8-32x (16x for h^4 errors), and the
+// column is trusted only where that expansion shows: the raw h^4 estimates of the two triples
+// (`lower_estimate`, `upper_estimate`) must fall by 8-32x (16x for h^4 errors), and the
 // sixth-order one must be at least 4x smaller than the fourth-order one (it is 100-3000x in the
 // cases of docs/chute.md). Otherwise std::nullopt: refine instead.
 std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lower, const ChuteSolution& lo,
                                 const ChuteSolution& coarse, const ChuteSolution& fine, const ChuteRun& upper,
-                                double lower_estimate) {
+                                double upper_estimate, double lower_estimate) {
     const std::size_t nL = lower.y.size(), nM = lo.y.size(), nP = coarse.y.size();
     if (2 * nL - 1 != nM || 2 * nM - 1 != nP || 2 * nP - 1 != fine.y.size()) return std::nullopt;
-    const double ratio = lower_estimate / upper.error_estimate;
+    const double ratio = lower_estimate / upper_estimate;
     if (!(ratio >= 8 && ratio <= 32)) return std::nullopt;
     auto r4 = [](double c, double f) { return (4 * f - c) / 3; };     // h^2 out
     auto r6 = [](double c, double f) { return (16 * f - c) / 15; };  // h^4 out
@@ -197,7 +197,7 @@ std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lowe
         bound = std::max(bound, std::fabs(hi - c3[k]) / scale);
         *dst[k] = hi;
     }
-    if (!(est <= upper.error_estimate / 4)) return std::nullopt;
+    if (!(est <= upper_estimate / 4)) return std::nullopt;
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;
     r.order = 6;
@@ -311,9 +311,8 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
         double best = r.error_estimate;
         int best_order = 4;
         if (lower) {
-            ChuteRun four = r;
-            four.error_estimate = raw;  // the column's guard compares the h^4 estimates themselves
-            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, four, lower_estimate)) {
+            // The column's guard compares the h^4 estimates themselves (raw, not order-checked).
+            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, r, raw, lower_estimate)) {
                 if (r6->error_estimate <= rel_tol) return done(*r6);
                 best = r6->error_estimate, best_order = 6;
             }
