@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -153,13 +154,14 @@ struct Hdf5File::Impl {
         if (err != 0) throw OutputError(path, std::strerror(err));
     }
 
+    // `width` elements of T make one value (a fixed-length string of `width` chars).
     template <class T>
     void write(const std::string& name, std::span<const T> data, const std::vector<std::size_t>& dims,
-               hid_t memtype, hid_t filetype) {
-        auto h = to_hsize(dims, data.size());
+               hid_t memtype, hid_t filetype, std::size_t width = 1) {
+        auto h = to_hsize(dims, data.size() / width);
         std::size_t count = 1;
         for (auto d : h) count *= d;
-        if (count != data.size())
+        if (count * width != data.size())
             throw make_error("HDF5 file '", path, "', dataset '", name, "': shape holds ", count,
                              " values but ", data.size(), " were given");
         Id space(H5Screate_simple(static_cast<int>(h.size()), h.data(), nullptr), H5Sclose);
@@ -195,6 +197,27 @@ struct Hdf5File::Impl {
         std::vector<T> out(static_cast<std::size_t>(n));
         if (n > 0 && H5Dread(set.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             fail("cannot read dataset (truncated or corrupted?)", name);
+        return out;
+    }
+
+    std::vector<std::string> read_strings(const std::string& name) const {
+        if (!exists(name)) fail("dataset is missing", name);
+        Id set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+        if (!set.ok()) fail("cannot open dataset", name);
+        Id type(H5Dget_type(set.get()), H5Tclose);
+        if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) != 0)
+            throw BadTable(path, concat("dataset '", name, "': expected fixed-length strings"));
+        const std::size_t width = H5Tget_size(type.get());
+        const auto d = dims(set.get(), name);
+        if (d.size() != 1) throw BadTable(path, concat("dataset '", name, "': expected one dimension, found ", d.size()));
+        if (width == 0 || width > kMaxStringBytes || d[0] > kMaxReadBytes / width)
+            throw BadTable(path, concat("dataset '", name, "' holds ", d[0], " strings of ", width,
+                                        " bytes, more than granflow reads (a damaged datatype or dataspace?)"));
+        std::string packed(width * d[0], '\0');
+        if (d[0] > 0 && H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0)
+            fail("cannot read dataset (truncated or corrupted?)", name);
+        std::vector<std::string> out(d[0]);
+        for (std::size_t i = 0; i < d[0]; ++i) out[i].assign(packed.data() + i * width, ::strnlen(packed.data() + i * width, width));
         return out;
     }
 
@@ -333,6 +356,20 @@ void Hdf5File::write(const std::string& name, std::span<const double> data, std:
 void Hdf5File::write(const std::string& name, std::span<const std::int64_t> data, std::vector<std::size_t> dims) {
     impl_->write(name, data, dims, H5T_NATIVE_INT64, H5T_STD_I64LE);
 }
+
+void Hdf5File::write(const std::string& name, std::span<const std::string> data) {
+    std::size_t width = 1;  // HDF5 refuses a string type of size 0
+    for (const auto& x : data) width = std::max(width, x.size());
+    std::string packed(width * data.size(), '\0');
+    for (std::size_t i = 0; i < data.size(); ++i) data[i].copy(packed.data() + i * width, data[i].size());
+    Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    if (!type.ok() || H5Tset_size(type.get(), width) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0 ||
+        H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0)
+        impl_->fail_write("cannot make a string type", name);
+    impl_->write(name, std::span<const char>(packed), {data.size()}, type.get(), type.get(), width);
+}
+
+std::vector<std::string> Hdf5File::read_strings(const std::string& name) const { return impl_->read_strings(name); }
 
 void Hdf5File::set_attribute(const std::string& name, double value) {
     impl_->set_scalar_attr(name, H5T_NATIVE_DOUBLE, value);

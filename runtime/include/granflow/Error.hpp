@@ -71,6 +71,17 @@ private:
     std::string body_, context_, text_;
 };
 
+/// The kind's name, as outputs record it: "General", "BadInput", "NoConvergence", "BadTable", "Output".
+inline const char* kind_name(Error::Kind k) noexcept {
+    switch (k) {
+        case Error::Kind::BadInput: return "BadInput";
+        case Error::Kind::NoConvergence: return "NoConvergence";
+        case Error::Kind::BadTable: return "BadTable";
+        case Error::Kind::Output: return "Output";
+        default: return "General";
+    }
+}
+
 /// "key = value is outside the allowed range R", or with a problem "key = value P; allowed: R";
 /// then "; why" where there is a reason.
 class BadInput : public Error {

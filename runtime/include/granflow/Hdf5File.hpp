@@ -34,6 +34,8 @@ public:
     /// Writes a dataset of the given shape (default: 1-D of data.size()).
     void write(const std::string& name, std::span<const double> data, std::vector<std::size_t> dims = {});
     void write(const std::string& name, std::span<const std::int64_t> data, std::vector<std::size_t> dims = {});
+    /// A 1-D dataset of strings (fixed-length UTF-8, NUL-padded to the longest; h5py reads bytes).
+    void write(const std::string& name, std::span<const std::string> data);
     void set_attribute(const std::string& name, double value);
     void set_attribute(const std::string& name, std::int64_t value);
     void set_attribute(const std::string& name, const std::string& value);
@@ -51,6 +53,8 @@ public:
     std::vector<double> read_double(const std::string& name) const;
     /// Reads an integer dataset whole (converted to int64).
     std::vector<std::int64_t> read_int(const std::string& name) const;
+    /// Reads a 1-D dataset of fixed-length strings whole; each string is at most kMaxStringBytes.
+    std::vector<std::string> read_strings(const std::string& name) const;
     /// Attributes hold one value: a scalar of the expected class and size, checked before the
     /// read. A string is at most kMaxStringBytes.
     double attribute_double(const std::string& name) const;
