@@ -27,16 +27,6 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 PyObject* error_type = nullptr;  // granflow.Error, a ValueError; lives as long as the process
 
-const char* kind_name(Error::Kind k) {
-    switch (k) {
-        case Error::Kind::BadInput: return "BadInput";
-        case Error::Kind::NoConvergence: return "NoConvergence";
-        case Error::Kind::BadTable: return "BadTable";
-        case Error::Kind::Output: return "Output";
-        default: return "General";
-    }
-}
-
 // granflow.Error with the C++ error's fields: key, value, allowed (None unless a BadInput), kind.
 void raise_error(const Error& e) {
     py::object inst = py::reinterpret_borrow<py::object>(error_type)(e.what());
@@ -95,10 +85,20 @@ const CoefficientSource& source_for(const std::string& source, const std::string
     return it->second;
 }
 
-// coefficients(phi_deg, source, table): {"A", "A_normal", "B", "D", "error": {same keys}}.
-py::dict py_coefficients(const py::handle& phi, const std::string& source, const std::string& table) {
+// granflow.Table: a coefficient table read and checked once, its interpolant kept.
+struct PyTable {
+    std::string path;
+    CoefficientSource source;
+};
+
+// coefficients(phi_deg, source, table): {"A", "A_normal", "B", "D", "error": {same keys}};
+// `table` is a path or a Table.
+py::dict py_coefficients(const py::handle& phi, const std::string& source, const py::object& table) {
     const Input in = input(phi, "phi_deg");
-    const CoefficientSource& src = source_for(source, table);
+    const bool given = py::isinstance<PyTable>(table);
+    if (given && source != "table") throw BadInput("source", "'" + source + "'", "\"table\" with a Table");
+    const CoefficientSource& src = given ? table.cast<const PyTable&>().source
+                                         : source_for(source, py::str(py::module_::import("os").attr("fspath")(table)));
     std::vector<Coefficients> v(in.span().size()), e(v.size());
     try {
         src.evaluate(in.span(), v, e);
@@ -220,6 +220,8 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
 
 }  // namespace
 
+void bind_solvers(py::module_& m);
+
 PYBIND11_MODULE(_granflow, m) {
     m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
     py::dict fields;  // an Error raised from Python has them too
@@ -234,6 +236,19 @@ PYBIND11_MODULE(_granflow, m) {
             raise_error(e);
         }
     });
+    py::class_<PyTable>(m, "Table", "a coefficient table (HDF5), read and checked once")
+        .def(py::init([](const py::object& path) {
+                 const std::string p = find_table(py::str(py::module_::import("os").attr("fspath")(path)));
+                 return PyTable{std::filesystem::absolute(p).lexically_normal().string(), CoefficientSource::table(p)};
+             }),
+             py::arg("path") = "", "reads `path` (empty: the shipped table, found as find_table finds it)")
+        .def_property_readonly("path", [](const PyTable& t) { return t.path; }, "the file, absolute")
+        .def_property_readonly("phi_range", [](const PyTable& t) {
+            return py::make_tuple(t.source.table_or_null()->phi_min(), t.source.table_or_null()->phi_max());
+        }, "(phi_min, phi_max) [deg] of its grid")
+        .def("coefficients", [](const py::object& self, const py::handle& phi) { return py_coefficients(phi, "table", self); },
+             py::arg("phi_deg"), "as granflow.coefficients(phi_deg, table=self)")
+        .def("__repr__", [](const PyTable& t) { return "granflow.Table('" + t.path + "')"; });
     m.def("coefficients", &py_coefficients, py::arg("phi_deg"), py::arg("source") = "table", py::arg("table") = "",
           "A, A_normal, B, D (and their error estimates under 'error') at phi_deg [deg], a number or an array, from "
           "the table (interpolated; the shipped one unless `table` names another) or the exact Carlson evaluation");
@@ -245,4 +260,5 @@ PYBIND11_MODULE(_granflow, m) {
           "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the installed data directory, the source tree");
     m.def("find_full_table", [](const std::string& p) { return find_full_table(p); }, py::arg("path") = "",
           "the full-average table that will be read, found as find_table finds the coefficient table");
+    bind_solvers(m);
 }

@@ -52,6 +52,19 @@ nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section
 
 }  // namespace
 
+namespace {
+
+std::string hex_digest(sha256_ctx& ctx) {
+    std::uint8_t md[SHA256_DIGEST_SIZE];
+    sha256_digest(&ctx, SHA256_DIGEST_SIZE, md);
+    std::string hex;
+    char two[3];
+    for (std::uint8_t byte : md) std::snprintf(two, sizeof two, "%02x", byte), hex += two;
+    return hex;
+}
+
+}  // namespace
+
 std::string sha256_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(concat("cannot read '", path, "' for its checksum"));
@@ -64,12 +77,14 @@ std::string sha256_file(const std::string& path) {
             sha256_update(&ctx, static_cast<std::size_t>(in.gcount()), reinterpret_cast<const std::uint8_t*>(buf.data()));
     }
     if (in.bad()) throw Error(concat("cannot read '", path, "' for its checksum"));
-    std::uint8_t md[SHA256_DIGEST_SIZE];
-    sha256_digest(&ctx, SHA256_DIGEST_SIZE, md);
-    std::string hex;
-    char two[3];
-    for (std::uint8_t byte : md) std::snprintf(two, sizeof two, "%02x", byte), hex += two;
-    return hex;
+    return hex_digest(ctx);
+}
+
+std::string sha256_text(const std::string& text) {
+    sha256_ctx ctx;
+    sha256_init(&ctx);
+    sha256_update(&ctx, text.size(), reinterpret_cast<const std::uint8_t*>(text.data()));
+    return hex_digest(ctx);
 }
 
 RunRecord make_record(const Scene& s, const std::string& command, const std::string& section) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
 
@@ -230,7 +231,7 @@ void apply_table(Scene& s, const toml::table& root, const std::string& where) {
     }
 }
 
-void apply_override(Scene& s, const std::string& o) {
+void apply_override(Scene& s, const std::string& o, const std::string& via = "--set") {
     const auto eq = o.find('='), dot = o.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
         throw Error(concat("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85"),
@@ -252,12 +253,12 @@ void apply_override(Scene& s, const std::string& o) {
         check_floats(parsed, "", "v = " + value);
     } catch (BadInput& e) {
         e.rename(section + "." + name);
-        e.add_context("--set " + o);
+        e.add_context(via + " " + o);
         throw;
     }
     if (parsed.size() != 1 || !parsed.contains("v"))
         throw Error(concat("--set '", o, "': the value must be exactly one TOML value"), Error::Kind::BadInput);
-    set_key(s, section, name, *parsed.get("v"), "--set " + o);
+    set_key(s, section, name, *parsed.get("v"), via + " " + o);
 }
 
 [[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
@@ -322,12 +323,36 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     return s;
 }
 
+void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const std::string& via) {
+    for (const auto& o : overrides) apply_override(s, o, via);
+    s.overrides.insert(s.overrides.end(), overrides.begin(), overrides.end());
+    validate_intrinsic(s);
+}
+
+CoefficientSource TableCache::coefficients(const std::string& path, unsigned quantities) {
+    const std::string abs = std::filesystem::absolute(find_table(path)).lexically_normal().string();
+    std::lock_guard lock(m_);
+    auto it = coefficients_.find({abs, quantities});
+    if (it == coefficients_.end()) it = coefficients_.emplace(std::pair{abs, quantities}, CoefficientSource::table(abs, quantities)).first;
+    return it->second;
+}
+
+FullAverageTable::Slice TableCache::full_average(const std::string& path, double phi_deg) {
+    const std::string abs = std::filesystem::absolute(find_full_table(path)).lexically_normal().string();
+    std::lock_guard lock(m_);
+    auto s = slices_.find({abs, phi_deg});
+    if (s != slices_.end()) return s->second;
+    auto t = full_.find(abs);
+    if (t == full_.end()) t = full_.emplace(abs, FullAverageTable::load(abs)).first;
+    return slices_.emplace(std::pair{abs, phi_deg}, t->second.slice(phi_deg)).first->second;
+}
+
 std::string Scene::where(const std::string& key) const {
     const auto it = origin.find(key);
     return it != origin.end() ? it->second : "scene '" + source + "'";
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_scene_file(const std::string& path) {
     std::error_code ec;
     const std::string allowed = "a scene file (TOML, docs/scenes.md)";
     if (path.empty()) throw BadInput("scene", "''", allowed, {}, "is an empty path");
@@ -343,13 +368,17 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
         text.append(buf, static_cast<std::size_t>(in.gcount()));
         if (text.size() > kMaxBytes) throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
     }
-    return parse_scene(text, path, overrides);
+    return text;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+    return parse_scene(read_scene_file(path), path, overrides);
 }
 
 CoefficientSource scene_source(const Scene& s, unsigned quantities) {
     if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
     try {
-        return CoefficientSource::table(s.table, quantities);
+        return s.tables ? s.tables->coefficients(s.table, quantities) : CoefficientSource::table(s.table, quantities);
     } catch (Error& e) {
         e.add_context(s.table.empty() ? std::string("the shipped coefficient table (model.table not set)")
                                       : concat(s.where("model.table"), ": model.table = '", s.table, "'"));
@@ -359,6 +388,7 @@ CoefficientSource scene_source(const Scene& s, unsigned quantities) {
 
 FullAverageTable::Slice scene_full_average(const Scene& s) {
     try {
+        if (s.tables) return s.tables->full_average(s.full_table, s.material.phi_deg);
         return FullAverageTable::load(s.full_table).slice(s.material.phi_deg);
     } catch (Error& e) {
         e.add_context(s.full_table.empty() ? std::string("the shipped full-average table (model.full_table not set)")

@@ -28,10 +28,9 @@ std::string final_path(const OutputSet& out, const std::string& name) {
     return (std::filesystem::path(out.dir()) / name).string();
 }
 
-// Writes the HDF5 file `name` of the set with `fill`; a failure names the file the user asked
-// for, not its staged temporary.
-template <class Fill>
-void write_h5(OutputSet& out, const std::string& name, Fill fill) {
+}  // namespace
+
+void write_h5(OutputSet& out, const std::string& name, const std::function<void(Hdf5File&)>& fill) {
     try {
         Hdf5File f = Hdf5File::create(out.stage(name));
         fill(f);
@@ -41,8 +40,6 @@ void write_h5(OutputSet& out, const std::string& name, Fill fill) {
         throw;
     }
 }
-
-}  // namespace
 
 std::string to_csv(const ColumnTable& t) {
     std::ostringstream csv;

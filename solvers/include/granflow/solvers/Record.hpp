@@ -31,5 +31,7 @@ nlohmann::ordered_json to_json(const RunRecord& r);
 
 /// SHA-256 of a file, as 64 hex digits; an Error names the file if it cannot be read.
 std::string sha256_file(const std::string& path);
+/// SHA-256 of a string, as 64 hex digits.
+std::string sha256_text(const std::string& text);
 
 }  // namespace granflow::solvers

@@ -3,6 +3,8 @@
 // options and which problem. Every key has a default; an unknown key, a value of the wrong type
 // or out of range is an Error naming the key, the value and the allowed range.
 #include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +42,23 @@ struct ChuteScene {
     double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, [1e-12, 1e-2]
 };
 
+/// The tables a group of runs reads, each loaded once and shared: a sweep's cases and threads
+/// read one copy of each file. Keyed by the file's absolute path (and the quantities read, or
+/// the friction angle of a full-average slice). Thread-safe.
+class TableCache {
+public:
+    /// The coefficient table at `path` (empty: the shipped one), reading `quantities`.
+    CoefficientSource coefficients(const std::string& path, unsigned quantities);
+    /// The full-average table at `path` (empty: the shipped one), sliced at `phi_deg`.
+    FullAverageTable::Slice full_average(const std::string& path, double phi_deg);
+
+private:
+    std::mutex m_;
+    std::map<std::pair<std::string, unsigned>, CoefficientSource> coefficients_;
+    std::map<std::string, FullAverageTable> full_;
+    std::map<std::pair<std::string, double>, FullAverageTable::Slice> slices_;
+};
+
 struct Scene {
     std::string source;  ///< the file (or "<text>") it came from
     std::vector<std::string> overrides;  ///< the --set overrides applied, as given
@@ -59,14 +78,24 @@ struct Scene {
     std::string full_table;
     ShearScene shear;
     ChuteScene chute;
+    /// Where its runs get their tables: null, loaded at each use; set, from the cache (sweeps,
+    /// the Python module).
+    std::shared_ptr<TableCache> tables;
 };
 
 /// Reads a scene file, then applies overrides "section.key=value" in order. The path must name a
 /// regular file (a folder, an empty path or a device is a BadInput naming --scene).
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// A scene file's text, with load_scene's checks of the path (at most 1 MiB).
+std::string read_scene_file(const std::string& path);
 /// The same from TOML text; `source` names it in messages.
 Scene parse_scene(const std::string& toml_text, const std::string& source,
                   const std::vector<std::string>& overrides = {});
+
+/// Applies overrides "section.key=value" to a scene already read, in order, and checks each key's
+/// own range again (what parse_scene does after the file). Appends them to s.overrides. `via`
+/// names where they came from in messages ("--set chute.nu_wall=0.9", "--vary ...").
+void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const std::string& via = "--set");
 
 /// The scene's coefficient source (table or exact), reading only `quantities` from a table;
 /// a table that cannot be read is an Error naming model.table and where it was set.

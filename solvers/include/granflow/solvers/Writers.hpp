@@ -4,6 +4,7 @@
 // (a chute profile from the wall to the centre), and units are stated in the HDF5 attributes
 // (`unit:T` = "m^2/s^2") and in docs/scenes.md. Every file goes into an OutputSet: a run writes
 // all of its files or none.
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ std::string to_csv(const ColumnTable& t);
 /// Returns the two final paths.
 std::vector<std::string> write_table(OutputSet& out, const std::string& stem, const ColumnTable& t,
                                      const RunRecord& rec, const nlohmann::ordered_json& attributes = {});
+/// Writes the HDF5 file `name` of the set with `fill`; a failure names the file the user asked
+/// for, not its staged temporary.
+void write_h5(OutputSet& out, const std::string& name, const std::function<void(Hdf5File&)>& fill);
 /// The record's fields as HDF5 attributes, flattened ("record.inputs.material.d"), and whole as
 /// JSON in "record_json".
 void write_record_attributes(Hdf5File& f, const RunRecord& rec);
