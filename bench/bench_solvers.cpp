@@ -15,6 +15,7 @@
 #include "granflow/PhiInterpolant.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/solvers/Sweeps.hpp"
 #include "grid.hpp"
 
 using namespace granflow;
@@ -191,5 +192,25 @@ void BM_ChuteCoefficientSource(benchmark::State& state) {
 BENCHMARK(BM_ChuteCoefficientSource)->ArgsProduct({{0, 1, 2, 3}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// A sweep (issue 14) of 1000 chute cases at the default 1e-8, b = 5d..50d (40 values) by
+// nu_w = 0.85..0.87 (25), the paper's Fig. 9 otherwise, in one process on 1 and 2 threads (arg):
+// what `granflow sweep` runs, without its files. Wall time per case, against one solve of the
+// paper's case in the same run (BM_ChuteClosure/0) and, in bench/run, one process per case.
+void BM_Sweep(benchmark::State& state) {
+    static const SweepPlan plan = make_sweep_plan(
+        "chute", "[material]\nphi_deg = 20.0\n[chute]\nhalf_width_d = 10.0\n", "<bench>", {},
+        {parse_vary("chute.half_width_d=5:50:40"), parse_vary("chute.nu_wall=0.85:0.87:25")});
+    SweepOptions o;
+    o.threads = static_cast<int>(state.range(0));
+    SweepOutcome r;
+    for (auto _ : state) benchmark::DoNotOptimize(r = run_sweep(plan, o));
+    std::size_t failed = 0;
+    for (const auto& row : r.rows) failed += row.status != "ok";
+    state.counters["threads"] = o.threads;
+    state.counters["cases"] = static_cast<double>(r.rows.size());
+    state.counters["failed"] = static_cast<double>(failed);
+}
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -4,7 +4,7 @@ find_package(tomlplusplus REQUIRED)
 # digest spends 1.3 ms loading its provider).
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteContinuation.cpp src/ChuteGrid.cpp src/ChuteNewton.cpp src/ChuteResidual.cpp src/ChuteSolver.cpp src/ChuteRefinement.cpp src/ChuteSampling.cpp src/Figures.cpp src/Record.cpp src/Scene.cpp
-  src/SimpleShear.cpp src/Writers.cpp)
+  src/SimpleShear.cpp src/SweepFiles.cpp src/Sweeps.cpp src/Writers.cpp)
 add_library(granflow::solvers ALIAS granflow_solvers)
 add_dependencies(granflow_solvers granflow_version)
 set_target_properties(granflow_solvers PROPERTIES EXPORT_NAME solvers)
@@ -22,7 +22,7 @@ target_link_libraries(granflow_solvers PUBLIC granflow_runtime nlohmann_json::nl
                       PRIVATE ${granflow_toml} $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
                               $<INSTALL_INTERFACE:nettle>)
 
-add_executable(granflow src/main.cpp)
+add_executable(granflow src/main.cpp src/SweepCommand.cpp)
 # granflow_tablegen: `coefficients --mean-xy --source direct` integrates the full average itself.
 target_link_libraries(granflow PRIVATE granflow_solvers granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(granflow PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -1,0 +1,136 @@
+// `granflow sweep` and `granflow merge` (docs/sweeps.md).
+#include "SweepCommand.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "granflow/Error.hpp"
+#include "granflow/solvers/SweepFiles.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+// Ctrl-C (or a batch system's SIGTERM) stops a sweep between cases; a second one is the usual
+// signal cleanup (OutputSet's staged files removed) and death.
+std::atomic<bool> g_stop{false};
+struct sigaction g_previous_int, g_previous_term;
+
+extern "C" void on_stop_signal(int sig) {
+    if (!g_stop.exchange(true)) return;
+    sigaction(SIGINT, &g_previous_int, nullptr);
+    sigaction(SIGTERM, &g_previous_term, nullptr);
+    raise(sig);
+}
+
+struct StopOnSignal {
+    StopOnSignal() {
+        g_stop = false;
+        struct sigaction a {};
+        a.sa_handler = on_stop_signal;
+        sigemptyset(&a.sa_mask);
+        sigaction(SIGINT, &a, &g_previous_int);
+        sigaction(SIGTERM, &a, &g_previous_term);
+    }
+    ~StopOnSignal() {
+        sigaction(SIGINT, &g_previous_int, nullptr);
+        sigaction(SIGTERM, &g_previous_term, nullptr);
+    }
+};
+
+std::string clock_text(double s) {
+    const long t = static_cast<long>(s + 0.5);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    return buf;
+}
+
+// One line on a terminal, redrawn: cases done, failed, time per case and the time left.
+void draw_progress(const SweepProgress& p) {
+    constexpr int width = 30;
+    const double f = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
+    std::string bar(static_cast<std::size_t>(f * width), '#');
+    bar.resize(width, '.');
+    const double per = p.done ? p.elapsed_s / static_cast<double>(p.done) : 0;
+    const std::string eta = p.done ? clock_text(per * static_cast<double>(p.total - p.done)) : "?";
+    std::fprintf(stderr, "\r[%s] %zu/%zu cases, %zu failed, %.3g ms/case, ETA %s   ", bar.c_str(), p.done, p.total,
+                 p.failed, 1e3 * per, eta.c_str());
+    std::fflush(stderr);
+}
+
+void write_all(const std::string& out, const SweepFile& head, const std::vector<SweepRow>& rows) {
+    OutputSet files(out);
+    write_sweep(files, head, rows);
+    files.commit();
+}
+
+}  // namespace
+
+int run_sweep_command(const SweepArgs& a) {
+    const std::string text = read_scene_file(a.scene);
+    std::vector<SweepAxis> axes;
+    for (const auto& v : a.vary) axes.push_back(parse_vary(v));
+    Scene probe = parse_scene(text, a.scene, a.sets);
+    std::vector<std::string> first;  // the varied keys name the problem too
+    for (const auto& x : axes) first.push_back(x.key + "=" + x.values.front());
+    apply_overrides(probe, first, "--vary");
+    const SweepPlan plan = make_sweep_plan(sweep_problem(probe, a.problem), text,
+                                           std::filesystem::absolute(a.scene).lexically_normal().string(), a.sets, axes);
+    SweepOptions o;
+    o.shard = parse_shard(a.shard);
+    if (a.threads < 0 || a.threads > 1024)
+        throw BadInput("--threads", static_cast<double>(a.threads), "[0, 1024]", "0 is every core");
+    o.threads = a.threads;
+    const std::string file = (std::filesystem::path(a.out) / "sweep.h5").string();
+    if (a.resume && std::filesystem::exists(file)) {
+        SweepFile old = read_sweep(file);
+        if (old.fingerprint != plan.fingerprint || old.shard.shard != o.shard.shard || old.shard.shards != o.shard.shards)
+            throw Error(concat("--resume: '", file, "' is from another sweep (scene, --set, --vary, --shard or tables differ); "
+                               "run without --resume to start again, or choose another --out"),
+                        Error::Kind::BadInput);
+        o.done = std::move(old.rows);
+    }
+    const SweepFile head = sweep_header(plan, o.shard);
+    const bool tty = ::isatty(STDERR_FILENO) == 1;
+    if (tty) o.on_progress = draw_progress;
+    o.checkpoint_s = 10;
+    o.on_checkpoint = [&](const std::vector<SweepRow>& rows) { write_all(a.out, head, rows); };
+    StopOnSignal guard;
+    o.stop = &g_stop;
+    const SweepOutcome r = run_sweep(plan, o);
+    if (tty) std::fprintf(stderr, "\n");
+    write_all(a.out, head, r.rows);
+    std::size_t failed = 0;
+    for (const auto& row : r.rows) failed += row.status != "ok";
+    std::printf("sweep of %s: %zu of %zu cases (shard %d/%d: %zu ran now, %zu kept) in %.3f s on %d threads, %.3g ms per "
+                "case; %zu failed\n",
+                plan.problem.c_str(), r.rows.size(), plan.size(), o.shard.shard, o.shard.shards, r.ran, o.done.size(),
+                r.seconds, r.threads, r.ran ? 1e3 * r.seconds / static_cast<double>(r.ran) : 0.0, failed);
+    std::printf("wrote %s (sweep.h5, sweep.csv)\n", a.out.c_str());
+    if (!r.complete) {
+        std::printf("stopped before the end: rerun the same command with --resume to finish\n");
+        return 130;
+    }
+    return 0;
+}
+
+int run_merge_command(const std::vector<std::string>& dirs, const std::string& out) {
+    std::vector<SweepFile> parts;
+    for (const auto& d : dirs) {
+        const bool is_file = std::filesystem::is_regular_file(d);
+        parts.push_back(read_sweep(is_file ? d : (std::filesystem::path(d) / "sweep.h5").string()));
+    }
+    const SweepFile m = merge_sweeps(parts);
+    write_all(out, m, m.rows);
+    std::size_t failed = 0;
+    for (const auto& row : m.rows) failed += row.status != "ok";
+    std::printf("merged %zu folders: %zu cases, %zu failed\nwrote %s (sweep.h5, sweep.csv)\n", parts.size(), m.rows.size(),
+                failed, out.c_str());
+    return 0;
+}
+
+}  // namespace granflow::solvers

@@ -1,0 +1,247 @@
+#include "granflow/solvers/SweepFiles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "granflow/Error.hpp"
+#include "granflow/Hdf5File.hpp"
+#include "granflow/solvers/Writers.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+nlohmann::ordered_json axes_json(const std::vector<SweepAxis>& axes) {
+    auto j = nlohmann::ordered_json::array();
+    for (const auto& a : axes) j.push_back({{"key", a.key}, {"values", a.values}});
+    return j;
+}
+
+// The axes back from their JSON; the numbers as parse_vary finds them.
+std::vector<SweepAxis> axes_from(const std::string& text) {
+    std::vector<SweepAxis> out;
+    for (const auto& a : nlohmann::json::parse(text)) {
+        std::string spec = a.at("key").get<std::string>() + "=";
+        SweepAxis ax{a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>(), {}};
+        if (ax.values.empty()) throw Error("an axis has no values");
+        for (const auto& v : ax.values) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x)) {
+                ax.numbers.clear();
+                break;
+            }
+            ax.numbers.push_back(x);
+        }
+        out.push_back(std::move(ax));
+    }
+    return out;
+}
+
+// The child's side of read_sweep: the attributes and every column, as bytes.
+std::string read_raw(const std::string& path) {
+    const Hdf5File f = Hdf5File::open_read(path);
+    ByteWriter w;
+    for (const char* a : {"sweep.problem", "sweep.fingerprint", "sweep.axes", "sweep.columns", "record_json"})
+        w.put(f.attribute_string(a));
+    for (const char* a : {"sweep.cases", "sweep.shard", "sweep.shards"}) w.put(f.attribute_int(a));
+    w.put(std::span<const std::int64_t>(f.read_int("case")));
+    const auto columns = nlohmann::json::parse(f.attribute_string("sweep.columns"));
+    for (const auto& c : columns) {
+        const std::string name = c.at(0).get<std::string>();
+        if (name == "case") continue;  // read first, as integers
+        if (c.at(1).get<std::string>() == "text") {
+            const auto v = f.read_strings(name);
+            w.put(static_cast<std::int64_t>(v.size()));
+            for (const auto& s : v) w.put(s);
+        } else {
+            w.put(std::span<const double>(f.read_double(name)));
+        }
+    }
+    return w.bytes();
+}
+
+// Rows from the columns read; every column as long as "case".
+std::vector<SweepRow> rows_from(ByteReader& r, const nlohmann::json& columns, const std::vector<std::int64_t>& index,
+                                const std::size_t n_axes) {
+    std::vector<SweepRow> rows(index.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i].index = index[i];
+    std::size_t k = 0;
+    for (const auto& c : columns) {
+        const std::string name = c.at(0).get<std::string>();
+        if (name == "case") continue;
+        const bool text = c.at(1).get<std::string>() == "text";
+        std::vector<std::string> t;
+        std::vector<double> x;
+        if (text)
+            for (std::int64_t j = 0, n = r.get_int(); j < n; ++j) t.push_back(r.get_string());
+        else
+            x = r.get_doubles();
+        if ((text ? t.size() : x.size()) != rows.size())
+            throw Error(concat("column '", name, "' has ", text ? t.size() : x.size(), " rows, 'case' ", rows.size()));
+        const bool axis = k++ < n_axes;  // the varied keys' values come from the axes
+        for (std::size_t i = 0; i < rows.size() && !axis; ++i) {
+            auto& row = rows[i];
+            if (name == "status") row.status = t[i];
+            else if (name == "error_kind") row.error_kind = t[i];
+            else if (name == "error") row.error = t[i];
+            else if (text && !t[i].empty()) row.values[name] = t[i];
+            else if (!text && !std::isnan(x[i])) row.values[name] = x[i];
+        }
+    }
+    return rows;
+}
+
+// The checks of a file read: its cases in range, in its shard, once each; a known status.
+void check_rows(const SweepFile& f) {
+    std::vector<char> seen(static_cast<std::size_t>(f.cases), 0);
+    for (const auto& row : f.rows) {
+        if (row.index < 0 || row.index >= f.cases || !f.shard.has(static_cast<std::size_t>(row.index)))
+            throw Error(concat("case ", row.index, " is outside its shard ", f.shard.shard, "/", f.shard.shards, " of ",
+                               f.cases, " cases"));
+        if (seen[static_cast<std::size_t>(row.index)]++) throw Error(concat("case ", row.index, " is there twice"));
+        if (row.status != "ok" && row.status != "failed")
+            throw Error(concat("case ", row.index, " has status '", row.status, "', not ok or failed"));
+    }
+}
+
+}  // namespace
+
+SweepFile sweep_header(const SweepPlan& plan, const Shard& shard) {
+    SweepFile h;
+    h.problem = plan.problem;
+    h.fingerprint = plan.fingerprint;
+    h.cases = static_cast<std::int64_t>(plan.size());
+    h.shard = shard;
+    h.axes = plan.axes;
+    h.record_json = to_json(plan.record).dump();
+    return h;
+}
+
+std::string sweep_csv(const std::vector<SweepColumn>& columns) {
+    std::ostringstream csv;
+    for (std::size_t c = 0; c < columns.size(); ++c) csv << (c ? "," : "") << csv_field(columns[c].name);
+    csv << "\n";
+    const std::size_t n = columns.empty() ? 0 : std::max(columns[0].numbers.size(), columns[0].texts.size());
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+            if (c) csv << ",";
+            if (columns[c].text) csv << csv_field(columns[c].texts[i]);
+            else csv << (std::isnan(columns[c].numbers[i]) ? std::string("nan") : shortest_text(columns[c].numbers[i]));
+        }
+        csv << "\n";
+    }
+    return csv.str();
+}
+
+void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepRow>& rows, const std::string& prefix) {
+    const auto columns = sweep_columns(head.axes, rows);
+    std::size_t shard_cases = 0;
+    for (std::int64_t i = 0; i < head.cases; ++i) shard_cases += head.shard.has(static_cast<std::size_t>(i));
+    out.write_text(prefix + "sweep.csv", sweep_csv(columns));
+    write_h5(out, prefix + "sweep.h5", [&](Hdf5File& f) {
+        std::vector<std::int64_t> index;
+        for (const auto& r : rows) index.push_back(r.index);
+        f.write("case", index);
+        auto names = nlohmann::ordered_json::array();
+        for (const auto& c : columns) {
+            names.push_back({c.name, c.text ? "text" : "number"});
+            if (c.name == "case") continue;
+            if (c.text) f.write(c.name, std::span<const std::string>(c.texts));
+            else f.write(c.name, c.numbers);
+        }
+        f.set_attribute("sweep.problem", head.problem);
+        f.set_attribute("sweep.fingerprint", head.fingerprint);
+        f.set_attribute("sweep.cases", head.cases);
+        f.set_attribute("sweep.shard", static_cast<std::int64_t>(head.shard.shard));
+        f.set_attribute("sweep.shards", static_cast<std::int64_t>(head.shard.shards));
+        f.set_attribute("sweep.rows", static_cast<std::int64_t>(rows.size()));
+        f.set_attribute("sweep.complete", static_cast<std::int64_t>(rows.size() == shard_cases));
+        f.set_attribute("sweep.axes", axes_json(head.axes).dump());
+        f.set_attribute("sweep.columns", names.dump());
+        f.set_attribute("record_json", head.record_json);
+    });
+}
+
+SweepFile read_sweep(const std::string& path) {
+    SweepFile f;
+    f.path = path;
+    try {
+        const std::string bytes = read_in_child(path, [&] { return read_raw(path); });
+        ByteReader r(bytes);
+        f.problem = r.get_string();
+        f.fingerprint = r.get_string();
+        f.axes = axes_from(r.get_string());
+        const auto columns = nlohmann::json::parse(r.get_string());
+        f.record_json = r.get_string();
+        f.cases = r.get_int();
+        f.shard = {static_cast<int>(r.get_int()), static_cast<int>(r.get_int())};
+        if (f.shard.shards < 1 || f.shard.shard < 1 || f.shard.shard > f.shard.shards)
+            throw Error(concat("shard ", f.shard.shard, "/", f.shard.shards, " is not K/N with 1 <= K <= N"));
+        double product = 1;
+        for (const auto& a : f.axes) product *= static_cast<double>(a.values.size());
+        if (f.cases < 1 || f.cases > 10'000'000 || product != static_cast<double>(f.cases))
+            throw Error(concat("it claims ", f.cases, " cases, its axes make ", product, " (at most 1e7)"));
+        const auto index = r.get_ints();
+        f.rows = rows_from(r, columns, index, f.axes.size());
+        check_rows(f);
+        std::size_t shard_cases = 0;
+        for (std::int64_t i = 0; i < f.cases; ++i) shard_cases += f.shard.has(static_cast<std::size_t>(i));
+        f.complete = f.rows.size() == shard_cases;
+    } catch (const BadTable& e) {
+        throw Error(concat("sweep file '", path, "': ", e.problem()), Error::Kind::BadInput);
+    } catch (const Error& e) {
+        throw Error(concat("sweep file '", path, "': ", e.what()), Error::Kind::BadInput);
+    } catch (const std::exception& e) {  // JSON that does not parse or has the wrong shape
+        throw Error(concat("sweep file '", path, "' is not a granflow sweep file: ", e.what()), Error::Kind::BadInput);
+    }
+    return f;
+}
+
+SweepFile merge_sweeps(const std::vector<SweepFile>& parts) {
+    if (parts.empty()) throw Error("merge needs at least one sweep folder", Error::Kind::BadInput);
+    SweepFile m = parts.front();
+    m.path.clear();
+    m.shard = {1, 1};
+    m.rows.clear();
+    std::vector<const SweepFile*> owner(static_cast<std::size_t>(m.cases), nullptr);
+    for (const auto& p : parts) {
+        if (p.fingerprint != m.fingerprint || p.cases != m.cases)
+            throw Error(concat("'", p.path, "' is from another sweep than '", parts.front().path,
+                               "' (scene, --set, --vary or tables differ: fingerprints ", p.fingerprint.substr(0, 12), " and ",
+                               m.fingerprint.substr(0, 12), ")"),
+                        Error::Kind::BadInput);
+        for (const auto& row : p.rows) {
+            auto& o = owner[static_cast<std::size_t>(row.index)];
+            if (o)
+                throw Error(concat("case ", row.index, " is in both '", o->path, "' and '", p.path, "'"), Error::Kind::BadInput);
+            o = &p;
+            m.rows.push_back(row);
+        }
+    }
+    std::vector<std::int64_t> missing;
+    for (std::size_t i = 0; i < owner.size(); ++i)
+        if (!owner[i]) missing.push_back(static_cast<std::int64_t>(i));
+    if (!missing.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < std::min<std::size_t>(missing.size(), 10); ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
+        throw Error(concat(missing.size(), " of ", m.cases, " cases are in none of the folders (", list,
+                           missing.size() > 10 ? ", ..." : "", "); run the shards that hold them, or --resume the unfinished ones"),
+                    Error::Kind::BadInput);
+    }
+    std::sort(m.rows.begin(), m.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+    m.complete = true;
+    return m;
+}
+
+}  // namespace granflow::solvers

@@ -1,0 +1,381 @@
+#include "granflow/solvers/Sweeps.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "granflow/Error.hpp"
+#include "granflow/solvers/Chute.hpp"
+#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/solvers/Writers.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+constexpr std::size_t kMaxCases = 10'000'000;
+
+Error vary_error(const std::string& spec, const std::string& what) {
+    return Error(concat("--vary '", spec, "': ", what,
+                        "; allowed: KEY=a,b,c or KEY=start:stop:count[:log], KEY a scene key (docs/scenes.md)"),
+                 Error::Kind::BadInput);
+}
+
+// The whole text as a finite double, or nothing.
+std::optional<double> full_number(const std::string& t) {
+    if (t.empty() || std::isspace(static_cast<unsigned char>(t.front()))) return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end != t.c_str() + t.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+std::string trim(const std::string& s) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+// Splits at commas outside [...] and quotes.
+std::vector<std::string> split_list(const std::string& spec, const std::string& list) {
+    std::vector<std::string> out;
+    std::string cur;
+    int depth = 0;
+    char quote = 0;
+    for (char c : list) {
+        if (quote) {
+            if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+            quote = c;
+        } else if (c == '[') {
+            ++depth;
+        } else if (c == ']') {
+            --depth;
+        } else if (c == ',' && depth == 0) {
+            out.push_back(trim(cur));
+            cur.clear();
+            continue;
+        }
+        cur += c;
+    }
+    if (quote || depth != 0) throw vary_error(spec, "an unclosed quote or bracket");
+    out.push_back(trim(cur));
+    for (const auto& v : out)
+        if (v.empty()) throw vary_error(spec, "an empty value in the list");
+    return out;
+}
+
+}  // namespace
+
+std::string shortest_text(double v) {
+    char buf[40];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+namespace {
+
+// start:stop:count[:log].
+std::vector<std::string> range_values(const std::string& spec, const std::string& list) {
+    std::vector<std::string> part;
+    std::size_t from = 0;
+    for (std::size_t c; (c = list.find(':', from)) != std::string::npos; from = c + 1) part.push_back(list.substr(from, c - from));
+    part.push_back(list.substr(from));
+    if (part.size() < 3 || part.size() > 4) throw vary_error(spec, "a range is start:stop:count or start:stop:count:log");
+    const auto a = full_number(trim(part[0])), b = full_number(trim(part[1])), n = full_number(trim(part[2]));
+    if (!a || !b) throw vary_error(spec, "the range's start and stop must be numbers");
+    if (!n || *n < 1 || *n > 1e6 || *n != std::floor(*n)) throw vary_error(spec, "the range's count must be an integer in [1, 1e6]");
+    const bool log = part.size() == 4;
+    if (log && trim(part[3]) != "log") throw vary_error(spec, "the fourth field of a range can only be 'log'");
+    if (log && !(*a > 0 && *b > 0)) throw vary_error(spec, "a log range needs start > 0 and stop > 0");
+    const Sweep sw{*a, *b, static_cast<int>(*n)};
+    std::vector<std::string> out;
+    for (double v : sw.values(log)) out.push_back(shortest_text(v));
+    return out;
+}
+
+// A summary's scalars, flattened: objects by "a.b", numbers and strings as they are, bools as 0/1,
+// arrays as JSON text. The scene, the record, the files and the samples are not scalars of the case.
+void flatten_scalars(const nlohmann::ordered_json& j, const std::string& prefix, nlohmann::ordered_json& out) {
+    for (const auto& [k, v] : j.items()) {
+        if (prefix.empty() && (k == "scene" || k == "record" || k == "files" || k == "samples")) continue;
+        const std::string name = prefix.empty() ? k : prefix + "." + k;
+        if (v.is_object()) flatten_scalars(v, name, out);
+        else if (v.is_boolean()) out[name] = v.get<bool>() ? 1.0 : 0.0;
+        else if (v.is_number()) out[name] = v.get<double>();
+        else if (v.is_string()) out[name] = v;
+        else if (v.is_array()) out[name] = v.dump();
+    }
+}
+
+}  // namespace
+
+SweepAxis parse_vary(const std::string& spec) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) throw vary_error(spec, "there is no '='");
+    SweepAxis a;
+    a.key = trim(spec.substr(0, eq));
+    const std::string list = trim(spec.substr(eq + 1));
+    if (a.key.find('.') == std::string::npos || a.key.front() == '.' || a.key.back() == '.')
+        throw vary_error(spec, "the key must be section.key, for example chute.half_width_d");
+    if (list.empty()) throw vary_error(spec, "there are no values");
+    const bool range = list.find(':') != std::string::npos && list.find_first_of(",[\"'") == std::string::npos;
+    a.values = range ? range_values(spec, list) : split_list(spec, list);
+    for (const auto& v : a.values) {
+        const auto x = full_number(v);
+        if (!x) {
+            a.numbers.clear();
+            break;
+        }
+        a.numbers.push_back(*x);
+    }
+    return a;
+}
+
+std::size_t case_count(const std::vector<SweepAxis>& axes) {
+    std::size_t n = 1;
+    for (const auto& a : axes) n *= a.values.size();
+    return axes.empty() ? 0 : n;
+}
+
+std::vector<std::size_t> case_position(const std::vector<SweepAxis>& axes, std::size_t i) {
+    std::vector<std::size_t> v(axes.size());
+    for (std::size_t k = axes.size(); k-- > 0;) {
+        v[k] = i % axes[k].values.size();
+        i /= axes[k].values.size();
+    }
+    return v;
+}
+
+std::vector<std::string> case_values(const std::vector<SweepAxis>& axes, std::size_t i) {
+    const auto pos = case_position(axes, i);
+    std::vector<std::string> v(axes.size());
+    for (std::size_t k = 0; k < axes.size(); ++k) v[k] = axes[k].values[pos[k]];
+    return v;
+}
+
+std::size_t SweepPlan::size() const { return case_count(axes); }
+
+std::vector<std::string> SweepPlan::case_overrides(std::size_t i) const {
+    auto v = case_values(axes, i);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = axes[k].key + "=" + v[k];
+    return v;
+}
+
+SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
+                          const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
+    if (problem != "chute" && problem != "shear")
+        throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\"");
+    if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
+    SweepPlan p;
+    p.problem = problem;
+    p.scene_text = scene_text;
+    p.axes = axes;
+    p.base = parse_scene(scene_text, source, overrides);
+    p.base.tables = std::make_shared<TableCache>();
+    double n = 1;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+        n *= static_cast<double>(axes[k].values.size());
+        for (std::size_t j = 0; j < k; ++j)
+            if (axes[j].key == axes[k].key)
+                throw Error(concat("--vary ", axes[k].key, " is given twice; give all its values in one --vary"),
+                            Error::Kind::BadInput);
+        for (const auto& v : axes[k].values) {
+            Scene t = p.base;
+            apply_overrides(t, {axes[k].key + "=" + v}, "--vary");
+        }
+    }
+    if (n > static_cast<double>(kMaxCases))
+        throw Error(concat("the sweep has ", n, " cases, more than ", kMaxCases, "; split it (--shard) or vary fewer values"),
+                    Error::Kind::BadInput);
+    p.record = make_record(p.base, "granflow sweep", problem);
+    nlohmann::ordered_json f = {{"problem", problem}, {"scene_text", scene_text}, {"overrides", overrides},
+                                {"table_sha256", p.record.table_sha256}, {"full_table_sha256", p.record.full_table_sha256}};
+    for (const auto& a : axes) f["axes"].push_back({{"key", a.key}, {"values", a.values}});
+    p.fingerprint = sha256_text(f.dump());
+    return p;
+}
+
+std::string sweep_problem(const Scene& s, const std::string& given) {
+    if (!given.empty()) {
+        if (given != "chute" && given != "shear") throw BadInput("--problem", "'" + given + "'", "chute, shear");
+        return given;
+    }
+    bool chute = false, shear = false;
+    for (const auto& [key, where] : s.origin) chute |= key.starts_with("chute."), shear |= key.starts_with("shear.");
+    if (chute != shear) return chute ? "chute" : "shear";
+    throw Error(concat("scene '", s.source, "' sets ", chute ? "both [chute] and [shear] keys" : "no [chute] or [shear] key",
+                       "; say which problem to sweep with --problem chute or --problem shear"),
+                Error::Kind::BadInput);
+}
+
+SweepRow run_case(const SweepPlan& plan, std::size_t i) {
+    SweepRow row;
+    row.index = static_cast<std::int64_t>(i);
+    try {
+        Scene s = plan.base;
+        apply_overrides(s, plan.case_overrides(i), "--vary");
+        const RunRecord none;
+        const auto j = plan.problem == "chute" ? chute_summary(run_chute(s), none) : shear_summary(run_shear(s), none);
+        flatten_scalars(j, "", row.values);
+        row.status = "ok";
+    } catch (const Error& e) {
+        row.status = "failed", row.error_kind = kind_name(e.kind()), row.error = e.what();
+        row.values = nlohmann::ordered_json::object();
+    } catch (const std::exception& e) {  // std::bad_alloc: this case, not the sweep
+        row.status = "failed", row.error_kind = "General", row.error = e.what();
+        row.values = nlohmann::ordered_json::object();
+    }
+    return row;
+}
+
+std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
+    std::vector<SweepColumn> c;
+    const std::size_t n = rows.size();
+    auto text = [&](std::string name) { return SweepColumn{std::move(name), true, {}, std::vector<std::string>(n)}; };
+    auto number = [&](std::string name) { return SweepColumn{std::move(name), false, std::vector<double>(n, NAN), {}}; };
+    c.push_back(number("case"));
+    for (const auto& a : axes) c.push_back(a.numbers.empty() ? text(a.key) : number(a.key));
+    for (const char* name : {"status", "error_kind", "error"}) c.push_back(text(name));
+    std::map<std::string, std::size_t> at;
+    for (std::size_t r = 0; r < n; ++r) {
+        const SweepRow& row = rows[r];
+        c[0].numbers[r] = static_cast<double>(row.index);
+        const auto pos = case_position(axes, static_cast<std::size_t>(row.index));
+        for (std::size_t k = 0; k < axes.size(); ++k) {
+            const std::string& v = axes[k].values[pos[k]];
+            auto& col = c[1 + k];
+            if (!col.text) col.numbers[r] = axes[k].numbers[pos[k]];
+            else col.texts[r] = v.size() > 1 && v.front() == '"' && v.back() == '"' ? v.substr(1, v.size() - 2) : v;
+        }
+        const std::size_t s = 1 + axes.size();
+        c[s].texts[r] = row.status, c[s + 1].texts[r] = row.error_kind, c[s + 2].texts[r] = row.error;
+        for (const auto& [key, val] : row.values.items()) {
+            auto it = at.find(key);
+            if (it == at.end()) {
+                it = at.emplace(key, c.size()).first;
+                c.push_back(val.is_string() ? text(key) : number(key));
+            }
+            auto& col = c[it->second];
+            if (col.text) col.texts[r] = val.is_string() ? val.get<std::string>() : val.dump();
+            else if (val.is_number()) col.numbers[r] = val.get<double>();
+        }
+    }
+    return c;
+}
+
+Shard parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    const auto k = slash == std::string::npos ? std::nullopt : full_number(text.substr(0, slash));
+    const auto n = slash == std::string::npos ? std::nullopt : full_number(text.substr(slash + 1));
+    if (!k || !n || *k != std::floor(*k) || *n != std::floor(*n) || *n < 1 || *n > 1e6 || *k < 1 || *k > *n)
+        throw BadInput("--shard", "'" + text + "'", "K/N with integers 1 <= K <= N <= 1e6",
+                       "shard K of N runs the cases i with i mod N = K - 1");
+    return {static_cast<int>(*k), static_cast<int>(*n)};
+}
+
+namespace {
+
+// The rows finished so far, the kept ones and this run's, by case.
+std::vector<SweepRow> collect(const std::vector<SweepRow>& kept, const std::vector<SweepRow>& ran,
+                              const std::vector<char>& ready) {
+    std::vector<SweepRow> out = kept;
+    for (std::size_t k = 0; k < ran.size(); ++k)
+        if (ready[k]) out.push_back(ran[k]);
+    std::sort(out.begin(), out.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+    return out;
+}
+
+// The shard's cases without a row; a kept row outside the plan or the shard is an Error.
+std::vector<std::size_t> cases_to_run(const SweepPlan& plan, const SweepOptions& o) {
+    std::vector<char> have(plan.size(), 0);
+    for (const auto& r : o.done) {
+        if (r.index < 0 || static_cast<std::size_t>(r.index) >= plan.size() || !o.shard.has(static_cast<std::size_t>(r.index)))
+            throw Error(concat("a finished row is case ", r.index, ", which is not in this sweep's shard ", o.shard.shard,
+                               "/", o.shard.shards, " of ", plan.size(), " cases"));
+        if (have[static_cast<std::size_t>(r.index)]++)
+            throw Error(concat("case ", r.index, " is finished twice in the rows kept"));
+    }
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < plan.size(); ++i)
+        if (o.shard.has(i) && !have[i]) todo.push_back(i);
+    return todo;
+}
+
+}  // namespace
+
+SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& o) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    const std::vector<std::size_t> todo = cases_to_run(plan, o);
+    SweepOutcome out;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    out.threads = std::clamp(o.threads > 0 ? o.threads : cores, 1, static_cast<int>(std::max<std::size_t>(1, todo.size())));
+    std::vector<SweepRow> ran(todo.size());
+    std::vector<char> ready(todo.size(), 0);
+    std::mutex m;
+    std::condition_variable cv;
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> abort{false};
+    std::size_t finished = 0, failed = 0;
+    int active = out.threads;
+    auto work = [&] {
+        for (;;) {
+            if (abort || (o.stop && o.stop->load())) break;
+            const std::size_t k = next++;
+            if (k >= todo.size()) break;
+            SweepRow row = run_case(plan, todo[k]);
+            std::lock_guard lock(m);
+            failed += row.status != "ok";
+            ran[k] = std::move(row);
+            ready[k] = 1;
+            ++finished;
+        }
+        std::lock_guard lock(m);
+        --active;
+        cv.notify_all();
+    };
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < out.threads; ++t) pool.emplace_back(work);
+    auto progress = [&] {
+        return SweepProgress{finished, todo.size(), failed, std::chrono::duration<double>(clock::now() - t0).count()};
+    };
+    auto last_checkpoint = clock::now();
+    std::unique_lock lock(m);
+    while (active > 0) {
+        cv.wait_for(lock, std::chrono::milliseconds(100));
+        if (o.on_progress) o.on_progress(progress());
+        if (o.on_checkpoint && o.checkpoint_s > 0 &&
+            clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_s)) {
+            auto rows = collect(o.done, ran, ready);
+            lock.unlock();
+            try {
+                o.on_checkpoint(rows);
+            } catch (...) {
+                abort = true;
+                pool.clear();  // joins: the cases in flight finish
+                throw;
+            }
+            lock.lock();
+            last_checkpoint = clock::now();
+        }
+    }
+    lock.unlock();
+    pool.clear();
+    if (o.on_progress) o.on_progress(progress());
+    out.rows = collect(o.done, ran, ready);
+    out.ran = finished;
+    std::size_t shard_cases = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) shard_cases += o.shard.has(i);
+    out.complete = out.rows.size() == shard_cases;
+    out.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace granflow::solvers
