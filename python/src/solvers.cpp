@@ -1,0 +1,222 @@
+// The solvers from Python (issue 14): granflow.shear, granflow.chute and granflow.sweep take a
+// scene (a TOML file, or None for the defaults) and `set`, a dict of scene keys to values, as
+// --set does on the command line. The solves run with the GIL released; every table is read once
+// per process (a TableCache shared by all calls, with its own lock).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granflow/Error.hpp"
+#include "granflow/solvers/Chute.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/solvers/Record.hpp"
+#include "granflow/solvers/Scene.hpp"
+#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/solvers/Sweeps.hpp"
+#include "granflow/solvers/Writers.hpp"
+
+namespace py = pybind11;
+using namespace granflow;
+using namespace granflow::solvers;
+
+namespace {
+
+const std::shared_ptr<TableCache>& tables() {
+    static const auto cache = std::make_shared<TableCache>();
+    return cache;
+}
+
+// A Python value as one TOML value, as --set takes it: numbers in their shortest exact form,
+// strings quoted (JSON's escapes are TOML's), lists as arrays.
+std::string toml_value(const std::string& key, const py::handle& v) {
+    if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+    if (py::isinstance<py::int_>(v)) return std::string(py::str(v));
+    if (py::isinstance<py::float_>(v)) return shortest_text(v.cast<double>());
+    if (py::isinstance<py::str>(v)) return nlohmann::json(v.cast<std::string>()).dump();
+    if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+        std::string out = "[";
+        for (const auto& x : v) out += (out.size() > 1 ? ", " : "") + toml_value(key, x);
+        return out + "]";
+    }
+    if (py::hasattr(v, "dtype") && py::hasattr(v, "item")) return toml_value(key, v.attr("item")());  // numpy scalar
+    throw BadInput(key, std::string(py::repr(v)), "a number, a string, a bool or a list of them", {},
+                   "is not a value a scene key takes");
+}
+
+std::vector<std::string> overrides_of(const py::dict& set) {
+    std::vector<std::string> out;
+    for (auto [k, v] : set) {
+        const std::string key = py::str(k);
+        out.push_back(key + "=" + toml_value(key, v));
+    }
+    return out;
+}
+
+// The scene's text and name: a file, or none (every key at its default).
+std::pair<std::string, std::string> scene_text(const py::object& scene) {
+    if (scene.is_none()) return {"", "<defaults>"};
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(scene));
+    return {read_scene_file(path), path};
+}
+
+Scene scene_of(const py::object& scene, const py::dict& set) {
+    const auto [text, source] = scene_text(scene);
+    Scene s = parse_scene(text, source, overrides_of(set));
+    s.tables = tables();
+    return s;
+}
+
+py::object to_python(const nlohmann::ordered_json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+py::array_t<double> array_of(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
+
+py::dict columns_of(const ColumnTable& t) {
+    py::dict d;
+    for (const auto& c : t) d[py::str(c.name)] = array_of(c.values);
+    return d;
+}
+
+// What granflow.chute returns: the result, its summary.json, its profile, and samples between
+// the nodes at the solve's accuracy.
+struct PyChute {
+    ChuteResult result;
+    RunRecord record;
+    py::object summary() const { return to_python(chute_summary(result, record)); }
+    py::dict profile() const { return columns_of(profile_table(result)); }
+    py::dict sample(const py::array_t<double, py::array::c_style | py::array::forcecast>& eta_over_d) const {
+        const double d = result.problem.material.d, b = result.problem.chute.half_width_d;
+        std::vector<double> eta;
+        for (py::ssize_t i = 0; i < eta_over_d.size(); ++i) {
+            const double e = eta_over_d.data()[i];
+            if (!(e >= 0 && e <= b))
+                throw BadInput(concat("eta_over_d[", i, "]"), e, concat("[0, b/d = ", b, "]"),
+                               "a distance from the wall (0) to the centre, in particle diameters");
+            eta.push_back(e * d);
+        }
+        std::vector<ChuteSample> s;
+        {
+            py::gil_scoped_release free;
+            s = solvers::sample(result.problem, result.run.solution, eta);
+        }
+        std::vector<double> u, T, nu;
+        for (const auto& x : s) u.push_back(x.u_minus_us), T.push_back(x.T), nu.push_back(x.nu);
+        py::dict out;
+        std::vector<double> e(eta_over_d.data(), eta_over_d.data() + eta_over_d.size());
+        out["eta_over_d"] = array_of(e), out["u_minus_us"] = array_of(u), out["T"] = array_of(T), out["nu"] = array_of(nu);
+        return out;
+    }
+};
+
+struct PyShear {
+    ShearResult result;
+    RunRecord record;
+    py::object summary() const { return to_python(shear_summary(result, record)); }
+    py::object table(const std::vector<ShearState>& v) const {
+        return v.empty() ? py::object(py::none()) : py::object(columns_of(sweep_table(v, result.restitution.has_value())));
+    }
+};
+
+PyChute py_chute(const py::object& scene, const py::dict& set, int points, int max_points) {
+    if (points < 17 || points > 200001 || points % 2 == 0)
+        throw BadInput("points", static_cast<double>(points), "odd integers in [17, 200001]",
+                       "the extrapolation's meshes share the nodes of N only for odd N");
+    if (max_points < points || max_points > 1000001)
+        throw BadInput("max_points", static_cast<double>(max_points), concat("[points = ", points, ", 1000001]"));
+    const Scene s = scene_of(scene, set);
+    PyChute r;
+    r.record = make_record(s, "granflow.chute (Python)", "chute");
+    py::gil_scoped_release free;
+    r.result = run_chute(s, {}, points, max_points);
+    return r;
+}
+
+PyShear py_shear(const py::object& scene, const py::dict& set) {
+    const Scene s = scene_of(scene, set);
+    PyShear r;
+    r.record = make_record(s, "granflow.shear (Python)", "shear");
+    py::gil_scoped_release free;
+    r.result = run_shear(s);
+    return r;
+}
+
+// An axis from a dict entry: a "start:stop:count[:log]" or "a,b,c" string as --vary takes it, or
+// a list (or array) of values.
+SweepAxis axis_of(const std::string& key, const py::handle& v) {
+    if (py::isinstance<py::str>(v)) return parse_vary(key + "=" + v.cast<std::string>());
+    std::string list;
+    for (const auto& x : v) list += (list.empty() ? "" : ",") + toml_value(key, x);
+    if (list.empty()) throw BadInput(key, "[]", "a list of values or \"start:stop:count[:log]\"", {}, "has no values");
+    return parse_vary(key + "=" + list);
+}
+
+py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict& set, const std::string& problem,
+                  int threads, const std::string& shard) {
+    const auto [text, source] = scene_text(scene);
+    std::vector<SweepAxis> axes;
+    for (auto [k, v] : vary) axes.push_back(axis_of(py::str(k), v));
+    const auto sets = overrides_of(set);
+    Scene probe = parse_scene(text, source, sets);
+    std::vector<std::string> first;  // the varied keys name the problem too
+    for (const auto& a : axes) first.push_back(a.key + "=" + a.values.front());
+    apply_overrides(probe, first, "--vary");
+    const std::string what = sweep_problem(probe, problem);
+    const SweepPlan plan = make_sweep_plan(what, text, source, sets, axes);
+    if (threads < 0 || threads > 1024) throw BadInput("threads", static_cast<double>(threads), "[0, 1024]", "0 is every core");
+    SweepOptions o;
+    o.threads = threads;
+    o.shard = parse_shard(shard);
+    std::atomic<bool> stop{false};
+    bool interrupted = false;
+    o.stop = &stop;
+    o.on_progress = [&](const SweepProgress&) {  // Ctrl-C: Python's signal check, with the GIL
+        py::gil_scoped_acquire held;
+        if (PyErr_CheckSignals() != 0) interrupted = true, stop = true;
+    };
+    SweepOutcome r;
+    {
+        py::gil_scoped_release free;
+        r = run_sweep(plan, o);
+    }
+    if (interrupted) throw py::error_already_set();
+    py::dict out;
+    for (const auto& c : sweep_columns(plan.axes, r.rows)) {
+        if (c.text) out[py::str(c.name)] = py::array(py::cast(c.texts));
+        else out[py::str(c.name)] = array_of(c.numbers);
+    }
+    return out;
+}
+
+}  // namespace
+
+void bind_solvers(py::module_& m) {
+    py::class_<PyChute>(m, "ChuteResult", "a vertical-chute solve (§4) to the scene's chute.rel_tol")
+        .def_property_readonly("summary", &PyChute::summary, "summary.json as a dict (the same keys, with the record)")
+        .def_property_readonly("profile", &PyChute::profile,
+                               "the profiles from the wall to the centre, as profile.csv: eta_over_d, y_over_d, "
+                               "u_minus_us [m/s], T [m^2/s^2], nu, S [Pa]")
+        .def("sample", &PyChute::sample, py::arg("eta_over_d"),
+             "u_minus_us, T and nu at distances eta/d from the wall (an array), between the nodes at the solve's accuracy");
+    py::class_<PyShear>(m, "ShearResult", "steady simple shear (§3)")
+        .def_property_readonly("summary", &PyShear::summary, "summary.json as a dict")
+        .def_property_readonly("sweep_nu", [](const PyShear& r) { return r.table(r.result.by_nu); },
+                               "shear.sweep_nu's states as arrays (None when the scene has no sweep_nu)")
+        .def_property_readonly("sweep_shear_rate", [](const PyShear& r) { return r.table(r.result.by_rate); },
+                               "shear.sweep_shear_rate's states as arrays (None when not asked)");
+    m.def("chute", &py_chute, py::arg("scene") = py::none(), py::arg("set") = py::dict(), py::arg("points") = 101,
+          py::arg("max_points") = 200001,
+          "solves a scene's vertical chute (a TOML file, or None for the defaults; `set` overrides scene keys, "
+          "{'chute.half_width_d': 20}) to its chute.rel_tol");
+    m.def("shear", &py_shear, py::arg("scene") = py::none(), py::arg("set") = py::dict(),
+          "solves a scene's steady simple shear, its sweeps and Figure 7");
+    m.def("sweep", &py_sweep, py::arg("scene") = py::none(), py::arg("vary") = py::dict(), py::arg("set") = py::dict(),
+          py::arg("problem") = "", py::arg("threads") = 0, py::arg("shard") = "1/1",
+          "runs the grid of cases `vary` ({key: [values] or 'start:stop:count[:log]'}, the Cartesian product, the "
+          "last key fastest) on `threads` threads (0: every core), as granflow sweep; returns the columns of "
+          "sweep.csv as numpy arrays: case, the varied keys, status, error_kind, error, the summary's scalars");
+}

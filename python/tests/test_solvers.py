@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""granflow.shear, granflow.chute, granflow.sweep and granflow.Table against independent truths:
+the chute's momentum balance (the wall carries the weight of the half-width), the profiles'
+own ODE (4.4) integrated here, simple shear's stress ratio (3.5) from the coefficients integrated
+here with scipy, and the sweep's rows against separate solves and the same physics."""
+import math
+import os
+import pathlib
+import signal
+import threading
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+import granflow
+from test_granflow import coefficients_by_quadrature
+
+SCENES = pathlib.Path(__file__).resolve().parents[2] / "scenes"
+FIG9 = SCENES / "paper-fig9.toml"
+
+
+def weight_balance(s, b_d, delta_deg, rho_s=1000.0, g=9.81, d=0.005):
+    """a tan(delta) / (rho_s g nu_mean b): 1 when the wall carries the half-width's weight (4.4, 4.7)."""
+    return s["a_Pa"] * math.tan(math.radians(delta_deg)) / (rho_s * g * s["nu_mean"] * b_d * d)
+
+
+def test_chute_carries_its_weight_and_its_profiles_obey_4_4():
+    r = granflow.chute(FIG9)
+    s = r.summary
+    assert s["rel_tol"] == 1e-8 and s["error_estimate"] <= 1e-8
+    assert weight_balance(s, 10.0, 18.88) == pytest.approx(1.0, abs=1e-8)
+    p = r.profile
+    assert set(p) == {"eta_over_d", "y_over_d", "u_minus_us", "T", "nu", "S"}
+    # dS/dy = rho_s g nu (4.4): S from the centre (y = 0) outward, by Simpson's rule on the nodes.
+    y, nu, S = p["y_over_d"][::-1] * 0.005, p["nu"][::-1], p["S"][::-1]
+    S_int = integrate.cumulative_simpson(1000.0 * 9.81 * nu, x=y, initial=0.0) if hasattr(
+        integrate, "cumulative_simpson") else integrate.cumulative_trapezoid(1000.0 * 9.81 * nu, x=y, initial=0.0)
+    assert np.max(np.abs(S_int - S)) / S[-1] < 1e-4
+    assert S[-1] == pytest.approx(s["a_Pa"] * math.tan(math.radians(18.88)), rel=1e-8)
+
+
+def test_chute_samples_meet_the_nodes_and_the_summary():
+    r = granflow.chute(FIG9)
+    p = r.profile
+    nodes = p["eta_over_d"][::10]
+    x = r.sample(nodes)
+    T_scale = r.summary["T_wall"]
+    assert np.max(np.abs(x["T"] - p["T"][::10])) / T_scale < 1e-8
+    assert np.max(np.abs(x["u_minus_us"] - p["u_minus_us"][::10])) / r.summary["u_center_minus_us"] < 1e-8
+    ends = r.sample([0.0, 10.0])
+    assert ends["T"][0] == pytest.approx(r.summary["T_wall"], rel=1e-12)
+    assert ends["u_minus_us"][1] == pytest.approx(r.summary["u_center_minus_us"], rel=1e-12)
+    with pytest.raises(granflow.Error) as e:
+        r.sample([11.0])
+    assert e.value.key == "eta_over_d[0]" and "b/d = 10" in e.value.allowed
+
+
+def test_shear_stress_ratio_is_the_root_of_A_D():
+    """(3.5): |sigma_xy| / a = (A D)^(1/2) at every state, with A and D integrated here."""
+    c = coefficients_by_quadrature(20.0)
+    r = granflow.shear(SCENES / "simple-shear.toml")
+    assert r.summary["stress_ratio"] == pytest.approx(math.sqrt(c["A"] * c["D"]), rel=1e-9)
+    v = r.sweep_nu
+    assert np.allclose(v["stress_ratio"], math.sqrt(c["A"] * c["D"]), rtol=1e-9, atol=0)
+    assert r.sweep_shear_rate["shear_rate"][0] == pytest.approx(1e-3)
+    assert granflow.shear(set={"shear.nu": 0.8}).sweep_nu is None
+
+
+def test_set_takes_python_values_and_refuses_others():
+    r = granflow.chute(set={"chute.half_width_d": 20, "model.coefficients": "exact", "chute.rel_tol": 1e-6})
+    assert r.summary["half_width_d"] == 20 and r.summary["record"]["coefficients"] == "exact"
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(set={"chute.half_width_d": {"x": 1}})
+    assert e.value.key == "chute.half_width_d"
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(set={"chute.nu_wall": 1.5})
+    assert e.value.key == "chute.nu_wall" and e.value.value == "1.5"
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(set={"chute.points": 3})
+    assert "unknown key" in str(e.value)
+
+
+def test_sweep_rows_carry_their_weight_and_match_separate_solves():
+    b = np.linspace(5, 30, 6)
+    w = granflow.sweep(FIG9, vary={"chute.half_width_d": b, "chute.wall_friction_deg": [18.7, 18.88]}, threads=2)
+    assert list(w["case"]) == list(range(12))
+    assert np.all(w["status"] == "ok")
+    assert np.allclose(w["chute.half_width_d"], np.repeat(b, 2))  # the last key fastest
+    assert np.allclose(w["chute.wall_friction_deg"], np.tile([18.7, 18.88], 6))
+    for i in range(12):
+        s = {k: w[k][i] for k in ("a_Pa", "nu_mean")}
+        assert weight_balance(s, w["chute.half_width_d"][i], w["chute.wall_friction_deg"][i]) == pytest.approx(1, abs=1e-8)
+    one = granflow.chute(FIG9, set={"chute.half_width_d": float(b[3]), "chute.wall_friction_deg": 18.88}).summary
+    assert w["u_center_minus_us"][7] == one["u_center_minus_us"]
+    log = granflow.sweep(vary={"shear.shear_rate": "0.01:100:5:log"}, set={"shear.nu": 0.85})
+    assert np.allclose(log["shear.shear_rate"], np.geomspace(0.01, 100, 5), rtol=1e-14)
+
+
+def test_sweep_records_failures_and_refuses_bad_axes():
+    w = granflow.sweep(FIG9, vary={"chute.wall_friction_deg": [18.0, 18.88, 25.0]})
+    assert list(w["status"]) == ["failed", "ok", "failed"]
+    assert w["error_kind"][0] == "BadInput" and "chute.wall_friction_deg = 18 is outside" in w["error"][0]
+    assert np.isnan(w["a_Pa"][0]) and w["a_Pa"][1] > 0
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={"chute.nu_wal": [0.86]})
+    assert "--vary chute.nu_wal=0.86" in str(e.value) and "unknown key" in str(e.value)
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(vary={"material.phi_deg": [20, 25]})
+    assert "--problem" in str(e.value)
+    with pytest.raises(granflow.Error):
+        granflow.sweep(FIG9, vary={"chute.nu_wall": []})
+    shards = [granflow.sweep(FIG9, vary={"chute.half_width_d": "5:20:7"}, shard=f"{k}/3") for k in (1, 2, 3)]
+    assert sorted(np.concatenate([s["case"] for s in shards])) == list(range(7))
+
+
+def test_ctrl_c_stops_a_sweep_with_keyboard_interrupt():
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        granflow.sweep(FIG9, vary={"chute.half_width_d": "500:2000:20000"}, set={"chute.rel_tol": 1e-11}, threads=1)
+    timer.cancel()
+
+
+def test_table_objects():
+    t = granflow.Table()
+    assert t.path == os.path.abspath(granflow.find_table())
+    assert t.phi_range == (0.01, 90.0)
+    want = coefficients_by_quadrature(33.3)
+    got = t.coefficients(33.3)
+    for k in ("A", "B", "D"):
+        assert got[k] == pytest.approx(want[k], rel=1e-9)
+    assert granflow.coefficients(np.array([33.3]), table=t)["A"][0] == got["A"]
+    with pytest.raises(granflow.Error) as e:
+        granflow.Table("/nonexistent/table.h5")
+    assert e.value.kind == "BadTable"
+    with pytest.raises(granflow.Error):
+        granflow.coefficients(20.0, source="exact", table=t)
