@@ -8,6 +8,9 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 #include "granflow/Error.hpp"
@@ -63,6 +66,26 @@ std::string hex_digest(sha256_ctx& ctx) {
     return hex;
 }
 
+// The checksum of a table once per process and file version (path, size, modification time): a
+// program that solves many scenes (Python, a sweep's record) reads each table once for it.
+std::string table_checksum(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
+    if (ec) return sha256_file(path);  // it names the file that cannot be read
+    static std::mutex m;
+    static std::map<std::tuple<std::string, std::uintmax_t, fs::file_time_type>, std::string> known;
+    const auto key = std::tuple{path, size, time};
+    {
+        std::lock_guard lock(m);
+        if (const auto it = known.find(key); it != known.end()) return it->second;
+    }
+    std::string sum = sha256_file(path);
+    std::lock_guard lock(m);
+    return known.emplace(key, std::move(sum)).first->second;
+}
+
 }  // namespace
 
 std::string sha256_file(const std::string& path) {
@@ -91,7 +114,9 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
     namespace fs = std::filesystem;
     RunRecord r;
     r.command = command;
-    r.scene = s.source == "<text>" ? s.source : fs::absolute(s.source).lexically_normal().string();
+    // "<text>", "<defaults>": a scene that is no file keeps its name.
+    const bool named = s.source.size() > 1 && s.source.front() == '<' && s.source.back() == '>';
+    r.scene = named ? s.source : fs::absolute(s.source).lexically_normal().string();
     r.overrides = s.overrides;
     const auto& m = s.material;
     const auto& o = s.model;
@@ -106,14 +131,14 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
     if (s.average == Scene::Average::Full) {
         r.full_table = fs::absolute(find_full_table(s.full_table)).lexically_normal().string();
         r.inputs["model"]["full_table"] = r.full_table;
-        r.full_table_sha256 = sha256_file(r.full_table);
+        r.full_table_sha256 = table_checksum(r.full_table);
     }
     if (!section.empty()) r.inputs[section] = section_inputs(s, section);
     r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     if (s.coefficients == CoefficientSource::Kind::Table) {
         r.table = fs::absolute(find_table(s.table)).lexically_normal().string();
         r.inputs["model"]["table"] = r.table;
-        r.table_sha256 = sha256_file(r.table);
+        r.table_sha256 = table_checksum(r.table);
     }
     r.version = kGitDescribe;
     r.dirty = r.version.ends_with("-dirty");
