@@ -114,6 +114,24 @@ void flatten_scalars(const nlohmann::ordered_json& j, const std::string& prefix,
     }
 }
 
+// The coefficients at the material's phi from the scene's source, as `granflow coefficients`
+// names them, with (2.36)-(2.39)'s simple-shear stress ratio (A D)^1/2 (3.5).
+nlohmann::ordered_json coefficients_summary(const Scene& s) {
+    const CoefficientSource src = scene_source(s, kAllQuantities);
+    const double phi = s.material.phi_deg;
+    Coefficients v, e;
+    src.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&v, 1), std::span<Coefficients>(&e, 1));
+    const double ratio = std::sqrt(v.A * v.D);
+    return {{"phi_deg", phi},
+            {"A", v.A},
+            {"A_normal", v.A_normal},
+            {"B", v.B},
+            {"D", v.D},
+            {"stress_ratio", ratio},
+            {"error", {{"A", e.A}, {"A_normal", e.A_normal}, {"B", e.B}, {"D", e.D},
+                       {"stress_ratio", 0.5 * ratio * (e.A / v.A + e.D / v.D)}}}};
+}
+
 }  // namespace
 
 SweepAxis parse_vary(const std::string& spec) {
@@ -170,8 +188,8 @@ std::vector<std::string> SweepPlan::case_overrides(std::size_t i) const {
 
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
-    if (problem != "chute" && problem != "shear")
-        throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\"");
+    if (problem != "chute" && problem != "shear" && problem != "coefficients")
+        throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\", \"coefficients\"");
     if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
     SweepPlan p;
     p.problem = problem;
@@ -194,6 +212,10 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
     if (n > static_cast<double>(kMaxCases))
         throw Error(concat("the sweep has ", n, " cases, more than ", kMaxCases, "; split it (--shard) or vary fewer values"),
                     Error::Kind::BadInput);
+    // The base scene's tables now, in this thread: a table that cannot be read fails the sweep
+    // before any case, and the workers find them in the cache (no load, no fork, in a worker).
+    scene_source(p.base, problem == "coefficients" ? kAllQuantities : kA | kD);
+    if (p.base.average == Scene::Average::Full && problem != "coefficients") scene_full_average(p.base);
     p.record = make_record(p.base, "granflow sweep", problem);
     nlohmann::ordered_json f = {{"problem", problem}, {"scene_text", scene_text}, {"overrides", overrides},
                                 {"table_sha256", p.record.table_sha256}, {"full_table_sha256", p.record.full_table_sha256}};
@@ -204,14 +226,15 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
 
 std::string sweep_problem(const Scene& s, const std::string& given) {
     if (!given.empty()) {
-        if (given != "chute" && given != "shear") throw BadInput("--problem", "'" + given + "'", "chute, shear");
+        if (given != "chute" && given != "shear" && given != "coefficients")
+            throw BadInput("--problem", "'" + given + "'", "chute, shear, coefficients");
         return given;
     }
     bool chute = false, shear = false;
     for (const auto& [key, where] : s.origin) chute |= key.starts_with("chute."), shear |= key.starts_with("shear.");
     if (chute != shear) return chute ? "chute" : "shear";
     throw Error(concat("scene '", s.source, "' sets ", chute ? "both [chute] and [shear] keys" : "no [chute] or [shear] key",
-                       "; say which problem to sweep with --problem chute or --problem shear"),
+                       "; say which problem to sweep with --problem chute, shear or coefficients"),
                 Error::Kind::BadInput);
 }
 
@@ -222,7 +245,9 @@ SweepRow run_case(const SweepPlan& plan, std::size_t i) {
         Scene s = plan.base;
         apply_overrides(s, plan.case_overrides(i), "--vary");
         const RunRecord none;
-        const auto j = plan.problem == "chute" ? chute_summary(run_chute(s), none) : shear_summary(run_shear(s), none);
+        const auto j = plan.problem == "chute"   ? chute_summary(run_chute(s), none)
+                       : plan.problem == "shear" ? shear_summary(run_shear(s), none)
+                                                 : coefficients_summary(s);
         flatten_scalars(j, "", row.values);
         row.status = "ok";
     } catch (const Error& e) {

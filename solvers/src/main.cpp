@@ -534,7 +534,7 @@ int main(int argc, char** argv) {
     sw->add_option("--vary", swa.vary, "KEY=a,b,c or KEY=start:stop:count[:log] (repeatable: the Cartesian product)")
         ->required();
     sw->add_option("--set", swa.sets, "override a scene key for every case: section.key=value (repeatable)");
-    sw->add_option("--problem", swa.problem, "chute or shear; default: the one the scene sets keys of");
+    sw->add_option("--problem", swa.problem, "chute, shear or coefficients; default: the one of [chute] and [shear] the scene sets keys of");
     sw->add_option("--out", swa.out, "output directory: sweep.h5, sweep.csv")->capture_default_str();
     sw->add_option("--threads", swa.threads, "threads, [0, 1024]; 0 is every core")->capture_default_str();
     sw->add_option("--shard", swa.shard, "K/N: run the cases i with i mod N = K - 1 (join with granflow merge)")

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "../common/TestSupport.hpp"
+#include "granflow/ExactCoefficients.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/SweepFiles.hpp"
 #include "granflow/solvers/Sweeps.hpp"
@@ -226,4 +227,23 @@ TEST(Sweeps, AStoppedSweepResumesToTheUninterruptedResult) {
     wrong.shard = {2, 2};
     wrong.done = {ref.rows[0]};
     expect_error_with([&] { run_sweep(p, wrong); }, {"case 0", "not in this sweep's shard 2/2"});
+}
+
+// The coefficients problem: the table's rows against the exact (Carlson) evaluation, a second
+// method, within each row's own error estimate; and (3.5)'s ratio (A D)^1/2.
+TEST(Sweeps, CoefficientRowsAgreeWithTheExactEvaluationWithinTheirEstimate) {
+    const SweepPlan p = make_sweep_plan("coefficients", kPaper, "<test>", {}, {parse_vary("material.phi_deg=5:85:9")});
+    const SweepOutcome r = run_sweep(p, {});
+    ASSERT_EQ(r.rows.size(), 9u);
+    for (const auto& row : r.rows) {
+        ASSERT_EQ(row.status, "ok") << row.error;
+        const double phi = number(row, "phi_deg");
+        const Coefficients x = exact_coefficients(phi).value;
+        for (auto [key, want] : {std::pair{"A", x.A}, {"A_normal", x.A_normal}, {"B", x.B}, {"D", x.D}}) {
+            const double err = number(row, std::string("error.") + key);
+            EXPECT_LE(std::fabs(number(row, key) - want), err + 1e-15 * std::fabs(want)) << key << " at " << phi;
+            EXPECT_LT(err, 1e-10 * std::fabs(want)) << key << " at " << phi;
+        }
+        EXPECT_NEAR(number(row, "stress_ratio"), std::sqrt(x.A * x.D), 1e-12);
+    }
 }

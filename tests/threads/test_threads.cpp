@@ -32,6 +32,7 @@
 #include "granflow/Error.hpp"
 #include "granflow/Model.hpp"
 #include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/solvers/Sweeps.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;
@@ -363,4 +364,28 @@ TEST(Threads, SharedChuteProblemsSolveExactly) {
         }
     });
     expect_no_mismatch(bad);
+}
+
+// A sweep on four threads, with the full average so that the workers also share the
+// full-average slices in the plan's TableCache, gives every row bit for bit as one thread does.
+TEST(Threads, SweepsOnManyThreadsGiveTheOneThreadRows) {
+    using namespace granflow::solvers;
+    const SweepPlan plan = make_sweep_plan("chute", "[model]\naverage = \"full\"\n", "<threads>", {},
+                                           {parse_vary("chute.half_width_d=5:20:6"),
+                                            parse_vary("material.phi_deg=19.9,20,20.1"),
+                                            parse_vary("chute.wall_friction_deg=18.5,18.8")});
+    SweepOptions one, many;
+    one.threads = 1, many.threads = 4;
+    const SweepOutcome a = run_sweep(plan, one), b = run_sweep(plan, many);
+    ASSERT_EQ(a.rows.size(), 36u);
+    ASSERT_EQ(b.rows.size(), 36u);
+    int ok = 0;
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+        ok += a.rows[i].status == "ok";
+        EXPECT_EQ(a.rows[i].index, b.rows[i].index);
+        EXPECT_EQ(a.rows[i].status, b.rows[i].status);
+        EXPECT_EQ(a.rows[i].error, b.rows[i].error);
+        EXPECT_EQ(a.rows[i].values, b.rows[i].values) << "case " << i;
+    }
+    EXPECT_GT(ok, 12);  // the rest: delta outside (tan^-1 of the full closure's ratio, arctan sin phi]
 }

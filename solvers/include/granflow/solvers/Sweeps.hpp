@@ -29,7 +29,7 @@ SweepAxis parse_vary(const std::string& spec);
 /// What a sweep runs: one scene with its --set overrides, and the axes. The cases are the
 /// Cartesian product of the axes, numbered 0.. with the last axis fastest.
 struct SweepPlan {
-    std::string problem;           ///< "chute" or "shear"
+    std::string problem;           ///< "chute", "shear" or "coefficients" (A, A_normal, B, D at material.phi_deg)
     Scene base;                    ///< the scene with its --set overrides, its tables cached
     std::string scene_text;        ///< the scene's TOML text
     std::vector<SweepAxis> axes;
@@ -53,7 +53,7 @@ std::vector<std::string> case_values(const std::vector<SweepAxis>& axes, std::si
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes);
 
-/// The problem to sweep: `given` ("chute" or "shear", named --problem in errors) or, when empty,
+/// The problem to sweep: `given` ("chute", "shear" or "coefficients", named --problem in errors) or, when empty,
 /// the one of [chute] and [shear] the scene sets keys of; an Error when it sets both or neither.
 std::string sweep_problem(const Scene& s, const std::string& given);
 
