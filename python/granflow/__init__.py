@@ -8,7 +8,7 @@ Errors are granflow.Error, a ValueError carrying key, value and allowed (None wh
 has no such field) and kind ("BadInput", "NoConvergence", "BadTable", "Output", "General").
 """
 from ._granflow import (ChuteResult, Error, ShearResult, Table, chute, closures, coefficients, find_full_table,
-                        find_table, shear, sweep)
+                        find_table, full_average, shear, sweep)
 
 __all__ = ["ChuteResult", "Error", "ShearResult", "Table", "chute", "closures", "coefficients", "find_full_table",
-           "find_table", "shear", "sweep"]
+           "find_table", "full_average", "shear", "sweep"]

@@ -17,6 +17,7 @@
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
+#include "granflow/FullAverageTable.hpp"
 
 namespace py = pybind11;
 using namespace granflow;
@@ -178,23 +179,16 @@ ModelOptions model_of(const py::dict& d, std::string& source, std::string& table
     return o;
 }
 
-// closures(material, model, nu, T): {"a", "mu", "k", "gamma"} at each (nu, T); a scalar of either
-// is taken with every element of the other.
-py::dict py_closures(const py::dict& material, const py::dict& model, const py::handle& nu, const py::handle& T) {
-    std::string source = "table", table;
-    const Material m = material_of(material);
-    const ModelOptions o = model_of(model, source, table);
-    const Closures c(m, o, source_for(source, table));
-    Input x = input(nu, "nu"), t = input(T, "T");
-    // Shapes: equal, or one input a single value (a number or size 1) taken with every element of
-    // the other, whose shape the outputs have. Anything else is refused, not paired flat.
+// Shapes: equal, or one input a single value (a number or size 1) taken with every element of
+// the other, whose shape the outputs have (returned). Anything else is refused, not paired flat.
+Input broadcast(Input& x, Input& t, const char* t_name, const char* x_name) {
     auto shape_of = [](const Input& in) {
         return in.scalar ? std::vector<py::ssize_t>{} : std::vector<py::ssize_t>(in.a.shape(), in.a.shape() + in.a.ndim());
     };
     const bool x_one = x.span().size() == 1, t_one = t.span().size() == 1;
     if (!x_one && !t_one && shape_of(x) != shape_of(t))
-        throw BadInput("T", concat(t.span().size(), " values in the shape given"),
-                       "one value, or nu's shape", "each T goes with the nu at the same place");
+        throw BadInput(t_name, concat(t.span().size(), " values in the shape given"), concat("one value, or ", x_name, "'s shape"),
+                       concat("each ", t_name, " goes with the ", x_name, " at the same place"));
     const Input shape = !x_one || t_one ? x : t;  // the one whose shape the outputs take
     const std::size_t n = shape.span().size();
     auto widen = [&](Input& in) {
@@ -204,6 +198,49 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
         in = {w, false};
     };
     widen(x), widen(t);
+    return shape;
+}
+
+// full_average(phi_deg, mean_xy, table): the Gaussian average (2.32) at <e_xy>/eps = mean_xy from
+// the full-average table, as `granflow coefficients --mean-xy`; broadcast as closures are.
+py::dict py_full_average(const py::handle& phi, const py::handle& mean, const std::string& table) {
+    static std::map<std::string, FullAverageTable> tables;  // the GIL is held: no lock
+    const std::string path = std::filesystem::absolute(find_full_table(table)).lexically_normal().string();
+    auto it = tables.find(path);
+    if (it == tables.end()) it = tables.emplace(path, FullAverageTable::load(path)).first;
+    Input p = input(phi, "phi_deg"), m = input(mean, "mean_xy");
+    const Input shape = broadcast(p, m, "mean_xy", "phi_deg");
+    std::vector<FullAverageValues> v(shape.span().size());
+    try {
+        it->second.evaluate(p.span(), m.span(), v);
+    } catch (BadInput& e) {
+        if (p.scalar && e.key().starts_with("phi")) e.rename("phi_deg");
+        if (m.scalar && e.key().starts_with("m")) e.rename("mean_xy");
+        throw;
+    }
+    py::dict out;
+    const std::pair<const char*, double FullAverageValues::*> fields[] = {{"sigma_xy_over_a", &FullAverageValues::H_xy},
+                                                                         {"mean_Delta_over_eps", &FullAverageValues::E_Delta},
+                                                                         {"yield_deficit_xy", &FullAverageValues::yield_deficit},
+                                                                         {"dissipation_over_a_eps", &FullAverageValues::dissipation}};
+    for (auto [name, f] : fields) {
+        Array x = output_like(shape);
+        auto sx = span(x);
+        for (std::size_t i = 0; i < v.size(); ++i) sx[i] = v[i].*f;
+        out[name] = result(x, shape.scalar);
+    }
+    return out;
+}
+
+// closures(material, model, nu, T): {"a", "mu", "k", "gamma"} at each (nu, T); a scalar of either
+// is taken with every element of the other.
+py::dict py_closures(const py::dict& material, const py::dict& model, const py::handle& nu, const py::handle& T) {
+    std::string source = "table", table;
+    const Material m = material_of(material);
+    const ModelOptions o = model_of(model, source, table);
+    const Closures c(m, o, source_for(source, table));
+    Input x = input(nu, "nu"), t = input(T, "T");
+    const Input shape = broadcast(x, t, "T", "nu");
     Array a = output_like(shape), mu = output_like(shape), k = output_like(shape), g = output_like(shape);
     try {
         c.evaluate(x.span(), t.span(), span(a), span(mu), span(k), span(g));
@@ -256,6 +293,10 @@ PYBIND11_MODULE(_granflow, m) {
           py::arg("T"),
           "a [Pa], mu [Pa s], k [Pa s] and gamma [W/m^3] of Savage (1998) §2 at solids fraction nu and T [m^2/s^2] "
           "(numbers or arrays); material and model take the scene's [material] and [model] keys");
+    m.def("full_average", &py_full_average, py::arg("phi_deg"), py::arg("mean_xy"), py::arg("table") = "",
+          "the full Gaussian average (2.32) at <e_xy>/eps = mean_xy (numbers or arrays) from the full-average table: "
+          "sigma_xy_over_a (H_xy), mean_Delta_over_eps (E_Delta), yield_deficit_xy (sin phi - H_xy) and "
+          "dissipation_over_a_eps (docs/full-average.md)");
     m.def("find_table", [](const std::string& p) { return find_table(p); }, py::arg("path") = "",
           "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the installed data directory, the source tree");
     m.def("find_full_table", [](const std::string& p) { return find_full_table(p); }, py::arg("path") = "",

@@ -72,7 +72,24 @@ Scene scene_of(const py::object& scene, const py::dict& set) {
     return s;
 }
 
-py::object to_python(const nlohmann::ordered_json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+// JSON as Python objects: dicts (in order), lists, floats, ints, strings, bools, None.
+py::object to_python(const nlohmann::ordered_json& j) {
+    if (j.is_object()) {
+        py::dict d;
+        for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
+        return std::move(d);
+    }
+    if (j.is_array()) {
+        py::list l;
+        for (const auto& v : j) l.append(to_python(v));
+        return std::move(l);
+    }
+    if (j.is_boolean()) return py::bool_(j.get<bool>());
+    if (j.is_number_integer()) return py::int_(j.get<std::int64_t>());
+    if (j.is_number()) return py::float_(j.get<double>());
+    if (j.is_string()) return py::str(j.get<std::string>());
+    return py::none();
+}
 
 py::array_t<double> array_of(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
 

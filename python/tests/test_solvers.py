@@ -136,3 +136,20 @@ def test_table_objects():
     assert e.value.kind == "BadTable"
     with pytest.raises(granflow.Error):
         granflow.coefficients(20.0, source="exact", table=t)
+
+
+def test_full_average_meets_the_first_order_limit_and_the_yield_limit():
+    """(2.32) at small <e_xy>/eps: sigma_xy/a = 2 A m + O(m^3) and <Delta>/eps = D, with A and D
+    integrated here; at large m the yield deficit vanishes and sigma_xy/a -> sin(phi)."""
+    c = coefficients_by_quadrature(20.0)
+    f = granflow.full_average(20.0, np.array([0.0, 1e-4, 1e5]))
+    assert f["sigma_xy_over_a"][0] == 0.0
+    assert f["sigma_xy_over_a"][1] / 1e-4 == pytest.approx(2 * c["A"], rel=1e-8)
+    assert f["mean_Delta_over_eps"][0] == pytest.approx(c["D"], rel=1e-10)
+    assert f["yield_deficit_xy"][2] < 1e-9
+    assert f["sigma_xy_over_a"][2] == pytest.approx(math.sin(math.radians(20.0)), rel=1e-9)
+    both = granflow.full_average(np.array([20.0, 30.0]), 1.0)
+    assert both["sigma_xy_over_a"].shape == (2,) and both["sigma_xy_over_a"][1] > both["sigma_xy_over_a"][0]
+    with pytest.raises(granflow.Error) as e:
+        granflow.full_average(20.0, -1.0)
+    assert e.value.key == "mean_xy"
