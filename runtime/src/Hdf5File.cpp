@@ -155,9 +155,10 @@ struct Hdf5File::Impl {
     }
 
     // `width` elements of T make one value (a fixed-length string of `width` chars).
+    // `checksummed`: one chunk with Fletcher-32 (variable-length data cannot take the filter).
     template <class T>
     void write(const std::string& name, std::span<const T> data, const std::vector<std::size_t>& dims,
-               hid_t memtype, hid_t filetype, std::size_t width = 1) {
+               hid_t memtype, hid_t filetype, std::size_t width = 1, bool checksummed = true) {
         auto h = to_hsize(dims, data.size() / width);
         std::size_t count = 1;
         for (auto d : h) count *= d;
@@ -171,7 +172,8 @@ struct Hdf5File::Impl {
         if (!plist.ok() || (count > 0 && (H5Pset_chunk(plist.get(), static_cast<int>(h.size()), h.data()) < 0 ||
                                           H5Pset_fletcher32(plist.get()) < 0)))
             fail_write("cannot set up checksummed storage", name);
-        Id set(H5Dcreate2(file, name.c_str(), filetype, space.get(), H5P_DEFAULT, count > 0 ? plist.get() : H5P_DEFAULT,
+        Id set(H5Dcreate2(file, name.c_str(), filetype, space.get(), H5P_DEFAULT,
+                          count > 0 && checksummed ? plist.get() : H5P_DEFAULT,
                           H5P_DEFAULT),
                H5Dclose);
         if (!set.ok()) fail_write("cannot create dataset", name);
@@ -200,23 +202,39 @@ struct Hdf5File::Impl {
         return out;
     }
 
+    // Fixed-length or variable-length strings (the latter live in the global heap, which HDF5
+    // reads unchecked: read_in_child() bounds what a damaged one can cost).
     std::vector<std::string> read_strings(const std::string& name) const {
         if (!exists(name)) fail("dataset is missing", name);
         Id set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
         if (!set.ok()) fail("cannot open dataset", name);
         Id type(H5Dget_type(set.get()), H5Tclose);
-        if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) != 0)
-            throw BadTable(path, concat("dataset '", name, "': expected fixed-length strings"));
-        const std::size_t width = H5Tget_size(type.get());
+        if (!type.ok() || H5Tget_class(type.get()) != H5T_STRING)
+            throw BadTable(path, concat("dataset '", name, "': expected strings"));
+        const bool variable = H5Tis_variable_str(type.get()) > 0;
+        const std::size_t width = variable ? sizeof(char*) : H5Tget_size(type.get());
         const auto d = dims(set.get(), name);
         if (d.size() != 1) throw BadTable(path, concat("dataset '", name, "': expected one dimension, found ", d.size()));
         if (width == 0 || width > kMaxStringBytes || d[0] > kMaxReadBytes / width)
             throw BadTable(path, concat("dataset '", name, "' holds ", d[0], " strings of ", width,
                                         " bytes, more than granflow reads (a damaged datatype or dataspace?)"));
-        std::string packed(width * d[0], '\0');
-        if (d[0] > 0 && H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0)
-            fail("cannot read dataset (truncated or corrupted?)", name);
         std::vector<std::string> out(d[0]);
+        if (d[0] == 0) return out;
+        if (variable) {
+            Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
+            H5Tset_size(mem.get(), H5T_VARIABLE);
+            std::vector<char*> p(d[0], nullptr);
+            if (H5Dread(set.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+                fail("cannot read dataset (truncated or corrupted?)", name);
+            for (std::size_t i = 0; i < d[0]; ++i)
+                if (p[i]) out[i].assign(p[i], ::strnlen(p[i], kMaxStringBytes));
+            Id space(H5Dget_space(set.get()), H5Sclose);
+            H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, p.data());
+            return out;
+        }
+        std::string packed(width * d[0], '\0');
+        if (H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0)
+            fail("cannot read dataset (truncated or corrupted?)", name);
         for (std::size_t i = 0; i < d[0]; ++i) out[i].assign(packed.data() + i * width, ::strnlen(packed.data() + i * width, width));
         return out;
     }
@@ -358,15 +376,14 @@ void Hdf5File::write(const std::string& name, std::span<const std::int64_t> data
 }
 
 void Hdf5File::write(const std::string& name, std::span<const std::string> data) {
-    std::size_t width = 1;  // HDF5 refuses a string type of size 0
-    for (const auto& x : data) width = std::max(width, x.size());
-    std::string packed(width * data.size(), '\0');
-    for (std::size_t i = 0; i < data.size(); ++i) data[i].copy(packed.data() + i * width, data[i].size());
+    // Variable-length UTF-8: each string costs its own length (one long error message does not
+    // widen every row), and h5py reads str objects.
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    if (!type.ok() || H5Tset_size(type.get(), width) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0 ||
-        H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0)
+    if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
         impl_->fail_write("cannot make a string type", name);
-    impl_->write(name, std::span<const char>(packed), {data.size()}, type.get(), type.get(), width);
+    std::vector<const char*> ptr;
+    for (const auto& x : data) ptr.push_back(x.c_str());
+    impl_->write(name, std::span<const char* const>(ptr), {data.size()}, type.get(), type.get(), 1, false);
 }
 
 std::vector<std::string> Hdf5File::read_strings(const std::string& name) const { return impl_->read_strings(name); }
@@ -560,7 +577,11 @@ std::string answer(const std::function<std::string()>& read) {
 // `err` (what glibc says as it aborts becomes part of the message); then read, answer, and leave
 // without running the parent's exit handlers (HDF5's among them).
 [[noreturn]] void child(int out, int err, const std::function<std::string()>& read) {
-    for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGXCPU, SIGINT, SIGTERM, SIGPIPE}) std::signal(s, SIG_DFL);
+    for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGXCPU, SIGPIPE}) std::signal(s, SIG_DFL);
+    // A terminal's Ctrl-C reaches the whole process group: the parent decides (it kills the
+    // child at its time limits; a child whose parent is gone ends at its CPU limit or its
+    // closed pipe), so a read is never cut short as if the file had crashed it.
+    for (int s : {SIGINT, SIGTERM}) std::signal(s, SIG_IGN);
     const rlimit core{0, 0}, cpu{kChildCpuSeconds, kChildCpuSeconds + 1};
     ::setrlimit(RLIMIT_CORE, &core);
     ::setrlimit(RLIMIT_CPU, &cpu);

@@ -34,7 +34,7 @@ public:
     /// Writes a dataset of the given shape (default: 1-D of data.size()).
     void write(const std::string& name, std::span<const double> data, std::vector<std::size_t> dims = {});
     void write(const std::string& name, std::span<const std::int64_t> data, std::vector<std::size_t> dims = {});
-    /// A 1-D dataset of strings (fixed-length UTF-8, NUL-padded to the longest; h5py reads bytes).
+    /// A 1-D dataset of strings (variable-length UTF-8; h5py reads str objects).
     void write(const std::string& name, std::span<const std::string> data);
     void set_attribute(const std::string& name, double value);
     void set_attribute(const std::string& name, std::int64_t value);
@@ -53,7 +53,7 @@ public:
     std::vector<double> read_double(const std::string& name) const;
     /// Reads an integer dataset whole (converted to int64).
     std::vector<std::int64_t> read_int(const std::string& name) const;
-    /// Reads a 1-D dataset of fixed-length strings whole; each string is at most kMaxStringBytes.
+    /// Reads a 1-D dataset of strings (fixed- or variable-length) whole; each is cut at kMaxStringBytes.
     std::vector<std::string> read_strings(const std::string& name) const;
     /// Attributes hold one value: a scalar of the expected class and size, checked before the
     /// read. A string is at most kMaxStringBytes.
