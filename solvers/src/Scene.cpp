@@ -329,22 +329,40 @@ void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const 
     validate_intrinsic(s);
 }
 
+namespace {
+
+// A file's identity for the cache: its absolute path, size and modification time, so that a
+// table rewritten in place is read again (a missing file: the path alone; its load then fails).
+std::string file_version(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
+    return ec ? path : concat(path, "|", size, "|", time.time_since_epoch().count());
+}
+
+}  // namespace
+
 CoefficientSource TableCache::coefficients(const std::string& path, unsigned quantities) {
     const std::string abs = std::filesystem::absolute(find_table(path)).lexically_normal().string();
+    const std::string key = file_version(abs);
     std::lock_guard lock(m_);
-    auto it = coefficients_.find({abs, quantities});
-    if (it == coefficients_.end()) it = coefficients_.emplace(std::pair{abs, quantities}, CoefficientSource::table(abs, quantities)).first;
+    auto it = coefficients_.find({key, quantities});
+    if (it == coefficients_.end()) it = coefficients_.emplace(std::pair{key, quantities}, CoefficientSource::table(abs, quantities)).first;
     return it->second;
 }
 
 FullAverageTable::Slice TableCache::full_average(const std::string& path, double phi_deg) {
     const std::string abs = std::filesystem::absolute(find_full_table(path)).lexically_normal().string();
+    const std::string key = file_version(abs);
     std::lock_guard lock(m_);
-    auto s = slices_.find({abs, phi_deg});
+    auto s = slices_.find({key, phi_deg});
     if (s != slices_.end()) return s->second;
-    auto t = full_.find(abs);
-    if (t == full_.end()) t = full_.emplace(abs, FullAverageTable::load(abs)).first;
-    return slices_.emplace(std::pair{abs, phi_deg}, t->second.slice(phi_deg)).first->second;
+    auto t = full_.find(key);
+    if (t == full_.end()) t = full_.emplace(key, FullAverageTable::load(abs)).first;
+    // A slice is ~0.4 MB: a sweep over many friction angles keeps the last few hundred at most.
+    if (slices_.size() >= kMaxSlices) slices_.clear();
+    return slices_.emplace(std::pair{key, phi_deg}, t->second.slice(phi_deg)).first->second;
 }
 
 std::string Scene::where(const std::string& key) const {

@@ -54,9 +54,11 @@ std::string to_csv(const ColumnTable& t) {
     return csv.str();
 }
 
-void write_record_attributes(Hdf5File& f, const RunRecord& rec) {
-    flatten(f, "record", to_json(rec));
-    f.set_attribute("record_json", to_json(rec).dump());
+void write_record_attributes(Hdf5File& f, const RunRecord& rec) { write_record_attributes(f, to_json(rec)); }
+
+void write_record_attributes(Hdf5File& f, const nlohmann::ordered_json& record) {
+    flatten(f, "record", record);
+    f.set_attribute("record_json", record.dump());
 }
 
 std::vector<std::string> write_table(OutputSet& out, const std::string& stem, const ColumnTable& t,
@@ -176,8 +178,10 @@ nlohmann::ordered_json shear_summary(const ShearResult& r, const RunRecord& rec)
     nlohmann::ordered_json j;
     const auto& st = r.state;
     j["scene"] = rec.scene;
-    j["material"] = rec.inputs["material"];
-    j["model"] = rec.inputs["model"];
+    if (rec.inputs.is_object() && rec.inputs.contains("material")) {  // a sweep's rows pass no record
+        j["material"] = rec.inputs["material"];
+        j["model"] = rec.inputs["model"];
+    }
     j["A"] = r.coefficients.A;
     j["D"] = r.coefficients.D;
     j["nu"] = st.nu;

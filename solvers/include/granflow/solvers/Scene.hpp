@@ -43,14 +43,16 @@ struct ChuteScene {
 };
 
 /// The tables a group of runs reads, each loaded once and shared: a sweep's cases and threads
-/// read one copy of each file. Keyed by the file's absolute path (and the quantities read, or
-/// the friction angle of a full-average slice). Thread-safe.
+/// read one copy of each file. Keyed by the file's absolute path, size and modification time (a
+/// table rewritten in place is read again), and the quantities read or the friction angle of a
+/// full-average slice; at most kMaxSlices slices are kept. Thread-safe; a load holds the lock.
 class TableCache {
 public:
     /// The coefficient table at `path` (empty: the shipped one), reading `quantities`.
     CoefficientSource coefficients(const std::string& path, unsigned quantities);
     /// The full-average table at `path` (empty: the shipped one), sliced at `phi_deg`.
     FullAverageTable::Slice full_average(const std::string& path, double phi_deg);
+    static constexpr std::size_t kMaxSlices = 256;
 
 private:
     std::mutex m_;

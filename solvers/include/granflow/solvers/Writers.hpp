@@ -38,6 +38,8 @@ void write_h5(OutputSet& out, const std::string& name, const std::function<void(
 /// The record's fields as HDF5 attributes, flattened ("record.inputs.material.d"), and whole as
 /// JSON in "record_json".
 void write_record_attributes(Hdf5File& f, const RunRecord& rec);
+/// The same from a record as JSON (to_json(RunRecord)).
+void write_record_attributes(Hdf5File& f, const nlohmann::ordered_json& record);
 
 /// A chute profile from the wall to the centre: eta_over_d, y_over_d, u_minus_us, T, nu, S.
 ColumnTable profile_table(const ChuteResult& r);
