@@ -1,19 +1,30 @@
 #pragma once
-// The `granflow sweep` and `granflow merge` commands (main.cpp parses their options).
+// The `granflow sweep` and `granflow merge` commands: their options (added to granflow's app
+// here) and what they run.
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
 namespace granflow::solvers {
 
 struct SweepArgs {
-    std::string scene, problem, out, shard = "1/1";
+    std::string scene, problem, out = "granflow-out/sweep", shard = "1/1";
     std::vector<std::string> sets, vary;
     int threads = 0;
-    bool resume = false;
+    bool resume = false, overwrite = false;
 };
 
-/// Exit code: 0 when every case of the shard has a row, 130 when a signal stopped it first.
+struct MergeArgs {
+    std::vector<std::string> dirs;
+    std::string out;
+};
+
+/// Adds the two subcommands to `app`, their options stored in `s` and `m`; returns them.
+std::pair<CLI::App*, CLI::App*> add_sweep_commands(CLI::App& app, SweepArgs& s, MergeArgs& m);
+
+/// Exit code: 0 when every case of the shard has a row, 128 + the signal (130 for Ctrl-C, 143 for
+/// SIGTERM) when a signal stopped it first.
 int run_sweep_command(const SweepArgs& a);
-int run_merge_command(const std::vector<std::string>& dirs, const std::string& out);
+int run_merge_command(const MergeArgs& a);
 
 }  // namespace granflow::solvers

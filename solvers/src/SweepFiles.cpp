@@ -48,22 +48,46 @@ std::vector<SweepAxis> axes_from(const std::string& text) {
     return out;
 }
 
-// The child's side of read_sweep: the attributes and every column, as bytes.
+// The columns a file declares, checked: [name, "number"|"text"] pairs, names unique, at most
+// kMaxColumns, "case" first and then the axes, status, error_kind and error.
+constexpr std::size_t kMaxColumns = 100000;
+std::vector<std::pair<std::string, bool>> declared_columns(const std::string& text) {
+    const auto j = nlohmann::json::parse(text);
+    if (!j.is_array() || j.size() > kMaxColumns) throw Error("'sweep.columns' is not a list of at most 1e5 columns");
+    std::vector<std::pair<std::string, bool>> out;
+    std::map<std::string, int> seen;
+    for (const auto& c : j) {
+        const std::string name = c.at(0).get<std::string>(), type = c.at(1).get<std::string>();
+        if (type != "text" && type != "number") throw Error(concat("column '", name, "' has type '", type, "'"));
+        if (seen[name]++) throw Error(concat("column '", name, "' is declared twice"));
+        out.emplace_back(name, type == "text");
+    }
+    for (const char* need : {"case", "status", "error_kind", "error"})
+        if (!seen.count(need)) throw Error(concat("column '", need, "' is not declared"));
+    return out;
+}
+
+// The child's side of read_sweep: the attributes and every column, as bytes. Every length is
+// checked before its data is read, so a damaged count costs no memory here or in the parent.
 std::string read_raw(const std::string& path) {
     const Hdf5File f = Hdf5File::open_read(path);
     ByteWriter w;
     for (const char* a : {"sweep.problem", "sweep.fingerprint", "sweep.axes", "sweep.columns", "record_json"})
         w.put(f.attribute_string(a));
+    const std::int64_t cases = f.attribute_int("sweep.cases");
+    if (cases < 1 || cases > 10'000'000) throw Error(concat("it claims ", cases, " cases, outside [1, 1e7]"));
     for (const char* a : {"sweep.cases", "sweep.shard", "sweep.shards"}) w.put(f.attribute_int(a));
+    const auto n = f.shape("case");
+    if (n.size() != 1 || n[0] > static_cast<std::size_t>(cases))
+        throw Error(concat("dataset 'case' is not one list of at most ", cases, " rows"));
     w.put(std::span<const std::int64_t>(f.read_int("case")));
-    const auto columns = nlohmann::json::parse(f.attribute_string("sweep.columns"));
-    for (const auto& c : columns) {
-        const std::string name = c.at(0).get<std::string>();
+    for (const auto& [name, text] : declared_columns(f.attribute_string("sweep.columns"))) {
         if (name == "case") continue;  // read first, as integers
-        if (c.at(1).get<std::string>() == "text") {
+        if (f.shape(name) != n) throw Error(concat("column '", name, "' is not as long as 'case' (", n[0], " rows)"));
+        if (text) {
             const auto v = f.read_strings(name);
             w.put(static_cast<std::int64_t>(v.size()));
-            for (const auto& s : v) w.put(s);
+            for (const auto& x : v) w.put(x);
         } else {
             w.put(std::span<const double>(f.read_double(name)));
         }
@@ -71,26 +95,26 @@ std::string read_raw(const std::string& path) {
     return w.bytes();
 }
 
-// Rows from the columns read; every column as long as "case".
-std::vector<SweepRow> rows_from(ByteReader& r, const nlohmann::json& columns, const std::vector<std::int64_t>& index,
-                                const std::size_t n_axes) {
+// Rows from the columns read; every column as long as "case". The varied keys' columns are
+// skipped by name: their values come from the axes.
+std::vector<SweepRow> rows_from(ByteReader& r, const std::vector<std::pair<std::string, bool>>& columns,
+                                const std::vector<std::int64_t>& index, const std::vector<SweepAxis>& axes) {
     std::vector<SweepRow> rows(index.size());
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].index = index[i];
-    std::size_t k = 0;
-    for (const auto& c : columns) {
-        const std::string name = c.at(0).get<std::string>();
+    for (const auto& [name, text] : columns) {
         if (name == "case") continue;
-        const bool text = c.at(1).get<std::string>() == "text";
         std::vector<std::string> t;
         std::vector<double> x;
-        if (text)
-            for (std::int64_t j = 0, n = r.get_int(); j < n; ++j) t.push_back(r.get_string());
-        else
+        if (text) {
+            const std::int64_t n = r.get_int();
+            if (n != static_cast<std::int64_t>(rows.size())) throw Error(concat("column '", name, "' has ", n, " rows"));
+            for (std::int64_t j = 0; j < n; ++j) t.push_back(r.get_string());
+        } else {
             x = r.get_doubles();
-        if ((text ? t.size() : x.size()) != rows.size())
-            throw Error(concat("column '", name, "' has ", text ? t.size() : x.size(), " rows, 'case' ", rows.size()));
-        const bool axis = k++ < n_axes;  // the varied keys' values come from the axes
-        for (std::size_t i = 0; i < rows.size() && !axis; ++i) {
+            if (x.size() != rows.size()) throw Error(concat("column '", name, "' has ", x.size(), " rows"));
+        }
+        if (std::any_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == name; })) continue;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
             auto& row = rows[i];
             if (name == "status") row.status = t[i];
             else if (name == "error_kind") row.error_kind = t[i];
@@ -145,7 +169,7 @@ std::string sweep_csv(const std::vector<SweepColumn>& columns) {
 }
 
 void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepRow>& rows, const std::string& prefix) {
-    const auto columns = sweep_columns(head.axes, rows);
+    const auto columns = sweep_columns(head.axes, rows, head.columns);
     std::size_t shard_cases = 0;
     for (std::int64_t i = 0; i < head.cases; ++i) shard_cases += head.shard.has(static_cast<std::size_t>(i));
     out.write_text(prefix + "sweep.csv", sweep_csv(columns));
@@ -169,7 +193,7 @@ void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepR
         f.set_attribute("sweep.complete", static_cast<std::int64_t>(rows.size() == shard_cases));
         f.set_attribute("sweep.axes", axes_json(head.axes).dump());
         f.set_attribute("sweep.columns", names.dump());
-        f.set_attribute("record_json", head.record_json);
+        write_record_attributes(f, nlohmann::ordered_json::parse(head.record_json));
     });
 }
 
@@ -182,18 +206,19 @@ SweepFile read_sweep(const std::string& path) {
         f.problem = r.get_string();
         f.fingerprint = r.get_string();
         f.axes = axes_from(r.get_string());
-        const auto columns = nlohmann::json::parse(r.get_string());
+        f.columns = declared_columns(r.get_string());
         f.record_json = r.get_string();
         f.cases = r.get_int();
-        f.shard = {static_cast<int>(r.get_int()), static_cast<int>(r.get_int())};
-        if (f.shard.shards < 1 || f.shard.shard < 1 || f.shard.shard > f.shard.shards)
-            throw Error(concat("shard ", f.shard.shard, "/", f.shard.shards, " is not K/N with 1 <= K <= N"));
+        const std::int64_t k = r.get_int(), n = r.get_int();
+        if (!(n >= 1 && n <= 1'000'000 && k >= 1 && k <= n))
+            throw Error(concat("shard ", k, "/", n, " is not K/N with 1 <= K <= N <= 1e6"));
+        f.shard = {static_cast<int>(k), static_cast<int>(n)};
         double product = 1;
         for (const auto& a : f.axes) product *= static_cast<double>(a.values.size());
-        if (f.cases < 1 || f.cases > 10'000'000 || product != static_cast<double>(f.cases))
-            throw Error(concat("it claims ", f.cases, " cases, its axes make ", product, " (at most 1e7)"));
+        if (product != static_cast<double>(f.cases))
+            throw Error(concat("it claims ", f.cases, " cases, its axes make ", product));
         const auto index = r.get_ints();
-        f.rows = rows_from(r, columns, index, f.axes.size());
+        f.rows = rows_from(r, f.columns, index, f.axes);
         check_rows(f);
         std::size_t shard_cases = 0;
         for (std::int64_t i = 0; i < f.cases; ++i) shard_cases += f.shard.has(static_cast<std::size_t>(i));
@@ -216,12 +241,16 @@ SweepFile merge_sweeps(const std::vector<SweepFile>& parts) {
     m.rows.clear();
     std::vector<const SweepFile*> owner(static_cast<std::size_t>(m.cases), nullptr);
     for (const auto& p : parts) {
+        for (const auto& c : p.columns)
+            if (std::find(m.columns.begin(), m.columns.end(), c) == m.columns.end()) m.columns.push_back(c);
         if (p.fingerprint != m.fingerprint || p.cases != m.cases)
             throw Error(concat("'", p.path, "' is from another sweep than '", parts.front().path,
                                "' (scene, --set, --vary or tables differ: fingerprints ", p.fingerprint.substr(0, 12), " and ",
                                m.fingerprint.substr(0, 12), ")"),
                         Error::Kind::BadInput);
         for (const auto& row : p.rows) {
+            if (row.index < 0 || row.index >= m.cases)
+                throw Error(concat("'", p.path, "' holds case ", row.index, ", outside [0, ", m.cases, ")"), Error::Kind::BadInput);
             auto& o = owner[static_cast<std::size_t>(row.index)];
             if (o)
                 throw Error(concat("case ", row.index, " is in both '", o->path, "' and '", p.path, "'"), Error::Kind::BadInput);

@@ -48,9 +48,12 @@ std::vector<std::string> split_list(const std::string& spec, const std::string& 
     std::string cur;
     int depth = 0;
     char quote = 0;
+    bool escaped = false;
     for (char c : list) {
         if (quote) {
-            if (c == quote) quote = 0;
+            if (escaped) escaped = false;
+            else if (c == '\\' && quote == '"') escaped = true;  // a TOML basic string's escape
+            else if (c == quote) quote = 0;
         } else if (c == '"' || c == '\'') {
             quote = c;
         } else if (c == '[') {
@@ -104,7 +107,10 @@ std::vector<std::string> range_values(const std::string& spec, const std::string
 // arrays as JSON text. The scene, the record, the files and the samples are not scalars of the case.
 void flatten_scalars(const nlohmann::ordered_json& j, const std::string& prefix, nlohmann::ordered_json& out) {
     for (const auto& [k, v] : j.items()) {
-        if (prefix.empty() && (k == "scene" || k == "record" || k == "files" || k == "samples")) continue;
+        // Not the case's results: its scene and inputs (the varied ones are columns), the record.
+        if (prefix.empty() && (k == "scene" || k == "record" || k == "files" || k == "samples" || k == "material" ||
+                               k == "model"))
+            continue;
         const std::string name = prefix.empty() ? k : prefix + "." + k;
         if (v.is_object()) flatten_scalars(v, name, out);
         else if (v.is_boolean()) out[name] = v.get<bool>() ? 1.0 : 0.0;
@@ -132,6 +138,25 @@ nlohmann::ordered_json coefficients_summary(const Scene& s) {
                        {"stress_ratio", 0.5 * ratio * (e.A / v.A + e.D / v.D)}}}};
 }
 
+// A text value as the scene reads it: a TOML literal string '...' without its quotes, a basic
+// string "..." without its quotes and with its simple escapes (\" \\ \n \t) undone, a bare
+// word as it is.
+std::string unquoted(const std::string& v) {
+    if (v.size() < 2 || (v.front() != '"' && v.front() != '\'') || v.back() != v.front()) return v;
+    const std::string body = v.substr(1, v.size() - 2);
+    if (v.front() == '\'') return body;
+    std::string out;
+    for (std::size_t i = 0; i < body.size(); ++i) {
+        if (body[i] != '\\' || i + 1 == body.size()) {
+            out += body[i];
+            continue;
+        }
+        const char e = body[++i];
+        out += e == 'n' ? '\n' : e == 't' ? '\t' : e;
+    }
+    return out;
+}
+
 }  // namespace
 
 SweepAxis parse_vary(const std::string& spec) {
@@ -153,6 +178,8 @@ SweepAxis parse_vary(const std::string& spec) {
         }
         a.numbers.push_back(*x);
     }
+    // Numbers in one form: 0.870 and 0.87 are the same value, and the same sweep.
+    for (std::size_t i = 0; i < a.numbers.size(); ++i) a.values[i] = shortest_text(a.numbers[i]);
     return a;
 }
 
@@ -186,39 +213,59 @@ std::vector<std::string> SweepPlan::case_overrides(std::size_t i) const {
     return v;
 }
 
+namespace {
+
+// The tables a scene reads, loaded now in this thread (a sweep's workers then find them in the
+// cache: no load and no fork in a worker), and their checksums.
+nlohmann::ordered_json load_tables(const Scene& t, const std::string& problem) {
+    scene_source(t, problem == "coefficients" ? kAllQuantities : kA | kD);
+    if (t.average == Scene::Average::Full && problem != "coefficients") scene_full_average(t);
+    const RunRecord r = make_record(t, "granflow sweep", problem);
+    return {r.table_sha256, r.full_table_sha256};
+}
+
+// Tries every axis value on the base scene alone (an unknown key, a wrong type, a value out of
+// its own range is an Error now) and loads the tables the [model] values name. Returns the
+// tables' checksums, for the fingerprint.
+nlohmann::ordered_json check_axes(const SweepPlan& p) {
+    auto sums = nlohmann::ordered_json::array({load_tables(p.base, p.problem)});
+    for (std::size_t k = 0; k < p.axes.size(); ++k) {
+        for (std::size_t j = 0; j < k; ++j)
+            if (p.axes[j].key == p.axes[k].key)
+                throw Error(concat("--vary ", p.axes[k].key, " is given twice; give all its values in one --vary"),
+                            Error::Kind::BadInput);
+        for (const auto& v : p.axes[k].values) {
+            Scene t = p.base;
+            apply_overrides(t, {p.axes[k].key + "=" + v}, "--vary");
+            if (p.axes[k].key.starts_with("model.")) sums.push_back(load_tables(t, p.problem));
+        }
+    }
+    return sums;
+}
+
+}  // namespace
+
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
     if (problem != "chute" && problem != "shear" && problem != "coefficients")
         throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\", \"coefficients\"");
     if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
+    double n = 1;
+    for (const auto& a : axes) n *= static_cast<double>(a.values.size());
+    if (n > static_cast<double>(kMaxCases))
+        throw Error(concat("the sweep has ", n, " cases, more than the ", kMaxCases, " a sweep can hold; vary fewer values"),
+                    Error::Kind::BadInput);
     SweepPlan p;
     p.problem = problem;
     p.scene_text = scene_text;
     p.axes = axes;
     p.base = parse_scene(scene_text, source, overrides);
     p.base.tables = std::make_shared<TableCache>();
-    double n = 1;
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-        n *= static_cast<double>(axes[k].values.size());
-        for (std::size_t j = 0; j < k; ++j)
-            if (axes[j].key == axes[k].key)
-                throw Error(concat("--vary ", axes[k].key, " is given twice; give all its values in one --vary"),
-                            Error::Kind::BadInput);
-        for (const auto& v : axes[k].values) {
-            Scene t = p.base;
-            apply_overrides(t, {axes[k].key + "=" + v}, "--vary");
-        }
-    }
-    if (n > static_cast<double>(kMaxCases))
-        throw Error(concat("the sweep has ", n, " cases, more than ", kMaxCases, "; split it (--shard) or vary fewer values"),
-                    Error::Kind::BadInput);
-    // The base scene's tables now, in this thread: a table that cannot be read fails the sweep
-    // before any case, and the workers find them in the cache (no load, no fork, in a worker).
-    scene_source(p.base, problem == "coefficients" ? kAllQuantities : kA | kD);
-    if (p.base.average == Scene::Average::Full && problem != "coefficients") scene_full_average(p.base);
+    const auto sums = check_axes(p);
     p.record = make_record(p.base, "granflow sweep", problem);
+    // What fixes the rows: a resume or a merge joins only rows of one fingerprint.
     nlohmann::ordered_json f = {{"problem", problem}, {"scene_text", scene_text}, {"overrides", overrides},
-                                {"table_sha256", p.record.table_sha256}, {"full_table_sha256", p.record.full_table_sha256}};
+                                {"tables_sha256", sums}, {"version", p.record.version}};
     for (const auto& a : axes) f["axes"].push_back({{"key", a.key}, {"values", a.values}});
     p.fingerprint = sha256_text(f.dump());
     return p;
@@ -227,7 +274,7 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
 std::string sweep_problem(const Scene& s, const std::string& given) {
     if (!given.empty()) {
         if (given != "chute" && given != "shear" && given != "coefficients")
-            throw BadInput("--problem", "'" + given + "'", "chute, shear, coefficients");
+            throw BadInput("--problem", "'" + given + "'", "chute, shear, coefficients", {}, "is not a problem a sweep runs");
         return given;
     }
     bool chute = false, shear = false;
@@ -260,7 +307,8 @@ SweepRow run_case(const SweepPlan& plan, std::size_t i) {
     return row;
 }
 
-std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
+std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                                       const std::vector<std::pair<std::string, bool>>& schema) {
     std::vector<SweepColumn> c;
     const std::size_t n = rows.size();
     auto text = [&](std::string name) { return SweepColumn{std::move(name), true, {}, std::vector<std::string>(n)}; };
@@ -268,7 +316,11 @@ std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const
     c.push_back(number("case"));
     for (const auto& a : axes) c.push_back(a.numbers.empty() ? text(a.key) : number(a.key));
     for (const char* name : {"status", "error_kind", "error"}) c.push_back(text(name));
+    constexpr std::size_t kReserved = static_cast<std::size_t>(-1);  // a name the case or an axis holds
     std::map<std::string, std::size_t> at;
+    for (const auto& col : c) at.emplace(col.name, kReserved);
+    for (const auto& [name, is_text] : schema)
+        if (at.emplace(name, c.size()).second) c.push_back(is_text ? text(name) : number(name));
     for (std::size_t r = 0; r < n; ++r) {
         const SweepRow& row = rows[r];
         c[0].numbers[r] = static_cast<double>(row.index);
@@ -277,7 +329,7 @@ std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const
             const std::string& v = axes[k].values[pos[k]];
             auto& col = c[1 + k];
             if (!col.text) col.numbers[r] = axes[k].numbers[pos[k]];
-            else col.texts[r] = v.size() > 1 && v.front() == '"' && v.back() == '"' ? v.substr(1, v.size() - 2) : v;
+            else col.texts[r] = unquoted(v);
         }
         const std::size_t s = 1 + axes.size();
         c[s].texts[r] = row.status, c[s + 1].texts[r] = row.error_kind, c[s + 2].texts[r] = row.error;
@@ -287,6 +339,7 @@ std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const
                 it = at.emplace(key, c.size()).first;
                 c.push_back(val.is_string() ? text(key) : number(key));
             }
+            if (it->second == kReserved) continue;
             auto& col = c[it->second];
             if (col.text) col.texts[r] = val.is_string() ? val.get<std::string>() : val.dump();
             else if (val.is_number()) col.numbers[r] = val.get<double>();
@@ -335,71 +388,85 @@ std::vector<std::size_t> cases_to_run(const SweepPlan& plan, const SweepOptions&
 
 }  // namespace
 
-SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& o) {
-    using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
-    const std::vector<std::size_t> todo = cases_to_run(plan, o);
-    SweepOutcome out;
-    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    out.threads = std::clamp(o.threads > 0 ? o.threads : cores, 1, static_cast<int>(std::max<std::size_t>(1, todo.size())));
-    std::vector<SweepRow> ran(todo.size());
-    std::vector<char> ready(todo.size(), 0);
+namespace {
+
+// What the workers share; everything but `next` and `abort` under `m`.
+struct Pool {
+    std::vector<std::size_t> todo;
+    std::vector<SweepRow> ran;
+    std::vector<char> ready;
     std::mutex m;
     std::condition_variable cv;
     std::atomic<std::size_t> next{0};
     std::atomic<bool> abort{false};
     std::size_t finished = 0, failed = 0;
-    int active = out.threads;
-    auto work = [&] {
-        for (;;) {
-            if (abort || (o.stop && o.stop->load())) break;
-            const std::size_t k = next++;
-            if (k >= todo.size()) break;
-            SweepRow row = run_case(plan, todo[k]);
-            std::lock_guard lock(m);
-            failed += row.status != "ok";
-            ran[k] = std::move(row);
-            ready[k] = 1;
-            ++finished;
-        }
-        std::lock_guard lock(m);
-        --active;
-        cv.notify_all();
-    };
-    std::vector<std::jthread> pool;
-    for (int t = 0; t < out.threads; ++t) pool.emplace_back(work);
-    auto progress = [&] {
-        return SweepProgress{finished, todo.size(), failed, std::chrono::duration<double>(clock::now() - t0).count()};
-    };
-    auto last_checkpoint = clock::now();
-    std::unique_lock lock(m);
-    while (active > 0) {
-        cv.wait_for(lock, std::chrono::milliseconds(100));
-        if (o.on_progress) o.on_progress(progress());
-        if (o.on_checkpoint && o.checkpoint_s > 0 &&
-            clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_s)) {
-            auto rows = collect(o.done, ran, ready);
-            lock.unlock();
-            try {
-                o.on_checkpoint(rows);
-            } catch (...) {
-                abort = true;
-                pool.clear();  // joins: the cases in flight finish
-                throw;
-            }
-            lock.lock();
-            last_checkpoint = clock::now();
-        }
+    int active = 0;
+};
+
+// A worker: cases until none is left or the sweep stops. A case that fails once the stop was
+// asked for (a table read killed by the terminal's Ctrl-C) is not recorded: a resume reruns it.
+void work(const SweepPlan& plan, const SweepOptions& o, Pool& p) {
+    auto stopped = [&] { return p.abort || (o.stop && o.stop->load()); };
+    while (!stopped()) {
+        const std::size_t k = p.next++;
+        if (k >= p.todo.size()) break;
+        SweepRow row = run_case(plan, p.todo[k]);
+        if (row.status != "ok" && stopped()) break;
+        std::lock_guard lock(p.m);
+        p.failed += row.status != "ok";
+        p.ran[k] = std::move(row);
+        p.ready[k] = 1;
+        ++p.finished;
     }
-    lock.unlock();
+    std::lock_guard lock(p.m);
+    --p.active;
+    p.cv.notify_all();
+}
+
+}  // namespace
+
+SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& o) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    Pool p;
+    p.todo = cases_to_run(plan, o);
+    p.ran.resize(p.todo.size());
+    p.ready.assign(p.todo.size(), 0);
+    SweepOutcome out;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    out.threads = std::clamp(o.threads > 0 ? o.threads : cores, 1, static_cast<int>(std::max<std::size_t>(1, p.todo.size())));
+    p.active = out.threads;
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < out.threads; ++t) pool.emplace_back([&] { work(plan, o, p); });
+    auto seconds = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+    double last_checkpoint = 0;
+    try {  // the callbacks run here, without the lock; one that throws stops the sweep
+        for (bool running = true; running;) {
+            SweepProgress now;
+            std::vector<SweepRow> rows;
+            const bool due = o.on_checkpoint && o.checkpoint_s > 0 && seconds() - last_checkpoint > o.checkpoint_s;
+            {
+                std::unique_lock lock(p.m);
+                p.cv.wait_for(lock, std::chrono::milliseconds(100));
+                running = p.active > 0;
+                now = {p.finished, p.todo.size(), p.failed, seconds()};
+                if (due && running) rows = collect(o.done, p.ran, p.ready);
+            }
+            if (o.on_progress) o.on_progress(now);
+            if (due && running) o.on_checkpoint(rows), last_checkpoint = seconds();
+        }
+    } catch (...) {
+        p.abort = true;
+        pool.clear();  // joins: the cases in flight finish
+        throw;
+    }
     pool.clear();
-    if (o.on_progress) o.on_progress(progress());
-    out.rows = collect(o.done, ran, ready);
-    out.ran = finished;
+    out.rows = collect(o.done, p.ran, p.ready);
+    out.ran = p.finished;
     std::size_t shard_cases = 0;
     for (std::size_t i = 0; i < plan.size(); ++i) shard_cases += o.shard.has(i);
     out.complete = out.rows.size() == shard_cases;
-    out.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    out.seconds = seconds();
     return out;
 }
 

@@ -388,8 +388,8 @@ int run_figures_command(const std::string& out, const std::string& table, const 
 
 constexpr const char* kExitCodes =
     "Exit codes: 0 success; 1 the run failed (no convergence, a bad table, an output that could not be written, "
-    "a failed plot) and nothing was written; 2 a usage error or an input out of range; 130 a sweep stopped by "
-    "Ctrl-C or SIGTERM (its finished cases written: finish with --resume).\n";
+    "a failed plot) and nothing was written; 2 a usage error or an input out of range; 130 (143) a sweep stopped "
+    "by Ctrl-C (SIGTERM), its finished cases written: finish with --resume.\n";
 
 // Levenshtein distance, for "did you mean".
 std::size_t distance(const std::string& a, const std::string& b) {
@@ -527,25 +527,9 @@ int main(int argc, char** argv) {
     clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2], each in [0, inf): one, or one per nu")
         ->capture_default_str();
 
-    auto* sw = app.add_subcommand("sweep", "a grid of chute or shear cases in one process, on every core (docs/sweeps.md)");
     solvers::SweepArgs swa;
-    swa.out = "granflow-out/sweep";
-    sw->add_option("--scene", swa.scene, "scene file (TOML, docs/scenes.md)")->required();
-    sw->add_option("--vary", swa.vary, "KEY=a,b,c or KEY=start:stop:count[:log] (repeatable: the Cartesian product)")
-        ->required();
-    sw->add_option("--set", swa.sets, "override a scene key for every case: section.key=value (repeatable)");
-    sw->add_option("--problem", swa.problem, "chute, shear or coefficients; default: the one of [chute] and [shear] the scene sets keys of");
-    sw->add_option("--out", swa.out, "output directory: sweep.h5, sweep.csv")->capture_default_str();
-    sw->add_option("--threads", swa.threads, "threads, [0, 1024]; 0 is every core")->capture_default_str();
-    sw->add_option("--shard", swa.shard, "K/N: run the cases i with i mod N = K - 1 (join with granflow merge)")
-        ->capture_default_str();
-    sw->add_flag("--resume", swa.resume, "keep the finished rows of --out's sweep.h5 and run the rest");
-
-    auto* mg = app.add_subcommand("merge", "join the shards of one sweep into one sweep.h5 and sweep.csv");
-    std::vector<std::string> merge_dirs;
-    std::string merge_out;
-    mg->add_option("dirs", merge_dirs, "the shards' output folders (or their sweep.h5 files)")->required();
-    mg->add_option("--out", merge_out, "output directory for the joined sweep")->required();
+    solvers::MergeArgs mga;
+    const auto [sw, mg] = solvers::add_sweep_commands(app, swa, mga);
 
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
@@ -561,7 +545,7 @@ int main(int argc, char** argv) {
         if (*figs) return run_figures_command(fig_out, fig_table, fig_full, fig_no_plot);
         if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
         if (*sw) return solvers::run_sweep_command(swa);
-        if (*mg) return solvers::run_merge_command(merge_dirs, merge_out);
+        if (*mg) return solvers::run_merge_command(mga);
         return 0;
     });
 }

@@ -95,6 +95,8 @@ TEST(ErrorHandlers, Hdf5PrintingIsPerThread) {
     std::thread([&] { H5Eget_auto2(H5E_DEFAULT, &other, &other_data); }).join();
     H5Eget_auto2(H5E_DEFAULT, &mine, nullptr);
     EXPECT_EQ(mine, nullptr);
-    if (H5is_library_threadsafe_ok()) EXPECT_NE(other, nullptr) << "the other thread's default printer";
+    if (H5is_library_threadsafe_ok()) {
+        EXPECT_NE(other, nullptr) << "the other thread's default printer";
+    }
     f.close();
 }

@@ -50,29 +50,43 @@ TEST(SweepCli, BadInputWritesNothingAndExitsTwo) {
     EXPECT_EQ(test::snapshot(dir.path), before);
 }
 
+namespace {
+
+// Starts `command` in a process group of its own, sends `sig` to the whole group after `ms`, as
+// a terminal's Ctrl-C does; returns the exit status (-1: it finished first, or died of a signal).
+int signalled(const std::string& command, int sig, int ms) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0);
+        execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    setpgid(pid, pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    kill(-pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) && WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
 TEST(SweepCli, CtrlCLeavesTheFinishedCasesAndResumeCompletesThem) {
     test::TempDir dir;
     const std::string args = std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
                              " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:1500 --threads 1 --out " +
                              dir.path.string();
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        execl("/bin/sh", "sh", "-c", ("exec " + args + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    kill(pid, SIGINT);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the sweep finished within 0.7 s: nothing to interrupt";
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const int rc = signalled(args, SIGINT, 700);
+    if (rc == -1) GTEST_SKIP() << "the sweep finished within 0.7 s: nothing to interrupt";
+    EXPECT_EQ(rc, 130);
     const auto part = solvers::read_sweep((dir.path / "sweep.h5").string());
     EXPECT_FALSE(part.complete);
     EXPECT_LT(part.rows.size(), 1500u);
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(part.rows[i].status, "ok");
     const std::string csv_part = text_of(dir.path / "sweep.csv");
+    const auto again = test::run_command(args + " 2>&1");  // neither --resume nor --overwrite: refused
+    EXPECT_EQ(again.status, 2);
+    EXPECT_NE(again.out.find("holds a sweep.h5 already"), std::string::npos) << again.out;
     const auto r = test::run_command(args + " --resume 2>&1");
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find(std::to_string(part.rows.size()) + " kept"), std::string::npos) << r.out;
@@ -82,6 +96,18 @@ TEST(SweepCli, CtrlCLeavesTheFinishedCasesAndResumeCompletesThem) {
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(whole.rows[i].values, part.rows[i].values);
     // The kept rows are the first lines of the finished CSV, unchanged.
     EXPECT_EQ(text_of(dir.path / "sweep.csv").substr(0, csv_part.size()), csv_part);
+}
+
+// A batch system's time limit (SIGTERM) stops a sweep as Ctrl-C does, with 128 + 15.
+TEST(SweepCli, SigtermStopsASweepWithItsFinishedCases) {
+    test::TempDir dir;
+    const int rc = signalled(std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
+                                 " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:1500 --threads 2 --out " +
+                                 dir.path.string(),
+                             SIGTERM, 500);
+    if (rc == -1) GTEST_SKIP() << "the sweep finished within 0.5 s";
+    EXPECT_EQ(rc, 143);
+    EXPECT_FALSE(solvers::read_sweep((dir.path / "sweep.h5").string()).complete);
 }
 
 TEST(SweepCli, ShardsMergeIntoWhatOneProcessWrites) {

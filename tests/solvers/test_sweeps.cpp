@@ -6,9 +6,11 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <span>
 
 #include "../common/TestSupport.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/Hdf5File.hpp"
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/SweepFiles.hpp"
 #include "granflow/solvers/Sweeps.hpp"
@@ -200,7 +202,7 @@ TEST(Sweeps, ADamagedSweepFileIsAnErrorNamingIt) {
 // A sweep stopped part-way keeps what finished; resumed from those rows it ends with what one
 // uninterrupted run gives, on 1 thread or 2.
 TEST(Sweeps, AStoppedSweepResumesToTheUninterruptedResult) {
-    const SweepPlan p = chute_plan({"chute.half_width_d=5:60:12", "chute.nu_wall=0.855,0.86"});
+    const SweepPlan p = chute_plan({"chute.half_width_d=5:600:120", "chute.nu_wall=0.855,0.86"});
     SweepOptions whole;
     whole.threads = 1;
     const SweepOutcome ref = run_sweep(p, whole);
@@ -208,16 +210,14 @@ TEST(Sweeps, AStoppedSweepResumesToTheUninterruptedResult) {
     SweepOptions part;
     part.threads = 2;
     part.stop = &stop;
-    stop = true;  // stops before any case: nothing is lost, nothing is run twice
-    const SweepOutcome none = run_sweep(p, part);
-    EXPECT_FALSE(none.complete);
-    EXPECT_TRUE(none.rows.empty());
-    SweepOptions some;
-    some.threads = 2;
-    some.done = {ref.rows.begin(), ref.rows.begin() + 9};
-    const SweepOutcome rest = run_sweep(p, some);
+    part.on_progress = [&](const SweepProgress& p) { stop = stop || p.done >= 3; };  // part-way, on its own rows
+    const SweepOutcome first = run_sweep(p, part);
+    SweepOptions rest_options;
+    rest_options.threads = 2;
+    rest_options.done = first.rows;
+    const SweepOutcome rest = run_sweep(p, rest_options);
     EXPECT_TRUE(rest.complete);
-    EXPECT_EQ(rest.ran, ref.rows.size() - 9);
+    EXPECT_EQ(first.rows.size() + rest.ran, ref.rows.size());
     ASSERT_EQ(rest.rows.size(), ref.rows.size());
     for (std::size_t i = 0; i < ref.rows.size(); ++i) {
         EXPECT_EQ(rest.rows[i].index, ref.rows[i].index);
@@ -246,4 +246,94 @@ TEST(Sweeps, CoefficientRowsAgreeWithTheExactEvaluationWithinTheirEstimate) {
         }
         EXPECT_NEAR(number(row, "stress_ratio"), std::sqrt(x.A * x.D), 1e-12);
     }
+}
+
+// Simple shear (3.5): every row's stress ratio is (A D)^1/2 of its own phi, and T follows
+// (3.2) as the shear rate squared at fixed nu (mu ~ T^1/2, gamma ~ T^3/2).
+TEST(Sweeps, ShearRowsMeetTheStressRatioAndTheRateScaling) {
+    const SweepPlan p = make_sweep_plan("shear", "[shear]\nnu = 0.85\n", "<test>", {},
+                                        {parse_vary("material.phi_deg=15,20,30"), parse_vary("shear.shear_rate=1,10")});
+    const SweepOutcome r = run_sweep(p, {});
+    ASSERT_EQ(r.rows.size(), 6u);
+    for (const auto& row : r.rows) {
+        ASSERT_EQ(row.status, "ok") << row.error;
+        EXPECT_NEAR(number(row, "stress_ratio"), std::sqrt(number(row, "A") * number(row, "D")), 1e-12);
+        EXPECT_FALSE(row.values.contains("material.phi_deg"));  // the inputs are the axes' columns
+    }
+    for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_NEAR(number(r.rows[2 * k + 1], "T") / number(r.rows[2 * k], "T"), 100.0, 1e-9);
+}
+
+// A callback that throws stops the sweep: the cases in flight finish, no new one starts.
+TEST(Sweeps, ACheckpointThatFailsStopsTheSweep) {
+    const SweepPlan p = chute_plan({"chute.half_width_d=500:2000:3000"}, {"chute.rel_tol=1e-11"});
+    SweepOptions o;
+    o.threads = 1;
+    std::size_t seen = 0;
+    o.on_progress = [&](const SweepProgress& x) { seen = x.done; };
+    o.checkpoint_s = 1e-9;
+    o.on_checkpoint = [](const std::vector<SweepRow>&) { throw OutputError("sweep.h5", "No space left on device"); };
+    expect_error_with([&] { run_sweep(p, o); }, {"No space left on device"});
+    EXPECT_LT(seen, p.size() / 2);
+    SweepOptions q;
+    q.on_progress = [](const SweepProgress&) { throw Error("progress"); };
+    expect_error_with([&] { run_sweep(chute_plan({"chute.half_width_d=5,6"}), q); }, {"progress"});
+}
+
+namespace {
+
+// A sweep file as a damaged or hostile one could be: a valid one with one thing changed.
+struct Hostile {
+    std::int64_t cases = 2, shard = 1, shards = 1;
+    std::vector<std::int64_t> index = {0, 1};
+    std::string columns = R"([["case","number"],["chute.half_width_d","number"],["status","text"],)"
+                          R"(["error_kind","text"],["error","text"]])";
+    std::vector<std::string> status = {"ok", "ok"};
+};
+
+std::string write_hostile(const std::filesystem::path& dir, const Hostile& h) {
+    const auto path = (dir / "sweep.h5").string();
+    Hdf5File f = Hdf5File::create(path);
+    f.write("case", h.index);
+    const std::vector<double> b(h.index.size(), 5.0);
+    f.write("chute.half_width_d", b);
+    const std::vector<std::string> empty(h.status.size());
+    f.write("status", std::span<const std::string>(h.status));
+    f.write("error_kind", std::span<const std::string>(empty));
+    f.write("error", std::span<const std::string>(empty));
+    f.set_attribute("sweep.problem", std::string("chute"));
+    f.set_attribute("sweep.fingerprint", std::string("x"));
+    f.set_attribute("sweep.axes", std::string(R"([{"key":"chute.half_width_d","values":["5","6"]}])"));
+    f.set_attribute("sweep.columns", h.columns);
+    f.set_attribute("record_json", std::string("{}"));
+    f.set_attribute("sweep.cases", h.cases);
+    f.set_attribute("sweep.shard", h.shard);
+    f.set_attribute("sweep.shards", h.shards);
+    f.close();
+    return path;
+}
+
+}  // namespace
+
+TEST(Sweeps, AHostileSweepFileIsRefusedBeforeItsDataIsRead) {
+    test::TempDir dir;
+    const auto ok = write_hostile(dir.path, {});
+    EXPECT_EQ(read_sweep(ok).rows.size(), 2u);
+    const std::pair<Hostile, std::string> cases[] = {
+        {{.cases = 1'000'000'000'000}, "outside [1, 1e7]"},
+        {{.cases = 3}, "its axes make 2"},
+        {{.shard = 0, .shards = 2}, "not K/N"},
+        {{.shard = -4294967295LL, .shards = 8589934593LL}, "not K/N"},
+        {{.index = {0, 5}}, "case 5 is outside"},
+        {{.index = {1, 1}}, "case 1 is there twice"},
+        {{.index = {0, 1, 0}}, "at most 2 rows"},
+        {{.status = {"ok", "ok", "ok"}}, "'status' is not as long as 'case'"},
+        {{.columns = R"([["case","number"],["status","text"],["status","text"],["error_kind","text"],["error","text"]])"},
+         "declared twice"},
+        {{.columns = R"([["case","number"],["error_kind","text"],["error","text"]])"}, "'status' is not declared"},
+        {{.columns = R"([["case","number"],["nope","number"],["status","text"],["error_kind","text"],["error","text"]])"},
+         "nope"},
+        {{.status = {"ok", "maybe"}}, "status 'maybe'"},
+    };
+    for (const auto& [h, says] : cases) expect_error_with([&] { read_sweep(write_hostile(dir.path, h)); }, {"sweep file", says});
 }

@@ -20,6 +20,9 @@ struct SweepFile {
     Shard shard;
     bool complete = false;      ///< every case of its shard has a row
     std::vector<SweepAxis> axes;
+    /// The columns it holds, [name, is text], in order: kept through a resume or a merge even
+    /// where no row has a value (empty for a new sweep).
+    std::vector<std::pair<std::string, bool>> columns;
     std::string record_json;    ///< the record of the run that wrote it
     std::vector<SweepRow> rows; ///< by case
 };
@@ -31,11 +34,13 @@ SweepFile sweep_header(const SweepPlan& plan, const Shard& shard);
 /// (complete is set from the rows).
 void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepRow>& rows, const std::string& prefix = "");
 
-/// The CSV text of the columns (RFC 4180 quoting; numbers with 17 digits, "nan" where absent).
+/// The CSV text of the columns (RFC 4180 quoting; numbers in their shortest exact form, "nan"
+/// where absent).
 std::string sweep_csv(const std::vector<SweepColumn>& columns);
 
-/// Reads a sweep.h5 and checks it: its attributes, every column's length, each case in
-/// [0, cases) and in its shard, no case twice. An Error names the file and what is wrong.
+/// Reads a sweep.h5 and checks it: its attributes, every column's length (before it is read),
+/// each case in [0, cases) and in its shard, no case twice. An Error names the file and what
+/// is wrong; the read runs in a child process, bounded in time and CPU.
 SweepFile read_sweep(const std::string& path);
 
 /// Joins the shards of one sweep: one fingerprint, the same case count, every case exactly once.

@@ -58,7 +58,8 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
 std::string sweep_problem(const Scene& s, const std::string& given);
 
 /// One case's outcome. `values` holds the scalars of its summary.json, flattened ("a_Pa",
-/// "material.phi_deg"): numbers, or strings; arrays as JSON text. Empty when it failed.
+/// "error.A"): numbers, or strings; arrays as JSON text. Empty when it failed. The scene, its
+/// inputs and the record are not among them: the varied inputs are columns of their own.
 struct SweepRow {
     std::int64_t index = 0;
     std::string status;      ///< "ok" or "failed"
@@ -79,7 +80,10 @@ struct SweepColumn {
     std::vector<double> numbers;
     std::vector<std::string> texts;
 };
-std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
+/// `schema` ([name, is text]) puts those columns in first, in its order, even where no row has
+/// a value (a file's columns through a resume or a merge).
+std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                                       const std::vector<std::pair<std::string, bool>>& schema = {});
 
 /// The shortest text that reads back as v (std::to_chars): 18.88, not 18.879999999999999.
 std::string shortest_text(double v);
