@@ -203,8 +203,17 @@ py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict&
     if (interrupted) throw py::error_already_set();
     py::dict out;
     for (const auto& c : sweep_columns(plan.axes, r.rows)) {
-        if (c.text) out[py::str(c.name)] = py::array(py::cast(c.texts));
-        else out[py::str(c.name)] = array_of(c.numbers);
+        if (c.name == "case") {  // integers, as in sweep.h5
+            py::array_t<std::int64_t> index(static_cast<py::ssize_t>(r.rows.size()));
+            for (std::size_t i = 0; i < r.rows.size(); ++i) index.mutable_data()[i] = r.rows[i].index;
+            out["case"] = index;
+        } else if (c.text) {  // str objects: one long error message does not widen every row
+            py::list l;
+            for (const auto& t : c.texts) l.append(py::str(t));
+            out[py::str(c.name)] = py::module_::import("numpy").attr("array")(l, py::arg("dtype") = "O");
+        } else {
+            out[py::str(c.name)] = array_of(c.numbers);
+        }
     }
     return out;
 }

@@ -8,6 +8,7 @@ import os
 import pathlib
 import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -95,6 +96,10 @@ def test_sweep_rows_carry_their_weight_and_match_separate_solves():
     assert w["u_center_minus_us"][7] == one["u_center_minus_us"]
     log = granflow.sweep(vary={"shear.shear_rate": "0.01:100:5:log"}, set={"shear.nu": 0.85})
     assert np.allclose(log["shear.shear_rate"], np.geomspace(0.01, 100, 5), rtol=1e-14)
+    assert list(log["status"]) == ["ok"] * 5, log["error"]
+    c = coefficients_by_quadrature(20.0)
+    assert np.allclose(log["stress_ratio"], math.sqrt(c["A"] * c["D"]), rtol=1e-9, atol=0)  # (3.5)
+    assert log["case"].dtype == np.int64 and log["status"].dtype == object
 
 
 def test_sweep_records_failures_and_refuses_bad_axes():
@@ -115,11 +120,14 @@ def test_sweep_records_failures_and_refuses_bad_axes():
 
 
 def test_ctrl_c_stops_a_sweep_with_keyboard_interrupt():
+    """The whole sweep takes 20-50 s on one thread; the interrupt must end it within a few."""
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
+    start = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         granflow.sweep(FIG9, vary={"chute.half_width_d": "500:2000:20000"}, set={"chute.rel_tol": 1e-11}, threads=1)
     timer.cancel()
+    assert time.monotonic() - start < 5
 
 
 def test_table_objects():
