@@ -163,8 +163,11 @@ void write_text_atomically(const std::string& path, const std::string& text) {
 void set_cleanup_child(int child) { g_child.store(static_cast<pid_t>(child)); }
 
 void install_signal_cleanup() {
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    for (int sig : {SIGINT, SIGTERM}) {  // a signal the caller ignores (a script's background job) stays ignored
+        struct sigaction now {};
+        if (sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+        std::signal(sig, on_signal);
+    }
 }
 
 }  // namespace granflow

@@ -377,7 +377,7 @@ void Hdf5File::write(const std::string& name, std::span<const std::int64_t> data
 
 void Hdf5File::write(const std::string& name, std::span<const std::string> data) {
     // Variable-length UTF-8: each string costs its own length (one long error message does not
-    // widen every row), and h5py reads str objects.
+    // widen every row).
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
     if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
         impl_->fail_write("cannot make a string type", name);

@@ -30,7 +30,8 @@ private:
 /// Writes `text` to `path` atomically.
 void write_text_atomically(const std::string& path, const std::string& text);
 
-/// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal.
+/// On SIGINT or SIGTERM, removes every uncommitted temporary file, then dies of the signal. A
+/// signal ignored when it is called (SIG_IGN) stays ignored.
 void install_signal_cleanup();
 /// A child process that writes into a staging folder (0: none); the signal cleanup kills and
 /// reaps it before it removes the staged files.

@@ -34,7 +34,7 @@ public:
     /// Writes a dataset of the given shape (default: 1-D of data.size()).
     void write(const std::string& name, std::span<const double> data, std::vector<std::size_t> dims = {});
     void write(const std::string& name, std::span<const std::int64_t> data, std::vector<std::size_t> dims = {});
-    /// A 1-D dataset of strings (variable-length UTF-8; h5py reads str objects).
+    /// A 1-D dataset of strings (variable-length UTF-8; h5py 3 reads bytes, `.asstr()` decodes).
     void write(const std::string& name, std::span<const std::string> data);
     void set_attribute(const std::string& name, double value);
     void set_attribute(const std::string& name, std::int64_t value);
