@@ -18,6 +18,7 @@
 #include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/FullAverageTable.hpp"
+#include "granflow/solvers/Record.hpp"
 
 namespace py = pybind11;
 using namespace granflow;
@@ -79,10 +80,12 @@ const CoefficientSource& source_for(const std::string& source, const std::string
     static const CoefficientSource exact = CoefficientSource::exact();
     if (source == "exact") return exact;
     if (source != "table") throw BadInput("source", "'" + source + "'", "\"table\", \"exact\"");
-    static std::map<std::string, CoefficientSource> tables;  // by absolute path: a chdir must not matter
+    // By absolute path (a chdir must not matter) and file version (a table rewritten is read again).
+    static std::map<std::string, CoefficientSource> tables;
     const std::string path = std::filesystem::absolute(find_table(table)).lexically_normal().string();
-    auto it = tables.find(path);
-    if (it == tables.end()) it = tables.emplace(path, CoefficientSource::table(path)).first;
+    const std::string version = solvers::file_version(path);
+    auto it = tables.find(version);
+    if (it == tables.end()) it = tables.emplace(version, CoefficientSource::table(path)).first;
     return it->second;
 }
 
@@ -204,10 +207,11 @@ Input broadcast(Input& x, Input& t, const char* t_name, const char* x_name) {
 // full_average(phi_deg, mean_xy, table): the Gaussian average (2.32) at <e_xy>/eps = mean_xy from
 // the full-average table, as `granflow coefficients --mean-xy`; broadcast as closures are.
 py::dict py_full_average(const py::handle& phi, const py::handle& mean, const std::string& table) {
-    static std::map<std::string, FullAverageTable> tables;  // the GIL is held: no lock
+    static std::map<std::string, FullAverageTable> tables;  // by file version; the GIL is held: no lock
     const std::string path = std::filesystem::absolute(find_full_table(table)).lexically_normal().string();
-    auto it = tables.find(path);
-    if (it == tables.end()) it = tables.emplace(path, FullAverageTable::load(path)).first;
+    const std::string version = solvers::file_version(path);
+    auto it = tables.find(version);
+    if (it == tables.end()) it = tables.emplace(version, FullAverageTable::load(path)).first;
     Input p = input(phi, "phi_deg"), m = input(mean, "mean_xy");
     const Input shape = broadcast(p, m, "mean_xy", "phi_deg");
     std::vector<FullAverageValues> v(shape.span().size());

@@ -77,12 +77,12 @@ py::object to_python(const nlohmann::ordered_json& j) {
     if (j.is_object()) {
         py::dict d;
         for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
-        return std::move(d);
+        return d;
     }
     if (j.is_array()) {
         py::list l;
         for (const auto& v : j) l.append(to_python(v));
-        return std::move(l);
+        return l;
     }
     if (j.is_boolean()) return py::bool_(j.get<bool>());
     if (j.is_number_integer()) return py::int_(j.get<std::int64_t>());
@@ -166,6 +166,9 @@ PyShear py_shear(const py::object& scene, const py::dict& set) {
 // a list (or array) of values.
 SweepAxis axis_of(const std::string& key, const py::handle& v) {
     if (py::isinstance<py::str>(v)) return parse_vary(key + "=" + v.cast<std::string>());
+    if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v) && !py::isinstance<py::array>(v))
+        throw BadInput(key, std::string(py::repr(v)), "a list (or array) of values, or \"a,b,c\" or \"start:stop:count[:log]\"",
+                       {}, "is not a list of values to vary");
     std::string list;
     for (const auto& x : v) list += (list.empty() ? "" : ",") + toml_value(key, x);
     if (list.empty()) throw BadInput(key, "[]", "a list of values or \"start:stop:count[:log]\"", {}, "has no values");
@@ -177,17 +180,23 @@ py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict&
     const auto [text, source] = scene_text(scene);
     std::vector<SweepAxis> axes;
     for (auto [k, v] : vary) axes.push_back(axis_of(py::str(k), v));
-    const auto sets = overrides_of(set);
-    Scene probe = parse_scene(text, source, sets);
-    std::vector<std::string> first;  // the varied keys name the problem too
-    for (const auto& a : axes) first.push_back(a.key + "=" + a.values.front());
-    apply_overrides(probe, first, "--vary");
-    const std::string what = sweep_problem(probe, problem);
-    const SweepPlan plan = make_sweep_plan(what, text, source, sets, axes);
     if (threads < 0 || threads > 1024) throw BadInput("threads", static_cast<double>(threads), "[0, 1024]", "0 is every core");
     SweepOptions o;
     o.threads = threads;
-    o.shard = parse_shard(shard);
+    try {
+        o.shard = parse_shard(shard);
+    } catch (BadInput& e) {
+        e.rename("shard");
+        throw;
+    }
+    const SweepPlan plan = [&] {
+        try {
+            return plan_sweep(problem, text, source, overrides_of(set), axes);
+        } catch (BadInput& e) {
+            if (e.key() == "--problem") e.rename("problem");
+            throw;
+        }
+    }();
     std::atomic<bool> stop{false};
     bool interrupted = false;
     o.stop = &stop;

@@ -115,6 +115,12 @@ def test_sweep_records_failures_and_refuses_bad_axes():
     assert "--problem" in str(e.value)
     with pytest.raises(granflow.Error):
         granflow.sweep(FIG9, vary={"chute.nu_wall": []})
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={"chute.nu_wall": 0.86})
+    assert e.value.key == "chute.nu_wall" and "a list" in e.value.allowed
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={"chute.nu_wall": [0.86]}, shard="3/2")
+    assert e.value.key == "shard"
     shards = [granflow.sweep(FIG9, vary={"chute.half_width_d": "5:20:7"}, shard=f"{k}/3") for k in (1, 2, 3)]
     assert sorted(np.concatenate([s["case"] for s in shards])) == list(range(7))
 

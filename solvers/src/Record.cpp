@@ -10,7 +10,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <tuple>
 #include <vector>
 
 #include "granflow/Error.hpp"
@@ -69,14 +68,9 @@ std::string hex_digest(sha256_ctx& ctx) {
 // The checksum of a table once per process and file version (path, size, modification time): a
 // program that solves many scenes (Python, a sweep's record) reads each table once for it.
 std::string table_checksum(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
-    if (ec) return sha256_file(path);  // it names the file that cannot be read
     static std::mutex m;
-    static std::map<std::tuple<std::string, std::uintmax_t, fs::file_time_type>, std::string> known;
-    const auto key = std::tuple{path, size, time};
+    static std::map<std::string, std::string> known;  // by file_version
+    const std::string key = file_version(path);
     {
         std::lock_guard lock(m);
         if (const auto it = known.find(key); it != known.end()) return it->second;
@@ -101,6 +95,14 @@ std::string sha256_file(const std::string& path) {
     }
     if (in.bad()) throw Error(concat("cannot read '", path, "' for its checksum"));
     return hex_digest(ctx);
+}
+
+std::string file_version(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
+    return ec ? path : concat(path, "|", size, "|", time.time_since_epoch().count());
 }
 
 std::string sha256_text(const std::string& text) {
@@ -133,7 +135,7 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
         r.inputs["model"]["full_table"] = r.full_table;
         r.full_table_sha256 = table_checksum(r.full_table);
     }
-    if (!section.empty()) r.inputs[section] = section_inputs(s, section);
+    if (auto j = section_inputs(s, section); !j.is_null()) r.inputs[section] = std::move(j);  // "coefficients": none
     r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     if (s.coefficients == CoefficientSource::Kind::Table) {
         r.table = fs::absolute(find_table(s.table)).lexically_normal().string();

@@ -12,6 +12,7 @@
 
 #include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
+#include "granflow/solvers/Record.hpp"
 #include "granflow/FrictionAngle.hpp"
 
 namespace granflow::solvers {
@@ -328,20 +329,6 @@ void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const 
     s.overrides.insert(s.overrides.end(), overrides.begin(), overrides.end());
     validate_intrinsic(s);
 }
-
-namespace {
-
-// A file's identity for the cache: its absolute path, size and modification time, so that a
-// table rewritten in place is read again (a missing file: the path alone; its load then fails).
-std::string file_version(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
-    return ec ? path : concat(path, "|", size, "|", time.time_since_epoch().count());
-}
-
-}  // namespace
 
 CoefficientSource TableCache::coefficients(const std::string& path, unsigned quantities) {
     const std::string abs = std::filesystem::absolute(find_table(path)).lexically_normal().string();

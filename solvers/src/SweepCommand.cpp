@@ -81,10 +81,8 @@ void write_all(const std::string& out, const SweepFile& head, const std::vector<
 namespace {
 
 // What makes a file's rows another sweep's than the plan's, in words.
-std::string difference(const SweepFile& old, const SweepPlan& plan, const Shard& shard) {
+std::string difference(const SweepFile& old, const SweepPlan& plan) {
     if (old.problem != plan.problem) return concat("the problem (", old.problem, " there, ", plan.problem, " now)");
-    if (old.shard.shard != shard.shard || old.shard.shards != shard.shards)
-        return concat("the shard (", old.shard.shard, "/", old.shard.shards, " there, ", shard.shard, "/", shard.shards, " now)");
     if (old.axes.size() != plan.axes.size()) return concat(old.axes.size(), " --vary there, ", plan.axes.size(), " now");
     for (std::size_t k = 0; k < old.axes.size(); ++k)
         if (old.axes[k].key != plan.axes[k].key || old.axes[k].values != plan.axes[k].values)
@@ -96,8 +94,12 @@ std::string difference(const SweepFile& old, const SweepPlan& plan, const Shard&
 // The rows of DIR/sweep.h5 to keep, and its columns; a file of another sweep is refused.
 SweepFile resumed(const std::string& file, const SweepPlan& plan, const Shard& shard) {
     SweepFile old = read_sweep(file);
+    if (old.shard.shard != shard.shard || old.shard.shards != shard.shards)
+        throw BadInput("--shard", concat("'", shard.shard, "/", shard.shards, "'"),
+                       concat("'", old.shard.shard, "/", old.shard.shards, "', the shard of '", file, "'"),
+                       "--resume finishes the shard the file holds; run with --overwrite to start another there");
     if (old.fingerprint != plan.fingerprint)
-        throw Error(concat("--resume: '", file, "' is from another sweep (not the same: ", difference(old, plan, shard),
+        throw Error(concat("--resume: '", file, "' is from another sweep (not the same: ", difference(old, plan),
                            "); run with --overwrite to start again, or choose another --out"),
                     Error::Kind::BadInput);
     return old;
@@ -109,17 +111,13 @@ int run_sweep_command(const SweepArgs& a) {
     const std::string text = read_scene_file(a.scene);
     std::vector<SweepAxis> axes;
     for (const auto& v : a.vary) axes.push_back(parse_vary(v));
-    Scene probe = parse_scene(text, a.scene, a.sets);
-    std::vector<std::string> first;  // the varied keys name the problem too
-    for (const auto& x : axes) first.push_back(x.key + "=" + x.values.front());
-    apply_overrides(probe, first, "--vary");
-    const SweepPlan plan = make_sweep_plan(sweep_problem(probe, a.problem), text,
-                                           std::filesystem::absolute(a.scene).lexically_normal().string(), a.sets, axes);
     SweepOptions o;
     o.shard = parse_shard(a.shard);
     if (a.threads < 0 || a.threads > 1024)
         throw BadInput("--threads", static_cast<double>(a.threads), "[0, 1024]", "0 is every core");
     o.threads = a.threads;
+    const SweepPlan plan = plan_sweep(a.problem, text, std::filesystem::absolute(a.scene).lexically_normal().string(),
+                                      a.sets, axes);
     const std::string file = (std::filesystem::path(a.out) / "sweep.h5").string();
     SweepFile head = sweep_header(plan, o.shard);
     if (std::filesystem::exists(file) && !a.resume && !a.overwrite)

@@ -35,13 +35,12 @@ std::vector<SweepAxis> axes_from(const std::string& text) {
         SweepAxis ax{a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>(), {}};
         if (ax.values.empty()) throw Error("an axis has no values");
         for (const auto& v : ax.values) {
-            char* end = nullptr;
-            const double x = std::strtod(v.c_str(), &end);
-            if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x)) {
+            const auto x = exact_number(v);
+            if (!x) {
                 ax.numbers.clear();
                 break;
             }
-            ax.numbers.push_back(x);
+            ax.numbers.push_back(*x);
         }
         out.push_back(std::move(ax));
     }
@@ -75,7 +74,8 @@ std::string read_raw(const std::string& path) {
     for (const char* a : {"sweep.problem", "sweep.fingerprint", "sweep.axes", "sweep.columns", "record_json"})
         w.put(f.attribute_string(a));
     const std::int64_t cases = f.attribute_int("sweep.cases");
-    if (cases < 1 || cases > 10'000'000) throw Error(concat("it claims ", cases, " cases, outside [1, 1e7]"));
+    if (cases < 1 || cases > kMaxSweepCases)
+        throw Error(concat("it claims ", cases, " cases, outside [1, ", kMaxSweepCases, "]"));
     for (const char* a : {"sweep.cases", "sweep.shard", "sweep.shards"}) w.put(f.attribute_int(a));
     const auto n = f.shape("case");
     if (n.size() != 1 || n[0] > static_cast<std::size_t>(cases))
@@ -101,7 +101,9 @@ std::vector<SweepRow> rows_from(ByteReader& r, const std::vector<std::pair<std::
                                 const std::vector<std::int64_t>& index, const std::vector<SweepAxis>& axes) {
     std::vector<SweepRow> rows(index.size());
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].index = index[i];
-    for (const auto& [name, text] : columns) {
+    for (const auto& column : columns) {
+        const std::string& name = column.first;  // not a structured binding: clang 14 cannot capture one
+        const bool text = column.second;
         if (name == "case") continue;
         std::vector<std::string> t;
         std::vector<double> x;
@@ -170,8 +172,7 @@ std::string sweep_csv(const std::vector<SweepColumn>& columns) {
 
 void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepRow>& rows, const std::string& prefix) {
     const auto columns = sweep_columns(head.axes, rows, head.columns);
-    std::size_t shard_cases = 0;
-    for (std::int64_t i = 0; i < head.cases; ++i) shard_cases += head.shard.has(static_cast<std::size_t>(i));
+    const std::size_t shard_cases = head.shard.count(static_cast<std::size_t>(head.cases));
     out.write_text(prefix + "sweep.csv", sweep_csv(columns));
     write_h5(out, prefix + "sweep.h5", [&](Hdf5File& f) {
         std::vector<std::int64_t> index;
@@ -210,7 +211,7 @@ SweepFile read_sweep(const std::string& path) {
         f.record_json = r.get_string();
         f.cases = r.get_int();
         const std::int64_t k = r.get_int(), n = r.get_int();
-        if (!(n >= 1 && n <= 1'000'000 && k >= 1 && k <= n))
+        if (!(n >= 1 && n <= kMaxShards && k >= 1 && k <= n))
             throw Error(concat("shard ", k, "/", n, " is not K/N with 1 <= K <= N <= 1e6"));
         f.shard = {static_cast<int>(k), static_cast<int>(n)};
         double product = 1;
@@ -220,9 +221,7 @@ SweepFile read_sweep(const std::string& path) {
         const auto index = r.get_ints();
         f.rows = rows_from(r, f.columns, index, f.axes);
         check_rows(f);
-        std::size_t shard_cases = 0;
-        for (std::int64_t i = 0; i < f.cases; ++i) shard_cases += f.shard.has(static_cast<std::size_t>(i));
-        f.complete = f.rows.size() == shard_cases;
+        f.complete = f.rows.size() == f.shard.count(static_cast<std::size_t>(f.cases));
     } catch (const BadTable& e) {
         throw Error(concat("sweep file '", path, "': ", e.problem()), Error::Kind::BadInput);
     } catch (const Error& e) {

@@ -20,7 +20,6 @@ namespace granflow::solvers {
 
 namespace {
 
-constexpr std::size_t kMaxCases = 10'000'000;
 
 Error vary_error(const std::string& spec, const std::string& what) {
     return Error(concat("--vary '", spec, "': ", what,
@@ -28,14 +27,17 @@ Error vary_error(const std::string& spec, const std::string& what) {
                  Error::Kind::BadInput);
 }
 
-// The whole text as a finite double, or nothing.
-std::optional<double> full_number(const std::string& t) {
+}  // namespace
+
+std::optional<double> exact_number(const std::string& t) {
     if (t.empty() || std::isspace(static_cast<unsigned char>(t.front()))) return std::nullopt;
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
     if (end != t.c_str() + t.size() || !std::isfinite(v)) return std::nullopt;
     return v;
 }
+
+namespace {
 
 std::string trim(const std::string& s) {
     const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
@@ -91,7 +93,7 @@ std::vector<std::string> range_values(const std::string& spec, const std::string
     for (std::size_t c; (c = list.find(':', from)) != std::string::npos; from = c + 1) part.push_back(list.substr(from, c - from));
     part.push_back(list.substr(from));
     if (part.size() < 3 || part.size() > 4) throw vary_error(spec, "a range is start:stop:count or start:stop:count:log");
-    const auto a = full_number(trim(part[0])), b = full_number(trim(part[1])), n = full_number(trim(part[2]));
+    const auto a = exact_number(trim(part[0])), b = exact_number(trim(part[1])), n = exact_number(trim(part[2]));
     if (!a || !b) throw vary_error(spec, "the range's start and stop must be numbers");
     if (!n || *n < 1 || *n > 1e6 || *n != std::floor(*n)) throw vary_error(spec, "the range's count must be an integer in [1, 1e6]");
     const bool log = part.size() == 4;
@@ -171,7 +173,7 @@ SweepAxis parse_vary(const std::string& spec) {
     const bool range = list.find(':') != std::string::npos && list.find_first_of(",[\"'") == std::string::npos;
     a.values = range ? range_values(spec, list) : split_list(spec, list);
     for (const auto& v : a.values) {
-        const auto x = full_number(v);
+        const auto x = exact_number(v);
         if (!x) {
             a.numbers.clear();
             break;
@@ -224,11 +226,49 @@ nlohmann::ordered_json load_tables(const Scene& t, const std::string& problem) {
     return {r.table_sha256, r.full_table_sha256};
 }
 
-// Tries every axis value on the base scene alone (an unknown key, a wrong type, a value out of
-// its own range is an Error now) and loads the tables the [model] values name. Returns the
-// tables' checksums, for the fingerprint.
-nlohmann::ordered_json check_axes(const SweepPlan& p) {
-    auto sums = nlohmann::ordered_json::array({load_tables(p.base, p.problem)});
+// Whether an error of one axis value on the base scene is a range that involves another key,
+// which the cases decide: another key's range met with the base's value of it (nu0 < nu_inf with
+// nu_inf varied), or a range that names another varied key.
+bool range_of_others(const Error& e, const std::vector<SweepAxis>& axes, const std::string& key) {
+    const auto* b = dynamic_cast<const BadInput*>(&e);
+    if (!b) return false;  // an unknown key, a malformed value
+    if (b->key() != key) return true;
+    const std::string text = e.what();
+    for (const auto& a : axes)
+        if (a.key != key && text.find(a.key.substr(a.key.find('.') + 1)) != std::string::npos) return true;
+    return false;
+}
+
+// The keys that choose a table.
+bool table_key(const std::string& k) {
+    return k == "model.table" || k == "model.coefficients" || k == "model.full_table" || k == "model.average";
+}
+
+// Loads the tables of every combination of the varied table keys' values; their checksums.
+nlohmann::ordered_json load_all_tables(const SweepPlan& p) {
+    std::vector<SweepAxis> t;
+    for (const auto& a : p.axes)
+        if (table_key(a.key)) t.push_back(a);
+    auto sums = nlohmann::ordered_json::array();
+    const std::size_t n = t.empty() ? 1 : case_count(t);
+    for (std::size_t i = 0; i < n; ++i) {
+        Scene s = p.base;
+        std::vector<std::string> o;
+        if (!t.empty())
+            for (std::size_t k = 0; k < t.size(); ++k) o.push_back(t[k].key + "=" + case_values(t, i)[k]);
+        try {
+            apply_overrides(s, o, "--vary");
+        } catch (const BadInput&) {  // a combination the cases refuse reads no table
+            continue;
+        }
+        sums.push_back(load_tables(s, p.problem));
+    }
+    return sums;
+}
+
+// Tries every axis value on the base scene alone: an unknown key, a wrong type, a value out of
+// its own range is an Error now; a range that involves another key is left to the cases.
+void check_axes(const SweepPlan& p) {
     for (std::size_t k = 0; k < p.axes.size(); ++k) {
         for (std::size_t j = 0; j < k; ++j)
             if (p.axes[j].key == p.axes[k].key)
@@ -236,14 +276,28 @@ nlohmann::ordered_json check_axes(const SweepPlan& p) {
                             Error::Kind::BadInput);
         for (const auto& v : p.axes[k].values) {
             Scene t = p.base;
-            apply_overrides(t, {p.axes[k].key + "=" + v}, "--vary");
-            if (p.axes[k].key.starts_with("model.")) sums.push_back(load_tables(t, p.problem));
+            try {
+                apply_overrides(t, {p.axes[k].key + "=" + v}, "--vary");
+            } catch (const Error& e) {
+                if (!range_of_others(e, p.axes, p.axes[k].key)) throw;
+            }
         }
     }
-    return sums;
 }
 
 }  // namespace
+
+SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, const std::string& source,
+                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
+    Scene probe = parse_scene(scene_text, source, overrides);
+    std::vector<std::string> first;  // the varied keys name the problem too
+    for (const auto& a : axes) first.push_back(a.key + "=" + a.values.front());
+    try {
+        apply_overrides(probe, first, "--vary");
+    } catch (const BadInput&) {  // a range the cases decide: the keys set are what counts here
+    }
+    return make_sweep_plan(sweep_problem(probe, problem), scene_text, source, overrides, axes);
+}
 
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
@@ -252,8 +306,8 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
     if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
     double n = 1;
     for (const auto& a : axes) n *= static_cast<double>(a.values.size());
-    if (n > static_cast<double>(kMaxCases))
-        throw Error(concat("the sweep has ", n, " cases, more than the ", kMaxCases, " a sweep can hold; vary fewer values"),
+    if (n > static_cast<double>(kMaxSweepCases))
+        throw Error(concat("the sweep has ", n, " cases, more than the ", kMaxSweepCases, " a sweep can hold; vary fewer values"),
                     Error::Kind::BadInput);
     SweepPlan p;
     p.problem = problem;
@@ -261,7 +315,8 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
     p.axes = axes;
     p.base = parse_scene(scene_text, source, overrides);
     p.base.tables = std::make_shared<TableCache>();
-    const auto sums = check_axes(p);
+    check_axes(p);
+    const auto sums = load_all_tables(p);
     p.record = make_record(p.base, "granflow sweep", problem);
     // What fixes the rows: a resume or a merge joins only rows of one fingerprint.
     nlohmann::ordered_json f = {{"problem", problem}, {"scene_text", scene_text}, {"overrides", overrides},
@@ -350,9 +405,10 @@ std::vector<SweepColumn> sweep_columns(const std::vector<SweepAxis>& axes, const
 
 Shard parse_shard(const std::string& text) {
     const auto slash = text.find('/');
-    const auto k = slash == std::string::npos ? std::nullopt : full_number(text.substr(0, slash));
-    const auto n = slash == std::string::npos ? std::nullopt : full_number(text.substr(slash + 1));
-    if (!k || !n || *k != std::floor(*k) || *n != std::floor(*n) || *n < 1 || *n > 1e6 || *k < 1 || *k > *n)
+    const auto k = slash == std::string::npos ? std::nullopt : exact_number(text.substr(0, slash));
+    const auto n = slash == std::string::npos ? std::nullopt : exact_number(text.substr(slash + 1));
+    if (!k || !n || *k != std::floor(*k) || *n != std::floor(*n) || *n < 1 || *n > static_cast<double>(kMaxShards) ||
+        *k < 1 || *k > *n)
         throw BadInput("--shard", "'" + text + "'", "K/N with integers 1 <= K <= N <= 1e6",
                        "shard K of N runs the cases i with i mod N = K - 1");
     return {static_cast<int>(*k), static_cast<int>(*n)};
@@ -463,9 +519,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& o) {
     pool.clear();
     out.rows = collect(o.done, p.ran, p.ready);
     out.ran = p.finished;
-    std::size_t shard_cases = 0;
-    for (std::size_t i = 0; i < plan.size(); ++i) shard_cases += o.shard.has(i);
-    out.complete = out.rows.size() == shard_cases;
+    out.complete = out.rows.size() == o.shard.count(plan.size());
     out.seconds = seconds();
     return out;
 }

@@ -529,7 +529,9 @@ int main(int argc, char** argv) {
 
     solvers::SweepArgs swa;
     solvers::MergeArgs mga;
-    const auto [sw, mg] = solvers::add_sweep_commands(app, swa, mga);
+    const auto commands = solvers::add_sweep_commands(app, swa, mga);  // not a structured binding: a lambda uses them
+    CLI::App* const sw = commands.first;
+    CLI::App* const mg = commands.second;
 
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;

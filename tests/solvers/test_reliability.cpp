@@ -96,7 +96,7 @@ TEST(Reliability, AFullDiskNamesTheFileAndTheReasonAndLeavesNothing) {
     FullDisk disk(256, 8);  // room for the folder, not for the outputs
     if (!disk.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (" << std::strerror(errno) << ")";
     const auto before = test::snapshot(disk.dir.path);
-    for (const std::string cmd : {"chute --scene " + kChute, "shear --scene " + kShear}) {
+    for (const std::string& cmd : {"chute --scene " + kChute, "shear --scene " + kShear}) {
         const auto out = disk.dir.path / "out";
         const auto r = run_granflow(cmd + " --no-plot --out " + out.string());
         EXPECT_EQ(r.status, 1) << cmd << "\n" << r.out;  // an error, not a signal (139 would be SIGSEGV)

@@ -74,25 +74,25 @@ int signalled(const std::string& command, int sig, int ms) {
 TEST(SweepCli, CtrlCLeavesTheFinishedCasesAndResumeCompletesThem) {
     test::TempDir dir;
     const std::string args = std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
-                             " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:1500 --threads 1 --out " +
+                             " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:600 --out " +
                              dir.path.string();
-    const int rc = signalled(args, SIGINT, 700);
-    if (rc == -1) GTEST_SKIP() << "the sweep finished within 0.7 s: nothing to interrupt";
+    const int rc = signalled(args + " --threads 1", SIGINT, 400);
+    if (rc == -1) GTEST_SKIP() << "the sweep finished within 0.4 s: nothing to interrupt";
     EXPECT_EQ(rc, 130);
     const auto part = solvers::read_sweep((dir.path / "sweep.h5").string());
     EXPECT_FALSE(part.complete);
-    EXPECT_LT(part.rows.size(), 1500u);
+    EXPECT_LT(part.rows.size(), 600u);
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(part.rows[i].status, "ok");
     const std::string csv_part = text_of(dir.path / "sweep.csv");
-    const auto again = test::run_command(args + " 2>&1");  // neither --resume nor --overwrite: refused
+    const auto again = test::run_command(args + " --threads 2 2>&1");  // neither --resume nor --overwrite: refused
     EXPECT_EQ(again.status, 2);
     EXPECT_NE(again.out.find("holds a sweep.h5 already"), std::string::npos) << again.out;
-    const auto r = test::run_command(args + " --resume 2>&1");
+    const auto r = test::run_command(args + " --threads 2 --resume 2>&1");  // the threads do not change the rows
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find(std::to_string(part.rows.size()) + " kept"), std::string::npos) << r.out;
     const auto whole = solvers::read_sweep((dir.path / "sweep.h5").string());
     EXPECT_TRUE(whole.complete);
-    ASSERT_EQ(whole.rows.size(), 1500u);
+    ASSERT_EQ(whole.rows.size(), 600u);
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(whole.rows[i].values, part.rows[i].values);
     // The kept rows are the first lines of the finished CSV, unchanged.
     EXPECT_EQ(text_of(dir.path / "sweep.csv").substr(0, csv_part.size()), csv_part);
@@ -123,8 +123,21 @@ TEST(SweepCli, ShardsMergeIntoWhatOneProcessWrites) {
     const auto m = run_granflow("merge" + shards + " --out " + (dir.path / "merged").string());
     ASSERT_EQ(m.status, 0) << m.out;
     EXPECT_EQ(text_of(dir.path / "merged/sweep.csv"), text_of(dir.path / "all/sweep.csv"));
+    const auto other = run_granflow(base + " --shard 1/3 --resume --out " + (dir.path / "s2").string());
+    EXPECT_EQ(other.status, 2);
+    EXPECT_NE(other.out.find("--shard = '1/3'"), std::string::npos) << other.out;
     const auto missing = run_granflow("merge " + (dir.path / "s1").string() + " --out " + (dir.path / "bad").string());
     EXPECT_EQ(missing.status, 2);
     EXPECT_NE(missing.out.find("8 of 12 cases are in none of the folders"), std::string::npos) << missing.out;
     EXPECT_FALSE(std::filesystem::exists(dir.path / "bad"));
+}
+
+// A SIGINT the caller ignores (a script's background job) does not stop the sweep.
+TEST(SweepCli, AnIgnoredSigintIsIgnored) {
+    test::TempDir dir;
+    const int rc = signalled("sh -c \"trap '' INT; exec " + std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
+                                 " --vary chute.half_width_d=5:200:300 --threads 1 --out " + dir.path.string() + "\"",
+                             SIGINT, 150);
+    EXPECT_EQ(rc, -1);  // ran to its end: exit 0
+    EXPECT_TRUE(solvers::read_sweep((dir.path / "sweep.h5").string()).complete);
 }

@@ -202,7 +202,7 @@ TEST(Sweeps, ADamagedSweepFileIsAnErrorNamingIt) {
 // A sweep stopped part-way keeps what finished; resumed from those rows it ends with what one
 // uninterrupted run gives, on 1 thread or 2.
 TEST(Sweeps, AStoppedSweepResumesToTheUninterruptedResult) {
-    const SweepPlan p = chute_plan({"chute.half_width_d=5:600:120", "chute.nu_wall=0.855,0.86"});
+    const SweepPlan p = chute_plan({"chute.half_width_d=5:600:400", "chute.nu_wall=0.855,0.86"});
     SweepOptions whole;
     whole.threads = 1;
     const SweepOutcome ref = run_sweep(p, whole);
@@ -212,15 +212,19 @@ TEST(Sweeps, AStoppedSweepResumesToTheUninterruptedResult) {
     part.stop = &stop;
     part.on_progress = [&](const SweepProgress& p) { stop = stop || p.done >= 3; };  // part-way, on its own rows
     const SweepOutcome first = run_sweep(p, part);
+    ASSERT_FALSE(first.complete) << "the sweep ended before its first progress call: nothing to resume";
     SweepOptions rest_options;
     rest_options.threads = 2;
     rest_options.done = first.rows;
     const SweepOutcome rest = run_sweep(p, rest_options);
     EXPECT_TRUE(rest.complete);
+    ASSERT_GT(rest.ran, 0u);
     EXPECT_EQ(first.rows.size() + rest.ran, ref.rows.size());
     ASSERT_EQ(rest.rows.size(), ref.rows.size());
     for (std::size_t i = 0; i < ref.rows.size(); ++i) {
         EXPECT_EQ(rest.rows[i].index, ref.rows[i].index);
+        EXPECT_EQ(rest.rows[i].status, ref.rows[i].status);
+        EXPECT_EQ(rest.rows[i].error, ref.rows[i].error);
         EXPECT_EQ(rest.rows[i].values, ref.rows[i].values);
     }
     SweepOptions wrong;
@@ -320,7 +324,7 @@ TEST(Sweeps, AHostileSweepFileIsRefusedBeforeItsDataIsRead) {
     const auto ok = write_hostile(dir.path, {});
     EXPECT_EQ(read_sweep(ok).rows.size(), 2u);
     const std::pair<Hostile, std::string> cases[] = {
-        {{.cases = 1'000'000'000'000}, "outside [1, 1e7]"},
+        {{.cases = 1'000'000'000'000}, "outside [1, 10000000]"},
         {{.cases = 3}, "its axes make 2"},
         {{.shard = 0, .shards = 2}, "not K/N"},
         {{.shard = -4294967295LL, .shards = 8589934593LL}, "not K/N"},
@@ -336,4 +340,22 @@ TEST(Sweeps, AHostileSweepFileIsRefusedBeforeItsDataIsRead) {
         {{.status = {"ok", "maybe"}}, "status 'maybe'"},
     };
     for (const auto& [h, says] : cases) expect_error_with([&] { read_sweep(write_hostile(dir.path, h)); }, {"sweep file", says});
+}
+
+// The checks before any case look at combinations where it matters: the tables of every
+// combination of the varied table keys are read (an exact scene varied to "table" with a table
+// that does not exist), and a range that involves another varied key is left to the cases.
+TEST(Sweeps, ChecksBeforeAnyCaseSeeCombinations) {
+    expect_error_with(
+        [] {
+            make_sweep_plan("chute", "[model]\ncoefficients = \"exact\"\n", "<test>", {},
+                            {parse_vary("model.coefficients=exact,table"), parse_vary("model.table=\"/nonexistent/t.h5\"")});
+        },
+        {"/nonexistent/t.h5"});
+    const SweepPlan p = make_sweep_plan("coefficients", kPaper, "<test>", {},
+                                        {parse_vary("material.nu_inf=0.7,0.9"), parse_vary("material.nu0=0.6,0.65")});
+    const SweepOutcome r = run_sweep(p, {});
+    ASSERT_EQ(r.rows.size(), 4u);
+    for (const auto& row : r.rows) EXPECT_EQ(row.status, "ok") << row.error;
+    expect_error_with([] { chute_plan({"material.nu0=0.95"}); }, {"material.nu0 = 0.95"});  // its own range, nu_inf fixed
 }

@@ -31,6 +31,10 @@ nlohmann::ordered_json to_json(const RunRecord& r);
 
 /// SHA-256 of a file, as 64 hex digits; an Error names the file if it cannot be read.
 std::string sha256_file(const std::string& path);
+/// A file's identity for caches: "path|size|mtime", so that a file rewritten in place is another
+/// version (a file that cannot be stat'ed: the path alone).
+std::string file_version(const std::string& path);
+
 /// SHA-256 of a string, as 64 hex digits.
 std::string sha256_text(const std::string& text);
 

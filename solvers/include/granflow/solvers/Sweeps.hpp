@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,6 +15,13 @@
 #include "granflow/solvers/Scene.hpp"
 
 namespace granflow::solvers {
+
+/// The most cases a sweep holds, and the most shards it is split into.
+inline constexpr std::int64_t kMaxSweepCases = 10'000'000;
+inline constexpr std::int64_t kMaxShards = 1'000'000;
+
+/// The whole text as a finite double (strtod, nothing left over), or nothing.
+std::optional<double> exact_number(const std::string& text);
 
 /// One varied key: its values as --set takes them, and as numbers when every one is a number.
 struct SweepAxis {
@@ -44,12 +52,18 @@ struct SweepPlan {
 std::size_t case_count(const std::vector<SweepAxis>& axes);
 std::vector<std::string> case_values(const std::vector<SweepAxis>& axes, std::size_t i);
 
+/// The plan as the command line and Python make it: `problem` empty is found by sweep_problem()
+/// from the scene, its --set overrides and the first value of each axis.
+SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, const std::string& source,
+                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes);
+
 /// The plan of a sweep of `problem` over the scene text (`source` names it, "<defaults>" for
-/// none), its --set `overrides` and `axes`. Every axis value is tried on the scene alone first:
-/// an unknown key, a value of the wrong type or out of the key's own range is an Error before any
-/// case runs. Ranges that depend on other keys (delta against phi) fail their cases only. The
-/// fingerprint hashes the problem, the scene text, the overrides, the axes and the SHA-256 of
-/// the tables the scene names.
+/// none), its --set `overrides` and `axes`. Every axis value is tried on the scene alone first: an
+/// unknown key, a value of the wrong type or out of the key's own range is an Error before any
+/// case runs. Ranges that depend on other keys (delta against phi, nu0 < nu_inf with one of
+/// them varied) fail their cases only. Every table a case can read (over the combinations of the
+/// varied table keys) is loaded now. The fingerprint hashes the problem, the scene text, the
+/// overrides, the axes, those tables' SHA-256 and the granflow version.
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes);
 
@@ -92,6 +106,11 @@ std::string shortest_text(double v);
 struct Shard {
     int shard = 1, shards = 1;
     bool has(std::size_t i) const { return static_cast<int>(i % static_cast<std::size_t>(shards)) == shard - 1; }
+    /// How many of the cases 0..n-1 it runs.
+    std::size_t count(std::size_t n) const {
+        const auto N = static_cast<std::size_t>(shards), K = static_cast<std::size_t>(shard - 1);
+        return n / N + (K < n % N ? 1 : 0);
+    }
 };
 /// Parses "K/N" with 1 <= K <= N <= 1e6; an Error names --shard.
 Shard parse_shard(const std::string& text);
