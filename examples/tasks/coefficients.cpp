@@ -10,7 +10,14 @@
 int main(int argc, char** argv) {
     try {
         std::vector<double> phi;
-        for (int i = 1; i < argc; ++i) phi.push_back(std::atof(argv[i]));
+        for (int i = 1; i < argc; ++i) {
+            char* end = nullptr;
+            phi.push_back(std::strtod(argv[i], &end));
+            if (end == argv[i] || *end != '\0') {
+                std::fprintf(stderr, "coefficients: '%s' is not an angle [deg]\n", argv[i]);
+                return 2;
+            }
+        }
         if (phi.empty()) phi = {20.0};
         const auto table = granflow::CoefficientSource::table();  // batch-first: every phi at once
         std::vector<granflow::Coefficients> c(phi.size()), e(phi.size());
