@@ -41,7 +41,9 @@ endif()
 #   GRANFLOW_TOML_HEADER_ONLY  compile toml++ from its headers into the project instead of linking
 #                       Debian's libtomlplusplus.so, so that sanitizers and the fuzzer see the TOML
 #                       parser too (default: on in sanitizer and fuzz builds).
-# A sanitizer or fuzz build defaults to the build type Sanitize: -O1 -g -fno-omit-frame-pointer.
+# A sanitizer or fuzz build defaults to the build type Sanitize: -O1 -g1 -fno-omit-frame-pointer
+# (-g1: the line tables a sanitizer's stack trace needs, without the full debug information,
+# which made an ASan build of everything 25-30% slower to compile, measured).
 set(GRANFLOW_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty (none)")
 option(GRANFLOW_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 if(GRANFLOW_SANITIZE OR GRANFLOW_BUILD_FUZZ)
@@ -51,8 +53,8 @@ else()
 endif()
 option(GRANFLOW_TOML_HEADER_ONLY "Compile toml++ into the project from its headers" ${granflow_instrumented})
 
-set(CMAKE_C_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C flags of the Sanitize build type")
-set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer" CACHE STRING "C++ flags of the Sanitize build type")
+set(CMAKE_C_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "C flags of the Sanitize build type")
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "C++ flags of the Sanitize build type")
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   if(granflow_instrumented)
     set(CMAKE_BUILD_TYPE Sanitize CACHE STRING "Build type" FORCE)

@@ -8,7 +8,9 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
-pybind11_add_module(granflow_python MODULE src/module.cpp src/solvers.cpp)
+# NO_EXTRAS: no link-time optimisation (its serial LTRANS link cost CI ~20 s; the module is a thin
+# layer over the static libraries, which are not LTO objects) and no stripping.
+pybind11_add_module(granflow_python MODULE NO_EXTRAS src/module.cpp src/solvers.cpp)
 set_target_properties(granflow_python PROPERTIES OUTPUT_NAME _granflow
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/granflow)
 target_link_libraries(granflow_python PRIVATE granflow_solvers)
