@@ -53,8 +53,14 @@ else()
 endif()
 option(GRANFLOW_TOML_HEADER_ONLY "Compile toml++ into the project from its headers" ${granflow_instrumented})
 
-set(CMAKE_C_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "C flags of the Sanitize build type")
-set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "C++ flags of the Sanitize build type")
+# project() has already put these in the cache, empty (a build type CMake does not know): a plain
+# set(... CACHE) would not replace them, and the sanitizer builds ran at -O0 without line tables.
+# Filled when empty; a value the user gave stays.
+foreach(lang C CXX)
+  if(NOT CMAKE_${lang}_FLAGS_SANITIZE)
+    set(CMAKE_${lang}_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "${lang} flags of the Sanitize build type" FORCE)
+  endif()
+endforeach()
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
   if(granflow_instrumented)
     set(CMAKE_BUILD_TYPE Sanitize CACHE STRING "Build type" FORCE)

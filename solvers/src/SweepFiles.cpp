@@ -31,17 +31,9 @@ nlohmann::ordered_json axes_json(const std::vector<SweepAxis>& axes) {
 std::vector<SweepAxis> axes_from(const std::string& text) {
     std::vector<SweepAxis> out;
     for (const auto& a : nlohmann::json::parse(text)) {
-        std::string spec = a.at("key").get<std::string>() + "=";
         SweepAxis ax{a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>(), {}};
         if (ax.values.empty()) throw Error("an axis has no values");
-        for (const auto& v : ax.values) {
-            const auto x = exact_number(v);
-            if (!x) {
-                ax.numbers.clear();
-                break;
-            }
-            ax.numbers.push_back(*x);
-        }
+        ax.numbers = numbers_of(ax.values);
         out.push_back(std::move(ax));
     }
     return out;

@@ -161,6 +161,16 @@ std::string unquoted(const std::string& v) {
 
 }  // namespace
 
+std::vector<double> numbers_of(const std::vector<std::string>& values) {
+    std::vector<double> out;
+    for (const auto& v : values) {
+        const auto x = exact_number(v);
+        if (!x) return {};
+        out.push_back(*x);
+    }
+    return out;
+}
+
 SweepAxis parse_vary(const std::string& spec) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos) throw vary_error(spec, "there is no '='");
@@ -172,14 +182,7 @@ SweepAxis parse_vary(const std::string& spec) {
     if (list.empty()) throw vary_error(spec, "there are no values");
     const bool range = list.find(':') != std::string::npos && list.find_first_of(",[\"'") == std::string::npos;
     a.values = range ? range_values(spec, list) : split_list(spec, list);
-    for (const auto& v : a.values) {
-        const auto x = exact_number(v);
-        if (!x) {
-            a.numbers.clear();
-            break;
-        }
-        a.numbers.push_back(*x);
-    }
+    a.numbers = numbers_of(a.values);
     // Numbers in one form: 0.870 and 0.87 are the same value, and the same sweep.
     for (std::size_t i = 0; i < a.numbers.size(); ++i) a.values[i] = shortest_text(a.numbers[i]);
     return a;

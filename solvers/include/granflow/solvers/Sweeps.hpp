@@ -23,6 +23,9 @@ inline constexpr std::int64_t kMaxShards = 1'000'000;
 /// The whole text as a finite double (strtod, nothing left over), or nothing.
 std::optional<double> exact_number(const std::string& text);
 
+/// The values as numbers (exact_number each), or empty when one of them is not a number.
+std::vector<double> numbers_of(const std::vector<std::string>& values);
+
 /// One varied key: its values as --set takes them, and as numbers when every one is a number.
 struct SweepAxis {
     std::string key;                  ///< "section.key"
