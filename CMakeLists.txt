@@ -41,9 +41,10 @@ endif()
 #   GRANFLOW_TOML_HEADER_ONLY  compile toml++ from its headers into the project instead of linking
 #                       Debian's libtomlplusplus.so, so that sanitizers and the fuzzer see the TOML
 #                       parser too (default: on in sanitizer and fuzz builds).
-# A sanitizer or fuzz build defaults to the build type Sanitize: -O1 -g1 -fno-omit-frame-pointer
-# (-g1: the line tables a sanitizer's stack trace needs, without the full debug information,
-# which made an ASan build of everything 25-30% slower to compile, measured).
+# A sanitizer or fuzz build defaults to the build type Sanitize: -O0 -fno-omit-frame-pointer. It is
+# -O0 for CI's time: -O1 -g1 made CI's ASan step 86 s longer (build 390 s against 258 s, tests
+# 100 s against 146 s, measured in one clean-clone run each). Give -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1
+# -fno-omit-frame-pointer" for line numbers in the reports.
 set(GRANFLOW_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty (none)")
 option(GRANFLOW_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 if(GRANFLOW_SANITIZE OR GRANFLOW_BUILD_FUZZ)
@@ -54,11 +55,11 @@ endif()
 option(GRANFLOW_TOML_HEADER_ONLY "Compile toml++ into the project from its headers" ${granflow_instrumented})
 
 # project() has already put these in the cache, empty (a build type CMake does not know): a plain
-# set(... CACHE) would not replace them, and the sanitizer builds ran at -O0 without line tables.
-# Filled when empty; a value the user gave stays.
+# set(... CACHE) would not replace them (they were silently empty until session 7). Filled when
+# empty; a value the user gave stays.
 foreach(lang C CXX)
   if(NOT CMAKE_${lang}_FLAGS_SANITIZE)
-    set(CMAKE_${lang}_FLAGS_SANITIZE "-O1 -g1 -fno-omit-frame-pointer" CACHE STRING "${lang} flags of the Sanitize build type" FORCE)
+    set(CMAKE_${lang}_FLAGS_SANITIZE "-O0 -fno-omit-frame-pointer" CACHE STRING "${lang} flags of the Sanitize build type" FORCE)
   endif()
 endforeach()
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE)
