@@ -171,6 +171,14 @@ std::pair<CLI::App*, CLI::App*> add_sweep_commands(CLI::App& app, SweepArgs& a, 
     return {sw, mg};
 }
 
+SweepCommands::SweepCommands(CLI::App& app) : commands_(add_sweep_commands(app, sweep_, merge_)) {}
+
+int SweepCommands::run() const {
+    if (*commands_.first) return run_sweep_command(sweep_);
+    if (*commands_.second) return run_merge_command(merge_);
+    return -1;
+}
+
 int run_merge_command(const MergeArgs& a) {
     const auto& dirs = a.dirs;
     const auto& out = a.out;

@@ -22,6 +22,21 @@ struct MergeArgs {
 /// Adds the two subcommands to `app`, their options stored in `s` and `m`; returns them.
 std::pair<CLI::App*, CLI::App*> add_sweep_commands(CLI::App& app, SweepArgs& s, MergeArgs& m);
 
+/// `granflow sweep` and `granflow merge` as granflow's main() holds them: added to the app at
+/// construction; run() runs the one parsed, -1 when neither was.
+class SweepCommands {
+public:
+    explicit SweepCommands(CLI::App& app);
+    SweepCommands(const SweepCommands&) = delete;  // the app holds references to its members
+    SweepCommands& operator=(const SweepCommands&) = delete;
+    int run() const;
+
+private:
+    SweepArgs sweep_;
+    MergeArgs merge_;
+    std::pair<CLI::App*, CLI::App*> commands_;
+};
+
 /// Exit code: 0 when every case of the shard has a row, 128 + the signal (130 for Ctrl-C, 143 for
 /// SIGTERM) when a signal stopped it first.
 int run_sweep_command(const SweepArgs& a);

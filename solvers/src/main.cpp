@@ -10,6 +10,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cerrno>
 #include <cctype>
@@ -527,11 +528,7 @@ int main(int argc, char** argv) {
     clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2], each in [0, inf): one, or one per nu")
         ->capture_default_str();
 
-    solvers::SweepArgs swa;
-    solvers::MergeArgs mga;
-    const auto commands = solvers::add_sweep_commands(app, swa, mga);  // not a structured binding: a lambda uses them
-    CLI::App* const sw = commands.first;
-    CLI::App* const mg = commands.second;
+    const solvers::SweepCommands sweeps(app);
 
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
@@ -546,8 +543,6 @@ int main(int argc, char** argv) {
         if (*chute) return run_chute_command(cscene, csets, cout_dir, eta, points, max_points, chute_no_plot);
         if (*figs) return run_figures_command(fig_out, fig_table, fig_full, fig_no_plot);
         if (*clo) return run_closures_command(clo_scene, clo_sets, clo_nu, clo_T);
-        if (*sw) return solvers::run_sweep_command(swa);
-        if (*mg) return solvers::run_merge_command(mga);
-        return 0;
+        return std::max(sweeps.run(), 0);
     });
 }
