@@ -47,7 +47,7 @@ NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolutio
     return NoConvergence(
         concat("chute: no steady solution at b/d = ", p.chute.half_width_d, " (phi = ", p.material.phi_deg,
                " deg, delta = ", p.chute.wall_friction_deg, " deg, nu_wall = ", p.chute.nu_wall,
-               ", nu_center = ", p.chute.nu_center,
+               p.a0_given() ? concat(", a0 = ", p.material.a0, " Pa") : concat(", nu_center = ", p.chute.nu_center),
                "): continuation in the width finds the solution branch ending near b/d = ", b_end,
                ". There T peaks at ", Tmax / x.T_wall, " T_w inside the wall layer and nu falls to ", numin,
                " (nu0 = ", p.material.nu0, "): shear heating near the wall (tan(delta) = ", tand,

@@ -9,7 +9,7 @@
 namespace granflow::solvers::chute {
 
 double decay_length(const ChuteProblem& p, const Model& m) {
-    const double G = m.G(p.chute.nu_center), beta = m.beta_of_G(G), w = m.kappa_of_G(G) / beta;
+    const double G = m.G(p.nu_center_estimate()), beta = m.beta_of_G(G), w = m.kappa_of_G(G) / beta;
     return p.material.d * std::sqrt(2 * w * beta * p.coefficients.A / (beta * beta * p.coefficients.D));  // w beta = kappa
 }
 

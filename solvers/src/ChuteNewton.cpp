@@ -55,13 +55,29 @@ void solve_blocks(const Blocks& J, const std::vector<double>& rhs, std::vector<d
     w.inv.resize(n), w.y.resize(n);
     x.resize(2 * n + 1);
     eliminate(J, rhs.data(), rhs.data() + n, w);
-    // x_N = inv(D'_N)(y_N - z_N a); the border row J.border_S S_N + J.border_a a = rhs_a gives a.
-    const auto& I = w.inv[n - 1];
-    const auto& q = w.y[n - 1];
-    const double P1 = I[2] * q[0] + I[3] * q[1], Q1 = I[2] * q[2] + I[3] * q[3];
-    const double den = J.border_a - J.border_S * Q1;
+    // Every x_i is affine in the border unknown: x_i = p_i - z_i a, with p_N = inv(D'_N) y_N,
+    // z_N = inv(D'_N) c'_N and p_i = inv(D'_i)(y_i - U_i p_{i+1}) (z alike) below. The border
+    // row, J.border_S m_N + sum_k J.border_s[k] s_{N-k} + J.border_a a = rhs_a, then gives a.
+    double num = rhs[2 * n], den = J.border_a;
+    double pn[2] = {0, 0}, zn[2] = {0, 0};
+    int reach = 1;  // the border row's reach into s: 1 + its last nonzero
+    for (int k = 1; k < Blocks::kBorderReach; ++k)
+        if (J.border_s[k] != 0) reach = k + 1;
+    for (int k = 0; k < std::min(n, reach); ++k) {
+        const int i = n - 1 - k;
+        const auto& I = w.inv[i];
+        const auto& q = w.y[i];
+        const double* U = J.node[i].U;
+        const double r0 = q[0] - (k ? U[0] * pn[0] + U[1] * pn[1] : 0.0), r1 = q[1] - (k ? U[2] * pn[0] + U[3] * pn[1] : 0.0);
+        const double c0 = q[2] - (k ? U[0] * zn[0] + U[1] * zn[1] : 0.0), c1 = q[3] - (k ? U[2] * zn[0] + U[3] * zn[1] : 0.0);
+        pn[0] = I[0] * r0 + I[1] * r1, pn[1] = I[2] * r0 + I[3] * r1;
+        zn[0] = I[0] * c0 + I[1] * c1, zn[1] = I[2] * c0 + I[3] * c1;
+        const double bm = k == 0 ? J.border_S : 0.0;
+        num -= J.border_s[k] * pn[0] + bm * pn[1];
+        den -= J.border_s[k] * zn[0] + bm * zn[1];
+    }
     if (!(std::fabs(den) > 0)) throw make_error("chute: the Newton matrix is singular in its border row");
-    const double x_a = (rhs[2 * n] - J.border_S * P1) / den;
+    const double x_a = num / den;
     x[2 * n] = x_a;
     double* x_s = x.data();
     double* x_S = x_s + n;

@@ -11,13 +11,17 @@ namespace granflow::solvers::chute {
 
 /// The Newton matrix: per node i, the 2x2 blocks coupling (first row, second row) to the two
 /// unknowns at i - 1 (L), i (D) and i + 1 (U), the column c of the border unknown; and one border
-/// row, border_S X[2n - 1] + border_a X[2n] (for the chute: h(m_N) - tan(delta), linearised).
+/// row, border_S X[2n - 1] + sum_k border_s[k] X[n - 1 - k] + border_a X[2n] (for the chute:
+/// h(m_N) - tan(delta) - tau_c/a, linearised; tau_c, the Johnson-Jackson wall's, reaches the
+/// last kBorderReach values of s).
 struct Blocks {
+    static constexpr int kBorderReach = 7;
     struct Node {
         double L[4] = {}, D[4] = {}, U[4] = {}, c[2] = {};  // row-major 2x2
     };
     std::vector<Node> node;
     double border_S = 1, border_a = 0;
+    double border_s[kBorderReach] = {};
 };
 
 /// Scratch space of solve_blocks, kept between solves to avoid allocations.

@@ -60,12 +60,21 @@ BoundaryLayers boundary_layers(const ChuteSolution& s) {
 
 namespace {
 
-// The summary scalars the estimates cover, and where they live in a solution.
-std::array<double, 6> scalars(const ChuteSolution& s) {
-    return {s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front()};
+// The summary scalars the estimates cover, and where they live in a solution. The slip, the
+// flux and the mean velocity are NaN without a slip law: skipped (NaN stays NaN).
+std::array<double, 9> scalars(const ChuteSolution& s) {
+    return {s.a, s.a0, s.nu_mean, s.T_wall, s.dudy_wall, s.u_minus_us.front(), s.slip_velocity, s.mass_flux,
+            s.mean_velocity};
 }
-std::array<double*, 6> scalar_fields(ChuteSolution& s) {
-    return {&s.a, &s.a0, &s.nu_mean, &s.T_wall, &s.dudy_wall, &s.u_minus_us.front()};
+std::array<double*, 9> scalar_fields(ChuteSolution& s) {
+    return {&s.a, &s.a0, &s.nu_mean, &s.T_wall, &s.dudy_wall, &s.u_minus_us.front(), &s.slip_velocity, &s.mass_flux,
+            &s.mean_velocity};
+}
+
+// What follows the extrapolated a exactly: nu_c (given, or from a and a0), the centre's nu, the wall's.
+void exact_ends(const ChuteProblem& p, ChuteSolution& x) {
+    x.nu.back() = p.chute.nu_wall;  // exact in every solve
+    if (p.a0_given()) x.nu.front() = x.nu_center = p.nu_center_at(x.a);
 }
 
 // The profiles' scales in the estimates: u - u_s over u_c - u_s, T over its largest value, nu
@@ -127,12 +136,13 @@ ChuteRun combine(const ChuteProblem& p, const ChuteSolution& lo, const ChuteSolu
     const auto dst = scalar_fields(x);
     for (std::size_t k = 0; k < dst.size(); ++k) {
         const double hi = rich(cc[k], cf[k], hP, hF), low = rich(cl[k], cc[k], hM, hP);
+        *dst[k] = hi;
+        if (std::isnan(hi)) continue;
         const double scale = std::max(std::fabs(hi), 1e-300);
         est = std::max(est, std::fabs(low - hi) * hF * hF / (hM * hM - hF * hF) / scale);
         bound = std::max(bound, std::fabs(hi - cf[k]) / scale);
-        *dst[k] = hi;
     }
-    x.nu.back() = p.chute.nu_wall;  // exact in every solve
+    exact_ends(p, x);
     est = std::max(est, profile_estimate(lo, coarse, fine, rich, hM, hP, hF));
     // Rounding: the Newton stopping test and the discrete sums leave about 1e-13 (measured).
     r.error_estimate = std::max(est, 1e-13);
@@ -186,17 +196,18 @@ std::optional<ChuteRun> romberg(const ChuteProblem& p, const ChuteSolution& lowe
         }
     }
     for (std::size_t i = 0; i < nP; ++i) x.T[i] = std::max(0.0, x.T[i]), x.s[i] = std::sqrt(x.T[i]);
-    x.nu.back() = p.chute.nu_wall;
     const auto c0 = scalars(lower), c1 = scalars(lo), c2 = scalars(coarse), c3 = scalars(fine);
     const auto dst = scalar_fields(x);
     double bound = 0;
     for (std::size_t k = 0; k < dst.size(); ++k) {
         const auto [hi, low] = column(c0[k], c1[k], c2[k], c3[k]);
+        *dst[k] = hi;
+        if (std::isnan(hi)) continue;
         const double scale = std::max(std::fabs(hi), 1e-300);
         est = std::max(est, std::fabs(low - hi) / 63 / scale);
         bound = std::max(bound, std::fabs(hi - c3[k]) / scale);
-        *dst[k] = hi;
     }
+    exact_ends(p, x);
     if (!(est <= upper_estimate / 4)) return std::nullopt;
     r.error_estimate = std::max(est, 1e-13);
     r.error_bound = bound;

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
+
+#include "granflow/Error.hpp"
 
 namespace granflow::solvers::chute {
 
@@ -18,23 +21,29 @@ Mode mode(const Model& m, double nu) {
     return md;
 }
 
-namespace {
-
-// nu from a(nu, T) = a (2.47) with a0 = a/L_c, on [nu0, nu_c]; dnu/da includes a0's share.
-Nu solve_nu(const Model& m, double a, double Lc, double T, double nu_c, double guess) {
-    const NuOfA r = m.nu_of_a(a, T, a / Lc, nu_c, guess);
-    return {r.nu, r.dnu_dT, r.dnu_da + r.dnu_da0 / Lc};
+// nu from a(nu, T) = a (2.47) on [nu0, nu_c]. The paper's closure: a0 = a/L_c, and dnu/da
+// includes a0's share. A0: a0 fixed and nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0), which only
+// bounds the bracket; where it rounds to nu_inf the point is outside the domain.
+Nu ChuteEquations::nu_at(double a, double T, double guess) const {
+    if (!a0_given_) {
+        const NuOfA r = m_.nu_of_a(a, T, a / Lc_, p_.chute.nu_center, guess);
+        return {r.nu, r.dnu_dT, r.dnu_da + r.dnu_da0 / Lc_};
+    }
+    const double nu_c = p_.nu_center_at(a);
+    if (!(p_.material.nu_inf - nu_c > 64 * std::numeric_limits<double>::epsilon() * p_.material.nu_inf))
+        throw make_error("chute: nu_c = ", nu_c, " at a = ", a, " Pa rounds to nu_inf");
+    const NuOfA r = m_.nu_of_a(a, T, a0_, nu_c, guess);
+    return {r.nu, r.dnu_dT, r.dnu_da};
 }
-
-}  // namespace
 
 ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
     : p_(p), m_(m), g_(std::move(grid)), N_(static_cast<int>(g_.h.size())), sc_(p.shear_closure()),
       A_(p.coefficients.A), tand_(std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180)),
       Lc_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center))),
       Lw_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_wall))),
-      Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), nu_(N_ + 1), md_(N_ + 1),
-      sp_(N_ + 1) {
+      Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), a0_given_(p.a0_given()),
+      jj_(p.slip.law == WallSlip::Law::JohnsonJackson), a0_(p.material.a0),
+      jjC_(p.material.rho_s * Gw_ * kJohnsonJacksonDisk), nu_(N_ + 1), md_(N_ + 1), sp_(N_ + 1) {
     // The border row's scale: for the full average the wall's deficit sin(phi) - tan(delta)
     // (3.4e-5 in the paper's case), which m_N follows from, not tan(delta).
     if (sc_.is_full()) {
@@ -46,11 +55,40 @@ ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
 }
 
 double ChuteEquations::s_wall(double a, double& ds_da) const {
-    // a(nu_w, T_w) = a at a0 = a/L_c: a_T = a (1 - L_w/L_c) (2.43)-(2.44).
-    const double Tw = a * (1 - Lw_ / Lc_) / (p_.material.rho_s * p_.chute.nu_wall * (1 + 2 * Gw_));
-    const double sw = std::sqrt(Tw);
-    ds_da = sw / (2 * a);
+    // a(nu_w, T_w) = a: a_T = a - a0 L_w (2.43)-(2.44); at a0 = a/L_c, a_T = a (1 - L_w/L_c).
+    const double rho_nu = p_.material.rho_s * p_.chute.nu_wall * (1 + 2 * Gw_);
+    if (!a0_given_) {
+        const double sw = std::sqrt(a * (1 - Lw_ / Lc_) / rho_nu);
+        ds_da = sw / (2 * a);
+        return sw;
+    }
+    const double aT = a - a0_ * Lw_;
+    if (!(aT > 0))
+        throw make_error("chute: a = ", a, " Pa is at or below a0 L_w = ", a0_ * Lw_, " Pa: nu_w would be at or above nu_c");
+    const double sw = std::sqrt(aT / rho_nu);
+    ds_da = sw / (2 * aT);
     return sw;
+}
+
+JJWall ChuteEquations::jj_wall(const std::vector<double>& Z) const {
+    // Wall shear: S_N = a tan(delta) + phi' C s_N u_s; energy into the flow through the wall,
+    // k T'_w = 2 a A d w_N s'_N = phi' C s_N u_s^2 - (1 - e_w^2) C s_N^3 (docs/chute.md).
+    const double a = Z[ia()], sN = Z[N_], phi = p_.slip.specularity, ew = p_.slip.restitution;
+    const double q = 2 * A_ * p_.material.d * md_[N_].w / g_.dy[N_];  // k T'_w = a q (ds/di)_N
+    double ds = 0;
+    for (int k = 0; k < 7; ++k) ds += kWallSlope[k] * Z[N_ - k];
+    const double P = a * q * ds + (1 - ew * ew) * jjC_ * sN * sN * sN;
+    if (!(P > 0 && sN > 0))
+        throw make_error("chute: the Johnson-Jackson wall must supply energy ", P, " W/m^2 <= 0 (s_w = ", sN, ")");
+    JJWall w;
+    const double K = phi * jjC_;
+    w.tau = std::sqrt(K * sN * P);
+    w.u_s = w.tau / (K * sN);
+    const double f = K / (2 * w.tau);  // d tau = f d(s_N P)
+    w.dtau_da = f * sN * q * ds;
+    for (int k = 0; k < 7; ++k) w.dtau_ds[k] = f * sN * a * q * kWallSlope[k];
+    w.dtau_ds[0] += f * (P + sN * 3 * (1 - ew * ew) * jjC_ * sN * sN);
+    return w;
 }
 
 std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
@@ -89,7 +127,7 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
         X[ia] = start->a;
         return X;
     }
-    const double a = p_.material.rho_s * p_.chute.nu_center * p_.chute.g * b / tand_;
+    const double a = p_.material.rho_s * p_.nu_center_estimate() * p_.chute.g * b / tand_;
     double dsw;
     const double sw0 = s_wall(a, dsw);
     for (int i = 0; i <= N_; ++i) {
@@ -101,9 +139,9 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
 }
 
 void ChuteEquations::update_nu(const std::vector<double>& Z) {
-    const double a = Z[ia()], nu_c = p_.chute.nu_center;
+    const double a = Z[ia()], nu_c = a0_given_ ? p_.nu_center_at(a) : p_.chute.nu_center;
     for (int i = 0; i <= N_; ++i) {
-        nu_[i] = solve_nu(m_, a, Lc_, Z[i] * Z[i], nu_c, nu_[i].nu > 0 ? nu_[i].nu : nu_c);
+        nu_[i] = nu_at(a, Z[i] * Z[i], nu_[i].nu > 0 ? nu_[i].nu : nu_c);
         md_[i] = mode(m_, nu_[i].nu);
         sp_[i] = sc_.at_m(Z[im() + i]);
     }
@@ -183,6 +221,14 @@ void ChuteEquations::residual(const std::vector<double>& Z, std::vector<double>&
     const ShearPoint& w = sp_[N_];
     R[ia] = sc_.is_full() && w.m >= 0 ? wall_deficit_ - w.deficit : w.h - tand_;
     if (J) J->border_S = 1 / w.dm_dh, J->border_a = 0;
+    if (jj_) {  // S_N = a tan(delta) + tau_c: h(m_N) - tan(delta) - tau_c/a
+        const JJWall jw = jj_wall(Z);
+        R[ia] -= jw.tau / aa;
+        if (J) {
+            J->border_a = -jw.dtau_da / aa + jw.tau / (aa * aa);
+            for (int k = 0; k < 7; ++k) J->border_s[k] = -jw.dtau_ds[k] / aa;
+        }
+    }
 }
 
 double ChuteEquations::scaled_norm(const std::vector<double>& R, const std::vector<double>& Z) const {
@@ -216,7 +262,8 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     const auto& h = g_.h;
     ChuteSolution out;
     out.a = X[ia()];
-    out.a0 = out.a / Lc_;
+    out.a0 = a0_given_ ? a0_ : out.a / Lc_;
+    out.nu_center = p_.nu_center_at(out.a);
     out.y = g_.y;
     out.s.resize(N + 1), out.T.resize(N + 1), out.nu.resize(N + 1), out.S.resize(N + 1), out.m.resize(N + 1);
     out.u_minus_us.assign(N + 1, 0.0);
@@ -247,7 +294,27 @@ ChuteSolution ChuteEquations::solution(const std::vector<double>& X) const {
     for (int i = 0; i <= N; ++i) G[i] = du(i) * dy[i];
     for (int i = N - 1; i >= 0; --i) out.u_minus_us[i] = out.u_minus_us[i + 1] - 0.5 * (G[i] + G[i + 1]);
     out.dudy_wall = du(N);
+    slip_and_flux(X, out);
     return out;
+}
+
+// u_s by the slip law, and the mass flux 2 rho_s int_0^b nu u dy by the trapezoid rule in the
+// node index, as u itself (its error expands in even powers of 1/N with the scheme's).
+void ChuteEquations::slip_and_flux(const std::vector<double>& X, ChuteSolution& out) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    switch (p_.slip.law) {
+        case WallSlip::Law::None: out.slip_velocity = out.mass_flux = out.mean_velocity = nan; return;
+        case WallSlip::Law::Given: out.slip_velocity = p_.slip.velocity; break;
+        case WallSlip::Law::Navier: out.slip_velocity = p_.slip.length_d * p_.material.d * std::fabs(out.dudy_wall); break;
+        case WallSlip::Law::JohnsonJackson: out.slip_velocity = jj_wall(X).u_s; break;
+    }
+    const auto& dy = g_.dy;
+    double flux = 0;
+    for (int i = 0; i < N_; ++i)
+        flux += 0.5 * (out.nu[i] * (out.u_minus_us[i] + out.slip_velocity) * dy[i] +
+                       out.nu[i + 1] * (out.u_minus_us[i + 1] + out.slip_velocity) * dy[i + 1]);
+    out.mass_flux = 2 * p_.material.rho_s * flux;
+    out.mean_velocity = out.mass_flux / (2 * p_.material.rho_s * out.nu_mean * p_.b());
 }
 
 }  // namespace granflow::solvers::chute

@@ -8,8 +8,14 @@
 //     ((w s')')_i - beta_i s_i B(m_i)/(2 A d^2) = 0,  0 < i < N,  w = kappa/beta               (4.6);
 //     s_N - s_w(a) = 0, with s_w^2 = T_w from a(nu_w, T_w) = a                             (4.9);
 //     m_0 = 0;  a (h(m_i) - h(m_{i-1})) - g rho_s h (nu_{i-1} + nu_i)/2 = 0,  0 < i <= N        (4.7);
-//     h(m_N) - tan(delta) = 0                                                              (4.10),
-// with nu_i from a(nu_i, s_i^2) = a at a0 = a/L_c (2.47), L_c = ln((nu_inf - nu0)/(nu_inf - nu_c)).
+//     h(m_N) - tan(delta) - tau_c/a = 0                                                    (4.10),
+// with nu_i from a(nu_i, s_i^2) = a (2.47): at a0 = a/L_c, L_c = ln((nu_inf - nu0)/(nu_inf - nu_c))
+// (the paper's closure), or at the material's a0 with nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0)
+// (ChuteClosure::A0). tau_c is the Johnson-Jackson wall's collisional shear (0 for the other slip
+// laws): with u_s eliminated between the wall's shear and energy balances,
+//     tau_c = (phi' C s_N P)^1/2,  P = 2 a A d w_N s'_N + (1 - e_w^2) C s_N^3,  u_s = tau_c/(phi' C s_N),
+// s'_N by the seven-point one-sided difference in the node index (error O(h^6): it leaves the
+// even expansion of the scheme's error alone through Romberg's sixth-order column).
 // B is the closure's net dissipation: D - 4 A m^2 at first order (h = 2 A m), or
 // E_Delta(m) - 4 H_xy(m) m for the full average (h = H_xy(m), issue 13). With m, not S, as the
 // unknown no row inverts the closure: one table lookup per node and residual. Near yield the
@@ -28,6 +34,16 @@ namespace granflow::solvers::chute {
 /// nu at a node and its derivatives in T and in a (a0 = a/L_c included).
 struct Nu {
     double nu, dnu_dT, dnu_da;
+};
+
+/// The seven-point one-sided first derivative at the last node, in the node index: f'(N) =
+/// sum_k kWallSlope[k] f(N - k) + O(1/N^7) for f smooth in i.
+inline constexpr double kWallSlope[7] = {49.0 / 20, -6.0, 15.0 / 2, -20.0 / 3, 15.0 / 4, -6.0 / 5, 1.0 / 6};
+
+/// The Johnson-Jackson wall at a state: the collisional shear tau_c [Pa] with its derivatives in
+/// a and in s_{N-k} (k = 0..6), and the slip u_s [m/s].
+struct JJWall {
+    double tau = 0, dtau_da = 0, dtau_ds[7] = {}, u_s = 0;
 };
 
 /// beta and w = kappa/beta at nu, with their nu-derivatives.
@@ -64,6 +80,11 @@ public:
 
     /// s_w = sqrt(T_w) at the wall for a given a, and ds_w/da.
     double s_wall(double a, double& ds_da) const;
+    /// nu at a node for a and T = s^2, with its derivatives (the closure's a0 and nu_c at a).
+    Nu nu_at(double a, double T, double guess) const;
+    /// The Johnson-Jackson wall at Z (the modes at N from update_nu). Throws where the energy the
+    /// wall must supply is not positive (no real u_s).
+    JJWall jj_wall(const std::vector<double>& Z) const;
     /// nu and the modes from the last residual().
     const std::vector<Nu>& nu() const { return nu_; }
     const std::vector<Mode>& modes() const { return md_; }
@@ -78,6 +99,7 @@ private:
     void energy_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     void momentum_rows(const std::vector<double>& Z, std::vector<double>& R, Blocks* J) const;
     double ratio_step(int i) const;
+    void slip_and_flux(const std::vector<double>& X, ChuteSolution& out) const;
 
     const ChuteProblem& p_;
     const Model& m_;
@@ -85,6 +107,8 @@ private:
     int N_;
     ShearClosure sc_;
     double A_, tand_, Lc_, Lw_, Gw_, K2_;
+    bool a0_given_, jj_;
+    double a0_ = 0, jjC_ = 0;
     double wall_deficit_ = 0, wall_scale_ = 1;
     std::vector<Nu> nu_;
     std::vector<Mode> md_;

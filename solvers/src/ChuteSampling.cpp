@@ -231,8 +231,17 @@ private:
 
 }  // namespace
 
-std::vector<ChuteSample> sample(const ChuteProblem& p, const ChuteSolution& s, const std::vector<double>& eta) {
+std::vector<ChuteSample> sample(const ChuteProblem& problem, const ChuteSolution& s, const std::vector<double>& eta) {
     const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
+    // With a given a0 the solve found nu_c: between the nodes the problem is the paper's at that
+    // nu_c (a0 = a/L_c to rounding), and nu(a, T) takes the solution's a0 either way.
+    ChuteProblem q;
+    if (problem.a0_given()) {
+        q = problem;
+        q.chute.closure = ChuteClosure::NuCenter;
+        q.chute.nu_center = s.nu_center;
+    }
+    const ChuteProblem& p = problem.a0_given() ? q : problem;
     const Shared sh{p, s, p.closure_model(), p.shear_closure(), std::max(std::fabs(s.S.back()), 1e-300),
                     std::max(std::fabs(s.u_minus_us.front()), 1e-300), *std::max_element(s.T.begin(), s.T.end())};
     const double b = s.y.back();

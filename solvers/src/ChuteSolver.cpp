@@ -59,7 +59,7 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
 // Empty: physical. Zeros from the centre outward are the plug's T = 0 (at ν_w → ν_c, b = 2000d,
 // s underflows over most of the channel) and are accepted.
 std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yield_ratio) {
-    const double nu_floor = p.material.nu0 + 1e-9 * (p.chute.nu_center - p.material.nu0);
+    const double nu_floor = p.material.nu0 + 1e-9 * (x.nu_center - p.material.nu0);
     for (std::size_t i = 1; i < x.y.size(); ++i) {
         const double eta_d = (x.y.back() - x.y[i]) / p.material.d;
         if (!(x.s[i] >= 0 && std::isfinite(x.s[i]))) return concat("s = T^1/2 = ", x.s[i], " at ", eta_d, " d from the wall");
@@ -76,11 +76,66 @@ std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yie
     return {};
 }
 
+// With a given a0 the centre's nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) approaches nu_inf
+// exponentially in b (a ~ b): below kMinCenterGap it is lost in the rounding of nu_inf, where G
+// diverges. `a` is the solution's (or the estimate's); the error names the widest b it allows.
+void check_center_gap(const ChuteProblem& p, double a) {
+    const double gap = p.material.nu_inf - p.nu_center_at(a);
+    if (gap >= ChuteProblem::kMinCenterGap) return;
+    const double Lmax = std::log((p.material.nu_inf - p.material.nu0) / ChuteProblem::kMinCenterGap);
+    const double Lc = a / p.material.a0;
+    throw BadInput("chute.half_width_d", p.chute.half_width_d,
+                   concat("(0, about ", p.chute.half_width_d * Lmax / Lc, "] with chute.closure = \"a0\" and material.a0 = ",
+                          p.material.a0, " Pa"),
+                   concat("with the material's a0 the centre's solids fraction follows from T(0) = 0, nu_c = nu_inf - "
+                          "(nu_inf - nu0) e^(-a/a0), and a = rho_bar g b/tan(delta) grows with b: here a = ", a,
+                          " Pa puts nu_c within ", gap, " of nu_inf = ", p.material.nu_inf, ", below ",
+                          ChuteProblem::kMinCenterGap, " (2^-43), where G(nu) diverges and nu_c is lost in the rounding of "
+                          "a double. A larger material.a0 (at least ", a / Lmax, " Pa at this width) or a narrower channel "
+                          "keeps nu_c representable (docs/chute.md, 'Wide channels with a given a0')"));
+}
+
+// The Johnson-Jackson wall's total shear ratio S_w/a = tan(delta) + tau_c/a is the material's
+// stress ratio at the wall: at most sin(phi), the yield ellipse's largest (the full average keeps
+// it below by itself; the first-order closure does not).
+void check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points) {
+    const double ratio = x.S.back() / x.a, sphi = std::sin(p.material.phi_deg * std::numbers::pi / 180);
+    if (ratio <= sphi) return;
+    throw NoConvergence(
+        concat("chute: the Johnson-Jackson wall's shear ratio S_w/a = tan(delta) + tau_c/a = ", ratio, " at b/d = ",
+               p.chute.half_width_d, " on ", points, " points is beyond yield, sin(phi) = ", sphi,
+               ": the collisional wall shear tau_c = phi' rho_s G_w T_w^1/2 u_s/sqrt(2 pi) (chute.specularity = ",
+               p.slip.specularity, ") is too large for the room tan(delta) = ",
+               std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180),
+               " leaves below sin(phi). A smaller chute.specularity or chute.wall_friction_deg gives a wall within "
+               "yield (docs/chute.md, 'Where the Johnson-Jackson wall has a solution'); no profile returned"),
+        0, ratio - sphi);
+}
+
 }  // namespace
+
+double ChuteProblem::nu_center_estimate() const {
+    if (!a0_given()) return chute.nu_center;
+    // a = rho_s g nu_bar b/tan(delta) with nu_bar ~ nu_c: a contraction (its slope is
+    // (nu_inf - nu_c) a/(a0 nu_c) < 0.1 here), a few steps from nu_inf.
+    const double k = material.rho_s * chute.g * b() / std::tan(chute.wall_friction_deg * std::numbers::pi / 180);
+    double nu = material.nu_inf;
+    for (int i = 0; i < 60; ++i) nu = nu_center_at(k * nu);
+    return nu;
+}
+
+double ChuteProblem::nu_center_at(double a) const {
+    if (!a0_given()) return chute.nu_center;
+    return material.nu_inf - (material.nu_inf - material.nu0) * std::exp(-a / material.a0);
+}
 
 ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
     if (points < 8) throw BadInput("points", points, "[8, inf)");
     const Model model = p.closure_model();  // validates the problem
+    if (p.a0_given()) {
+        const double nu_c = p.nu_center_estimate();
+        check_center_gap(p, -p.material.a0 * std::log((p.material.nu_inf - nu_c) / (p.material.nu_inf - p.material.nu0)));
+    }
     ChuteSolution coarse;
     if (!start) {
         coarse = chute::coarse_start(p, points);
@@ -102,6 +157,8 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     }
     if (!r.converged) throw newton_failure(p, eq, X, r);
     ChuteSolution out = eq.solution(X);
+    if (p.a0_given()) check_center_gap(p, out.a);
+    if (p.slip.law == WallSlip::Law::JohnsonJackson) check_wall_yield(p, out, points);
     out.iterations = r.iterations + coarse.iterations;  // with the continuation's, if one was made
     out.residual = r.residual;
     if (const std::string why = unphysical(p, out, p.shear_closure().yield_ratio()); !why.empty())
@@ -110,6 +167,26 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
                             r.iterations, r.residual);
     return out;
 }
+
+namespace {
+
+void validate_slip(const WallSlip& w) {
+    using L = WallSlip::Law;
+    if (w.law == L::Given && !(w.velocity >= 0 && w.velocity <= 1e6))
+        throw BadInput("chute.slip_velocity", w.velocity, "[0, 1e6] m/s", "the wall slip u_s, downward along the flow");
+    if (w.law == L::Navier && !(w.length_d >= 0 && w.length_d <= 1e6))
+        throw BadInput("chute.slip_length_d", w.length_d, "[0, 1e6]", "the slip length l/d of u_s = l |du/dy|_w");
+    if (w.law == L::JohnsonJackson) {
+        if (!(w.specularity > 0 && w.specularity <= 1))
+            throw BadInput("chute.specularity", w.specularity, "(0, 1]",
+                           "the fraction phi' of wall collisions that are diffuse; at 0 (a specular wall) no wall "
+                           "shear balances the slip work and no steady slip exists (docs/chute.md)");
+        if (!(w.restitution >= 0 && w.restitution <= 1))
+            throw BadInput("chute.wall_restitution", w.restitution, "[0, 1]", "a coefficient of restitution e_w");
+    }
+}
+
+}  // namespace
 
 void ChuteProblem::validate() const {
     granflow::validate(material);
@@ -125,10 +202,20 @@ void ChuteProblem::validate() const {
         throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", dmax, ") deg"),
                        "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
                        "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
-    if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
-        throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
-    if (!(c.nu_center < m.nu_inf))
-        throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
+    if (a0_given()) {
+        if (!(m.a0 > 0 && std::isfinite(m.a0)))
+            throw BadInput("material.a0", m.a0, "(0, inf) Pa",
+                           "with chute.closure = \"a0\" the yield constant a0 of (2.47) fixes nu_c; at a0 = 0 the "
+                           "material has no yield part");
+        if (!(c.nu_wall > m.nu0 && c.nu_wall < m.nu_inf))
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", m.nu0, ", ", m.nu_inf, ")"));
+    } else {
+        if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
+        if (!(c.nu_center < m.nu_inf))
+            throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
+    }
+    validate_slip(slip);
     if (!(c.g > 0 && c.g <= 1e4)) throw BadInput("chute.g", c.g, "(0, 1e4] m/s^2");
     for (auto [v, key] : {std::pair{coefficients.A, "coefficients.A"}, {coefficients.D, "coefficients.D"}})
         if (!(v > 0 && std::isfinite(v)))
@@ -136,6 +223,10 @@ void ChuteProblem::validate() const {
     if (full_average && std::fabs(full_average->phi_deg() - m.phi_deg) > 1e-12 * m.phi_deg)
         throw make_error("chute: the full-average slice is at phi = ", full_average->phi_deg(), " deg, the material's phi is ",
                          m.phi_deg, " deg");
+    // The lower bound is the wall's stress ratio below which nothing heats the flow. A
+    // Johnson-Jackson wall heats it by its slip work, and adds tau_c/a to the ratio: there the
+    // solution's wall ratio decides (solve_chute checks it against yield).
+    if (slip.law == WallSlip::Law::JohnsonJackson) return;
     const DeltaRange r = delta_range();
     if (!(r.lower_deg < r.upper_deg))
         throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,

@@ -1,5 +1,6 @@
 #include "granflow/DataFiles.hpp"
 #include "granflow/solvers/Record.hpp"
+#include "granflow/solvers/Chute.hpp"
 
 #include <nettle/sha2.h>
 
@@ -35,8 +36,20 @@ nlohmann::ordered_json number_or_kinetic(bool kinetic, double v) {
 nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section) {
     if (section == "chute") {
         const auto& c = s.chute;
-        return {{"half_width_d", c.half_width_d}, {"wall_friction_deg", c.wall_friction_deg}, {"nu_wall", c.nu_wall},
-                {"nu_center", c.nu_center},       {"g", c.g},                                  {"rel_tol", c.rel_tol}};
+        nlohmann::ordered_json j = {{"half_width_d", c.half_width_d}, {"wall_friction_deg", c.wall_friction_deg},
+                                    {"nu_wall", c.nu_wall},           {"nu_center", c.nu_center},
+                                    {"g", c.g},                       {"rel_tol", c.rel_tol}};
+        // The modes only where they leave the paper's, so that its runs record what they did before.
+        if (c.closure == ChuteClosure::A0) j["closure"] = "a0", j.erase("nu_center");
+        if (c.control == ChuteControl::MassFlux) j["control"] = "mass_flux", j["mass_flux"] = c.mass_flux;
+        if (c.slip.law != WallSlip::Law::None) {
+            j["slip"] = slip_law_name(c.slip.law);
+            if (c.slip.law == WallSlip::Law::Given) j["slip_velocity"] = c.slip.velocity;
+            if (c.slip.law == WallSlip::Law::Navier) j["slip_length_d"] = c.slip.length_d;
+            if (c.slip.law == WallSlip::Law::JohnsonJackson)
+                j["specularity"] = c.slip.specularity, j["wall_restitution"] = c.slip.restitution;
+        }
+        return j;
     }
     if (section == "shear") {
         const auto& h = s.shear;

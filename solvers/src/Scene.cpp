@@ -162,6 +162,36 @@ const std::vector<Key>& keys() {
         {"chute", "nu_center", [](Scene& s, auto& key, auto& n) { s.chute.nu_center = number(key, n, "(nu_wall, nu_inf)"); }},
         {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, inf) m/s^2"); }},
         {"chute", "rel_tol", [](Scene& s, auto& key, auto& n) { s.chute.rel_tol = number(key, n, "[1e-12, 1e-2]"); }},
+        {"chute", "closure",
+         [](Scene& s, auto& key, auto& n) {
+             const auto w = word(key, n, "\"nu_center\" or \"a0\"");
+             if (w == "nu_center") s.chute.closure = ChuteClosure::NuCenter;
+             else if (w == "a0") s.chute.closure = ChuteClosure::A0;
+             else wrong(key, n, "one of the closures", "\"nu_center\" (nu_c given, the paper's), \"a0\" (material.a0 given)");
+         }},
+        {"chute", "control",
+         [](Scene& s, auto& key, auto& n) {
+             const auto w = word(key, n, "\"nu_wall\" or \"mass_flux\"");
+             if (w == "nu_wall") s.chute.control = ChuteControl::NuWall;
+             else if (w == "mass_flux") s.chute.control = ChuteControl::MassFlux;
+             else wrong(key, n, "one of the controls", "\"nu_wall\" (nu_w given, the paper's), \"mass_flux\" (chute.mass_flux given)");
+         }},
+        {"chute", "mass_flux", [](Scene& s, auto& key, auto& n) { s.chute.mass_flux = number(key, n, "(0, 1e9] kg/(m s)"); }},
+        {"chute", "slip",
+         [](Scene& s, auto& key, auto& n) {
+             using L = WallSlip::Law;
+             const auto w = word(key, n, "a slip law");
+             if (w == "none") s.chute.slip.law = L::None;
+             else if (w == "given") s.chute.slip.law = L::Given;
+             else if (w == "navier") s.chute.slip.law = L::Navier;
+             else if (w == "johnson-jackson") s.chute.slip.law = L::JohnsonJackson;
+             else wrong(key, n, "one of the slip laws", "\"none\", \"given\", \"navier\", \"johnson-jackson\"");
+         }},
+        {"chute", "slip_velocity", [](Scene& s, auto& key, auto& n) { s.chute.slip.velocity = number(key, n, "[0, 1e6] m/s"); }},
+        {"chute", "slip_length_d", [](Scene& s, auto& key, auto& n) { s.chute.slip.length_d = number(key, n, "[0, 1e6]"); }},
+        {"chute", "specularity", [](Scene& s, auto& key, auto& n) { s.chute.slip.specularity = number(key, n, "(0, 1]"); }},
+        {"chute", "wall_restitution",
+         [](Scene& s, auto& key, auto& n) { s.chute.slip.restitution = number(key, n, "[0, 1]"); }},
     };
     return k;
 }
@@ -286,6 +316,18 @@ void validate_intrinsic(const Scene& s) {
         out_of_range(s, "chute.nu_center", c.nu_center, "(0, 1) (and (nu_wall, nu_inf))");
     if (!(c.g > 0 && c.g <= 1e4)) out_of_range(s, "chute.g", c.g, "(0, 1e4] m/s^2");
     if (!(c.rel_tol >= 1e-12 && c.rel_tol <= 1e-2)) out_of_range(s, "chute.rel_tol", c.rel_tol, "[1e-12, 1e-2]");
+    // The slip and flux keys, where set (their defaults are placeholders the cross-key checks refuse).
+    auto set = [&](const char* key) { return s.origin.count(key) > 0; };
+    if (set("chute.mass_flux") && !(c.mass_flux > 0 && c.mass_flux <= 1e9))
+        out_of_range(s, "chute.mass_flux", c.mass_flux, "(0, 1e9] kg/(m s)");
+    if (set("chute.slip_velocity") && !(c.slip.velocity >= 0 && c.slip.velocity <= 1e6))
+        out_of_range(s, "chute.slip_velocity", c.slip.velocity, "[0, 1e6] m/s");
+    if (set("chute.slip_length_d") && !(c.slip.length_d >= 0 && c.slip.length_d <= 1e6))
+        out_of_range(s, "chute.slip_length_d", c.slip.length_d, "[0, 1e6]");
+    if (set("chute.specularity") && !(c.slip.specularity > 0 && c.slip.specularity <= 1))
+        out_of_range(s, "chute.specularity", c.slip.specularity, "(0, 1]");
+    if (set("chute.wall_restitution") && !(c.slip.restitution >= 0 && c.slip.restitution <= 1))
+        out_of_range(s, "chute.wall_restitution", c.slip.restitution, "[0, 1]");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "granflow/solvers/Writers.hpp"
 
+#include <cmath>
+
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -80,8 +82,11 @@ ColumnTable profile_table(const ChuteResult& r) {
     const double b = s.y.back(), d = r.problem.material.d;
     ColumnTable t = {{"eta_over_d", "-", {}}, {"y_over_d", "-", {}}, {"u_minus_us", "m/s", {}},
                      {"T", "m^2/s^2", {}},    {"nu", "-", {}},       {"S", "Pa", {}}};
+    const bool slip = !std::isnan(s.slip_velocity);
+    if (slip) t.push_back({"u", "m/s", {}});  // u itself, with a slip law
     for (std::size_t i = s.y.size(); i-- > 0;) {  // from the wall to the centre
-        const double v[] = {(b - s.y[i]) / d, s.y[i] / d, s.u_minus_us[i], s.T[i], s.nu[i], s.S[i]};
+        const double v[] = {(b - s.y[i]) / d, s.y[i] / d, s.u_minus_us[i], s.T[i], s.nu[i], s.S[i],
+                            s.u_minus_us[i] + s.slip_velocity};
         for (std::size_t c = 0; c < t.size(); ++c) t[c].values.push_back(v[c]);
     }
     return t;
@@ -99,12 +104,22 @@ nlohmann::ordered_json chute_summary(const ChuteResult& r, const RunRecord& rec)
     j["D"] = p.coefficients.D;
     j["a_Pa"] = sol.a;
     j["a0_Pa"] = sol.a0;
+    j["nu_center"] = sol.nu_center;
     j["nu_mean"] = sol.nu_mean;
     j["T_wall"] = sol.T_wall;
     j["nu_wall"] = sol.nu.back();
     j["dudy_wall"] = sol.dudy_wall;
     j["exy_over_eps_wall"] = r.exy_over_eps_wall;
     j["u_center_minus_us"] = sol.u_minus_us.front();
+    if (!std::isnan(sol.slip_velocity)) {
+        j["slip_velocity"] = sol.slip_velocity;
+        j["mass_flux_kg_m_s"] = sol.mass_flux;
+        j["mean_velocity"] = sol.mean_velocity;
+    }
+    if (r.flux_solves > 0) {
+        j["target_mass_flux_kg_m_s"] = r.target_mass_flux;
+        j["flux_solves"] = r.flux_solves;
+    }
     j["delta_u_d"] = r.run.layers.u / d;
     j["delta_nu_d"] = r.run.layers.nu / d;
     j["delta_T_d"] = r.run.layers.T / d;
@@ -137,6 +152,12 @@ void write_chute(OutputSet& out, const ChuteResult& r, const RunRecord& rec, con
         const auto& sol = r.run.solution;
         f.set_attribute("a_Pa", sol.a);
         f.set_attribute("a0_Pa", sol.a0);
+        f.set_attribute("nu_center", sol.nu_center);
+        if (!std::isnan(sol.slip_velocity)) {
+            f.set_attribute("slip_velocity", sol.slip_velocity);
+            f.set_attribute("mass_flux_kg_m_s", sol.mass_flux);
+            f.set_attribute("mean_velocity", sol.mean_velocity);
+        }
         f.set_attribute("error_estimate", r.run.error_estimate);
         f.set_attribute("error_bound", r.run.error_bound);
         f.set_attribute("paper", std::string("Savage 1998 §4, (4.4)-(4.11)"));

@@ -335,7 +335,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
         const std::string caption =
             concat("phi = ", m.phi_deg, " deg, delta = ", s.chute.wall_friction_deg, " deg, b = ", s.chute.half_width_d,
                    " d, d = ", m.d, " m, rho_s = ", m.rho_s, " kg/m^3, nu0 = ", m.nu0, ", nu_inf = ", m.nu_inf,
-                   ", nu_w = ", s.chute.nu_wall, ", nu_c = ", s.chute.nu_center, ", beta = ", s.model.beta,
+                   ", nu_w = ", r.problem.chute.nu_wall, ", nu_c = ", r.run.solution.nu_center, ", beta = ", s.model.beta,
                    ", k/mu = ", s.model.kappa);
         const std::string png = files.stage("chute-profiles.png");
         plot("plot-chute", {"--caption", caption, "--output", png,
@@ -344,8 +344,18 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     files.commit();
     const auto& sol = r.run.solution;
     const double d = s.material.d;
-    std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %g, nu_c = %g (%s)\n", s.material.phi_deg,
-                s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center, closure_name(s));
+    std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %.10g, nu_c = %.10g (%s)\n",
+                s.material.phi_deg, s.chute.half_width_d, s.chute.wall_friction_deg, r.problem.chute.nu_wall,
+                sol.nu_center, closure_name(s));
+    if (s.chute.closure == solvers::ChuteClosure::A0)
+        std::printf("  closure \"a0\": a0 = %g Pa given, nu_c follows (nu_inf - nu_c = %.3g)\n", s.material.a0,
+                    s.material.nu_inf - sol.nu_center);
+    if (r.flux_solves > 0)
+        std::printf("  control \"mass_flux\": %g kg/(m s) asked, nu_w found in %d solves\n", r.target_mass_flux,
+                    r.flux_solves);
+    if (!std::isnan(sol.slip_velocity))
+        std::printf("  slip \"%s\": u_s = %.6g m/s   mass flux = %.6g kg/(m s)   mean velocity = %.6g m/s\n",
+                    solvers::slip_law_name(s.chute.slip.law), sol.slip_velocity, sol.mass_flux, sol.mean_velocity);
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),

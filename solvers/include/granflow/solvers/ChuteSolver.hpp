@@ -25,22 +25,49 @@
 
 namespace granflow::solvers {
 
+/// How a0 of (2.47) is fixed (docs/chute.md, "Closures, controls and slip").
+enum class ChuteClosure {
+    NuCenter,  ///< the paper's: nu_c given, a0 = a / ln((nu_inf - nu0)/(nu_inf - nu_c)) follows
+    A0,        ///< the material's: a0 = material.a0 given, nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) follows
+};
+
+/// What fixes the wall (docs/chute.md): the paper's given nu_w, or a given mass flux, which
+/// nu_w adjusts to (solve_chute_for_flux).
+enum class ChuteControl { NuWall, MassFlux };
+
 /// The channel and its wall, §4.
 struct ChuteGeometry {
     double half_width_d = 10;          ///< b/d [-], (0, 1e5]
     double wall_friction_deg = 18.88;  ///< delta [deg], ChuteProblem::delta_range()
     double nu_wall = 0.86;             ///< nu_w [-], (nu0, nu_center)
-    double nu_center = 0.89;           ///< nu_c [-], (nu_wall, nu_inf)
+    double nu_center = 0.89;           ///< nu_c [-], (nu_wall, nu_inf); not used with ChuteClosure::A0
     double g = 9.81;                   ///< [m/s^2], (0, 1e4]
+    ChuteClosure closure = ChuteClosure::NuCenter;
 };
 
-/// A chute problem: the material, the model, the coefficients at the material's phi and the
-/// geometry. material.a0 is not used: the paper's closure derives a0 from nu_center.
+/// The wall slip u_s (docs/chute.md, "Wall slip"). None leaves it open, as the paper does: only
+/// u - u_s is computed.
+struct WallSlip {
+    enum class Law { None, Given, Navier, JohnsonJackson } law = Law::None;
+    double velocity = 0;     ///< Given: u_s [m/s], [0, inf)
+    double length_d = 0;     ///< Navier: u_s = l |du/dy|_w, l/d [-], [0, inf)
+    double specularity = 0;  ///< Johnson-Jackson: phi' [-], (0, 1]
+    double restitution = 0;  ///< Johnson-Jackson: e_w [-], [0, 1]
+};
+
+/// The Johnson-Jackson wall of disks (docs/chute.md derives it from a Maxwellian at contact):
+/// the collisional wall shear phi' C s_w u_s and the energy flux into the flow
+/// phi' C s_w u_s^2 - (1 - e_w^2) C s_w^3, C = rho_s G(nu_w)/sqrt(2 pi) [kg/m^3], s_w = T_w^1/2.
+inline constexpr double kJohnsonJacksonDisk = 0.3989422804014327;  ///< 1/sqrt(2 pi)
+
+/// A chute problem: the material, the model, the coefficients at the material's phi, the
+/// geometry and the wall's slip. material.a0 is used only with ChuteClosure::A0.
 struct ChuteProblem {
     Material material;
     ModelOptions model;
     Coefficients coefficients;  ///< A and D are needed (NaN: not loaded)
     ChuteGeometry chute;
+    WallSlip slip;
     /// model.average = "full": the full-average table at the material's phi. Then
     /// S/a = H_xy(m) gives m, and the energy equation's bracket is E_Delta - 4 H_xy m
     /// (ShearClosure.hpp). Empty: the paper's first order.
@@ -63,6 +90,15 @@ struct ChuteProblem {
     /// The closure model of this problem (validated).
     Model closure_model() const;
     double b() const { return chute.half_width_d * material.d; }  ///< half-width [m]
+    bool a0_given() const { return chute.closure == ChuteClosure::A0; }
+    /// nu_c: the given one, or (A0) an estimate from a ~ rho_s g nu_c b/tan(delta), for the mesh.
+    double nu_center_estimate() const;
+    /// nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) at a (A0), or the given nu_c [-].
+    double nu_center_at(double a) const;
+    /// The smallest nu_inf - nu_c the A0 closure accepts, 2^-43 = 1.1e-13 (1024 rounding units of
+    /// nu_inf = 0.9): the solver is measured to keep its estimates to ~1e-13 and fails near 1e-16
+    /// (docs/chute.md, "Wide channels with a given a0").
+    static constexpr double kMinCenterGap = 0x1p-43;
 };
 
 struct ChuteSolution {
@@ -70,6 +106,10 @@ struct ChuteSolution {
     std::vector<double> s, T, nu, S, u_minus_us;  ///< sqrt(T) [m/s], T [m^2/s^2], nu, S [Pa], u - u_s [m/s]
     std::vector<double> m;          ///< <e_xy>/eps at the nodes [-] (the closure's inverse of S/a)
     double a = 0, a0 = 0, T_wall = 0, nu_mean = 0, dudy_wall = 0;
+    double nu_center = 0;           ///< nu_c [-]: given, or (ChuteClosure::A0) from a and a0
+    /// With a slip law (WallSlip): u_s [m/s], the mass flux 2 int_0^b rho_s nu u dy [kg/(m s)]
+    /// and the mean velocity flux/(2 b rho_s nu_mean) [m/s]. NaN with WallSlip::Law::None.
+    double slip_velocity = 0, mass_flux = 0, mean_velocity = 0;
     int iterations = 0;             ///< Newton iterations, including a continuation solve's
     double residual = 0;            ///< max-norm of the discrete equations, scaled
 };
@@ -124,5 +164,20 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
 /// fourth-order estimates show the h^4 regime; the result is on the P nodes either way.
 ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points = 101,
                                   int max_points = 200001);
+
+/// A flux-controlled chute (ChuteControl::MassFlux): the nu_w whose solution carries the given flux.
+struct FluxRun {
+    ChuteRun run;         ///< solve_chute_to_tolerance at nu_w; its mass_flux is the target to 1e-2 rel_tol
+    double nu_wall = 0;   ///< the wall's solids fraction found [-]
+    int solves = 0;       ///< solve_chute_to_tolerance calls, the root-find's evaluations
+};
+
+/// Solves for nu_w in (nu0, nu_c) such that the mass flux 2 int_0^b rho_s nu u dy is `mass_flux`
+/// [kg/(m s)]: a bracket from p.chute.nu_wall (the first guess), then Brent (GSL) in
+/// L_w = ln((nu_inf - nu0)/(nu_inf - nu_w)), each evaluation solve_chute_to_tolerance at rel_tol.
+/// p.slip must not be None (BadInput naming chute.slip). A flux outside what the model gives is
+/// a BadInput naming chute.mass_flux with the range it gives and the nu_w that give its ends.
+FluxRun solve_chute_for_flux(const ChuteProblem& p, double mass_flux, double rel_tol, int start_points = 101,
+                             int max_points = 200001);
 
 }  // namespace granflow::solvers

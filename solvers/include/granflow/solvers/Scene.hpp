@@ -13,6 +13,7 @@
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/FullAverageTable.hpp"
 #include "granflow/ShearClosure.hpp"
+#include "granflow/solvers/ChuteSolver.hpp"
 
 namespace granflow::solvers {
 
@@ -40,6 +41,10 @@ struct ChuteScene {
     double nu_center = 0.89;           ///< nu_c [-]
     double g = 9.81;                   ///< [m/s^2]
     double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, [1e-12, 1e-2]
+    ChuteClosure closure = ChuteClosure::NuCenter;  ///< "nu_center" (the paper's) or "a0" (material.a0 given)
+    ChuteControl control = ChuteControl::NuWall;    ///< "nu_wall" (given) or "mass_flux" (nu_w adjusts)
+    double mass_flux = 0;              ///< the given flux over the width 2b [kg/(m s)], (0, 1e9]
+    WallSlip slip;                     ///< "none", "given", "navier", "johnson-jackson" and their parameters
 };
 
 /// The tables a group of runs reads, each loaded once and shared: a sweep's cases and threads
