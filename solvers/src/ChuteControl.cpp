@@ -84,7 +84,8 @@ struct Bracket {
 // From the solved point b.loosest (looser) or b.densest (denser) outward: toward 0 (nu0) by
 // halving x, toward xmax by halving the gap, to the first sign change or, where no solution
 // exists, by bisection between the last solution and the first failure (the flux's end there).
-void walk(FluxOf& F, double xmax, bool looser, Bracket& b) {
+// With `seek` false it only extends the range found (for the error, when no crossing exists).
+void walk(FluxOf& F, double xmax, bool looser, Bracket& b, bool seek = true) {
     double good = looser ? b.loosest : b.densest, bad = NAN;
     for (int k = 1; k <= 40; ++k) {
         const double x = std::isnan(bad) ? (looser ? good / 2 : xmax - (xmax - good) / 2) : 0.5 * (good + bad);
@@ -94,7 +95,7 @@ void walk(FluxOf& F, double xmax, bool looser, Bracket& b) {
             bad = x;
             continue;
         }
-        if (looser ? *f > 0 : *f < 0) {
+        if (seek && (looser ? *f > 0 : *f < 0)) {
             (looser ? b.lo : b.hi) = x;
             b.found = true;
             return;
@@ -106,7 +107,7 @@ void walk(FluxOf& F, double xmax, bool looser, Bracket& b) {
 }
 
 [[noreturn]] void out_of_range(const ChuteProblem& p, FluxOf& F, double target, Bracket b, double xmax, bool looser) {
-    walk(F, xmax, !looser, b);  // the other end too, for the range (it cannot cross: one sign throughout)
+    walk(F, xmax, !looser, b, false);  // the other end too, for the range
     const double Qmax = F.run(b.loosest).solution.mass_flux, Qmin = F.run(b.densest).solution.mass_flux;
     throw BadInput(
         "chute.mass_flux", target, concat("[", Qmin, ", ", Qmax, "] kg/(m s) at b/d = ", p.chute.half_width_d),
