@@ -122,6 +122,34 @@ void BM_ChuteClosure(benchmark::State& state) {
 }
 BENCHMARK(BM_ChuteClosure)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// A given flow rate (issue 15, chute.control = "mass_flux"): nu_w found for the flux that
+// nu_w = 0.865 gives, from the first guess 0.86 (the scenes' default), at rel_tol = 1e-8, b = 10d.
+// Args: the slip law (0 Navier, l = 1d; 1 given, u_s = 0.1 m/s; 2 Johnson-Jackson, delta = 10 deg,
+// phi' = 0.1, e_w = 0.9) and the closure (0 first order, 1 full). The goal: at most 20 first-order
+// solves, against BM_ChuteClosure/0 of the same run.
+void BM_ChuteFluxControl(benchmark::State& state) {
+    ChuteProblem p = paper(10);
+    if (state.range(1) == 1) p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
+    switch (state.range(0)) {
+        case 0: p.slip.law = WallSlip::Law::Navier, p.slip.length_d = 1; break;
+        case 1: p.slip.law = WallSlip::Law::Given, p.slip.velocity = 0.1; break;
+        default:
+            p.slip.law = WallSlip::Law::JohnsonJackson, p.slip.specularity = 0.1, p.slip.restitution = 0.9;
+            p.chute.wall_friction_deg = 10;
+    }
+    p.chute.nu_wall = 0.865;
+    const double Q = solve_chute_to_tolerance(p, 1e-8).solution.mass_flux;
+    p.chute.nu_wall = 0.86;
+    FluxRun f;
+    for (auto _ : state) benchmark::DoNotOptimize(f = solve_chute_for_flux(p, Q, 1e-8));
+    state.counters["slip"] = static_cast<double>(state.range(0));
+    state.counters["full"] = static_cast<double>(state.range(1));
+    state.counters["solves"] = f.solves;
+    state.counters["nu_wall_error"] = std::fabs(f.nu_wall - 0.865);
+    state.counters["error_estimate"] = f.run.error_estimate;
+}
+BENCHMARK(BM_ChuteFluxControl)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+
 // Table against exact coefficients inside the solver: the same extrapolated solve (201 points)
 // with A and D from the exact evaluation, from the shipped table, or from coarse interpolants
 // (degree 3 and 1 on 8 points per octave, built here from exact values), at angles on and off

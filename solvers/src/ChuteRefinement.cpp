@@ -74,7 +74,7 @@ std::array<double*, 9> scalar_fields(ChuteSolution& s) {
 // What follows the extrapolated a exactly: nu_c (given, or from a and a0), the centre's nu, the wall's.
 void exact_ends(const ChuteProblem& p, ChuteSolution& x) {
     x.nu.back() = p.chute.nu_wall;  // exact in every solve
-    if (p.a0_given()) x.nu.front() = x.nu_center = p.nu_center_at(x.a);
+    if (p.a0_given()) x.a0 = p.material.a0, x.nu.front() = x.nu_center = p.nu_center_at(x.a);
 }
 
 // The profiles' scales in the estimates: u - u_s over u_c - u_s, T over its largest value, nu
