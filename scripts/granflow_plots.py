@@ -331,3 +331,80 @@ def delta_map(csv_path, png, limits, b_cap_d, paper_points, title="", caption=""
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return save(fig, png, caption)
+
+
+WIDTHS = (10, 20, 40)
+LAWS = (("navier", "Navier, ℓ = 1d"), ("jj", "Johnson–Jackson, φ′ = 0.1"))
+
+
+def _finite(x, y):
+    pts = [(a, b) for a, b in zip(x, y) if math.isfinite(a) and math.isfinite(b)]
+    return [p[0] for p in pts], [p[1] for p in pts]
+
+
+def flux_vs_nu_wall(csv_path, png, title="", caption=""):
+    """Figure 17: the mass flux against nu_w at three widths, one panel per slip law."""
+    d = read(csv_path)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    for a, (key, label) in zip(ax, LAWS):
+        for b in WIDTHS:
+            x, y = _finite(d["nu_wall"], d[f"{key}_b{b}_flux"])
+            a.semilogy(x, y, "-o", ms=3, label=f"b = {b}d")
+        a.set_xlabel("wall solids fraction ν_w [–]")
+        a.set_title(label)
+        a.grid(alpha=0.3, which="both")
+        a.legend()
+    ax[0].set_ylabel("mass flux 2∫ρ_s ν u dy [kg/(m·s)]")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
+def flux_control(csv_path, png, title="", caption=""):
+    """Figure 18: nu_w and u_s found for a given flux, per width and slip law."""
+    d = read(csv_path)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    colors = {b: f"C{k}" for k, b in enumerate(WIDTHS)}
+    for law, style in ((0, "-o"), (1, "--s")):
+        for b in WIDTHS:
+            rows = [i for i in range(len(d["law"])) if d["law"][i] == law and d["b_over_d"][i] == b]
+            q = [d["mass_flux"][i] for i in rows]
+            lab = f"{LAWS[law][1]}, b = {b}d"
+            ax[0].semilogx(q, [d["nu_wall"][i] for i in rows], style, ms=3, color=colors[b], label=lab)
+            ax[1].loglog(q, [d["slip_velocity"][i] for i in rows], style, ms=3, color=colors[b], label=lab)
+    ax[0].set_ylabel("wall solids fraction ν_w found [–]")
+    ax[1].set_ylabel("wall slip u_s [m/s]")
+    for a in ax:
+        a.set_xlabel("given mass flux [kg/(m·s)]")
+        a.grid(alpha=0.3, which="both")
+    ax[1].legend(fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
+def layers_a0(csv_path, png, title="", caption=""):
+    """Figure 19: the layers against b, the paper's mode (solid) and the material's a0 (dashed),
+    and how nu_c approaches nu_inf with the material's a0."""
+    d = read(csv_path)
+    b = d["b_over_d"]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for k, (q, label) in enumerate((("delta_u_d", "δ_u"), ("delta_nu_d", "δ_ν"), ("delta_T_d", "δ_T"))):
+        ax[0].semilogx(*_finite(b, d[f"paper_{q}"]), "-", color=f"C{k}", label=f"{label}, ν_c held (the paper's)")
+        ax[0].semilogx(*_finite(b, d[f"a0_{q}"]), "--x", ms=4, color=f"C{k}", label=f"{label}, a0 given")
+    ax[0].set_xlabel("half-width b/d [–]")
+    ax[0].set_ylabel("boundary-layer thickness [d]")
+    ax[0].legend(fontsize=7)
+    ax[0].grid(alpha=0.3, which="both")
+    ax[1].loglog(*_finite(b, d["paper_nu_inf_minus_nu_c"]), "-", color="k", label="ν_c held (the paper's)")
+    ax[1].loglog(*_finite(b, d["a0_nu_inf_minus_nu_c"]), "--", color="k", label="a0 given")
+    ax[1].set_xlabel("half-width b/d [–]")
+    ax[1].set_ylabel("ν∞ − ν_c [–]")
+    ax[1].legend(fontsize=7)
+    ax[1].grid(alpha=0.3, which="both")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)

@@ -26,6 +26,7 @@
 #include "granflow/solvers/Chute.hpp"
 #include "granflow/solvers/SimpleShear.hpp"
 #include "granflow/solvers/Writers.hpp"
+#include "FiguresExperiment.hpp"
 
 namespace granflow::solvers {
 
@@ -508,7 +509,7 @@ FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std
                                                   {10, "fig10-chute-b20"},
                                                   {11, "fig11-chute-b40"},
                                                   {12, "fig12-chute-b40-nuw0.87"}};
-    const int total = 3 + 1 + 4 + 4;
+    const int total = 3 + 1 + 4 + 4 + 3;
     int done = 0;
     const Step step = [&](const std::string& what) {
         if (progress) progress(done, total, what);
@@ -540,6 +541,7 @@ FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std
     WidestChannels widest;
     chute_closures_figure(run, out, paper, src, full_table, widest, step);
     delta_map_figure(run, out, paper, src, widest, step);
+    experiment_figures(run, out, paper.front().first, step);
 
     nlohmann::ordered_json m;
     m["table"] = fs::absolute(table).lexically_normal().string();

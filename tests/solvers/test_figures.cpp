@@ -51,7 +51,8 @@ bool is_png(const std::filesystem::path& p) {
 
 const char* kNames[] = {"fig04-A",           "fig05-zeta-over-mu", "fig06-D",         "fig07-stress-ratio",
                         "fig09-chute-b10",   "fig10-chute-b20",    "fig11-chute-b40", "fig12-chute-b40-nuw0.87",
-                        "fig13-full-shear-ratio", "fig14-full-average", "fig15-chute-closures", "fig16-delta-map"};
+                        "fig13-full-shear-ratio", "fig14-full-average", "fig15-chute-closures", "fig16-delta-map",
+                        "fig17-flux-vs-nu-wall", "fig18-flux-control", "fig19-layers-a0"};
 
 constexpr double kDeg = std::numbers::pi / 180;
 
@@ -189,9 +190,40 @@ TEST(GranflowFigures, NoPlotWritesCsvOnlyAndABadTableWritesNothing) {
 
 TEST(GranflowFigures, ShowsProgressOnATerminal) {
     const auto& r = figures_run(false);  // on a pseudo-terminal
-    EXPECT_NE(r.out.find("granflow figures: [1/12] Figure 4"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("[8/12] Figure 12"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("[12/12] Figure 16"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("granflow figures: [1/15] Figure 4"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[8/15] Figure 12"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[12/15] Figure 16"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[15/15] Figure 19"), std::string::npos) << r.out;
+}
+
+TEST(GranflowFigures, Figures17To19AreTheExperimentModesPhysicalTrends) {
+    // A denser wall carries less: the flux falls with nu_w at every width and for both slip laws,
+    // and grows with the width; a larger given flux needs a looser wall and a faster slip.
+    auto f = read_csv(figures_dir() / "fig17-flux-vs-nu-wall.csv");
+    for (const char* law : {"navier", "jj"})
+        for (int b : {10, 20, 40}) {
+            const auto& q = f[concat(law, "_b", b, "_flux")];
+            for (std::size_t i = 1; i < q.size(); ++i)
+                if (std::isfinite(q[i]) && std::isfinite(q[i - 1])) EXPECT_LT(q[i], q[i - 1]) << law << b << " " << i;
+            if (b > 10) EXPECT_GT(q.front(), f[concat(law, "_b", b / 2, "_flux")].front()) << law << b;
+        }
+    auto c = read_csv(figures_dir() / "fig18-flux-control.csv");
+    for (std::size_t i = 1; i < c["mass_flux"].size(); ++i) {
+        if (c["law"][i] != c["law"][i - 1] || c["b_over_d"][i] != c["b_over_d"][i - 1]) continue;
+        EXPECT_GT(c["mass_flux"][i], c["mass_flux"][i - 1]);
+        EXPECT_LT(c["nu_wall"][i], c["nu_wall"][i - 1]) << i;
+        EXPECT_GT(c["slip_velocity"][i], c["slip_velocity"][i - 1]) << i;
+        EXPECT_LE(c["solves"][i], 20);
+    }
+    // Figure 19: the a0 is Figure 9's, so at b = 10d the a0 mode gives the paper's nu_c = 0.89 back,
+    // and beyond it nu_c approaches nu_inf monotonically.
+    auto l = read_csv(figures_dir() / "fig19-layers-a0.csv");
+    const auto& b = l["b_over_d"];
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        if (b[i] == 10) EXPECT_NEAR(l["a0_nu_inf_minus_nu_c"][i], 0.01, 1e-9);
+        if (i > 0 && std::isfinite(l["a0_nu_inf_minus_nu_c"][i]))
+            EXPECT_LT(l["a0_nu_inf_minus_nu_c"][i], l["a0_nu_inf_minus_nu_c"][i - 1]);
+    }
 }
 
 TEST(GranflowFigures, Figure13IsTheClosedFormAgainstTheFullBalanceBelowYield) {
