@@ -107,7 +107,10 @@ ChuteSolution coarse_start(const ChuteProblem& p, int points) {
         // Wide channels: from the crude start Newton can stall (b = 2000d at phi = 90 deg did).
         // Continuation in b instead, which also finds where the solution branch ends when the
         // model has no solution.
-        return continue_in_width(p, std::min(points, 201));
+        // With a given a0 no channel narrower than a0 L_w allows has a solution: start above it.
+        const double b0 = p.a0_given() ? std::max(16.0, 2 * p.narrowest_a0_width_d()) : 16.0;
+        if (b0 < p.chute.half_width_d) return continue_in_width(p, std::min(points, 201), b0);
+        return {};
     }
     if (points > 401) return solve_chute(p, 201);
     return {};

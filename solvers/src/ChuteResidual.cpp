@@ -127,7 +127,8 @@ std::vector<double> ChuteEquations::initial_guess(const ChuteSolution* start) {
         X[ia] = start->a;
         return X;
     }
-    const double a = p_.material.rho_s * p_.nu_center_estimate() * p_.chute.g * b / tand_;
+    double a = p_.material.rho_s * p_.nu_center_estimate() * p_.chute.g * b / tand_;
+    if (a0_given_) a = std::max(a, 1.05 * a0_ * Lw_);  // T_w > 0 at the start
     double dsw;
     const double sw0 = s_wall(a, dsw);
     for (int i = 0; i <= N_; ++i) {

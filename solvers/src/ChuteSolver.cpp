@@ -52,6 +52,21 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
         r.iterations, r.residual);
 }
 
+// Newton from X. A start outside the equations' domain (a given a0 with a at or below a0 L_w:
+// nu_w at or above nu_c) is no solution found, not an internal error.
+chute::NewtonResult newton_from(const ChuteProblem& p, chute::ChuteEquations& eq, std::vector<double>& X,
+                                chute::NewtonWork& work) {
+    try {
+        return chute::damped_newton(eq, X, work);
+    } catch (const Error& e) {
+        if (e.kind() != Error::Kind::General) throw;
+        throw NoConvergence(concat("chute: no solution found at b/d = ", p.chute.half_width_d, ", nu_wall = ",
+                                   p.chute.nu_wall, ": the start is outside the equations' domain (", e.what(),
+                                   "); no profile returned"),
+                            0, 0);
+    }
+}
+
 // A converged discrete solution that is not a physical profile: s (so T) not finite, or with an
 // interior local minimum (admit() takes |s|, so a sign change shows as a minimum at zero; the
 // physical s has none: convex where dissipation wins, concave where heating does), nu at nu0
@@ -95,6 +110,24 @@ void check_center_gap(const ChuteProblem& p, double a) {
                           "keeps nu_c representable (docs/chute.md, 'Wide channels with a given a0')"));
 }
 
+// With a given a0 the wall's nu_w must lie below nu_c(a): a > a0 L_w. Where even the largest a
+// the width allows, rho_s g nu_inf b/tan(delta) (the wall's ratio at least tan(delta)), is below
+// a0 L_w, no solution exists: a BadInput naming nu_wall, with the width that would do.
+void check_a0_wall(const ChuteProblem& p) {
+    const auto& m = p.material;
+    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+    const double Lw = std::log((m.nu_inf - m.nu0) / (m.nu_inf - p.chute.nu_wall));
+    const double amax = m.rho_s * p.chute.g * m.nu_inf * p.b() / tand;
+    if (m.a0 * Lw < amax) return;
+    throw BadInput("chute.nu_wall", p.chute.nu_wall,
+                   concat("(nu0, ", m.nu_inf - (m.nu_inf - m.nu0) * std::exp(-amax / m.a0), ") at b/d = ",
+                          p.chute.half_width_d, " with material.a0 = ", m.a0, " Pa"),
+                   concat("with chute.closure = \"a0\" the wall must be looser than the centre, a(nu_w, T_w) = a with "
+                          "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", m.a0 * Lw,
+                          " Pa, and a channel this narrow carries at most a = rho_s g nu_inf b/tan(delta) = ", amax,
+                          " Pa; a half-width above about ", p.narrowest_a0_width_d(), " d or a smaller material.a0 admits it"));
+}
+
 // The Johnson-Jackson wall's total shear ratio S_w/a = tan(delta) + tau_c/a is the material's
 // stress ratio at the wall: at most sin(phi), the yield ellipse's largest (the full average keeps
 // it below by itself; the first-order closure does not).
@@ -113,6 +146,14 @@ void check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points)
 }
 
 }  // namespace
+
+double ChuteProblem::narrowest_a0_width_d() const {
+    // a(nu_w, T_w) = a with T_w > 0 needs a > a0 L_w, and a = S_b/h_w > rho_s g nu_w b/sin(phi)
+    // (S_b = rho_bar g b > rho_s g nu_w b, the wall ratio h_w at most sin(phi)).
+    const auto& m = material;
+    const double Lw = std::log((m.nu_inf - m.nu0) / (m.nu_inf - chute.nu_wall));
+    return m.a0 * Lw * std::sin(m.phi_deg * std::numbers::pi / 180) / (m.rho_s * chute.g * chute.nu_wall * m.d);
+}
 
 double ChuteProblem::nu_center_estimate() const {
     if (!a0_given()) return chute.nu_center;
@@ -133,6 +174,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     if (points < 8) throw BadInput("points", points, "[8, inf)");
     const Model model = p.closure_model();  // validates the problem
     if (p.a0_given()) {
+        check_a0_wall(p);
         const double nu_c = p.nu_center_estimate();
         check_center_gap(p, -p.material.a0 * std::log((p.material.nu_inf - nu_c) / (p.material.nu_inf - p.material.nu0)));
     }
@@ -144,7 +186,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     chute::ChuteEquations eq(p, model, chute::chute_grid(p, model, points));
     std::vector<double> X = eq.initial_guess(start);
     chute::NewtonWork work;  // live until `out` is built (ChuteNewton.hpp says why)
-    chute::NewtonResult r = chute::damped_newton(eq, X, work);
+    chute::NewtonResult r = newton_from(p, eq, X, work);
     if (!r.converged && coarse.y.empty() && !start && p.full_average) {
         // The full average's wall layer heats far more than the first order's: from the crude
         // start Newton can stall where a solution exists. Continue in the width from a narrow
@@ -152,7 +194,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
         if (const double b0 = chute::full_start_width(p, std::min(points, 201), p.chute.half_width_d); b0 > 0) {
             coarse = chute::continue_in_width(p, std::min(points, 201), b0);
             X = eq.initial_guess(&coarse);
-            r = chute::damped_newton(eq, X, work);
+            r = newton_from(p, eq, X, work);
         }
     }
     if (!r.converged) throw newton_failure(p, eq, X, r);

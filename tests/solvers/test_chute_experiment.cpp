@@ -303,3 +303,42 @@ TEST(ChuteExperiment, TheCliRefusesAnUnusedKeyAndLeavesTheFolderAsItWas) {
         EXPECT_EQ(test::snapshot(t.path), before) << set;
     }
 }
+
+TEST(ChuteExperiment, AGivenA0HasANarrowestChannelToo) {
+    // a > a0 L_w is needed for nu_w < nu_c; a <= rho_s g nu_inf b/tan(delta), so at 4d the paper's
+    // a0 (a0 L_w = 616.6 Pa against at most 516 Pa) leaves no solution: a BadInput naming nu_wall
+    // with the nu_w that would do. Just above the bound (5.2d, measured limit 5.0d) it solves.
+    ChuteProblem q = paper(4);
+    q.chute.closure = ChuteClosure::A0;
+    q.material.a0 = kPaperA0;
+    try {
+        solve_chute_to_tolerance(q, 1e-8);
+        ADD_FAILURE() << "4d with the paper's a0";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "chute.nu_wall");
+        // a0 L_w = 466.5235 ln(0.15/0.04) = 616.6302 Pa, rho_s g nu_inf b/tan(delta) = 516.34 Pa.
+        EXPECT_NEAR(kPaperA0 * std::log(0.15 / (0.9 - 0.86)), 616.6302, 1e-4);
+        EXPECT_NE(std::string(e.what()).find("= 616.6302"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("= 516.336"), std::string::npos) << e.what();
+    }
+    q.chute.half_width_d = 5.2;
+    const ChuteRun r = solve_chute_to_tolerance(q, 1e-8);
+    EXPECT_GT(r.solution.a, kPaperA0 * std::log(0.15 / 0.04));
+    EXPECT_LT(r.solution.nu.back(), r.solution.nu_center);
+    // A large a0 in a wide channel: the continuation starts where the narrow channel has a solution.
+    q.material.a0 = 10 * kPaperA0, q.chute.half_width_d = 80;
+    EXPECT_NEAR(0.9 - solve_chute_to_tolerance(q, 1e-8).solution.nu_center,
+                0.15 * std::exp(-solve_chute_to_tolerance(q, 1e-8).solution.a / (10 * kPaperA0)), 1e-12);
+}
+
+TEST(ChuteExperiment, ASmallGivenFluxWithAGivenA0FindsAWallNearTheCentre) {
+    // As nu_w -> nu_c the flux -> 0 (Navier: u_s ~ |du/dy|_w -> 0): a small flux puts nu_w just
+    // below the nu_c it implies; the root-find's overshoots past nu_c are failures it steps back from.
+    ChuteProblem p = with_slip(paper(10), WallSlip::Law::Navier, 1.0);
+    p.chute.closure = ChuteClosure::A0;
+    p.material.a0 = kPaperA0;
+    const FluxRun f = solve_chute_for_flux(p, 0.1, 1e-8);
+    EXPECT_NEAR(f.run.solution.mass_flux, 0.1, 1e-10);
+    EXPECT_LT(f.nu_wall, f.run.solution.nu_center);
+    EXPECT_GT(f.nu_wall, 0.88);
+}

@@ -93,6 +93,8 @@ struct ChuteProblem {
     bool a0_given() const { return chute.closure == ChuteClosure::A0; }
     /// nu_c: the given one, or (A0) an estimate from a ~ rho_s g nu_c b/tan(delta), for the mesh.
     double nu_center_estimate() const;
+    /// A0: a lower bound on the half-width b/d at which nu_w can lie below nu_c (a > a0 L_w).
+    double narrowest_a0_width_d() const;
     /// nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) at a (A0), or the given nu_c [-].
     double nu_center_at(double a) const;
     /// The smallest nu_inf - nu_c the A0 closure accepts, 2^-43 = 1.1e-13 (1024 rounding units of
