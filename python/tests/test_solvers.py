@@ -167,3 +167,23 @@ def test_full_average_meets_the_first_order_limit_and_the_yield_limit():
     with pytest.raises(granflow.Error) as e:
         granflow.full_average(20.0, -1.0)
     assert e.value.key == "mean_xy"
+
+
+def test_a_given_flow_rate_is_carried_by_the_profile_found():
+    """scenes/chute-flux.toml: the flux given, nu_w found; 2 rho_s int nu u dy over the returned
+    nodes (Simpson here) carries it, and the summary reports what was asked."""
+    r = granflow.chute(SCENES / "chute-flux.toml", set={"chute.mass_flux": 20.0})
+    s, p = r.summary, r.profile
+    assert s["target_mass_flux_kg_m_s"] == 20.0 and s["mass_flux_kg_m_s"] == pytest.approx(20.0, rel=1e-10)
+    assert 0.75 < s["nu_wall"] < s["nu_center"] < 0.9
+    assert np.allclose(p["u"], p["u_minus_us"] + s["slip_velocity"], rtol=0, atol=1e-15)
+    y = p["y_over_d"][::-1] * 0.005
+    Q = 2 * 1000.0 * integrate.simpson(p["nu"][::-1] * p["u"][::-1], x=y)
+    assert Q == pytest.approx(20.0, rel=1e-5)
+    assert s["mean_velocity"] == pytest.approx(Q / (2 * 1000.0 * s["nu_mean"] * 10 * 0.005), rel=1e-5)
+
+
+def test_an_unused_a0_is_an_error_naming_the_closure():
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(FIG9, set={"material.a0": 50.0})
+    assert e.value.key == "material.a0" and 'chute.closure = "a0"' in str(e.value)

@@ -91,70 +91,10 @@ struct Key {
     std::function<void(Scene&, const std::string&, const toml::node&)> set;
 };
 
-const std::vector<Key>& keys() {
-    static const std::vector<Key> k = {
-        {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},
-        {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, 1e6] kg/m^3"); }},
-        {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, 10] m"); }},
-        {"material", "nu0", [](Scene& s, auto& key, auto& n) { s.material.nu0 = number(key, n, "[0, nu_inf)"); }},
-        {"material", "nu_inf", [](Scene& s, auto& key, auto& n) { s.material.nu_inf = number(key, n, "(nu0, 1]"); }},
-        {"material", "a0", [](Scene& s, auto& key, auto& n) { s.material.a0 = number(key, n, "[0, inf) Pa"); }},
-        {"model", "coefficients",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "\"table\" or \"exact\"");
-             if (w != "table" && w != "exact") wrong(key, n, "one of the sources", "\"table\", \"exact\"");
-             s.coefficients = CoefficientSource::parse_kind(w);
-         }},
-        {"model", "table",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "a path to a coefficient table");
-             if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.table out for the shipped table)");
-             s.table = scene_path(s.origin[key], w);
-         }},
-        {"model", "average",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "\"first-order\" or \"full\"");
-             if (w == "first-order") s.average = Scene::Average::FirstOrder;
-             else if (w == "full") s.average = Scene::Average::Full;
-             else wrong(key, n, "one of the closures", "\"first-order\" (2.36)-(2.39), \"full\" (2.32)");
-         }},
-        {"model", "full_table",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "a path to a full-average table");
-             if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.full_table out for the shipped table)");
-             s.full_table = scene_path(s.origin[key], w);
-         }},
-        {"model", "beta",
-         [](Scene& s, auto& key, auto& n) {
-             const auto v = number_or_kinetic(key, n, "(2.52)");
-             s.model.beta_mode = v ? ModelOptions::Beta::Constant : ModelOptions::Beta::Kinetic;
-             if (v) s.model.beta = *v;
-         }},
-        {"model", "conductivity_ratio",
-         [](Scene& s, auto& key, auto& n) {
-             const auto v = number_or_kinetic(key, n, "(2.53)");
-             s.model.conductivity_mode = v ? ModelOptions::Conductivity::Constant : ModelOptions::Conductivity::Kinetic;
-             if (v) s.model.kappa = *v;
-         }},
-        {"model", "radial_distribution",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "\"savage\" (2.46) or \"jenkins\" (2.45)");
-             if (w == "savage") s.model.radial = ModelOptions::Radial::Savage;
-             else if (w == "jenkins") s.model.radial = ModelOptions::Radial::Jenkins;
-             else wrong(key, n, "one of the radial distributions", "\"savage\" (2.46), \"jenkins\" (2.45)");
-         }},
-        {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
-        {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "[1e-9, 1e8] 1/s"); }},
-        {"shear", "restitution", [](Scene& s, auto& key, auto& n) { s.shear.restitution = number(key, n, "(0, 1]"); }},
-        {"shear", "sweep_nu", [](Scene& s, auto& key, auto& n) { s.shear.sweep_nu = sweep(key, n, "nu in [nu0, nu_inf), 2 to 10000 points"); }},
-        {"shear", "sweep_shear_rate",
-         [](Scene& s, auto& key, auto& n) {
-             s.shear.sweep_shear_rate = sweep(key, n, "rates in [1e-9, 1e8] 1/s, 2 to 10000 points");
-         }},
-        {"shear", "compare_phi_deg",
-         [](Scene& s, auto& key, auto& n) { s.shear.compare_phi_deg = numbers(key, n, "angles in [0.01, 90] deg"); }},
-        {"shear", "compare_restitution",
-         [](Scene& s, auto& key, auto& n) { s.shear.compare_restitution = numbers(key, n, "values in (0, 1]"); }},
+// The [chute] keys (keys() appends them): the geometry, the tolerance, and the closure, control
+// and slip modes of issue 15 with their parameters.
+std::vector<Key> chute_keys() {
+    return {
         {"chute", "half_width_d", [](Scene& s, auto& key, auto& n) { s.chute.half_width_d = number(key, n, "(0, 1e5]"); }},
         {"chute", "wall_friction_deg",
          [](Scene& s, auto& key, auto& n) { s.chute.wall_friction_deg = number(key, n, "(0, arctan(sin phi)] deg"); }},
@@ -193,6 +133,77 @@ const std::vector<Key>& keys() {
         {"chute", "wall_restitution",
          [](Scene& s, auto& key, auto& n) { s.chute.slip.restitution = number(key, n, "[0, 1]"); }},
     };
+}
+
+const std::vector<Key>& keys() {
+    static const std::vector<Key> k = [] {
+        std::vector<Key> v = {
+            {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},
+            {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, 1e6] kg/m^3"); }},
+            {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, 10] m"); }},
+            {"material", "nu0", [](Scene& s, auto& key, auto& n) { s.material.nu0 = number(key, n, "[0, nu_inf)"); }},
+            {"material", "nu_inf", [](Scene& s, auto& key, auto& n) { s.material.nu_inf = number(key, n, "(nu0, 1]"); }},
+            {"material", "a0", [](Scene& s, auto& key, auto& n) { s.material.a0 = number(key, n, "[0, inf) Pa"); }},
+            {"model", "coefficients",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto w = word(key, n, "\"table\" or \"exact\"");
+                 if (w != "table" && w != "exact") wrong(key, n, "one of the sources", "\"table\", \"exact\"");
+                 s.coefficients = CoefficientSource::parse_kind(w);
+             }},
+            {"model", "table",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto w = word(key, n, "a path to a coefficient table");
+                 if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.table out for the shipped table)");
+                 s.table = scene_path(s.origin[key], w);
+             }},
+            {"model", "average",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto w = word(key, n, "\"first-order\" or \"full\"");
+                 if (w == "first-order") s.average = Scene::Average::FirstOrder;
+                 else if (w == "full") s.average = Scene::Average::Full;
+                 else wrong(key, n, "one of the closures", "\"first-order\" (2.36)-(2.39), \"full\" (2.32)");
+             }},
+            {"model", "full_table",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto w = word(key, n, "a path to a full-average table");
+                 if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.full_table out for the shipped table)");
+                 s.full_table = scene_path(s.origin[key], w);
+             }},
+            {"model", "beta",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto v = number_or_kinetic(key, n, "(2.52)");
+                 s.model.beta_mode = v ? ModelOptions::Beta::Constant : ModelOptions::Beta::Kinetic;
+                 if (v) s.model.beta = *v;
+             }},
+            {"model", "conductivity_ratio",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto v = number_or_kinetic(key, n, "(2.53)");
+                 s.model.conductivity_mode = v ? ModelOptions::Conductivity::Constant : ModelOptions::Conductivity::Kinetic;
+                 if (v) s.model.kappa = *v;
+             }},
+            {"model", "radial_distribution",
+             [](Scene& s, auto& key, auto& n) {
+                 const auto w = word(key, n, "\"savage\" (2.46) or \"jenkins\" (2.45)");
+                 if (w == "savage") s.model.radial = ModelOptions::Radial::Savage;
+                 else if (w == "jenkins") s.model.radial = ModelOptions::Radial::Jenkins;
+                 else wrong(key, n, "one of the radial distributions", "\"savage\" (2.46), \"jenkins\" (2.45)");
+             }},
+            {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
+            {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "[1e-9, 1e8] 1/s"); }},
+            {"shear", "restitution", [](Scene& s, auto& key, auto& n) { s.shear.restitution = number(key, n, "(0, 1]"); }},
+            {"shear", "sweep_nu", [](Scene& s, auto& key, auto& n) { s.shear.sweep_nu = sweep(key, n, "nu in [nu0, nu_inf), 2 to 10000 points"); }},
+            {"shear", "sweep_shear_rate",
+             [](Scene& s, auto& key, auto& n) {
+                 s.shear.sweep_shear_rate = sweep(key, n, "rates in [1e-9, 1e8] 1/s, 2 to 10000 points");
+             }},
+            {"shear", "compare_phi_deg",
+             [](Scene& s, auto& key, auto& n) { s.shear.compare_phi_deg = numbers(key, n, "angles in [0.01, 90] deg"); }},
+            {"shear", "compare_restitution",
+             [](Scene& s, auto& key, auto& n) { s.shear.compare_restitution = numbers(key, n, "values in (0, 1]"); }},
+        };
+        for (Key& c : chute_keys()) v.push_back(std::move(c));
+        return v;
+    }();
     return k;
 }
 
