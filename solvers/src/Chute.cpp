@@ -24,6 +24,10 @@ void check_mode_keys(const Scene& s) {
                   "the paper's closure fixes nu_c, and a0 = a/ln((nu_inf - nu0)/(nu_inf - nu_c)) follows from it; a "
                   "given a0 cannot be used as well. Set chute.closure = \"a0\" to give the material's a0 (nu_c then "
                   "follows)");
+    if (c.closure == ChuteClosure::A0 && !set("material.a0"))
+        key_error(s, "material.a0", "(not set)", "is missing", "(0, inf) Pa",
+                  "chute.closure = \"a0\" takes the material's yield constant a0 of (2.47); the default (10 Pa) is "
+                  "no material's");
     if (c.closure == ChuteClosure::A0 && set("chute.nu_center"))
         key_error(s, "chute.nu_center", concat(c.nu_center), "cannot be used with chute.closure = \"a0\"",
                   "leave chute.nu_center out, or set chute.closure = \"nu_center\"",

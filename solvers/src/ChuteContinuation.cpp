@@ -66,7 +66,7 @@ ChuteSolution continue_in_width(const ChuteProblem& p, int points, double b_star
     ChuteProblem q = p;
     double b = b_start;
     q.chute.half_width_d = b;
-    ChuteSolution x = solve_chute(q, points);
+    ChuteSolution x = solve_chute_step(q, points);
     const double max_step = std::log(4.0);
     double step = max_step;
     while (b < p.chute.half_width_d) {
@@ -74,7 +74,7 @@ ChuteSolution continue_in_width(const ChuteProblem& p, int points, double b_star
         q.chute.half_width_d = next;
         try {
             const ChuteSolution w = widen(x, next * p.material.d);
-            x = solve_chute(q, points, &w);
+            x = solve_chute_step(q, points, &w);
             b = next;
             step = std::min(2 * step, max_step);
         } catch (const Error& e) {
@@ -91,7 +91,7 @@ double full_start_width(const ChuteProblem& p, int points, double below_d) {
         ChuteProblem q = p;
         q.chute.half_width_d = b0;
         try {
-            solve_chute(q, points);
+            solve_chute_step(q, points);
             return b0;
         } catch (const NoConvergence&) {
         }
@@ -112,7 +112,7 @@ ChuteSolution coarse_start(const ChuteProblem& p, int points) {
         if (b0 < p.chute.half_width_d) return continue_in_width(p, std::min(points, 201), b0);
         return {};
     }
-    if (points > 401) return solve_chute(p, 201);
+    if (points > 401) return solve_chute_step(p, 201);
     return {};
 }
 

@@ -21,6 +21,15 @@ ChuteSolution continue_in_width(const ChuteProblem& p, int points, double b_star
 double full_start_width(const ChuteProblem& p, int points, double below_d);
 inline constexpr double kFullStartWidth = 2;
 
+/// solve_chute without the Johnson-Jackson wall's yield check (check_wall_yield): for the
+/// intermediate solves of a continuation and of the refinement, whose wall may lie beyond yield
+/// on the way. The drivers check the result they return.
+ChuteSolution solve_chute_step(const ChuteProblem& p, int points, const ChuteSolution* start = nullptr);
+
+/// With a Johnson-Jackson wall: a NoConvergence naming chute.specularity where the wall's shear
+/// ratio S_w/a = tan(delta) + tau_c/a exceeds sin(phi). Nothing for the other slip laws.
+void check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points);
+
 /// The start solve_chute makes when it is given none: continuation in b beyond 64d, a 201-point
 /// solve for more than 401 points, or nothing (an empty solution: the crude start will do).
 ChuteSolution coarse_start(const ChuteProblem& p, int points);

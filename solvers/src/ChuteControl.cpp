@@ -12,6 +12,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <string>
 
 #include "granflow/ErrorHandlers.hpp"
 #include "granflow/Error.hpp"
@@ -42,11 +43,28 @@ public:
             const double Q = r.solution.mass_flux;
             runs_.emplace(x, std::move(r));
             return std::log(Q / target_);
-        } catch (const Error& e) {
-            if (e.kind() != Error::Kind::NoConvergence && e.kind() != Error::Kind::BadInput) throw;
+        } catch (const RefinementLimit&) {
+            throw;  // a solution exists there; the budget is the user's to raise
+        } catch (const NoConvergence& e) {
             last_failure = e.what();
-            return std::nullopt;
+        } catch (const BadInput& e) {
+            if (e.key() != "chute.nu_wall") throw;  // nu_w beyond every nu_c the width allows
+            last_failure = e.what();
         }
+        return std::nullopt;
+    }
+    /// The smallest and largest flux solved, with their L_w: the range the search has seen.
+    struct Ends {
+        double x_min, Q_min, x_max, Q_max;
+    };
+    Ends ends() const {
+        Ends e{0, INFINITY, 0, -INFINITY};
+        for (const auto& [x, r] : runs_) {
+            const double Q = r.solution.mass_flux;
+            if (Q < e.Q_min) e.Q_min = Q, e.x_min = x;
+            if (Q > e.Q_max) e.Q_max = Q, e.x_max = x;
+        }
+        return e;
     }
     const ChuteRun& run(double x) const { return runs_.at(x); }
     /// The evaluated point closest to the root (smallest |ln Q/target|).
@@ -79,6 +97,7 @@ struct Bracket {
     double lo, hi;  // f(lo) > 0 > f(hi): more flux at the looser wall
     bool found = false;
     double loosest, densest;  // the extreme L_w where solutions were found
+    std::string loose_failure = {}, dense_failure = {};  // why the walk stopped there, if it failed
 };
 
 // From the solved point b.loosest (looser) or b.densest (denser) outward: toward 0 (nu0) by
@@ -93,6 +112,7 @@ void walk(FluxOf& F, double xmax, bool looser, Bracket& b, bool seek = true) {
         const auto f = F.at(x);
         if (!f) {
             bad = x;
+            (looser ? b.loose_failure : b.dense_failure) = F.last_failure;
             continue;
         }
         if (seek && (looser ? *f > 0 : *f < 0)) {
@@ -108,14 +128,15 @@ void walk(FluxOf& F, double xmax, bool looser, Bracket& b, bool seek = true) {
 
 [[noreturn]] void out_of_range(const ChuteProblem& p, FluxOf& F, double target, Bracket b, double xmax, bool looser) {
     walk(F, xmax, !looser, b, false);  // the other end too, for the range
-    const double Qmax = F.run(b.loosest).solution.mass_flux, Qmin = F.run(b.densest).solution.mass_flux;
+    const auto e = F.ends();
     throw BadInput(
-        "chute.mass_flux", target, concat("[", Qmin, ", ", Qmax, "] kg/(m s) at b/d = ", p.chute.half_width_d),
-        concat("the model gives ", Qmax, " kg/(m s) at nu_w = ", F.nu_wall(b.loosest), " and ", Qmin, " kg/(m s) at nu_w = ",
-               F.nu_wall(b.densest), " and the fluxes between; a looser wall ",
-               F.last_failure.empty() ? "gives no more" : "has no steady solution (" + F.last_failure + ")",
-               ", and as nu_w -> nu_c the wall layer vanishes (T_w -> 0) and only the slip carries the flow "
-               "(docs/chute.md, 'A given flow rate')"));
+        "chute.mass_flux", target, concat("[", e.Q_min, ", ", e.Q_max, "] kg/(m s) at b/d = ", p.chute.half_width_d),
+        concat("the search found fluxes from ", e.Q_min, " kg/(m s) (nu_w = ", F.nu_wall(e.x_min), ") to ", e.Q_max,
+               " kg/(m s) (nu_w = ", F.nu_wall(e.x_max), "); a looser wall ",
+               b.loose_failure.empty() ? "gives no more" : "has no steady solution (" + b.loose_failure + ")",
+               ", and as nu_w -> nu_c the wall layer vanishes (T_w -> 0) and only the slip carries the flow",
+               b.dense_failure.empty() ? "" : " (nearer nu_c: " + b.dense_failure + ")",
+               " (docs/chute.md, 'A given flow rate')"));
 }
 
 // Brent (GSL) on ln(Q/target) in L_w inside the bracket, to |ln Q/target| <= ftol. Failures of
@@ -175,8 +196,8 @@ FluxRun solve_chute_for_flux(const ChuteProblem& p, double mass_flux, double rel
     brent(F, b, ftol);
     const double x = F.best();
     const ChuteRun& r = F.run(x);
-    const double miss = std::fabs(r.solution.mass_flux / mass_flux - 1);
-    if (!(miss <= std::max(ftol, 1e-13)))
+    const double miss = std::fabs(std::log(r.solution.mass_flux / mass_flux));  // Brent's own measure
+    if (!(miss <= 10 * ftol))
         throw NoConvergence(concat("chute: the root-find for nu_w stopped with the flux ", r.solution.mass_flux,
                                    " kg/(m s) against chute.mass_flux = ", mass_flux, " (relative miss ", miss, ", after ",
                                    F.solves, " solves); no profile returned",

@@ -6,6 +6,7 @@
 #include <optional>
 #include <utility>
 
+#include "ChuteContinuation.hpp"
 #include "ChuteGrid.hpp"
 #include "ChuteResidual.hpp"
 #include "granflow/Error.hpp"
@@ -272,12 +273,13 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
     check_points(points);
     // Three solves, each starting from the one before: on ceil(P/2), P and 2P - 1 points, with the
     // same grading, so h scales as 1/(N - 1) and the fine mesh halves every interval of the P mesh.
-    const ChuteSolution lo = solve_chute(p, (points + 1) / 2);
-    const ChuteSolution coarse = solve_chute(p, points, &lo);
+    const ChuteSolution lo = chute::solve_chute_step(p, (points + 1) / 2);
+    const ChuteSolution coarse = chute::solve_chute_step(p, points, &lo);
     const ChuteSolution start = predict(lo, coarse);
-    const ChuteSolution fine = solve_chute(p, 2 * points - 1, &start);
+    const ChuteSolution fine = chute::solve_chute_step(p, 2 * points - 1, &start);
     ChuteRun r = combine(p, lo, coarse, fine);
     r.solution.iterations = lo.iterations + coarse.iterations + fine.iterations;
+    chute::check_wall_yield(p, r.solution, points);  // the extrapolated wall, not each mesh's
     r.layers = boundary_layers(r.solution);
     return r;
 }
@@ -290,15 +292,16 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
     // Where the fourth-order estimate misses the tolerance, Romberg's next column is tried first:
     // it needs one more solve, on the coarsest mesh (ceil(P/4) points, a sixteenth of the next
     // refinement's), or none once a refinement has been made.
-    ChuteSolution lo = solve_chute(p, (start_points + 1) / 2);
-    ChuteSolution coarse = solve_chute(p, start_points, &lo);
+    ChuteSolution lo = chute::solve_chute_step(p, (start_points + 1) / 2);
+    ChuteSolution coarse = chute::solve_chute_step(p, start_points, &lo);
     const ChuteSolution first = predict(lo, coarse);
-    ChuteSolution fine = solve_chute(p, 2 * start_points - 1, &first);
+    ChuteSolution fine = chute::solve_chute_step(p, 2 * start_points - 1, &first);
     std::optional<ChuteSolution> lower;
     double lower_estimate = 0;  // the fourth-order estimate of (lower, lo, coarse)
     int iterations = lo.iterations + coarse.iterations + fine.iterations;
     auto done = [&](ChuteRun r) {
         r.solution.iterations = iterations;
+        chute::check_wall_yield(p, r.solution, static_cast<int>(r.solution.y.size()));
         r.layers = boundary_layers(r.solution);  // once, for the accepted solution
         return r;
     };
@@ -311,7 +314,7 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
         if (!tried && below >= 9) {  // the coarsest solve, once: a failure there only rules the column out
             tried = true;
             try {
-                lower = solve_chute(p, below, &lo);
+                lower = chute::solve_chute_step(p, below, &lo);
                 iterations += lower->iterations;
                 lower_estimate = combine(p, *lower, lo, coarse).error_estimate;
                 r.error_estimate = with_observed_order(raw, lower_estimate);
@@ -330,7 +333,7 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
         }
         const int next = 2 * static_cast<int>(fine.y.size()) - 1;
         if (next > max_points)
-            throw NoConvergence(concat("chute: the estimated relative error ", best, " (order ", best_order, ") at ",
+            throw RefinementLimit(concat("chute: the estimated relative error ", best, " (order ", best_order, ") at ",
                                        coarse.y.size(), " points is above chute.rel_tol = ", rel_tol,
                                        ", and the next refinement (", next, " points) exceeds the limit of ", max_points,
                                        " (b/d = ", p.chute.half_width_d, ", phi = ", p.material.phi_deg,
@@ -340,7 +343,7 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
         lo = std::move(coarse);
         coarse = std::move(fine);
         const ChuteSolution start = predict(lo, coarse);
-        fine = solve_chute(p, next, &start);
+        fine = chute::solve_chute_step(p, next, &start);
         iterations += fine.iterations;
     }
 }

@@ -84,10 +84,13 @@ JJWall ChuteEquations::jj_wall(const std::vector<double>& Z) const {
     const double K = phi * jjC_;
     w.tau = std::sqrt(K * sN * P);
     w.u_s = w.tau / (K * sN);
+    // w_N = kappa/beta at nu_N(s_N^2, a): constant for constant beta and kappa, else through nu_N.
+    const double dq_dnu = 2 * A_ * p_.material.d * md_[N_].dw / g_.dy[N_];
+    const double dq_ds = dq_dnu * nu_[N_].dnu_dT * 2 * sN, dq_da = dq_dnu * nu_[N_].dnu_da;
     const double f = K / (2 * w.tau);  // d tau = f d(s_N P)
-    w.dtau_da = f * sN * q * ds;
+    w.dtau_da = f * sN * (q * ds + a * ds * dq_da);
     for (int k = 0; k < 7; ++k) w.dtau_ds[k] = f * sN * a * q * kWallSlope[k];
-    w.dtau_ds[0] += f * (P + sN * 3 * (1 - ew * ew) * jjC_ * sN * sN);
+    w.dtau_ds[0] += f * (P + sN * (3 * (1 - ew * ew) * jjC_ * sN * sN + a * ds * dq_ds));
     return w;
 }
 

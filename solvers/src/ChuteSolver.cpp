@@ -131,7 +131,10 @@ void check_a0_wall(const ChuteProblem& p) {
 // The Johnson-Jackson wall's total shear ratio S_w/a = tan(delta) + tau_c/a is the material's
 // stress ratio at the wall: at most sin(phi), the yield ellipse's largest (the full average keeps
 // it below by itself; the first-order closure does not).
-void check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points) {
+}  // namespace
+
+void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points) {
+    if (p.slip.law != WallSlip::Law::JohnsonJackson) return;
     const double ratio = x.S.back() / x.a, sphi = std::sin(p.material.phi_deg * std::numbers::pi / 180);
     if (ratio <= sphi) return;
     throw NoConvergence(
@@ -144,8 +147,6 @@ void check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points)
                "yield (docs/chute.md, 'Where the Johnson-Jackson wall has a solution'); no profile returned"),
         0, ratio - sphi);
 }
-
-}  // namespace
 
 double ChuteProblem::narrowest_a0_width_d() const {
     // a(nu_w, T_w) = a with T_w > 0 needs a > a0 L_w, and a = S_b/h_w > rho_s g nu_w b/sin(phi)
@@ -170,13 +171,16 @@ double ChuteProblem::nu_center_at(double a) const {
     return material.nu_inf - (material.nu_inf - material.nu0) * std::exp(-a / material.a0);
 }
 
-ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
+namespace {
+
+ChuteSolution solve_chute_impl(const ChuteProblem& p, int points, const ChuteSolution* start, bool check_yield) {
     if (points < 8) throw BadInput("points", points, "[8, inf)");
     const Model model = p.closure_model();  // validates the problem
     if (p.a0_given()) {
         check_a0_wall(p);
-        const double nu_c = p.nu_center_estimate();
-        check_center_gap(p, -p.material.a0 * std::log((p.material.nu_inf - nu_c) / (p.material.nu_inf - p.material.nu0)));
+        // The estimate's a itself (ln of a gap that rounds to 0 would be infinite).
+        const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+        check_center_gap(p, p.material.rho_s * p.chute.g * p.nu_center_estimate() * p.b() / tand);
     }
     ChuteSolution coarse;
     if (!start) {
@@ -200,7 +204,7 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
     if (!r.converged) throw newton_failure(p, eq, X, r);
     ChuteSolution out = eq.solution(X);
     if (p.a0_given()) check_center_gap(p, out.a);
-    if (p.slip.law == WallSlip::Law::JohnsonJackson) check_wall_yield(p, out, points);
+    if (check_yield) chute::check_wall_yield(p, out, points);
     out.iterations = r.iterations + coarse.iterations;  // with the continuation's, if one was made
     out.residual = r.residual;
     if (const std::string why = unphysical(p, out, p.shear_closure().yield_ratio()); !why.empty())
@@ -208,6 +212,16 @@ ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution
                                    " points to a profile that is not physical: ", why, "; no profile returned"),
                             r.iterations, r.residual);
     return out;
+}
+
+}  // namespace
+
+ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
+    return solve_chute_impl(p, points, start, true);
+}
+
+ChuteSolution chute::solve_chute_step(const ChuteProblem& p, int points, const ChuteSolution* start) {
+    return solve_chute_impl(p, points, start, false);
 }
 
 namespace {

@@ -70,7 +70,10 @@ void flux_figure(FiguresRun& run, OutputSet& out, const ChuteProblem& base, cons
                 try {
                     const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
                     Q.values.push_back(r.solution.mass_flux), us.values.push_back(r.solution.slip_velocity);
-                } catch (const Error&) {  // no steady solution there (the wall-layer limit, or nu_w >= nu_c)
+                } catch (const NoConvergence&) {  // no steady solution there (the wall-layer limit, or nu_w >= nu_c)
+                    Q.values.push_back(kNaN), us.values.push_back(kNaN), ++failed;
+                } catch (const BadInput& e) {  // nu_w at or above every nu_c this width allows
+                    if (e.key() != "chute.nu_wall") throw;
                     Q.values.push_back(kNaN), us.values.push_back(kNaN), ++failed;
                 }
             }
@@ -125,7 +128,10 @@ void layers_row(const ChuteProblem& p, std::vector<double>& row) {
         const ChuteRun r = solve_chute_to_tolerance(p, 1e-8);
         const double d = p.material.d;
         for (double v : {r.layers.u / d, r.layers.nu / d, r.layers.T / d, p.material.nu_inf - r.solution.nu_center}) row.push_back(v);
-    } catch (const Error&) {
+    } catch (const NoConvergence&) {
+        for (int k = 0; k < 4; ++k) row.push_back(kNaN);
+    } catch (const BadInput& e) {  // beyond the width a given a0 allows (or below it)
+        if (e.key() != "chute.half_width_d" && e.key() != "chute.nu_wall") throw;
         for (int k = 0; k < 4; ++k) row.push_back(kNaN);
     }
 }

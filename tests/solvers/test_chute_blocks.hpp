@@ -3,6 +3,7 @@
 // the layout documented in ChuteNewton.hpp, and central finite differences of a residual.
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -26,6 +27,7 @@ inline Eigen::MatrixXd dense(const solvers::chute::Blocks& J) {
         M(i, m - 1) = b.c[0], M(n + i, m - 1) = b.c[1];
     }
     M(m - 1, m - 2) = J.border_S, M(m - 1, m - 1) = J.border_a;
+    for (int k = 0; k < std::min(n, solvers::chute::Blocks::kBorderReach); ++k) M(m - 1, n - 1 - k) += J.border_s[k];
     return M;
 }
 

@@ -18,7 +18,9 @@ using namespace granflow::solvers::chute;
 
 namespace {
 
-Blocks random_blocks(int n, std::mt19937& rng) {
+// `reach`: the border row also reaches the first unknowns of the last nodes (the
+// Johnson-Jackson wall's s_{N-6..N}), solved by the affine back-substitution.
+Blocks random_blocks(int n, std::mt19937& rng, bool reach = false) {
     std::uniform_real_distribution<double> u(-1, 1);
     Blocks J;
     J.node.resize(n);
@@ -29,6 +31,8 @@ Blocks random_blocks(int n, std::mt19937& rng) {
         b.c[0] = u(rng), b.c[1] = u(rng);
     }
     J.border_S = u(rng), J.border_a = 3 + u(rng);
+    if (reach)
+        for (double& v : J.border_s) v = u(rng);
     return J;
 }
 
@@ -39,7 +43,7 @@ TEST(ChuteBlockSolve, MatchesADenseLU) {
     std::uniform_real_distribution<double> u(-1, 1);
     for (int n : {1, 2, 3, 7, 50, 400}) {
         for (int trial = 0; trial < 3; ++trial) {
-            const Blocks J = random_blocks(n, rng);
+            const Blocks J = random_blocks(n, rng, trial > 0);
             std::vector<double> rhs(2 * n + 1), x;
             for (double& r : rhs) r = u(rng);
             BlockWork w;

@@ -18,8 +18,15 @@ using namespace granflow::solvers::chute;
 
 namespace {
 
-ChuteProblem problem(double b_over_d, bool kinetic, bool full = false) {
+// jj: the Johnson-Jackson wall (delta = 10 deg, phi' = 0.1, e_w = 0.9), whose border row reaches
+// s_{N-6..N}; a0: the material's a0 given (nu_c follows from a).
+ChuteProblem problem(double b_over_d, bool kinetic, bool full = false, bool jj = false, bool a0 = false) {
     ChuteProblem p;
+    if (jj) {
+        p.slip.law = WallSlip::Law::JohnsonJackson, p.slip.specularity = 0.1, p.slip.restitution = 0.9;
+        p.chute.wall_friction_deg = 10;
+    }
+    if (a0) p.chute.closure = ChuteClosure::A0, p.material.a0 = 466.5235309440003;
     p.coefficients = exact_coefficients(20).value;
     p.chute.half_width_d = b_over_d;
     if (full) p.full_average = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE).slice(20);
@@ -33,7 +40,7 @@ ChuteProblem problem(double b_over_d, bool kinetic, bool full = false) {
 
 struct Case {
     double b;
-    bool kinetic, full = false;
+    bool kinetic, full = false, jj = false, a0 = false;
 };
 
 class ChuteJacobian : public ::testing::TestWithParam<Case> {};
@@ -46,8 +53,8 @@ TEST_P(ChuteJacobian, MatchesCentralDifferencesOfTheResidual) {
     // pattern and outside it (where the differences must vanish too).
     // The full average (b = 10d, the paper's wall 1e-4 of sin(phi) from yield): m spans 0 to 156
     // and the rows take h's differences as the deficit's.
-    const auto [b, kinetic, full] = GetParam();
-    const ChuteProblem p = problem(b, kinetic, full);
+    const auto [b, kinetic, full, jj, a0] = GetParam();
+    const ChuteProblem p = problem(b, kinetic, full, jj, a0);
     const Model m = p.closure_model();
     const int points = 41;
     const ChuteSolution s = solve_chute(p, points);
@@ -79,10 +86,13 @@ TEST_P(ChuteJacobian, MatchesCentralDifferencesOfTheResidual) {
 
 INSTANTIATE_TEST_SUITE_P(Chute, ChuteJacobian,
                          ::testing::Values(Case{10, false}, Case{10, true}, Case{40, false}, Case{40, true},
-                                           Case{10, false, true}, Case{10, true, true}),
+                                           Case{10, false, true}, Case{10, true, true}, Case{10, false, false, true},
+                                           Case{10, true, false, true}, Case{10, true, true, true},
+                                           Case{20, false, false, false, true}, Case{20, true, false, true, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                              return "b" + std::to_string(static_cast<int>(i.param.b)) + "d_" +
-                                    (i.param.kinetic ? "kinetic" : "constant") + (i.param.full ? "_full" : "");
+                                    (i.param.kinetic ? "kinetic" : "constant") + (i.param.full ? "_full" : "") +
+                                    (i.param.jj ? "_jj" : "") + (i.param.a0 ? "_a0" : "");
                          });
 
 TEST(ChuteResidual, NewtonWithTheJacobianConvergesQuadratically) {

@@ -26,7 +26,8 @@ struct ChuteResult {
     double rel_tol = 0;               ///< the tolerance it was solved to
     std::vector<ChuteSample> samples; ///< at the distances asked for
     /// <e_xy>/eps at the wall, where the first-order expansion (2.36) is pushed furthest
-    /// (NOTES 8); by (4.7)-(4.9) it equals tan(delta)/(2A).
+    /// (NOTES 8); by (4.7)-(4.9) it equals tan(delta)/(2A) at first order (with a Johnson-Jackson
+    /// wall, (S_w/a)/(2A)).
     double exy_over_eps_wall = 0;
     /// chute.control = "mass_flux": the flux asked for [kg/(m s)] and the solves the root-find for
     /// nu_w made (problem.chute.nu_wall is then the nu_w found). 0 with chute.control = "nu_wall".

@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "granflow/Coefficients.hpp"
+#include "granflow/Error.hpp"
 #include "granflow/FullAverageTable.hpp"
 #include "granflow/ShearClosure.hpp"
 #include "granflow/Model.hpp"
@@ -159,6 +160,13 @@ struct ChuteRun {
 /// to nest; a BadInput otherwise.
 ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points);
 
+/// The NoConvergence of solve_chute_to_tolerance when the next refinement would exceed
+/// max_points: the solution exists, the budget does not reach the tolerance.
+class RefinementLimit : public NoConvergence {
+public:
+    using NoConvergence::NoConvergence;
+};
+
 /// Refines from `start_points` (P, then 2P - 1, ...) until the error estimate of
 /// solve_chute_extrapolated is at most rel_tol; a NoConvergence, naming the estimate reached, if
 /// that would need more than max_points. Before each refinement it tries the sixth-order
@@ -169,14 +177,17 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
 
 /// A flux-controlled chute (ChuteControl::MassFlux): the nu_w whose solution carries the given flux.
 struct FluxRun {
-    ChuteRun run;         ///< solve_chute_to_tolerance at nu_w; its mass_flux is the target to 1e-2 rel_tol
+    ChuteRun run;         ///< solve_chute_to_tolerance at nu_w; its mass_flux is the target to 0.1 rel_tol
     double nu_wall = 0;   ///< the wall's solids fraction found [-]
     int solves = 0;       ///< solve_chute_to_tolerance calls, the root-find's evaluations
 };
 
 /// Solves for nu_w in (nu0, nu_c) such that the mass flux 2 int_0^b rho_s nu u dy is `mass_flux`
 /// [kg/(m s)]: a bracket from p.chute.nu_wall (the first guess), then Brent (GSL) in
-/// L_w = ln((nu_inf - nu0)/(nu_inf - nu_w)), each evaluation solve_chute_to_tolerance at rel_tol.
+/// L_w = ln((nu_inf - nu0)/(nu_inf - nu_w)) to |ln Q/target| <= 0.01 rel_tol, each evaluation
+/// solve_chute_to_tolerance at rel_tol; accepted within 0.1 rel_tol (the refinement levels a solve
+/// takes make Q noisy at ~1e-10 near nu_c), a NoConvergence otherwise. A RefinementLimit or a
+/// BadInput on another key than chute.nu_wall in an evaluation is rethrown.
 /// p.slip must not be None (BadInput naming chute.slip). A flux outside what the model gives is
 /// a BadInput naming chute.mass_flux with the range it gives and the nu_w that give its ends.
 FluxRun solve_chute_for_flux(const ChuteProblem& p, double mass_flux, double rel_tol, int start_points = 101,
