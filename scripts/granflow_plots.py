@@ -31,6 +31,14 @@ def save(fig, path, caption=""):
     return path
 
 
+def finish(fig, png, title="", caption=""):
+    """The common end of a figure: its title, a tight layout, the caption, the PNG."""
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save(fig, png, caption)
+
+
 LABELS = {
     "A": ("shear-viscosity coefficient A [–]", True),
     "zeta_over_mu": ("viscosity ratio ζ/μ = B/A [–]", True),
@@ -72,10 +80,7 @@ def coefficient(csv_path, png, quantity, title="", caption=""):
     ax[1].set_title(f"(b) accuracy (zeros drawn at {floor:g})", fontsize=9)
     ax[1].legend(fontsize=7)
     ax[1].grid(alpha=0.3, which="both")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def stress_ratio(csv_path, png, title="Figure 7: stress ratio in simple shear", caption=""):
@@ -109,10 +114,7 @@ def chute(csv_path, png, title="", caption=""):
     ax[0].set_title("(a) velocity")
     ax[1].set_title("(b) temperature")
     ax[2].set_title("(c) solids fraction")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def _stresses(csv_path, png, x, logx, title, caption):
@@ -196,10 +198,7 @@ def full_shear_ratio(csv_path, png, yield_phi=None, title="", caption=""):
         a.set_xlabel("critical-state friction angle φ [deg]")
         a.legend(fontsize=8)
         a.grid(alpha=0.3, which="both")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def full_average(csv_path, png, title="", caption=""):
@@ -232,10 +231,7 @@ def full_average(csv_path, png, title="", caption=""):
         a.set_xlabel("mean strain rate m = ⟨e_xy⟩/ε [–]")
         a.legend(fontsize=8, loc="upper left" if a is ax[1] else "lower right")
         a.grid(alpha=0.3, which="both")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def chute_closures(csv_path, png, cases_csv, title="", caption=""):
@@ -268,10 +264,7 @@ def chute_closures(csv_path, png, cases_csv, title="", caption=""):
         ax[row][0].legend(fontsize=7, loc="lower right")
     for a in ax[-1]:
         a.set_xlabel("distance from the wall (b − y)/d [–]")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def _map_panel(a, d, limits, cap, points, xlim):
@@ -327,10 +320,7 @@ def delta_map(csv_path, png, limits, b_cap_d, paper_points, title="", caption=""
         ax[1].annotate(f"full average at δ = {d['delta_deg'][i]:g}°:\nwidest b = {d['widest_b_d'][i]:.4g} d",
                        (d["delta_deg"][i], d["widest_b_d"][i]), xytext=(0.35, 0.22), textcoords="axes fraction",
                        fontsize=8, color="C3", arrowprops=dict(arrowstyle="->", lw=0.8, color="C3"))
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 WIDTHS = (10, 20, 40)
@@ -355,10 +345,7 @@ def flux_vs_nu_wall(csv_path, png, title="", caption=""):
         a.grid(alpha=0.3, which="both")
         a.legend()
     ax[0].set_ylabel("mass flux 2∫ρ_s ν u dy [kg/(m·s)]")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def flux_control(csv_path, png, title="", caption=""):
@@ -379,10 +366,7 @@ def flux_control(csv_path, png, title="", caption=""):
         a.set_xlabel("given mass flux [kg/(m·s)]")
         a.grid(alpha=0.3, which="both")
     ax[1].legend(fontsize=7)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)
 
 
 def layers_a0(csv_path, png, title="", caption=""):
@@ -404,7 +388,4 @@ def layers_a0(csv_path, png, title="", caption=""):
     ax[1].set_ylabel("ν∞ − ν_c [–]")
     ax[1].legend(fontsize=7)
     ax[1].grid(alpha=0.3, which="both")
-    if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    return save(fig, png, caption)
+    return finish(fig, png, title, caption)

@@ -46,6 +46,14 @@ ChuteProblem with_slip(ChuteProblem p, WallSlip::Law law, double v = 0, double p
     return p;
 }
 
+// The paper's material with its own a0 given (chute.closure = "a0"), at b/d.
+ChuteProblem given_a0(double b_over_d, double a0 = kPaperA0) {
+    ChuteProblem q = paper(b_over_d);
+    q.chute.closure = ChuteClosure::A0;
+    q.material.a0 = a0;
+    return q;
+}
+
 ChuteProblem johnson_jackson(double delta_deg, double phi, double ew, bool full = false) {
     ChuteProblem p = with_slip(paper(10, full), WallSlip::Law::JohnsonJackson, 0, phi, ew);
     p.chute.wall_friction_deg = delta_deg;
@@ -151,9 +159,7 @@ TEST(ChuteExperiment, TheA0ClosureRoundTripsWithThePapers) {
 }
 
 TEST(ChuteExperiment, AGivenA0AtTheWidthsTheClosureAllowsAndAClearRefusalBeyond) {
-    ChuteProblem q = paper(105);
-    q.chute.closure = ChuteClosure::A0;
-    q.material.a0 = kPaperA0;
+    ChuteProblem q = given_a0(105);
     try {
         solve_chute_to_tolerance(q, 1e-8);
         ADD_FAILURE() << "b = 105d with the paper's a0 puts nu_c within ~4e-14 of nu_inf: refused";
@@ -303,9 +309,7 @@ TEST(ChuteExperiment, AGivenA0HasANarrowestChannelToo) {
     // a > a0 L_w is needed for nu_w < nu_c; a <= rho_s g nu_inf b/tan(delta), so at 4d the paper's
     // a0 (a0 L_w = 616.6 Pa against at most 516 Pa) leaves no solution: a BadInput naming nu_wall
     // with the nu_w that would do. Just above the bound (5.2d, measured limit 5.0d) it solves.
-    ChuteProblem q = paper(4);
-    q.chute.closure = ChuteClosure::A0;
-    q.material.a0 = kPaperA0;
+    ChuteProblem q = given_a0(4);
     try {
         solve_chute_to_tolerance(q, 1e-8);
         ADD_FAILURE() << "4d with the paper's a0";
