@@ -43,7 +43,7 @@ namespace {
 NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolution& x, const std::string& last_error) {
     double Tmax = 0, numin = 1;
     for (std::size_t i = 0; i < x.T.size(); ++i) Tmax = std::max(Tmax, x.T[i]), numin = std::min(numin, x.nu[i]);
-    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+    const double tand = p.tan_delta();
     return NoConvergence(
         concat("chute: no steady solution at b/d = ", p.chute.half_width_d, " (phi = ", p.material.phi_deg,
                " deg, delta = ", p.chute.wall_friction_deg, " deg, nu_wall = ", p.chute.nu_wall,

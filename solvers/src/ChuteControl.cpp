@@ -10,7 +10,6 @@
 #include <cmath>
 #include <exception>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <string>
 
@@ -28,10 +27,7 @@ public:
     FluxOf(const ChuteProblem& p, double target, double rel_tol, int start, int max_points)
         : p_(p), target_(target), tol_(rel_tol), start_(start), max_(max_points) {}
 
-    double nu_wall(double x) const {
-        const auto& m = p_.material;
-        return m.nu_inf - (m.nu_inf - m.nu0) * std::exp(-x);
-    }
+    double nu_wall(double x) const { return p_.nu_of_yield_log(x); }
     /// ln(Q(x)/target), or nullopt where no steady solution exists (the solver's reason kept).
     std::optional<double> at(double x) {
         if (auto it = runs_.find(x); it != runs_.end()) return std::log(it->second.solution.mass_flux / target_);
@@ -87,10 +83,7 @@ private:
 // The upper end of L_w: L_c (given nu_c), or with a given a0 the L_c of the largest a the width
 // allows, rho_s g nu_inf b/tan(delta).
 double lw_max(const ChuteProblem& p) {
-    const auto& m = p.material;
-    if (!p.a0_given()) return std::log((m.nu_inf - m.nu0) / (m.nu_inf - p.chute.nu_center));
-    const double a = m.rho_s * p.chute.g * m.nu_inf * p.b() / std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
-    return a / m.a0;
+    return p.a0_given() ? p.a_max() / p.material.a0 : p.yield_log(p.chute.nu_center);
 }
 
 struct Bracket {
@@ -180,8 +173,7 @@ FluxRun solve_chute_for_flux(const ChuteProblem& p, double mass_flux, double rel
     const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     FluxOf F(p, mass_flux, rel_tol, start_points, max_points);
     const double xmax = lw_max(p);
-    const auto& m = p.material;
-    const double x0 = std::clamp(std::log((m.nu_inf - m.nu0) / (m.nu_inf - p.chute.nu_wall)), 1e-3 * xmax, 0.999 * xmax);
+    const double x0 = std::clamp(p.yield_log(p.chute.nu_wall), 1e-3 * xmax, 0.999 * xmax);
     const auto f0 = F.at(x0);
     if (!f0)
         throw NoConvergence(concat("chute: no steady solution at the first guess chute.nu_wall = ", F.nu_wall(x0),

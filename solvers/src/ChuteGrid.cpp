@@ -131,7 +131,7 @@ double node_slope(const std::vector<double>& y, const std::vector<double>& f, st
 
 double wall_length(const ChuteProblem& p, const Model& m) {
     if (!p.full_average) return std::numeric_limits<double>::infinity();
-    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+    const double tand = p.tan_delta();
     const ShearClosure sc = p.shear_closure();
     const double yield_gap = p.b() * (sc.yield_ratio() - tand) / tand;  // where the deficit doubles
     const double G = m.G(p.chute.nu_wall), beta = m.beta_of_G(G), kappa = m.kappa_of_G(G);

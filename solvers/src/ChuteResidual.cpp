@@ -38,9 +38,7 @@ Nu ChuteEquations::nu_at(double a, double T, double guess) const {
 
 ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
     : p_(p), m_(m), g_(std::move(grid)), N_(static_cast<int>(g_.h.size())), sc_(p.shear_closure()),
-      A_(p.coefficients.A), tand_(std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180)),
-      Lc_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_center))),
-      Lw_(std::log((p.material.nu_inf - p.material.nu0) / (p.material.nu_inf - p.chute.nu_wall))),
+      A_(p.coefficients.A), tand_(p.tan_delta()), Lc_(p.yield_log(p.chute.nu_center)), Lw_(p.yield_log(p.chute.nu_wall)),
       Gw_(m.G(p.chute.nu_wall)), K2_(1.0 / (2 * A_ * p.material.d * p.material.d)), a0_given_(p.a0_given()),
       jj_(p.slip.law == WallSlip::Law::JohnsonJackson), a0_(p.material.a0),
       jjC_(p.material.rho_s * Gw_ * kJohnsonJacksonDisk), nu_(N_ + 1), md_(N_ + 1), sp_(N_ + 1) {

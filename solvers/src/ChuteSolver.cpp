@@ -38,7 +38,7 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
                              r.iterations, r.residual);
     double Tmax = 0, numin = 1;
     for (int i = 0; i <= N; ++i) Tmax = std::max(Tmax, X[i] * X[i]), numin = std::min(numin, eq.nu()[i].nu);
-    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
+    const double tand = p.tan_delta();
     return NoConvergence(
         concat("chute: no solution with nu >= nu0 found at b/d = ", p.chute.half_width_d, ", nu_wall = ", p.chute.nu_wall,
                ", phi = ", p.material.phi_deg, " deg, delta = ", p.chute.wall_friction_deg,
@@ -115,12 +115,10 @@ void check_center_gap(const ChuteProblem& p, double a) {
 // a0 L_w, no solution exists: a BadInput naming nu_wall, with the width that would do.
 void check_a0_wall(const ChuteProblem& p) {
     const auto& m = p.material;
-    const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
-    const double Lw = std::log((m.nu_inf - m.nu0) / (m.nu_inf - p.chute.nu_wall));
-    const double amax = m.rho_s * p.chute.g * m.nu_inf * p.b() / tand;
+    const double Lw = p.yield_log(p.chute.nu_wall), amax = p.a_max();
     if (m.a0 * Lw < amax) return;
     throw BadInput("chute.nu_wall", p.chute.nu_wall,
-                   concat("(nu0, ", m.nu_inf - (m.nu_inf - m.nu0) * std::exp(-amax / m.a0), ") at b/d = ",
+                   concat("(nu0, ", p.nu_of_yield_log(amax / m.a0), ") at b/d = ",
                           p.chute.half_width_d, " with material.a0 = ", m.a0, " Pa"),
                    concat("with chute.closure = \"a0\" the wall must be looser than the centre, a(nu_w, T_w) = a with "
                           "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", m.a0 * Lw,
@@ -142,25 +140,36 @@ void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int 
                p.chute.half_width_d, " on ", points, " points is beyond yield, sin(phi) = ", sphi,
                ": the collisional wall shear tau_c = phi' rho_s G_w T_w^1/2 u_s/sqrt(2 pi) (chute.specularity = ",
                p.slip.specularity, ") is too large for the room tan(delta) = ",
-               std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180),
+               p.tan_delta(),
                " leaves below sin(phi). A smaller chute.specularity or chute.wall_friction_deg gives a wall within "
                "yield (docs/chute.md, 'Where the Johnson-Jackson wall has a solution'); no profile returned"),
         0, ratio - sphi);
 }
 
+double ChuteProblem::tan_delta() const { return std::tan(chute.wall_friction_deg * std::numbers::pi / 180); }
+
+double ChuteProblem::yield_log(double nu) const {
+    return std::log((material.nu_inf - material.nu0) / (material.nu_inf - nu));
+}
+
+double ChuteProblem::nu_of_yield_log(double L) const {
+    return material.nu_inf - (material.nu_inf - material.nu0) * std::exp(-L);
+}
+
+double ChuteProblem::a_max() const { return material.rho_s * chute.g * material.nu_inf * b() / tan_delta(); }
+
 double ChuteProblem::narrowest_a0_width_d() const {
     // a(nu_w, T_w) = a with T_w > 0 needs a > a0 L_w, and a = S_b/h_w > rho_s g nu_w b/sin(phi)
     // (S_b = rho_bar g b > rho_s g nu_w b, the wall ratio h_w at most sin(phi)).
     const auto& m = material;
-    const double Lw = std::log((m.nu_inf - m.nu0) / (m.nu_inf - chute.nu_wall));
-    return m.a0 * Lw * std::sin(m.phi_deg * std::numbers::pi / 180) / (m.rho_s * chute.g * chute.nu_wall * m.d);
+    return m.a0 * yield_log(chute.nu_wall) * std::sin(m.phi_deg * std::numbers::pi / 180) / (m.rho_s * chute.g * chute.nu_wall * m.d);
 }
 
 double ChuteProblem::nu_center_estimate() const {
     if (!a0_given()) return chute.nu_center;
     // a = rho_s g nu_bar b/tan(delta) with nu_bar ~ nu_c: a contraction (its slope is
     // (nu_inf - nu_c) a/(a0 nu_c) < 0.1 here), a few steps from nu_inf.
-    const double k = material.rho_s * chute.g * b() / std::tan(chute.wall_friction_deg * std::numbers::pi / 180);
+    const double k = material.rho_s * chute.g * b() / tan_delta();
     double nu = material.nu_inf;
     for (int i = 0; i < 60; ++i) nu = nu_center_at(k * nu);
     return nu;
@@ -168,7 +177,7 @@ double ChuteProblem::nu_center_estimate() const {
 
 double ChuteProblem::nu_center_at(double a) const {
     if (!a0_given()) return chute.nu_center;
-    return material.nu_inf - (material.nu_inf - material.nu0) * std::exp(-a / material.a0);
+    return nu_of_yield_log(a / material.a0);
 }
 
 namespace {
@@ -179,8 +188,7 @@ ChuteSolution solve_chute_impl(const ChuteProblem& p, int points, const ChuteSol
     if (p.a0_given()) {
         check_a0_wall(p);
         // The estimate's a itself (ln of a gap that rounds to 0 would be infinite).
-        const double tand = std::tan(p.chute.wall_friction_deg * std::numbers::pi / 180);
-        check_center_gap(p, p.material.rho_s * p.chute.g * p.nu_center_estimate() * p.b() / tand);
+        check_center_gap(p, p.material.rho_s * p.chute.g * p.nu_center_estimate() * p.b() / p.tan_delta());
     }
     ChuteSolution coarse;
     if (!start) {

@@ -92,6 +92,14 @@ struct ChuteProblem {
     Model closure_model() const;
     double b() const { return chute.half_width_d * material.d; }  ///< half-width [m]
     bool a0_given() const { return chute.closure == ChuteClosure::A0; }
+    double tan_delta() const;  ///< tan(delta) of the wall friction [-]
+    /// The yield part of (2.47) at nu over a0, L(nu) = ln((nu_inf - nu0)/(nu_inf - nu)) [-] (L_w,
+    /// L_c at the wall and the centre), and its inverse nu = nu_inf - (nu_inf - nu0) e^(-L).
+    double yield_log(double nu) const;
+    double nu_of_yield_log(double L) const;
+    /// The largest a the width carries, rho_s g nu_inf b/tan(delta) [Pa] (S_b = rho_bar g b, and
+    /// the wall's ratio S_b/a is at least tan(delta) with every slip law).
+    double a_max() const;
     /// nu_c: the given one, or (A0) an estimate from a ~ rho_s g nu_c b/tan(delta), for the mesh.
     double nu_center_estimate() const;
     /// A0: a lower bound on the half-width b/d at which nu_w can lie below nu_c (a > a0 L_w).
