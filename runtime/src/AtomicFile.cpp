@@ -160,6 +160,17 @@ void write_text_atomically(const std::string& path, const std::string& text) {
     f.commit();
 }
 
+FileVersion version_of(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        if (errno == ENOENT || errno == ENOTDIR) return {};
+        throw OutputError(path, concat("cannot tell whether it is there: ", std::strerror(errno)));
+    }
+    return {true, static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino),
+            static_cast<std::int64_t>(st.st_size),
+            static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+
 void set_cleanup_child(int child) { g_child.store(static_cast<pid_t>(child)); }
 
 void install_signal_cleanup() {
@@ -291,16 +302,32 @@ private:
 };
 }  // namespace
 
-void OutputSet::commit() {
+void OutputSet::commit() { commit({}, {}); }
+
+void OutputSet::commit(const std::function<void()>& check, const std::function<void()>& after) {
     prepare();  // an empty set still creates its folder, as a run that writes nothing would
     const FolderLock lock(dir_);  // one commit at a time into this folder
+    sync_staged();
+    if (check) check();  // a refusal here moves nothing
+    move_staged();
+    committed_ = true;
+    for (auto it = staged_dirs_.rbegin(); it != staged_dirs_.rend(); ++it) ::rmdir(it->c_str());
+    release(g_used, file_slots_);
+    release(g_dir_used, dir_slots_);
+    if (after) after();  // still under the lock: what it reads is what this commit left
+}
+
+void OutputSet::sync_staged() const {
     for (const auto& n : names_) {
         const std::string p = (fs::path(staging_) / n).string();
         if (!fs::is_regular_file(p)) throw OutputError((fs::path(dir_) / n).string(), "it was never written");
         fsync_file(p, (fs::path(dir_) / n).string());
     }
-    // Final subfolders, then each existing file set aside, then the renames; any failure puts
-    // every file back as it was.
+}
+
+// Final subfolders, then each existing file set aside, then the renames; any failure puts every
+// file back as it was.
+void OutputSet::move_staged() {
     struct Move {
         std::string from, to, aside;
         bool moved = false;
@@ -339,10 +366,6 @@ void OutputSet::commit() {
     }
     for (const auto& m : moves)
         if (!m.aside.empty()) std::remove(m.aside.c_str());
-    committed_ = true;
-    for (auto it = staged_dirs_.rbegin(); it != staged_dirs_.rend(); ++it) ::rmdir(it->c_str());
-    release(g_used, file_slots_);
-    release(g_dir_used, dir_slots_);
 }
 
 void OutputSet::discard() noexcept {

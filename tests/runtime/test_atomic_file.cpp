@@ -1,10 +1,12 @@
 // Write-then-rename: the target appears only on commit.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <thread>
 
 #include "../common/TestSupport.hpp"
 #include "granflow/AtomicFile.hpp"
@@ -113,5 +115,78 @@ TEST(OutputSet, RefusesNamesOutsideTheFolderAndAnEmptyPath) {
     OutputSet out(d.string());
     EXPECT_THROW(out.stage("../escape.txt"), OutputError);
     EXPECT_THROW(out.stage("/etc/passwd"), OutputError);
+    fs::remove_all(d);
+}
+
+// The checked commit: a caller's check and record run under the folder's lock, around the renames.
+
+TEST(OutputSet, ACheckThatRefusesMovesNothing) {
+    const auto d = temp_dir();
+    std::ofstream(d / "sweep.h5") << "another run's";
+    const auto before = test::snapshot(d);
+    bool after_ran = false;
+    {
+        OutputSet out(d.string());
+        out.write_text("sweep.h5", "mine");
+        out.write_text("sweep.csv", "mine");
+        EXPECT_THROW(out.commit(
+                         [&] {
+                             EXPECT_EQ(test::snapshot(d).at("sweep.h5"), "another run's");  // staged, not moved
+                             throw std::runtime_error("not this run's file");
+                         },
+                         [&] { after_ran = true; }),
+                     std::runtime_error);
+    }
+    EXPECT_FALSE(after_ran);
+    EXPECT_EQ(test::snapshot(d), before);
+    fs::remove_all(d);
+}
+
+// While one commit's check runs, another commit into the folder waits: the check decides on
+// what the renames then replace.
+TEST(OutputSet, TheCheckAndTheRecordRunUnderTheFolderLock) {
+    const auto d = temp_dir();
+    const auto target = (d / "out.txt").string();
+    std::thread other;
+    FileVersion recorded;
+    {
+        OutputSet first(d.string());
+        first.write_text("out.txt", "first");
+        first.commit(
+            [&] {
+                other = std::thread([&] {
+                    OutputSet second(d.string());
+                    second.write_text("out.txt", "second");
+                    second.commit();
+                });
+                std::this_thread::sleep_for(std::chrono::milliseconds(150));
+                EXPECT_FALSE(fs::exists(target)) << "the second commit did not wait for the lock";
+            },
+            [&] {
+                std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                EXPECT_EQ(test::snapshot(d).at("out.txt"), "first");
+                recorded = version_of(target);
+            });
+    }
+    other.join();
+    EXPECT_EQ(test::snapshot(d).at("out.txt"), "second");
+    EXPECT_TRUE(recorded.exists);
+    EXPECT_FALSE(recorded == version_of(target)) << "a commit onto the file is another version";
+    fs::remove_all(d);
+}
+
+TEST(FileVersion, TellsOneVersionFromTheNext) {
+    const auto d = temp_dir();
+    const auto f = (d / "a.txt").string();
+    EXPECT_FALSE(version_of(f).exists);
+    EXPECT_FALSE(version_of(f + "/below").exists);  // ENOTDIR is "not there", as ENOENT
+    write_text_atomically(f, "one");
+    const FileVersion v1 = version_of(f);
+    EXPECT_TRUE(v1.exists);
+    EXPECT_TRUE(v1 == version_of(f));
+    write_text_atomically(f, "one");  // same text, same size: a new file all the same
+    EXPECT_FALSE(v1 == version_of(f));
+    fs::create_symlink("loop", d / "loop");
+    EXPECT_THROW(version_of((d / "loop").string()), OutputError);
     fs::remove_all(d);
 }

@@ -2,6 +2,8 @@
 // Write-then-rename: outputs appear whole or not at all. A temporary file beside the target
 // is renamed over it on commit(); it is removed if the writer fails, throws, or is interrupted
 // by SIGINT/SIGTERM (after install_signal_cleanup()).
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,10 +48,27 @@ void remove_orphans(const std::string& dir);
 
 namespace granflow {
 
+/// One version of a file: its device, inode, size and modification time. A rename onto the path
+/// (every commit) gives another inode, a write another size or time, so two equal versions read
+/// at two moments mean no commit or write came between them, as far as the clock resolves.
+struct FileVersion {
+    bool exists = false;
+    std::uint64_t device = 0, inode = 0;
+    std::int64_t size = 0, mtime_ns = 0;
+    bool operator==(const FileVersion& o) const {
+        return exists == o.exists && (!exists || (device == o.device && inode == o.inode && size == o.size &&
+                                                  mtime_ns == o.mtime_ns));
+    }
+};
+
+/// `path`'s version now (stat, following links); exists = false when there is no such file
+/// (ENOENT, ENOTDIR). Any other failure (a symlink loop, no permission) is an OutputError.
+FileVersion version_of(const std::string& path);
+
 /// All or nothing for a run's outputs: every file is written into a staging folder inside `dir`,
 /// and commit() moves them all in together. A run that fails before commit(), or whose commit
 /// fails, leaves `dir` exactly as it was: no new files, no changed files, no temporaries, and no
-/// folder that the set created. Existing files are kept aside (hard links) until the last rename
+/// folder that the set created. Existing files are set aside (renamed) until the last rename
 /// has succeeded, and put back if one fails. SIGINT/SIGTERM remove the staging folder (after
 /// install_signal_cleanup()). Commits into one folder are serialised (an flock on the folder):
 /// two runs into the same folder at once leave one whole set, never a mix of both.
@@ -72,9 +91,17 @@ public:
     std::vector<std::string> paths() const;
     /// Moves every staged file onto its final name, or none.
     void commit();
+    /// As commit(), with two steps under the folder's lock, so that no other commit comes
+    /// between them and the renames: `check` runs before any file moves, and refuses the commit
+    /// by throwing (then nothing moves, the exception propagates and the set stays uncommitted:
+    /// its destructor leaves the folder as it was); `after` runs once every file is in place
+    /// (to record what was written, say with version_of()).
+    void commit(const std::function<void()>& check, const std::function<void()>& after = {});
 
 private:
     void prepare();
+    void sync_staged() const;
+    void move_staged();
     void discard() noexcept;
     std::string dir_, staging_;
     std::vector<std::string> names_;
