@@ -17,9 +17,9 @@ if(PROJECT_IS_TOP_LEVEL)
 endif()
 include(GNUInstallDirs)
 
-# GRANFLOW_RUNTIME_ONLY: just granflow::runtime (coefficients, tables, closures), with GSL and
-# HDF5; none of CLI11, toml++, cubature, Eigen, nlohmann-json or nettle, no tools, no tests.
-option(GRANFLOW_RUNTIME_ONLY "Build only granflow::runtime (needs GSL and HDF5 only)" OFF)
+# GRANFLOW_RUNTIME_ONLY: just granflow::runtime (coefficients, tables, closures), with GSL, HDF5
+# and Nettle; none of CLI11, toml++, cubature, Eigen or nlohmann-json, no tools, no tests.
+option(GRANFLOW_RUNTIME_ONLY "Build only granflow::runtime (needs GSL, HDF5 and Nettle only)" OFF)
 if(GRANFLOW_RUNTIME_ONLY)
   set(granflow_full_build OFF)
 else()
@@ -103,8 +103,10 @@ endif()
 
 find_package(GSL REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
-if(NOT GRANFLOW_RUNTIME_ONLY)
+# GNU Nettle: the SHA-256 of tables (runtime: the shipped tables' checksum; solvers: the record).
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+if(NOT GRANFLOW_RUNTIME_ONLY)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)

@@ -48,10 +48,10 @@ install(FILES ${PROJECT_BINARY_DIR}/granflowConfig.cmake ${PROJECT_BINARY_DIR}/g
 
 # pkg-config: static libraries, so Libs carries what they link (HDF5's libraries by path, as
 # find_package(HDF5) gave them).
-set(granflow_pc_libs "-lgranflow_runtime")
+set(granflow_pc_libs "-lgranflow_runtime -lnettle")
 set(granflow_pc_requires "gsl")
 if(NOT GRANFLOW_RUNTIME_ONLY)
-  set(granflow_pc_libs "-lgranflow_solvers ${granflow_pc_libs} -lnettle")
+  set(granflow_pc_libs "-lgranflow_solvers ${granflow_pc_libs}")
   if(NOT GRANFLOW_TOML_HEADER_ONLY)
     set(granflow_pc_libs "${granflow_pc_libs} -ltomlplusplus")
   endif()

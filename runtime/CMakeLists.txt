@@ -1,5 +1,5 @@
 # granflow::runtime: the coefficient tables, exact coefficients, closures and the full-average
-# table. Needs GSL and HDF5 only.
+# table. Needs GSL, HDF5 and GNU Nettle (the SHA-256 of a table: TableFile.hpp).
 add_library(granflow_runtime STATIC
   src/CoefficientTable.cpp
   src/Coefficients.cpp
@@ -14,6 +14,7 @@ add_library(granflow_runtime STATIC
   src/Model.cpp
   src/TableSchema.cpp
   src/Hdf5File.cpp
+  src/TableFile.cpp
   src/PhiInterpolant.cpp
   src/AtomicFile.cpp)
 add_library(granflow::runtime ALIAS granflow_runtime)
@@ -23,10 +24,16 @@ target_compile_features(granflow_runtime PUBLIC cxx_std_20)
 target_include_directories(granflow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                             PRIVATE ${PROJECT_BINARY_DIR}/generated ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granflow_runtime PUBLIC GSL::gsl PRIVATE ${HDF5_C_LIBRARIES})
-# Where DataFiles.cpp looks for the shipped tables at run time (private: no public header uses it).
+target_link_libraries(granflow_runtime PUBLIC GSL::gsl PRIVATE ${HDF5_C_LIBRARIES} $<BUILD_INTERFACE:PkgConfig::NETTLE>
+                                                               $<INSTALL_INTERFACE:nettle>)
+# Where DataFiles.cpp looks for the shipped tables at run time, and their SHA-256 (private: no
+# public header uses them). A changed table in tables/ configures again (CMAKE_CONFIGURE_DEPENDS).
+file(SHA256 ${PROJECT_SOURCE_DIR}/tables/savage1998.h5 granflow_table_sha256)
+file(SHA256 ${PROJECT_SOURCE_DIR}/tables/full-average.h5 granflow_full_table_sha256)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tables/savage1998.h5
+                                                               ${PROJECT_SOURCE_DIR}/tables/full-average.h5)
 set_source_files_properties(src/DataFiles.cpp PROPERTIES COMPILE_DEFINITIONS
-  "GRANFLOW_INSTALL_DATADIR=\"${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}\";GRANFLOW_SOURCE_TABLES=\"${PROJECT_SOURCE_DIR}/tables\"")
+  "GRANFLOW_INSTALL_DATADIR=\"${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}\";GRANFLOW_SOURCE_TABLES=\"${PROJECT_SOURCE_DIR}/tables\";GRANFLOW_SHIPPED_TABLE_SHA256=\"${granflow_table_sha256}\";GRANFLOW_SHIPPED_FULL_TABLE_SHA256=\"${granflow_full_table_sha256}\"")
 # The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.
 set_source_files_properties(src/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 target_link_libraries(granflow_runtime PUBLIC mvec)

@@ -1,8 +1,7 @@
 # The solvers (§3 simple shear, §4 vertical chute) and the `granflow` command.
 find_package(tomlplusplus REQUIRED)
-# SHA-256 of the table in every output's record: GNU Nettle (no start-up cost; OpenSSL 3's first
-# digest spends 1.3 ms loading its provider).
-pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+# SHA-256 of the table in every output's record: GNU Nettle (found in the top CMakeLists.txt; no
+# start-up cost, where OpenSSL 3's first digest spends 1.3 ms loading its provider).
 add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteContinuation.cpp src/ChuteGrid.cpp src/ChuteNewton.cpp src/ChuteResidual.cpp src/ChuteSolver.cpp src/ChuteRefinement.cpp src/ChuteSampling.cpp src/ChuteControl.cpp src/FiguresExperiment.cpp src/Figures.cpp src/Record.cpp src/Scene.cpp
   src/SimpleShear.cpp src/SweepFiles.cpp src/Sweeps.cpp src/Writers.cpp)
 add_library(granflow::solvers ALIAS granflow_solvers)

@@ -1,9 +1,12 @@
 #include "granflow/DataFiles.hpp"
 
+#include <sys/stat.h>
+
 #include <cstdlib>
 #include <filesystem>
 
 #include "granflow/Error.hpp"
+#include "granflow/TableFile.hpp"
 
 // Private to this file, from runtime/CMakeLists.txt: the installed data directory and the
 // source tree's tables/ [absolute paths].
@@ -12,6 +15,10 @@
 #endif
 #ifndef GRANFLOW_SOURCE_TABLES
 #error "GRANFLOW_SOURCE_TABLES must be defined by the build"
+#endif
+// The SHA-256 of the source tree's shipped tables when CMake configured (runtime/CMakeLists.txt).
+#if !defined(GRANFLOW_SHIPPED_TABLE_SHA256) || !defined(GRANFLOW_SHIPPED_FULL_TABLE_SHA256)
+#error "GRANFLOW_SHIPPED_TABLE_SHA256 and GRANFLOW_SHIPPED_FULL_TABLE_SHA256 must be defined by the build"
 #endif
 
 namespace granflow {
@@ -39,12 +46,45 @@ std::string find_data_file(const std::string& file, const char* env, const std::
                                 env ? env : "the path", " to the table, or install granflow: cmake --install)"));
 }
 
+namespace {
+
+constexpr const char* kTableName = "savage1998.h5";
+constexpr const char* kFullTableName = "full-average.h5";
+
+// The same file (device and inode), however each path spells it.
+bool same_file(const std::string& a, const std::string& b) {
+    struct stat x {}, y {};
+    return ::stat(a.c_str(), &x) == 0 && ::stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}
+
+}  // namespace
+
+std::string shipped_sha256(const std::string& file_name) {
+    if (file_name == kTableName) return GRANFLOW_SHIPPED_TABLE_SHA256;
+    if (file_name == kFullTableName) return GRANFLOW_SHIPPED_FULL_TABLE_SHA256;
+    return {};
+}
+
+void check_shipped_table(const std::string& path) {
+    for (const char* name : {kTableName, kFullTableName}) {
+        const std::filesystem::path installed = std::filesystem::path(GRANFLOW_INSTALL_DATADIR) / name;
+        const std::filesystem::path source = std::filesystem::path(GRANFLOW_SOURCE_TABLES) / name;
+        if (!same_file(path, installed.string()) && !same_file(path, source.string())) continue;
+        const std::string want = shipped_sha256(name), got = table_sha256(path);
+        if (got != want)
+            throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
+                                        " as this granflow was built with: the file is damaged or was edited; restore it "
+                                        "(git checkout tables/", name, ", or cmake --install again)"));
+        return;
+    }
+}
+
 std::string find_table(const std::string& explicit_path) {
-    return find_data_file("savage1998.h5", "GRANFLOW_TABLE", explicit_path);
+    return find_data_file(kTableName, "GRANFLOW_TABLE", explicit_path);
 }
 
 std::string find_full_table(const std::string& explicit_path) {
-    return find_data_file("full-average.h5", "GRANFLOW_FULL_TABLE", explicit_path);
+    return find_data_file(kFullTableName, "GRANFLOW_FULL_TABLE", explicit_path);
 }
 
 }  // namespace granflow

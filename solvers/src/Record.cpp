@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "granflow/Error.hpp"
+#include "granflow/TableFile.hpp"
 #include "granflow/Version.hpp"
 
 namespace granflow::solvers {
@@ -95,20 +96,9 @@ std::string table_checksum(const std::string& path) {
 
 }  // namespace
 
-std::string sha256_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(concat("cannot read '", path, "' for its checksum"));
-    sha256_ctx ctx;
-    sha256_init(&ctx);
-    std::vector<char> buf(1 << 16);
-    while (in) {
-        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        if (in.gcount() > 0)
-            sha256_update(&ctx, static_cast<std::size_t>(in.gcount()), reinterpret_cast<const std::uint8_t*>(buf.data()));
-    }
-    if (in.bad()) throw Error(concat("cannot read '", path, "' for its checksum"));
-    return hex_digest(ctx);
-}
+// Through the one checked open of a table (TableFile.hpp): a device given as a table is refused
+// at once, before any read (a checksum of /dev/zero never ends).
+std::string sha256_file(const std::string& path) { return table_sha256(path); }
 
 std::string file_version(const std::string& path) {
     namespace fs = std::filesystem;

@@ -24,3 +24,19 @@ std::string find_table(const std::string& explicit_path = {});
 std::string find_full_table(const std::string& explicit_path = {});
 
 }  // namespace granflow
+
+namespace granflow {
+
+/// The SHA-256 this build knows for a shipped table file name ("savage1998.h5",
+/// "full-average.h5"), taken from the source tree's tables/ when CMake configured; empty for any
+/// other name.
+std::string shipped_sha256(const std::string& file_name);
+
+/// When `path` is one of the shipped tables (the same file as the source tree's tables/NAME or
+/// the installed data directory's NAME), its SHA-256 must be the build's: else a BadTable saying
+/// the shipped table is damaged and how to restore it. Any other path: nothing is checked here
+/// (the loaders' own checks apply to every table). Costs one SHA-256 of the file (~5 ms for the
+/// 2.1 MB full-average table).
+void check_shipped_table(const std::string& path);
+
+}  // namespace granflow
