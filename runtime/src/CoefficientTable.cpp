@@ -4,8 +4,10 @@
 #include <limits>
 #include <vector>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/ExactCoefficients.hpp"
+#include "granflow/FullTableSchema.hpp"
 #include "granflow/Hdf5File.hpp"
 
 namespace granflow {
@@ -80,12 +82,13 @@ std::string read_stored(const std::string& path, unsigned quantities) {
             w.put(schema::read_column(f, schema::error_dataset(Source::Cubature, c), phi.size()));
         }
     } catch (const BadTable&) {
+        schema::refuse_full_average_table(f);
         schema::check_version(f);
         throw;
     }
     const TableProvenance p = schema::read_provenance(f);
     for (const std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) w.put(*t);
-    w.put(p.schema_version), w.put(p.rel_tol), w.put(p.mc_samples), w.put(p.mc_seed), w.put(p.n_phi);
+    w.put(p.schema_version), w.put(p.rel_tol), w.put(p.abs_tol), w.put(p.mc_samples), w.put(p.mc_seed), w.put(p.n_phi);
     const schema::GridDescription g = schema::read_grid_description(f);
     w.put(g.kind), w.put(g.phi_min), w.put(g.phi_max), w.put(g.n_phi), w.put(g.per_octave), w.put(g.step);
     return w.bytes();
@@ -99,7 +102,8 @@ Stored unpack_stored(const std::string& bytes, unsigned quantities) {
         if (quantities & kOrder[i]) s.value.push_back(r.get_doubles()), s.error.push_back(r.get_doubles());
     TableProvenance& p = s.prov;
     for (std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) *t = r.get_string();
-    p.schema_version = r.get_int(), p.rel_tol = r.get_double(), p.mc_samples = r.get_int(), p.mc_seed = r.get_int();
+    p.schema_version = r.get_int(), p.rel_tol = r.get_double(), p.abs_tol = r.get_double();
+    p.mc_samples = r.get_int(), p.mc_seed = r.get_int();
     p.n_phi = r.get_int();
     schema::GridDescription& g = s.grid;
     g.kind = r.get_string(), g.phi_min = r.get_double(), g.phi_max = r.get_double(), g.n_phi = r.get_int();
@@ -133,8 +137,9 @@ void check_against_exact(const std::string& path, const Stored& s, unsigned quan
     }
 }
 
-// Values finite and positive, error bounds finite and not negative, and every row at its exact
-// value within its bound.
+// Values finite and positive, error bounds finite, not negative and within what the cubature's
+// stopping rule allows (schema::cubature_bound_allowed), and every row at its exact value within
+// its bound: a bound that error_estimate() reports is one that was checked.
 void check_rows(const std::string& path, const Stored& s, unsigned quantities) {
     std::size_t slot = 0;
     for (int i = 0; i < 4; ++i) {
@@ -142,6 +147,8 @@ void check_rows(const std::string& path, const Stored& s, unsigned quantities) {
         const Column c = schema::kCoefficientColumns[i];
         check_positive(path, schema::value_dataset(Source::Cubature, c), s.value[slot], s.phi, false);
         check_positive(path, schema::error_dataset(Source::Cubature, c), s.error[slot], s.phi, true);
+        schema::check_cubature_bounds(path, schema::error_dataset(Source::Cubature, c), s.value[slot], s.error[slot],
+                                      s.phi, s.prov);
         ++slot;
     }
     check_against_exact(path, s, quantities);
@@ -162,6 +169,7 @@ const char* quantity_name(Quantity q) {
 
 CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree) {
     check_request(quantities, degree);
+    check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
     // libhdf5 trusts a file's metadata, which nothing checksums: one flipped bit there can crash
     // it (a chunk size of 0: SIGFPE in H5D__chunk_set_info) or make it loop (a damaged global
     // heap: H5HG_read, under the string attributes). So the file is read in a child process with

@@ -379,6 +379,65 @@ double FullAverageTable::m_of_deficit(double phi, double deficit) const {
 
 namespace {
 
+// The leave-one-out stencils of a line of n nodes: for node i, its 2k nearest other nodes (k each
+// side where there are) and their Lagrange weights at i. k = 6 (degree 11), or (n - 1)/2 on a
+// shorter line; none (an empty list) on a line of fewer than 3 nodes.
+struct LooStencil {
+    std::size_t first = 0;        // the stencil is first .. first + 2k, less i itself
+    std::vector<double> weight;   // 2k weights, in node order
+};
+std::vector<LooStencil> loo_stencils(std::size_t n) {
+    const std::size_t k = std::min<std::size_t>(6, n < 3 ? 0 : (n - 1) / 2);
+    std::vector<LooStencil> out;
+    if (k == 0) return out;
+    for (std::size_t i = 0; i < n; ++i) {
+        LooStencil st;
+        st.first = std::min(i > k ? i - k : 0, n - 2 * k - 1);
+        for (std::size_t a = st.first; a <= st.first + 2 * k; ++a) {
+            if (a == i) continue;
+            double w = 1;
+            for (std::size_t b = st.first; b <= st.first + 2 * k; ++b)
+                if (b != a && b != i) w *= (static_cast<double>(i) - static_cast<double>(b)) /
+                                           (static_cast<double>(a) - static_cast<double>(b));
+            st.weight.push_back(w);
+        }
+        out.push_back(std::move(st));
+    }
+    return out;
+}
+
+// The relative residual of every node along lines of n nodes `stride` apart, `lines` of them
+// starting `line_step` apart: min(out, residual) per node.
+void loo_direction(const std::vector<double>& f, std::size_t n, std::size_t stride, std::size_t lines,
+                   std::size_t line_step, std::vector<double>& out) {
+    const std::vector<LooStencil> st = loo_stencils(n);
+    if (st.empty()) return;
+    for (std::size_t l = 0; l < lines; ++l)
+        for (std::size_t i = 0; i < n; ++i) {
+            const double* line = &f[l * line_step];
+            double p = 0;
+            std::size_t w = 0;
+            for (std::size_t a = st[i].first; w < st[i].weight.size(); ++a)
+                if (a != i) p += st[i].weight[w++] * line[a * stride];
+            const double v = line[i * stride], r = std::fabs(v - p) / std::fabs(v);
+            double& o = out[l * line_step + i * stride];
+            o = std::min(o, std::isnan(r) ? HUGE_VAL : r);
+        }
+}
+
+}  // namespace
+
+std::vector<double> FullAverageTable::leave_one_out(const std::vector<double>& f, std::size_t n_phi, std::size_t n_xi) {
+    if (f.size() != n_phi * n_xi)
+        throw make_error("FullAverageTable::leave_one_out: ", f.size(), " values, not ", n_phi, " x ", n_xi);
+    std::vector<double> r(f.size(), HUGE_VAL);
+    loo_direction(f, n_xi, 1, n_phi, n_xi, r);    // along xi, each row
+    loo_direction(f, n_phi, n_xi, n_xi, 1, r);    // along phi, each column
+    return r;
+}
+
+namespace {
+
 namespace fs = full_schema;
 
 // What the reading child sends back: the grid description and every dataset.
@@ -414,7 +473,8 @@ std::string read_full(const std::string& path) {
         // Another kind of file (a coefficient table, say) is named as such, not by its first gap.
         if (!f.has_attribute(fs::attr::kKind) || f.attribute_string(fs::attr::kKind) != fs::kKind)
             throw BadTable(path, concat("is not a full-average table (its attribute '", fs::attr::kKind, "' is not '",
-                                        fs::kKind, "'; `tablegen full-table` writes one)"));
+                                        fs::kKind, "'; `tablegen full-table` writes one; a coefficient table such as "
+                                        "savage1998.h5 goes in model.table or --table)"));
         throw;
     }
     w.put(f.attribute_int(fs::attr::kSchemaVersion)), w.put(f.attribute_string(fs::attr::kKind));
@@ -422,7 +482,10 @@ std::string read_full(const std::string& path) {
         w.put(f.attribute_double(a));
     w.put(f.attribute_int(fs::attr::kNPhi)), w.put(f.attribute_int(fs::attr::kNXi));
     w.put(f.attribute_double(fs::attr::kRelTol));
+    w.put(f.attribute_int(fs::attr::kMcSamples)), w.put(f.attribute_int(fs::attr::kMcSeed));
     w.put(f.attribute_string(fs::attr::kGeneratorVersion)), w.put(f.attribute_string(fs::attr::kCreatedUtc));
+    w.put(f.has_attribute(fs::attr::kLeaveOneOutTol) ? f.attribute_double(fs::attr::kLeaveOneOutTol)
+                                                     : fs::kDefaultLeaveOneOutTol);
     return w.bytes();
 }
 
@@ -437,7 +500,9 @@ StoredFull unpack_full(const std::string& bytes) {
     s.phi_min = r.get_double(), s.phi_max = r.get_double(), s.phi_scale = r.get_double(), s.y_max = r.get_double();
     s.y_scale = r.get_double();
     s.n_phi = r.get_int(), s.n_xi = r.get_int();
-    s.rel_tol = r.get_double(), s.generator_version = r.get_string(), s.created_utc = r.get_string();
+    s.rel_tol = r.get_double(), s.mc_samples = r.get_int(), s.mc_seed = r.get_int();
+    s.generator_version = r.get_string(), s.created_utc = r.get_string();
+    s.leave_one_out_tol = r.get_double();
     return s;
 }
 
@@ -500,20 +565,67 @@ void check_full_values(const std::string& path, const StoredFull& s) {
     }
 }
 
+// Every error bound within what the cubature's stopping rule gives (2 rel_tol |value|; the
+// shipped table's worst is 1.02 rel_tol), and the stated leave-one-out tolerance in range.
+void check_full_bounds(const std::string& path, const StoredFull& s) {
+    if (!(s.rel_tol >= 1e-12 && s.rel_tol <= 0.1))
+        throw BadTable(path, concat("attribute '", fs::attr::kRelTol, "' = ", s.rel_tol, " is outside [1e-12, 0.1]"));
+    if (!(s.leave_one_out_tol >= 1e-13 && s.leave_one_out_tol <= fs::kMaxLeaveOneOutTol))
+        throw BadTable(path, concat("attribute '", fs::attr::kLeaveOneOutTol, "' = ", s.leave_one_out_tol,
+                                    " is outside [1e-13, ", fs::kMaxLeaveOneOutTol, "]"));
+    const std::size_t nx = s.xi.size();
+    for (int q = 0; q < 3; ++q)
+        for (std::size_t k = 0; k < s.value[q].size(); ++k)
+            if (!(s.error[q][k] <= 2 * s.rel_tol * std::fabs(s.value[q][k])))
+                throw BadTable(path, concat("dataset '", fs::kFunctions[q], fs::kErrorSuffix, "'[", k / nx, ", ", k % nx,
+                                            "] = ", s.error[q][k], " is larger than the cubature's stopping rule gives (",
+                                            "2 rel_tol |", fs::kFunctions[q], "| = ", 2 * s.rel_tol * std::fabs(s.value[q][k]),
+                                            "): an error bound nothing could have computed"));
+}
+
+// Each node against the interpolant of its neighbours (leave one out), to the table's tolerance.
+void check_leave_one_out(const std::string& path, const StoredFull& s) {
+    const std::size_t nx = s.xi.size();
+    for (int q = 0; q < 3; ++q) {
+        const std::vector<double> r = FullAverageTable::leave_one_out(s.value[q], s.phi.size(), nx);
+        for (std::size_t k = 0; k < r.size(); ++k)
+            if (!(r[k] <= s.leave_one_out_tol))
+                throw BadTable(path, concat("dataset '", fs::kFunctions[q], "'[", k / nx, ", ", k % nx, "] = ",
+                                            s.value[q][k], " (phi = ", s.phi[k / nx], ", xi = ", s.xi[k % nx],
+                                            ") differs from the interpolant of its neighbours by ", r[k],
+                                            " relative, more than the table's ", fs::attr::kLeaveOneOutTol, " = ",
+                                            s.leave_one_out_tol, " in both directions: a changed node"));
+    }
+}
+
 }  // namespace
 
-FullTableContents FullAverageTable::read_checked(const std::string& path) {
+FullTableContents FullAverageTable::read_unchecked(const std::string& path) {
     const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
-    StoredFull s = unpack_full(read_in_child(path, [&] { return read_full(path); }));
+    return unpack_full(read_in_child(path, [&] { return read_full(path); }));
+}
+
+void FullAverageTable::check_contents(const std::string& path, const FullTableContents& s) {
+    const GslErrorsOff gsl_errors_off;  // the m = 0 column's Carlson values
     check_full(path, s);
+    check_full_bounds(path, s);
+    check_leave_one_out(path, s);
     check_full_values(path, s);
+}
+
+FullTableContents FullAverageTable::read_checked(const std::string& path) {
+    check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
+    FullTableContents s = read_unchecked(path);
+    check_contents(path, s);
     return s;
 }
 
 FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
     const StoredFull s = read_checked(find_full_table(path));
-    return FullAverageTable(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
-                            s.value[1], s.value[2], degree);
+    FullAverageTable t(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
+                       s.value[1], s.value[2], degree);
+    t.stated_error_ = std::max(fs::kDefaultLeaveOneOutTol, s.leave_one_out_tol);
+    return t;
 }
 
 }  // namespace granflow

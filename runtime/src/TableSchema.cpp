@@ -1,5 +1,6 @@
 #include "granflow/TableSchema.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <tuple>
@@ -7,6 +8,7 @@
 
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
+#include "granflow/FullTableSchema.hpp"
 #include "granflow/Hdf5File.hpp"
 
 namespace granflow::schema {
@@ -50,6 +52,7 @@ void check_values(const std::string& path, const TableProvenance& p) {
     auto bad = [&](const auto&... parts) { throw BadTable(path, concat(parts...)); };
     if (p.generator_version.empty()) bad("attribute '", attr::kGeneratorVersion, "' is empty");
     if (!(p.rel_tol >= 1e-12 && p.rel_tol <= 0.1)) bad("attribute '", attr::kRelTol, "' = ", p.rel_tol, " is outside [1e-12, 0.1]");
+    if (!(p.abs_tol >= 0 && p.abs_tol < 1)) bad("attribute '", attr::kAbsTol, "' = ", p.abs_tol, " is outside [0, 1)");
     if (p.method != kMethodCubature)
         bad("attribute '", attr::kMethod, "' = '", p.method, "' but '", kMethodCubature, "' is required");
     check_grid_kind(path, p.grid);
@@ -129,11 +132,34 @@ TableProvenance read_provenance(const Hdf5File& f) {
     p.method = f.attribute_string(attr::kMethod);
     p.grid = f.attribute_string(attr::kGrid);
     p.rel_tol = f.attribute_double(attr::kRelTol);
+    // Optional: absent, the bounds are held to rel_tol alone (the stricter reading).
+    p.abs_tol = f.has_attribute(attr::kAbsTol) ? f.attribute_double(attr::kAbsTol) : 0.0;
     p.mc_samples = f.attribute_int(attr::kMcSamples);
     p.mc_seed = f.attribute_int(attr::kMcSeed);
     p.n_phi = f.attribute_int(attr::kNPhi);
     check_values(f.path(), p);
     return p;
+}
+
+double cubature_bound_allowed(double value, const TableProvenance& p) {
+    return 2 * std::max(p.abs_tol, p.rel_tol * std::fabs(value));
+}
+
+void check_cubature_bounds(const std::string& path, const std::string& name, const std::vector<double>& value,
+                           const std::vector<double>& error, const std::vector<double>& phi, const TableProvenance& p) {
+    for (std::size_t k = 0; k < value.size(); ++k)
+        if (!(error[k] <= cubature_bound_allowed(value[k], p)))
+            throw BadTable(path, concat("dataset '", name, "'[", k, "] = ", error[k], " at ", kPhiDeg, " = ", phi[k],
+                                        " is larger than the cubature's stopping rule gives (at most ",
+                                        cubature_bound_allowed(value[k], p), " = 2 max(abs_tol, rel_tol |value|) at ",
+                                        attr::kRelTol, " = ", p.rel_tol, "): an error bound nothing could have computed"));
+}
+
+void refuse_full_average_table(const Hdf5File& f) {
+    if (f.has_attribute(full_schema::attr::kKind) && f.attribute_string(full_schema::attr::kKind) == full_schema::kKind)
+        throw BadTable(f.path(), "is a full-average table (tablegen full-table), not a coefficient table: give it as "
+                                 "model.full_table in a scene, --full-table to granflow coefficients, or full_table in "
+                                 "Python; model.table takes savage1998.h5 or a table of `tablegen table`");
 }
 
 std::vector<double> per_octave_nodes(double lo, double hi, int m) {

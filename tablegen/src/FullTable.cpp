@@ -4,14 +4,17 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
+#include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/FullTableSchema.hpp"
 #include "granflow/FullAverageTable.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableFile.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/tablegen/FullAverage.hpp"
 #include "Parallel.hpp"
@@ -177,6 +180,7 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
     f.set_attribute(fs::attr::kConverged, static_cast<std::int64_t>(d.converged));
     f.set_attribute(fs::attr::kElapsedSeconds, d.elapsed_seconds);
     f.set_attribute(fs::attr::kThreads, static_cast<std::int64_t>(o.threads));
+    f.set_attribute(fs::attr::kLeaveOneOutTol, full_table_leave_one_out_tol(d));
     f.close();
 }
 
@@ -191,40 +195,96 @@ bool is_full_table(const std::string& path) {
     return ByteReader(kind).get_string() == fs::kKind;
 }
 
-FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
-    const FullTableContents st = FullAverageTable::read_checked(path);  // every check of the loader
-    FullVerifyReport rep;
-    rep.path = path, rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;
-    rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size();
-    const std::size_t nx = rep.n_xi, interior = rep.n_phi * (nx - 2);
-    std::vector<std::size_t> picks;  // interior nodes, spread by a golden-ratio stride
-    for (std::size_t k = 0; k < std::min(rows, interior); ++k)
+namespace {
+
+// Interior nodes spread by a golden-ratio stride; every one when rows >= their count.
+std::vector<std::size_t> spread_nodes(std::size_t interior, std::size_t rows) {
+    std::vector<std::size_t> picks;
+    if (rows >= interior) {
+        for (std::size_t k = 0; k < interior; ++k) picks.push_back(k);
+        return picks;
+    }
+    for (std::size_t k = 0; k < rows; ++k)
         picks.push_back(static_cast<std::size_t>(std::fmod(0.5 + 0.6180339887498949 * static_cast<double>(k), 1.0) *
                                                  static_cast<double>(interior)));
-    std::vector<double> mismatch(picks.size(), 0);
+    return picks;
+}
+
+// One regenerated node against the stored one: the cubature's mismatch (<= 1 passes) and the
+// Monte Carlo's in units of 1e-6 of its standard error (<= 1 passes).
+std::pair<double, double> node_mismatch(const FullTableContents& st, std::size_t k, const Normalised& c, const Normalised& m) {
+    const double fresh[3] = {c.Q, c.R, c.P}, fresh_err[3] = {c.Q_err, c.R_err, c.P_err};
+    const double mc[3] = {m.Q, m.R, m.P}, mc_err[3] = {m.Q_err, m.R_err, m.P_err};
+    double w = 0, wm = 0;
+    for (int q = 0; q < 3; ++q) {
+        const double allowed = st.error[q][k] + fresh_err[q] + 4 * kEps * std::fabs(fresh[q]);
+        w = std::max({w, std::fabs(st.value[q][k] - fresh[q]) / allowed,
+                      std::fabs(st.error[q][k] - fresh_err[q]) / (st.error[q][k] + 4 * kEps * std::fabs(fresh[q]))});
+        const double se = 1e-6 * st.mc_stderr[q][k] + 4 * kEps * std::fabs(mc[q]);
+        wm = std::max({wm, std::fabs(st.mc[q][k] - mc[q]) / se, std::fabs(st.mc_stderr[q][k] - mc_err[q]) / se});
+    }
+    return {w, wm};
+}
+
+}  // namespace
+
+FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
+    FullVerifyReport rep;
+    rep.path = path;
+    check_shipped_table(path);
+    const FullTableContents st = FullAverageTable::read_unchecked(path);
+    rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;
+    rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size(), rep.leave_one_out_tol = st.leave_one_out_tol;
+    rep.shipped = table_sha256(path) == shipped_sha256(std::filesystem::path(path).filename().string());
+    try {
+        FullAverageTable::check_contents(path, st);
+    } catch (const BadTable& e) {
+        rep.failure = e.problem();
+        return rep;
+    }
+    const std::size_t nx = rep.n_xi;
+    rep.interior = rep.n_phi * (nx - 2);
+    const std::vector<std::size_t> picks = spread_nodes(rep.interior, rows);
+    std::vector<std::pair<double, double>> mismatch(picks.size());
     EstimateOptions o;
-    o.cubature.rel_tol = std::clamp(st.rel_tol, 1e-12, 0.1);
+    o.cubature.rel_tol = st.rel_tol;
+    o.montecarlo.samples = static_cast<std::size_t>(st.mc_samples), o.montecarlo.seed = static_cast<std::uint64_t>(st.mc_seed);
     detail::parallel_for(picks.size(), std::max(1u, threads), nullptr, [&](std::size_t n) {
-        const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1, k = i * nx + j;
+        const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1;
         const double phi = st.phi[i], s = std::sin(phi * std::numbers::pi / 180);
         const double m = full_table_m(st.xi[j], st.y_max, st.y_scale);
         const FullAveragePoint pt{phi, {0, 0, m}};
-        const FullAverage c = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::Cubature, o).front();
-        const Normalised f = normalise(c, s, s * m);
-        const double fresh[3] = {f.Q, f.R, f.P}, fresh_err[3] = {f.Q_err, f.R_err, f.P_err};
-        for (int q = 0; q < 3; ++q) {
-            const double allowed = st.error[q][k] + fresh_err[q] + 4 * kEps * std::fabs(fresh[q]);
-            mismatch[n] = std::max(mismatch[n], std::fabs(st.value[q][k] - fresh[q]) / allowed);
-        }
+        EstimateOptions one = o;
+        one.threads = 1;
+        const FullAverage c = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::Cubature, one).front();
+        const FullAverage mc = full_average(std::span<const FullAveragePoint>(&pt, 1), Method::MonteCarlo, one).front();
+        mismatch[n] = node_mismatch(st, i * nx + j, normalise(c, s, s * m), normalise(mc, s, s * m));
     });
-    for (std::size_t n = 0; n < picks.size(); ++n)
-        if (mismatch[n] >= rep.worst_mismatch) {
+    for (std::size_t n = 0; n < picks.size(); ++n) {
+        rep.worst_montecarlo = std::max(rep.worst_montecarlo, mismatch[n].second);
+        if (mismatch[n].first >= rep.worst_mismatch) {
             const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1;
-            rep.worst_mismatch = mismatch[n], rep.worst_phi = st.phi[i];
+            rep.worst_mismatch = mismatch[n].first, rep.worst_phi = st.phi[i];
             rep.worst_m = full_table_m(st.xi[j], st.y_max, st.y_scale);
         }
+    }
     rep.regenerated = picks.size();
     return rep;
+}
+
+double full_table_leave_one_out_tol(const FullTableData& d) {
+    double worst = 0;
+    for (const auto* f : {&d.Q, &d.R, &d.P}) {
+        const std::vector<double> r = FullAverageTable::leave_one_out(*f, d.grid.n_phi, d.grid.n_xi);
+        for (double x : r) worst = std::max(worst, x);
+    }
+    // One significant digit, rounded up: 4 x 8.3e-12 -> 4e-11.
+    const double x = std::max(4 * worst, 1e-12), p = std::pow(10.0, std::floor(std::log10(x)));
+    const double tol = std::ceil(x / p * (1 - 1e-12)) * p;
+    if (!(tol <= full_schema::kMaxLeaveOneOutTol))
+        throw BadInput("n_xi", static_cast<double>(d.grid.n_xi), "a grid fine enough that each node is within 1/4 of the "
+                       "interpolant of its neighbours (leave_one_out_tol, 4 times the worst, at most 1)", concat("its worst node is ", worst, " off: use more nodes"));
+    return tol;
 }
 
 }  // namespace granflow::tablegen

@@ -48,15 +48,12 @@ void h5py_edit(const std::string& path, const std::string& code) {
     ASSERT_EQ(r.status, 0) << code << "\n" << r.out;
 }
 
-// verify_table must refuse `path` with a BadTable saying `says`.
+// verify_table must read `path` and fail it, its report's failure saying `says` (a readable
+// table that fails a check is a FAIL, exit 1, not an unreadable table).
 void expect_verify_refuses(const std::string& path, const std::string& says) {
-    try {
-        verify_table(path, 0, 1);
-        ADD_FAILURE() << "verified " << path;
-    } catch (const BadTable& e) {
-        EXPECT_EQ(e.file(), path);
-        EXPECT_NE(e.problem().find(says), std::string::npos) << "wanted: " << says << "\n" << e.what();
-    }
+    const VerifyReport r = verify_table(path, 0, 1);
+    EXPECT_FALSE(r.ok()) << "verified " << path;
+    EXPECT_NE(r.failure.find(says), std::string::npos) << "wanted: " << says << "\n" << r.failure;
 }
 
 // The shortest text that reads back as v, for h5py.
@@ -181,8 +178,6 @@ TEST(TableWriter, VerifyRefusesDamagedProvenanceOrVerdictsAsABadTable) {
     };
     for (const Case& c : {Case{"scheme.h5", "f.attrs['cubature_scheme'] = 'sphere-nonsense'",
                                "cannot regenerate rows: scheme = 'sphere-nonsense' is not a cubature scheme"},
-                          Case{"verdict.h5", "f['check_cubature'][1] = 0",
-                               "stored verdicts at phi_deg = 30 (check_cubature = 0, check_montecarlo = 1) disagree"},
                           Case{"nomax.h5", "del f.attrs['max_evaluations']", "attribute 'max_evaluations' is missing"}}) {
         const std::string path = (d.path / c.name).string();
         fs::copy_file(good, path);
@@ -287,11 +282,16 @@ TEST(TableWriter, VerifyRefusesMovedNodesAndChangedValuesWhateverTheirErrors) {
           Case{"inf.h5", "f['A'][1] *= 1.01; f['exact_A_error'][1] = np.inf",
                "dataset 'exact_A_error'[1] = inf at phi_deg = 20 is not a finite error bound"},
           Case{"both.h5", "f['A'][1] *= 1.01; f['exact_A'][1] *= 1.01",
-               "dataset 'exact_A'[1] = 0.07912780282693321 (error "},
-          Case{"bigerr.h5", "f['A'][1] *= 1.01; f['exact_A_error'][1] = 1.0", "dataset 'exact_A'[1] = 0.07834435923458734"},
+               "dataset 'exact_A'[1] = 0.07912780282693321 at phi_deg = 20 differs from the exact value (Carlson, "
+               "evaluated now) 0.07834435923458734"},
+          Case{"bigerr.h5", "f['A'][1] *= 1.01; f['exact_A_error'][1] = 1.0",
+               "dataset 'exact_A_error'[1] = 1 at phi_deg = 20 is outside [0, "},
+          // An inflated cubature bound, which would let the 1% change pass the cross-checks.
+          Case{"cuberr.h5", "f['A'][1] *= 1.01; f['A_error'][1] = 0.01",
+               "dataset 'A_error'[1] = 0.01 at phi_deg = 20 is outside [0, "},
           Case{"stderr.h5", "f['mc_D_stderr'][0] = -1", "dataset 'mc_D_stderr'[0] = -1 at phi_deg = 1"},
           // A node of a list moved, its row kept: its exact values are not the exact values there.
-          Case{"moved.h5", "f['phi_deg'][1] = 20.45", "at phi_deg = 20.45 is not the exact value there"}}) {
+          Case{"moved.h5", "f['phi_deg'][1] = 20.45", "at phi_deg = 20.45 differs from the exact value (Carlson, evaluated now)"}}) {
         const std::string path = (d.path / c.name).string();
         fs::copy_file(good, path);
         h5py_edit(path, c.edit);
@@ -304,29 +304,36 @@ TEST(TableWriter, VerifyRefusesMovedNodesAndChangedValuesWhateverTheirErrors) {
     expect_verify_refuses(shipped, "= 20.45 is not node 352 of the per-octave grid of grid_per_octave = 32");
 }
 
-TEST(TableWriter, VerifyRegeneratesEachRowAtItsStoredAngleAndComparesByValue) {
-    // For a quantity with no closed form, the regenerated rows are the check. A row moved to
-    // 25 deg with exact values and verdicts made to agree (as a table without exact columns would):
-    // regenerated at 25 deg, the cubature differs from the stored (20 deg) row by far more than
-    // its error.
+TEST(TableWriter, VerifyFailsAStoredVerdictThatDisagreesWithItsValues) {
     TempDir d;
     TableSettings s;
-    const std::string path = (d.path / "moved.h5").string();
+    const std::string path = (d.path / "verdict.h5").string();
+    write_table(path, small_rows({1.0, 30.0}, s), s);
+    h5py_edit(path, "f['check_cubature'][1] = 0");
+    expect_verify_refuses(path, "dataset 'check_cubature'[1] = 0 at phi_deg = 30 (check_montecarlo = 1) disagrees with "
+                                "the verdicts of the stored values (1, 1)");
+}
+
+TEST(TableWriter, VerifyRegeneratesEachRowAtItsStoredAngleAndComparesByValue) {
+    // A Monte Carlo standard error of the Jacobian has no closed form and no formula; only a
+    // regenerated row (the same seed gives the same numbers) checks it. Changed by half at the
+    // middle row: every other check passes, the regeneration of that row fails, the others pass.
+    TempDir d;
+    TableSettings s;
+    const std::string path = (d.path / "stderr.h5").string();
     write_table(path, small_rows({1.0, 20.0, 30.0}, s), s);
-    const auto e = estimate(std::vector<double>{25.0}, Method::Exact).front();
-    h5py_edit(path, "f['phi_deg'][1] = 25.0; f['exact_A'][1] = " + text(e.value.A) + "; f['exact_A_normal'][1] = " +
-                        text(e.value.A_normal) + "; f['exact_B'][1] = " + text(e.value.B) + "; f['exact_D'][1] = " +
-                        text(e.value.D) + "; f['exact_A_error'][1] = " + text(e.error.A) +
-                        "; f['exact_A_normal_error'][1] = " + text(e.error.A_normal) + "; f['exact_B_error'][1] = " +
-                        text(e.error.B) + "; f['exact_D_error'][1] = " + text(e.error.D) +
-                        "; f['check_cubature'][1] = 0; f['check_montecarlo'][1] = 0");
+    h5py_edit(path, "f['mc_jacobian_stderr'][1, 0, 0] *= 1.5");
+    const auto quick = verify_table(path, 0, 1);
+    EXPECT_TRUE(quick.ok()) << quick.failure;
     const auto rep = verify_table(path, 3, 1);
     EXPECT_FALSE(rep.ok());
-    EXPECT_EQ(rep.cubature_failures, 1u);
+    EXPECT_TRUE(rep.failure.empty()) << rep.failure;
     ASSERT_EQ(rep.regenerated.size(), 3u);
-    EXPECT_EQ(rep.regenerated[1].phi_deg, 25.0);
-    EXPECT_GT(rep.regenerated[1].cubature_mismatch, 1e6);
+    EXPECT_EQ(rep.regenerated[1].phi_deg, 20.0);
+    EXPECT_GT(rep.regenerated[1].montecarlo_mismatch, 1e5);
+    EXPECT_LE(rep.regenerated[0].montecarlo_mismatch, 1.0);
     EXPECT_LE(rep.regenerated[0].cubature_mismatch, 1.0);
+    EXPECT_LE(rep.regenerated[2].montecarlo_mismatch, 1.0);
 }
 
 TEST(TableWriter, AFullDiskIsOneLineNamingTheTableAndLeavesNothing) {

@@ -28,7 +28,9 @@ struct FullAverageValues {
 /// Everything a full-average table file holds (FullTableSchema.hpp), as read and checked.
 struct FullTableContents {
     double phi_min = 0, phi_max = 0, phi_scale = 0, y_max = 0, y_scale = 0, rel_tol = 0;
-    std::int64_t n_phi = 0, n_xi = 0, version = 0;
+    /// The table's leave_one_out_tol, or full_schema::kDefaultLeaveOneOutTol when it has none.
+    double leave_one_out_tol = 0;
+    std::int64_t n_phi = 0, n_xi = 0, version = 0, mc_samples = 0, mc_seed = 0;
     std::string kind, generator_version, created_utc;
     std::vector<double> phi, xi;
     /// Q, R, P: [n_phi * n_xi] each, with their bounds, Monte Carlo values and standard errors.
@@ -42,6 +44,11 @@ public:
     static FullAverageTable load(const std::string& path = {}, int degree = 9);
     /// The same read and checks, returning the file's contents (for `tablegen verify`).
     static FullTableContents read_checked(const std::string& path);
+    /// read_checked in its two parts: the read (in a child process: a BadTable means the file
+    /// cannot be read as a full-average table), then every check of the loader on what was read
+    /// (a BadTable names the dataset, the node and what is wrong with it).
+    static FullTableContents read_unchecked(const std::string& path);
+    static void check_contents(const std::string& path, const FullTableContents& contents);
 
     /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.
     /// The xi nodes are uniform in [0, 1]: m = sinh(y), y = y_scale sinh(c xi), c = asinh(y_max/y_scale).
@@ -52,6 +59,17 @@ public:
     double phi_min() const { return phi_min_; }
     double phi_max() const { return phi_max_; }
     int degree() const { return degree_; }
+    /// The relative accuracy a lookup reports: the shipped table's tested interpolation accuracy
+    /// (1e-10) or the table's leave-one-out tolerance, which every node was checked to at load,
+    /// whichever is larger. (A table built here from its arrays states 1e-10.)
+    double stated_error() const { return stated_error_; }
+
+    /// The leave-one-out residual of every node of f [n_phi * n_xi, row-major]: |f - p| / |f|,
+    /// with p the Lagrange interpolant of the node's 2k nearest neighbours along a line (k each
+    /// side where there are; k = 6, or (n - 1)/2 on a line of fewer than 13 nodes), the smaller of
+    /// the phi and xi directions. An isolated change of a node by more than the table's
+    /// tolerance shows there, in both directions (docs/reliability.md measures what it catches).
+    static std::vector<double> leave_one_out(const std::vector<double>& f, std::size_t n_phi, std::size_t n_xi);
 
     /// Batch: out[i] at (phi_deg[i], m[i]); phi in [phi_min, phi_max], m >= 0 finite, else a
     /// BadInput naming the index and value.
@@ -114,6 +132,7 @@ private:
     std::size_t n_phi_, n_xi_;
     std::vector<double> Q_, R_, P_;
     int degree_;
+    double stated_error_ = 1e-10;
     std::vector<double> denom_;  // Lagrange denominators on unit-spaced nodes 0..degree
 };
 

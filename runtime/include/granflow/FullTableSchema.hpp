@@ -45,7 +45,18 @@ inline constexpr const char* kEvaluations = "evaluations";
 inline constexpr const char* kConverged = "converged";
 inline constexpr const char* kElapsedSeconds = "elapsed_seconds";
 inline constexpr const char* kThreads = "threads";
+/// Every node agrees with the interpolant of its neighbours to this relative tolerance
+/// (FullAverageTable::leave_one_out); optional: a table without it is held to kDefaultLeaveOneOutTol.
+inline constexpr const char* kLeaveOneOutTol = "leave_one_out_tol";
 }  // namespace attr
+
+/// The leave-one-out tolerance of a table that states none (the shipped table: its worst node is
+/// at 8.3e-12), and the interpolation accuracy tested for the shipped table against direct
+/// cubature off its grid (3.2e-11 at worst): what a lookup reports at least.
+inline constexpr double kDefaultLeaveOneOutTol = 1e-10;
+/// The loosest leave-one-out tolerance a table may state: 1, a grid whose interpolant means
+/// anything at all (a small test grid of 9 x 17 nodes states 0.7).
+inline constexpr double kMaxLeaveOneOutTol = 1;
 
 /// The mapping, as the attribute `mapping` states it.
 inline constexpr const char* kMappingText =

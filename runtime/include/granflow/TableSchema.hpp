@@ -149,7 +149,8 @@ inline constexpr AttributeSpec kAttributes[] = {
     {attr::kCubatureScheme, Type::Text, Need::Verify, "", "the cubature's map of strain-rate space"},
     {attr::kCubatureAlgorithm, Type::Text, Need::Verify, "", "the cubature rule, \"p\" or \"h\""},
     {attr::kRelTol, Type::Real, Need::Load, "1", "requested relative tolerance, [1e-12, 0.1]"},
-    {attr::kAbsTol, Type::Real, Need::Provenance, "1", "requested absolute tolerance (0: relative only)"},
+    {attr::kAbsTol, Type::Real, Need::Provenance, "1",
+     "requested absolute tolerance, [0, 1) (0: relative only); read by the loaders when present, 0 when absent"},
     {attr::kMaxEvaluations, Type::Int, Need::Verify, "", "cubature budget per phi"},
     {attr::kMcMethod, Type::Text, Need::Provenance, "", "the Monte Carlo generator"},
     {attr::kMcSamples, Type::Int, Need::Load, "", "Monte Carlo samples per phi, at least 100"},
@@ -188,7 +189,7 @@ inline constexpr std::int64_t kMaxPerOctave = 1024;
 struct TableProvenance {
     std::int64_t schema_version = 0;
     std::string generator_version, created_utc, method, grid;
-    double rel_tol = 0;
+    double rel_tol = 0, abs_tol = 0;
     std::int64_t mc_samples = 0, mc_seed = 0, n_phi = 0;
 };
 
@@ -219,7 +220,7 @@ void check_version(const Hdf5File& f);
 /// Every attribute of kAttributes with this need present and of its type.
 void require_attributes(const Hdf5File& f, Need need);
 /// The version first, then every Need::Load attribute present with its type, and their values:
-/// rel_tol in [1e-12, 0.1], method "cubature", a known grid kind, mc_samples >= 100,
+/// rel_tol in [1e-12, 0.1], abs_tol in [0, 1), method "cubature", a known grid kind, mc_samples >= 100,
 /// mc_seed >= 0, created_utc in ISO 8601 UTC, generator_version not empty.
 TableProvenance read_provenance(const Hdf5File& f);
 /// phi_deg alone (a checksummed dataset, no attribute read): 1-D of 1 to kMaxAngles values, its
@@ -236,6 +237,19 @@ std::vector<double> read_grid(const Hdf5File& f);
 /// A per-phi f64 or i64 dataset of exactly n values, its shape checked before the read.
 std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n);
 std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n);
+
+/// The largest error bound the cubature's stopping rule gives a value v: 2 max(abs_tol,
+/// rel_tol |v|). The rule stops at max(abs_tol, rel_tol |v|) and tablegen adds rounding,
+/// eps sqrt(N) |v|, at most rel_tol |v| for N <= 2e7 evaluations at rel_tol 1e-12 (the shipped
+/// table's worst bound is 1.004 rel_tol |v|).
+double cubature_bound_allowed(double value, const TableProvenance& p);
+/// Every error[k] of dataset `name` within cubature_bound_allowed(value[k]): a BadTable naming
+/// the dataset, the row and both numbers. (An inflated bound would let any value pass.)
+void check_cubature_bounds(const std::string& path, const std::string& name, const std::vector<double>& value,
+                           const std::vector<double>& error, const std::vector<double>& phi, const TableProvenance& p);
+/// A full-average table (its `kind`) given where a coefficient table is read: a BadTable that
+/// says so and names the key that takes it. Nothing for any other file.
+void refuse_full_average_table(const Hdf5File& f);
 
 /// One column of a table as stored, beside its cross-checks: the figures' data.
 struct StoredColumns {

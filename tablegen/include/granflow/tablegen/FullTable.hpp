@@ -67,16 +67,31 @@ bool is_full_table(const std::string& path);
 
 struct FullVerifyReport {
     std::string path, generator_version, created_utc;
-    std::size_t n_phi = 0, n_xi = 0, regenerated = 0;
-    double worst_mismatch = 0;  ///< max |stored - fresh| / (stored bound + fresh bound + 4 ulp); <= 1 passes
+    std::size_t n_phi = 0, n_xi = 0, interior = 0, regenerated = 0;
+    double leave_one_out_tol = 0;  ///< the tolerance every node was checked to (the table's, or the default)
+    /// max over the regenerated nodes and Q, R, P of |stored - fresh| / (stored bound + fresh
+    /// bound + 4 ulp), and of the stored bound against the fresh one (within a factor 2); <= 1 passes
+    double worst_mismatch = 0;
     double worst_phi = 0, worst_m = 0;
-    bool ok() const { return worst_mismatch <= 1; }
+    /// the same for the Monte Carlo values and standard errors, in units of 1e-6 of the standard
+    /// error (the same seed and samples give the same numbers); <= 1 passes
+    double worst_montecarlo = 0;
+    bool shipped = false;  ///< this build's shipped full-average.h5, bit for bit (SHA-256)
+    std::string failure;   ///< the first check of the loader that failed; empty: none
+    bool ok() const { return failure.empty() && worst_mismatch <= 1 && worst_montecarlo <= 1; }
 };
 
-/// Loads the table with every check of FullAverageTable::load (a BadTable if one fails), then
-/// regenerates `rows` interior nodes by cubature at the table's rel_tol and compares them by
-/// value with the stored Q, R and P: what the loader cannot check (the interior has no closed
-/// form). The nodes are spread over the grid, deterministically.
+/// Reads the table (a BadTable if it cannot be read as one) and runs every check of
+/// FullAverageTable::load on it (a failure is the report's `failure`), then regenerates `rows`
+/// interior nodes (every one when rows >= the interior count) by cubature and Monte Carlo with
+/// the table's settings and compares every stored value there: what the loader cannot check (the
+/// interior has no closed form; a smooth change of many nodes passes the leave-one-out check).
+/// The nodes are spread over the grid, deterministically.
 FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads);
+
+/// The leave_one_out_tol a table written from `d` states: 4 times its worst node
+/// (FullAverageTable::leave_one_out over Q, R, P), rounded up to one significant digit, at least
+/// 1e-12; a BadInput when even that exceeds full_schema::kMaxLeaveOneOutTol (a grid too coarse).
+double full_table_leave_one_out_tol(const FullTableData& d);
 
 }  // namespace granflow::tablegen

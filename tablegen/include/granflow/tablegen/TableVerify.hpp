@@ -12,9 +12,11 @@ namespace granflow::tablegen {
 struct RegeneratedRow {
     double phi_deg = 0;
     Coefficients stored, cubature, exact;
-    /// max over A, A_normal, B, D of |regenerated - stored| / stored error estimate (<= 1 passes)
+    /// max over every cubature value of the row (A, A_normal, B, D, zeta/mu, (AD)^1/2, the
+    /// Jacobian, and their bounds) of |regenerated - stored| / stored bound (<= 1 passes)
     double cubature_mismatch = 0;
-    /// max over A, A_normal, B, D of |regenerated - stored| / stored standard error (same seed: ~0)
+    /// the same over the Monte Carlo values and standard errors, in units of 1e-6 of the stored
+    /// standard error (the same seed gives the same numbers: <= 1 passes)
     double montecarlo_mismatch = 0;
 };
 
@@ -36,12 +38,23 @@ struct VerifyReport {
     double expected_outliers = 0;         ///< what chance alone gives for a correct table
     double max_rel_error_vs_exact = 0;    ///< cubature vs exact, over rows and A, A_normal, B, D
     double max_montecarlo_z = 0;
+    std::size_t datasets_checked = 0;  ///< datasets every value of which was checked
+    /// the datasets checked only at the regenerated rows: the Monte Carlo standard errors
+    std::vector<std::string> regenerated_only;
+    std::size_t values_checked = 0;    ///< the values those checks covered
+    bool shipped = false;              ///< the file is this build's shipped table, bit for bit (SHA-256)
+    std::string failure;               ///< the first check that failed, naming the dataset and row; empty: none
     std::vector<RegeneratedRow> regenerated;
     std::vector<SummaryRow> summary;  ///< stored rows at kSummaryAngles (first and last if none)
     bool ok() const;
 };
 
-/// Reads and checks `path`; regenerates `rows` rows spread over the grid. Errors name the dataset.
+/// Reads `path` and checks every value of every dataset: against a fresh exact evaluation, the
+/// writer's formulas, the cubature's stopping rule, the Monte Carlo's error bars and the stored
+/// verdicts (docs/table-format.md, "What the readers check"); then regenerates `rows` rows spread
+/// over the grid (every row when rows >= n_phi), the only check of the Monte Carlo standard
+/// errors elsewhere. A table that cannot be read is a BadTable; a readable table that fails a
+/// check is a report with `failure` set (ok() false), which names the dataset and the row.
 VerifyReport verify_table(const std::string& path, std::size_t rows, unsigned threads);
 
 }  // namespace granflow::tablegen
