@@ -6,7 +6,9 @@
 #include <cmath>
 #include <vector>
 
+#include "granflow/CoefficientTable.hpp"
 #include "granflow/FullAverageTable.hpp"
+#include "granflow/TableFile.hpp"
 #include "granflow/tablegen/FullAverage.hpp"
 
 using namespace granflow;
@@ -67,6 +69,41 @@ void BM_FullSliceMake(benchmark::State& state) {  // arg: phi [deg]
     for (auto _ : state) benchmark::DoNotOptimize(table().slice(static_cast<double>(state.range(0))));
 }
 BENCHMARK(BM_FullSliceMake)->Arg(20)->Arg(90)->Unit(benchmark::kMicrosecond);
+
+// What a load of the shipped tables costs, in parts (issue 24): the whole load (the baseline), the
+// read in a child process, the SHA-256 of the shipped file, every check on what was read, and of
+// those the leave-one-out check of each node against its neighbours (Q, R and P).
+void BM_TableLoad(benchmark::State& state) {  // arg 0: the coefficient table, 1: the full-average table
+    for (auto _ : state) {
+        if (state.range(0)) benchmark::DoNotOptimize(FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE));
+        else benchmark::DoNotOptimize(CoefficientTable::load(GRANFLOW_DEFAULT_TABLE));
+    }
+}
+BENCHMARK(BM_TableLoad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TableSha256(benchmark::State& state) {  // arg as BM_TableLoad
+    const char* path = state.range(0) ? GRANFLOW_DEFAULT_FULL_TABLE : GRANFLOW_DEFAULT_TABLE;
+    for (auto _ : state) benchmark::DoNotOptimize(table_sha256(path));
+}
+BENCHMARK(BM_TableSha256)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_FullTableRead(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(FullAverageTable::read_unchecked(GRANFLOW_DEFAULT_FULL_TABLE));
+}
+BENCHMARK(BM_FullTableRead)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FullTableChecks(benchmark::State& state) {
+    const FullTableContents c = FullAverageTable::read_unchecked(GRANFLOW_DEFAULT_FULL_TABLE);
+    for (auto _ : state) FullAverageTable::check_contents(GRANFLOW_DEFAULT_FULL_TABLE, c);
+}
+BENCHMARK(BM_FullTableChecks)->Unit(benchmark::kMillisecond);
+
+void BM_FullTableLeaveOneOut(benchmark::State& state) {
+    const FullTableContents c = FullAverageTable::read_unchecked(GRANFLOW_DEFAULT_FULL_TABLE);
+    for (auto _ : state)
+        for (const auto& f : c.value) benchmark::DoNotOptimize(FullAverageTable::leave_one_out(f, c.phi.size(), c.xi.size()));
+}
+BENCHMARK(BM_FullTableLeaveOneOut)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

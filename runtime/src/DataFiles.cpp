@@ -66,17 +66,20 @@ std::string shipped_sha256(const std::string& file_name) {
 }
 
 void check_shipped_table(const std::string& path) {
-    for (const char* name : {kTableName, kFullTableName}) {
-        const std::filesystem::path installed = std::filesystem::path(GRANFLOW_INSTALL_DATADIR) / name;
-        const std::filesystem::path source = std::filesystem::path(GRANFLOW_SOURCE_TABLES) / name;
-        if (!same_file(path, installed.string()) && !same_file(path, source.string())) continue;
-        const std::string want = shipped_sha256(name), got = table_sha256(path);
-        if (got != want)
-            throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
-                                        " as this granflow was built with: the file is damaged or was edited; restore it "
-                                        "(git checkout tables/", name, ", or cmake --install again)"));
-        return;
-    }
+    check_shipped_table(path, {GRANFLOW_INSTALL_DATADIR, GRANFLOW_SOURCE_TABLES});
+}
+
+void check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs) {
+    for (const char* name : {kTableName, kFullTableName})
+        for (const std::string& dir : shipped_dirs) {
+            if (!same_file(path, (std::filesystem::path(dir) / name).string())) continue;
+            const std::string want = shipped_sha256(name), got = table_sha256(path);
+            if (got != want)
+                throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
+                                            " as this granflow was built with: the file is damaged or was edited; "
+                                            "restore it (git checkout tables/", name, ", or cmake --install again)"));
+            return;
+        }
 }
 
 std::string find_table(const std::string& explicit_path) {

@@ -584,17 +584,21 @@ void check_full_bounds(const std::string& path, const StoredFull& s) {
 }
 
 // Each node against the interpolant of its neighbours (leave one out), to the table's tolerance.
+// The worst node is named: a changed node also moves its neighbours' residuals, by its weight in
+// their stencils, so the first node past the tolerance may be a neighbour.
 void check_leave_one_out(const std::string& path, const StoredFull& s) {
     const std::size_t nx = s.xi.size();
     for (int q = 0; q < 3; ++q) {
         const std::vector<double> r = FullAverageTable::leave_one_out(s.value[q], s.phi.size(), nx);
-        for (std::size_t k = 0; k < r.size(); ++k)
-            if (!(r[k] <= s.leave_one_out_tol))
-                throw BadTable(path, concat("dataset '", fs::kFunctions[q], "'[", k / nx, ", ", k % nx, "] = ",
-                                            s.value[q][k], " (phi = ", s.phi[k / nx], ", xi = ", s.xi[k % nx],
-                                            ") differs from the interpolant of its neighbours by ", r[k],
-                                            " relative, more than the table's ", fs::attr::kLeaveOneOutTol, " = ",
-                                            s.leave_one_out_tol, " in both directions: a changed node"));
+        std::size_t k = 0;
+        for (std::size_t i = 1; i < r.size(); ++i)
+            if (!(r[i] <= r[k])) k = i;  // NaN counts as the worst
+        if (!(r[k] <= s.leave_one_out_tol))
+            throw BadTable(path, concat("dataset '", fs::kFunctions[q], "'[", k / nx, ", ", k % nx, "] = ", s.value[q][k],
+                                        " (phi = ", s.phi[k / nx], ", xi = ", s.xi[k % nx],
+                                        ") differs from the interpolant of its neighbours by ", r[k],
+                                        " relative, more than the table's ", fs::attr::kLeaveOneOutTol, " = ",
+                                        s.leave_one_out_tol, " in both directions: a changed node (the worst of them)"));
     }
 }
 

@@ -47,6 +47,9 @@ std::uint64_t open_checked(const std::string& path, Fd& f) {
     if (!S_ISREG(st.st_mode))
         throw BadTable(path, concat(kind_of(st.st_mode), ", not a table: a table is a regular HDF5 file written by tablegen"));
     const auto size = static_cast<std::uint64_t>(st.st_size);
+    if (size == 0)
+        throw BadTable(path, "is empty (0 bytes; files of /proc and /sys say so too): a table is an HDF5 file written by "
+                             "tablegen");
     if (size > kMaxTableBytes)
         throw BadTable(path, concat("is ", size, " bytes, more than any table (at most ", kMaxTableBytes, ")"));
     return size;

@@ -211,7 +211,7 @@ std::vector<std::size_t> spread_nodes(std::size_t interior, std::size_t rows) {
 }
 
 // One regenerated node against the stored one: the cubature's mismatch (<= 1 passes) and the
-// Monte Carlo's in units of 1e-6 of its standard error (<= 1 passes).
+// Monte Carlo's in units of 1e-9 of its standard error (<= 1 passes).
 std::pair<double, double> node_mismatch(const FullTableContents& st, std::size_t k, const Normalised& c, const Normalised& m) {
     const double fresh[3] = {c.Q, c.R, c.P}, fresh_err[3] = {c.Q_err, c.R_err, c.P_err};
     const double mc[3] = {m.Q, m.R, m.P}, mc_err[3] = {m.Q_err, m.R_err, m.P_err};
@@ -220,7 +220,7 @@ std::pair<double, double> node_mismatch(const FullTableContents& st, std::size_t
         const double allowed = st.error[q][k] + fresh_err[q] + 4 * kEps * std::fabs(fresh[q]);
         w = std::max({w, std::fabs(st.value[q][k] - fresh[q]) / allowed,
                       std::fabs(st.error[q][k] - fresh_err[q]) / (st.error[q][k] + 4 * kEps * std::fabs(fresh[q]))});
-        const double se = 1e-6 * st.mc_stderr[q][k] + 4 * kEps * std::fabs(mc[q]);
+        const double se = 1e-9 * st.mc_stderr[q][k] + 4 * kEps * std::fabs(mc[q]);
         wm = std::max({wm, std::fabs(st.mc[q][k] - mc[q]) / se, std::fabs(st.mc_stderr[q][k] - mc_err[q]) / se});
     }
     return {w, wm};

@@ -376,14 +376,16 @@ EstimateOptions recorded_settings(const std::string& path, const StoredTable& t,
 }
 
 // The largest |fresh - stored| / allowed over every value of a source at row i (the per-phi
-// columns, their errors, the Jacobian and its errors); <= 1 passes. Allowed: `tol` times the
-// stored error (the cubature: its bound, and a bound within a factor 2 on another platform; Monte
-// Carlo of the same seed: 1e-6 of a standard error), and 4 ulp of the Jacobian's scale.
-double row_mismatch(const StoredTable& t, Source s, const CoefficientEstimate& f, std::size_t i, double tol) {
+// columns, their errors, the Jacobian and its errors); <= 1 passes. Allowed, as multiples of the
+// stored error: `tol` for a value and `err_tol` for the error itself (the cubature: its bound,
+// and a bound within a factor 2, for another platform's rounding; Monte Carlo of the same seed:
+// 1e-9 of a standard error, for the value and the standard error alike: a sum of 1e6 samples
+// rounds to ~1e-13 of itself), and 4 ulp of the Jacobian's scale.
+double row_mismatch(const StoredTable& t, Source s, const CoefficientEstimate& f, std::size_t i, double tol, double err_tol) {
     double w = 0;
     auto compare = [&](double fresh, double stored, double fresh_err, double stored_err, double floor) {
         w = std::max(w, std::fabs(fresh - stored) / (tol * stored_err + floor));
-        w = std::max(w, std::fabs(fresh_err - stored_err) / (tol * stored_err + floor));
+        w = std::max(w, std::fabs(fresh_err - stored_err) / (err_tol * stored_err + floor));
     };
     const DerivedErrors d = f.derived_error;
     const double fresh[6] = {f.value.A, f.value.A_normal, f.value.B, f.value.D, f.value.zeta_over_mu(), f.value.stress_ratio()};
@@ -412,8 +414,8 @@ void regenerate(const StoredTable& t, const std::vector<std::size_t>& idx, const
     for (std::size_t k = 0; k < pick.size(); ++k) {
         const std::size_t i = idx[k];
         RegeneratedRow r{pick[k], t.row(Source::Cubature, false, i), c[k].value, e[k].value};
-        r.cubature_mismatch = row_mismatch(t, Source::Cubature, c[k], i, 1.0);
-        r.montecarlo_mismatch = row_mismatch(t, Source::MonteCarlo, m[k], i, 1e-6);
+        r.cubature_mismatch = row_mismatch(t, Source::Cubature, c[k], i, 1.0, 1.0);
+        r.montecarlo_mismatch = row_mismatch(t, Source::MonteCarlo, m[k], i, 1e-9, 1e-9);
         rep.regenerated.push_back(r);
     }
 }

@@ -22,9 +22,14 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "granflow/CoefficientTable.hpp"
+#include "granflow/DataFiles.hpp"
 #include "granflow/Error.hpp"
+#include "granflow/FullAverageTable.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableFile.hpp"
 #include "granflow/TableSchema.hpp"
 #include "../common/TestSupport.hpp"
 
@@ -438,4 +443,172 @@ TEST(TableTamper, NoSingleBitFlipCrashesHangsOrServesAWrongValue) {
     EXPECT_GT(sweep.count["ok"], 0);  // unused bytes and names: the same table
     std::printf("[ flips    ] %zu single-bit flips: %d refused (BadTable), %d the same values\n", bits.size(),
                 sweep.count["bad"], sweep.count["ok"]);
+}
+
+// ---------------------------------------------------------------- issue 24: the full-average table
+
+namespace {
+
+// A 64-bit LCG (Knuth's MMIX constants): the same nodes in every run.
+struct Lcg {
+    std::uint64_t s;
+    std::size_t below(std::size_t n) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<std::size_t>((s >> 11) % n);
+    }
+};
+
+const FullTableContents& shipped_full() {
+    static const FullTableContents c = FullAverageTable::read_unchecked(GRANFLOW_DEFAULT_FULL_TABLE);
+    return c;
+}
+
+// check_contents on a copy of the shipped contents changed by `edit`: the problem, or "" if passed.
+template <class Edit>
+std::string checked(Edit&& edit) {
+    FullTableContents c = shipped_full();
+    edit(c);
+    try {
+        FullAverageTable::check_contents("T", c);
+        return "";
+    } catch (const BadTable& e) {
+        return e.problem();
+    }
+}
+
+}  // namespace
+
+TEST(FullTableTamper, AnIsolatedChangeOfANodeIsRefusedFarBelowItsMonteCarloError) {
+    // The issue's case, P[100, 170] times 1.001, then 200 random nodes of Q, R and P (their m = 0
+    // and limit columns included) changed by 1e-3, 1e-6 and 1e-9 relative: every one refused,
+    // naming the dataset and the node. The Monte Carlo error there is 1e-3 to 1e-2 relative; the
+    // leave-one-out tolerance of the shipped table is 1e-10 (its worst node: 8.3e-12).
+    ASSERT_EQ(checked([](FullTableContents&) {}), "");
+    const std::size_t nx = shipped_full().xi.size(), n = shipped_full().value[0].size();
+    EXPECT_NE(checked([&](FullTableContents& c) { c.value[2][100 * nx + 170] *= 1.001; }).find("dataset 'P'[100, 170]"),
+              std::string::npos);
+    Lcg lcg{24};
+    const char* names[3] = {"'Q'", "'R'", "'P'"};
+    std::size_t named = 0, total = 0;
+    for (double rel : {1e-3, 1e-6, 1e-9})
+        for (int k = 0; k < 200; ++k, ++total) {
+            const int q = static_cast<int>(lcg.below(3));
+            const std::size_t node = lcg.below(n);
+            const std::string why = checked([&](FullTableContents& c) { c.value[q][node] *= 1 + rel; });
+            EXPECT_NE(why.find(concat("dataset ", names[q], "[")), std::string::npos) << rel << " at " << node << ": " << why;
+            named += why.find(concat("dataset ", names[q], "[", node / nx, ", ", node % nx, "]")) != std::string::npos;
+        }
+    // The worst node is named: the changed one, or near the table's edges a neighbour whose
+    // stencil gives it a larger weight.
+    EXPECT_GE(named, total * 9 / 10);
+}
+
+TEST(FullTableTamper, AnErrorBoundNothingCouldHaveComputedIsRefused) {
+    // Q_error = 1e300 let any Monte Carlo value pass before; a bound three times the cubature's
+    // stopping rule (2 rel_tol |Q|) is refused too, and so is a stated tolerance out of range.
+    const std::size_t nx = shipped_full().xi.size();
+    EXPECT_NE(checked([&](FullTableContents& c) { c.error[0][40 * nx + 50] = 1e300; }).find("dataset 'Q_error'[40, 50] = 1e+300"),
+              std::string::npos);
+    EXPECT_NE(checked([&](FullTableContents& c) { c.error[1][7 * nx + 9] = 3 * c.rel_tol * c.value[1][7 * nx + 9]; })
+                  .find("dataset 'R_error'[7, 9]"),
+              std::string::npos);
+    EXPECT_NE(checked([](FullTableContents& c) { c.leave_one_out_tol = 2; }).find("'leave_one_out_tol' = 2 is outside"),
+              std::string::npos);
+    // A Monte Carlo value 10 standard errors off its node is refused by the Monte Carlo check.
+    EXPECT_NE(checked([&](FullTableContents& c) { c.mc[2][60 * nx + 60] += 10 * c.mc_stderr[2][60 * nx + 60]; })
+                  .find("more than 6 standard errors from its Monte Carlo value"),
+              std::string::npos);
+}
+
+TEST(FullTableTamper, WhatGetsPastTheLoaderIsWhatTheDocsSay) {
+    // docs/reliability.md: a smooth change of many nodes, and a Monte Carlo standard error
+    // inflated, pass the loader; `tablegen verify` catches them at the nodes it regenerates.
+    const std::size_t nx = shipped_full().xi.size(), nphi = shipped_full().phi.size();
+    EXPECT_EQ(checked([&](FullTableContents& c) {
+                  for (std::size_t i = 0; i < nphi; ++i)
+                      for (std::size_t j = 1; j + 1 < nx; ++j) {  // the m = 0 and limit columns are exact
+                          const double di = (static_cast<double>(i) - 60) / 20, dj = (static_cast<double>(j) - 100) / 30;
+                          c.value[2][i * nx + j] *= 1 + 1e-6 * std::exp(-di * di - dj * dj);
+                      }
+              }),
+              "");
+    EXPECT_EQ(checked([&](FullTableContents& c) { c.mc_stderr[0][50 * nx + 50] *= 100; }), "");
+}
+
+// ---------------------------------------------------------------- issue 24: one checked open
+
+TEST(TableFiles, DevicesFifosAndFoldersAreRefusedAtOnceByEveryReader) {
+    TempDir d;
+    const std::string fifo = (d.path / "fifo").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    struct Case {
+        std::string path, says;
+    };
+    for (const Case& c : {Case{"/dev/zero", "is a character device"}, Case{"/dev/urandom", "is a character device"},
+                          Case{"/dev/null", "is a character device"}, Case{"/proc/self/mem", "is empty (0 bytes"},
+                          Case{fifo, "is a FIFO"}, Case{d.path.string(), "is a folder"}, Case{"", "is an empty path"},
+                          Case{(d.path / "missing.h5").string(), "does not exist"}}) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int reader = 0; reader < 4; ++reader) {
+            try {
+                if (reader == 0) table_sha256(c.path);
+                if (reader == 1) CoefficientTable::load(c.path);
+                if (reader == 2) FullAverageTable::read_checked(c.path);
+                if (reader == 3) Hdf5File::open_read(c.path);
+                ADD_FAILURE() << "reader " << reader << " read " << c.path;
+            } catch (const BadTable& e) {
+                EXPECT_EQ(e.file(), c.path);
+                EXPECT_NE(e.problem().find(c.says), std::string::npos) << c.path << ": " << e.what();
+            }
+        }
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0) << c.path;
+    }
+}
+
+TEST(TableFiles, TheBuildKnowsTheShippedTablesChecksumsAndADamagedOneIsNamed) {
+    // The independent truth: coreutils' sha256sum of the source tree's files.
+    for (const std::string& path : {std::string(GRANFLOW_DEFAULT_TABLE), std::string(GRANFLOW_DEFAULT_FULL_TABLE)}) {
+        const auto r = test::run_command("sha256sum '" + path + "'");
+        ASSERT_EQ(r.status, 0) << r.out;
+        const std::string name = fs::path(path).filename().string();
+        EXPECT_EQ(shipped_sha256(name), r.out.substr(0, 64)) << name;
+        EXPECT_EQ(table_sha256(path), r.out.substr(0, 64)) << name;
+        EXPECT_NO_THROW(check_shipped_table(path));
+    }
+    EXPECT_EQ(shipped_sha256("other.h5"), "");
+    // A copy standing for the installed one, one byte of its provenance text changed (no check of
+    // values sees it): refused bit for bit, naming the file and both checksums.
+    TempDir d;
+    const std::string copy = copy_of_shipped(d, "savage1998.h5");
+    std::string bytes = read_bytes(copy);
+    const std::size_t at = bytes.find("Savage 1998, J. Fluid Mech.");
+    ASSERT_NE(at, std::string::npos);
+    bytes[at] = 's';
+    write_bytes(copy, bytes);
+    EXPECT_NO_THROW(CoefficientTable::load(copy));  // any other table: its values are right
+    try {
+        check_shipped_table(copy, {d.path.string()});
+        ADD_FAILURE() << "a damaged shipped table passed";
+    } catch (const BadTable& e) {
+        EXPECT_NE(e.problem().find("is the shipped savage1998.h5 but its SHA-256 is "), std::string::npos) << e.what();
+        EXPECT_NE(e.problem().find(shipped_sha256("savage1998.h5")), std::string::npos) << e.what();
+    }
+}
+
+TEST(TableFiles, AFullAverageTableWhereACoefficientTableBelongsIsNamedAsSuch) {
+    try {
+        CoefficientTable::load(GRANFLOW_DEFAULT_FULL_TABLE);
+        ADD_FAILURE();
+    } catch (const BadTable& e) {
+        EXPECT_NE(e.problem().find("is a full-average table (tablegen full-table), not a coefficient table: give it as "
+                                   "model.full_table"),
+                  std::string::npos)
+            << e.what();
+    }
+    try {
+        FullAverageTable::load(GRANFLOW_DEFAULT_TABLE);
+        ADD_FAILURE();
+    } catch (const BadTable& e) {
+        EXPECT_NE(e.problem().find("goes in model.table or --table"), std::string::npos) << e.what();
+    }
 }

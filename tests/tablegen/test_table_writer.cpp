@@ -1,5 +1,7 @@
 // The HDF5 table: schema, provenance, and atomic writes that leave nothing behind on failure.
 #include <gtest/gtest.h>
+
+#include <set>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -354,4 +356,52 @@ TEST(TableWriter, AFullDiskIsOneLineNamingTheTableAndLeavesNothing) {
         test::expect_only_filler(disk);
     });
     if (tried == 0) GTEST_SKIP() << "no full disk could be made";
+}
+
+TEST(TableWriter, EveryDatasetOfTheShippedTableChangedInOneRowFailsVerify) {
+    // The tamper study of issue 24, every dataset: row 0 (phi = 0.01 deg) of each, its middle entry
+    // changed by 1e-8 relative (an integer by one, a flag flipped). Without regenerating a row,
+    // verify fails every change but those the docs name (docs/reliability.md): a bound moved within
+    // the range its check allows, and the Monte Carlo numbers that only a regeneration checks.
+    // Regenerating row 0 (--rows 2: rows 0 and 421) fails every one but two: a cubature bound
+    // within a factor 2 of the regenerated one (another platform's rounding may move it), and the
+    // evaluation count, provenance checked within [1, max_evaluations].
+    TempDir d;
+    std::string py = "import h5py, shutil\nsrc = '" + std::string(GRANFLOW_DEFAULT_TABLE) + "'\n"
+                     "names = list(h5py.File(src, 'r').keys())\n"
+                     "for n in names:\n"
+                     "    p = '" + d.path.string() + "/' + n + '.h5'\n"
+                     "    shutil.copy(src, p)\n"
+                     "    with h5py.File(p, 'a') as f:\n"
+                     "        a = f[n][...]\n"
+                     "        k = (a.size // a.shape[0]) // 2\n"
+                     "        if a.dtype.kind == 'i':\n"
+                     "            a.flat[k] = 1 - a.flat[k] if n.startswith('check_') or n == 'converged' else a.flat[k] + 1\n"
+                     "        else:\n"
+                     "            a.flat[k] = a.flat[k] * (1 + 1e-8) if a.flat[k] != 0 else 1e-30\n"
+                     "        f[n][...] = a\n"
+                     "print(len(names))\n";
+    const auto made = test::run_command("/usr/bin/python3 -c \"" + py + "\"");
+    ASSERT_EQ(made.status, 0) << made.out;
+    const std::set<std::string> gets_past = {"A_error", "A_normal_error", "B_error", "D_error", "jacobian_error",
+                                             "mc_A_stderr", "mc_A_normal_stderr", "mc_B_stderr", "mc_D_stderr",
+                                             "mc_jacobian", "mc_jacobian_stderr", "mc_zeta_over_mu_stderr",
+                                             "mc_stress_ratio_stderr", "mc_A", "mc_A_normal", "mc_B", "mc_D"};
+    const std::set<std::string> gets_past_regeneration = {"jacobian_error", "evaluations"};
+    std::size_t count = 0;
+    for (const auto& spec : schema::datasets()) {
+        const std::string path = (d.path / (spec.name + ".h5")).string();
+        ASSERT_TRUE(fs::exists(path)) << spec.name;
+        ++count;
+        const VerifyReport quick = verify_table(path, 0, 2);
+        if (!quick.ok()) {
+            EXPECT_NE(quick.failure.find("dataset '"), std::string::npos) << spec.name << ": " << quick.failure;
+            continue;
+        }
+        EXPECT_TRUE(gets_past.count(spec.name) || gets_past_regeneration.count(spec.name))
+            << spec.name << " passed verify without a regenerated row";
+        const VerifyReport full = verify_table(path, 2, 2);
+        EXPECT_EQ(full.ok(), gets_past_regeneration.count(spec.name) == 1) << spec.name << " with its row regenerated";
+    }
+    EXPECT_EQ(count, 49u);
 }

@@ -247,3 +247,59 @@ TEST(TablegenCli, AFullDiskIsOneLineNamingTheTableAndNoCrash) {
     });
     if (tried == 0) GTEST_SKIP() << "no full disk could be made: no tmpfs mount, no RLIMIT_FSIZE";
 }
+
+namespace {
+
+// A copy of `src` in `dir` with h5py's `code` applied (Debian's /usr/bin/python3; f is the file).
+std::string edited_copy(const test::TempDir& dir, const std::string& src, const std::string& name, const std::string& code) {
+    const std::string path = (dir.path / name).string();
+    std::filesystem::copy_file(src, path);
+    const auto r = run_command("/usr/bin/python3 -c \"import h5py\nf = h5py.File('" + path + "', 'a')\n" + code +
+                               "\nf.close()\"");
+    EXPECT_EQ(r.status, 0) << r.out;
+    return path;
+}
+
+}  // namespace
+
+TEST(TablegenCli, VerifyOfAReadableTableThatFailsExitsOneNamingTheDataset) {
+    // Issue 24: a changed A (or A_normal, B, D) was "an unreadable table", exit 2, and the message
+    // named the row only; a changed stress_ratio, zeta_over_mu or jacobian passed. Now each is read,
+    // fails, and exits 1 (the help's "fails its checks") naming the dataset and the row.
+    test::TempDir d;
+    struct Case {
+        const char* edit;
+        const char* says;
+    };
+    for (const Case& c : {Case{"f['A'][200] *= 1 + 1e-9", "FAILED: dataset 'A'[200] = "},
+                          Case{"f['D'][7] *= 1.001", "FAILED: dataset 'D'[7] = "},
+                          Case{"f['stress_ratio'][300] *= 1 + 1e-8", "FAILED: dataset 'stress_ratio'[300] = "},
+                          Case{"f['zeta_over_mu'][10] *= 1.001", "FAILED: dataset 'zeta_over_mu'[10] = "},
+                          Case{"f['stress_ratio_error'][10] *= 1.001", "FAILED: dataset 'stress_ratio_error'[10] = "},
+                          Case{"f['jacobian'][5, 2, 2] *= 1.001", "FAILED: dataset 'jacobian'[5][2][2] = "}}) {
+        const std::string path = edited_copy(d, GRANFLOW_DEFAULT_TABLE, std::string("t.h5"), c.edit);
+        const auto r = tablegen("verify " + path + " --rows 0");
+        EXPECT_EQ(r.status, 1) << c.edit << "\n" << r.out;
+        EXPECT_NE(r.out.find(c.says), std::string::npos) << c.edit << "\n" << r.out;
+        EXPECT_NE(r.out.find("\nverify: FAIL\n"), std::string::npos) << r.out;
+        std::filesystem::remove(path);
+    }
+}
+
+TEST(TablegenCli, VerifySaysHowMuchItRegeneratedAndTheFullAverageTableFailsAChangedNode) {
+    const auto shipped = tablegen("verify --rows 2");
+    EXPECT_EQ(shipped.status, 0) << shipped.out;
+    EXPECT_NE(shipped.out.find("this build's shipped table, bit for bit (SHA-256)"), std::string::npos) << shipped.out;
+    EXPECT_NE(shipped.out.find("verify: PASS (2 of 422 rows regenerated; --rows 422 regenerates every one)"),
+              std::string::npos) << shipped.out;
+    EXPECT_NE(shipped.out.find("checked at the regenerated rows only (2 of 422): mc_A_stderr"), std::string::npos)
+        << shipped.out;
+    // The issue's node: P[100, 170] times 1.001 was served with exit 0 and passed `verify --rows 5`.
+    test::TempDir d;
+    const std::string full = edited_copy(d, GRANFLOW_FULL_TABLE, "full.h5", "f['P'][100, 170] *= 1.001");
+    const auto r = tablegen("verify " + full + " --rows 5");
+    EXPECT_EQ(r.status, 1) << r.out;
+    EXPECT_NE(r.out.find("FAILED: dataset 'P'[100, 170] = 1.8946383901649417 (phi = 70.88260544865342"),
+              std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("differs from the interpolant of its neighbours by 0.000999"), std::string::npos) << r.out;
+}

@@ -73,7 +73,7 @@ struct FullVerifyReport {
     /// bound + 4 ulp), and of the stored bound against the fresh one (within a factor 2); <= 1 passes
     double worst_mismatch = 0;
     double worst_phi = 0, worst_m = 0;
-    /// the same for the Monte Carlo values and standard errors, in units of 1e-6 of the standard
+    /// the same for the Monte Carlo values and standard errors, in units of 1e-9 of the standard
     /// error (the same seed and samples give the same numbers); <= 1 passes
     double worst_montecarlo = 0;
     bool shipped = false;  ///< this build's shipped full-average.h5, bit for bit (SHA-256)

@@ -15,7 +15,7 @@ struct RegeneratedRow {
     /// max over every cubature value of the row (A, A_normal, B, D, zeta/mu, (AD)^1/2, the
     /// Jacobian, and their bounds) of |regenerated - stored| / stored bound (<= 1 passes)
     double cubature_mismatch = 0;
-    /// the same over the Monte Carlo values and standard errors, in units of 1e-6 of the stored
+    /// the same over the Monte Carlo values and standard errors, in units of 1e-9 of the stored
     /// standard error (the same seed gives the same numbers: <= 1 passes)
     double montecarlo_mismatch = 0;
 };
