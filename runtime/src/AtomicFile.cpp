@@ -224,13 +224,11 @@ OutputSet::~OutputSet() {
     if (!committed_) discard();
 }
 
-void OutputSet::prepare() {
-    if (!staging_.empty()) return;
-    const fs::path d(dir_);
+// dir_ and every missing folder above it, outermost first.
+void OutputSet::make_folders() {
     std::error_code ec;
-    if (fs::exists(d, ec) && !fs::is_directory(d, ec)) throw OutputError(dir_, "it exists and is not a folder");
     std::vector<fs::path> missing;  // innermost first
-    for (fs::path p = fs::absolute(d, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) missing.push_back(p);
+    for (fs::path p = fs::absolute(dir_, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) missing.push_back(p);
     for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
         if (::mkdir(it->c_str(), 0755) != 0 && errno != EEXIST) {
             const int err = errno;
@@ -240,18 +238,30 @@ void OutputSet::prepare() {
         created_dirs_.push_back(it->string());
         dir_slots_.push_back(claim(g_dir_used, g_dirs, it->string()));
     }
-    remove_orphans(d.string());
+}
+
+void OutputSet::prepare() {
+    if (!staging_.empty()) return;
+    const fs::path d(dir_);
+    std::error_code ec;
+    if (fs::exists(d, ec) && !fs::is_directory(d, ec)) throw OutputError(dir_, "it exists and is not a folder");
     const std::string s = (d / (".granflow-staging." + std::to_string(::getpid()) + "." +
                                 std::to_string(g_counter.fetch_add(1))))
                               .string();
-    if (::mkdir(s.c_str(), 0755) != 0) {
+    // Another process's set that created the same folder removes it when it is discarded and
+    // empty, which it is until our staging folder is in it: then make it again.
+    for (int attempt = 1;; ++attempt) {
+        make_folders();
+        if (::mkdir(s.c_str(), 0755) == 0) break;
         const int err = errno;
+        if (err == ENOENT && attempt < 100) continue;
         discard();
         throw OutputError(dir_, concat("cannot create a staging folder in it: ", std::strerror(err)));
     }
     staging_ = s;
     staged_dirs_.push_back(s);
     dir_slots_.push_back(claim(g_dir_used, g_dirs, s));
+    remove_orphans(d.string());
 }
 
 std::string OutputSet::stage(const std::string& name) {

@@ -100,6 +100,7 @@ public:
 
 private:
     void prepare();
+    void make_folders();
     void sync_staged() const;
     void move_staged();
     void discard() noexcept;
