@@ -41,7 +41,7 @@ add_executable(test_tablegen
   tablegen/test_table_writer.cpp
   tablegen/test_tablegen_cli.cpp)
 target_link_libraries(test_tablegen PRIVATE granflow_test_paths granflow_tablegen GTest::gtest_main nlohmann_json::nlohmann_json GSL::gsl)
-target_compile_definitions(test_tablegen PRIVATE GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>"
+target_compile_definitions(test_tablegen PRIVATE GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>" GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             GRANFLOW_FULL_TABLE="${PROJECT_SOURCE_DIR}/tables/full-average.h5")
 add_dependencies(test_tablegen tablegen)
 gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

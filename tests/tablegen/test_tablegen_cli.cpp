@@ -282,6 +282,9 @@ TEST(TablegenCli, VerifyOfAReadableTableThatFailsExitsOneNamingTheDataset) {
         EXPECT_EQ(r.status, 1) << c.edit << "\n" << r.out;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.edit << "\n" << r.out;
         EXPECT_NE(r.out.find("\nverify: FAIL\n"), std::string::npos) << r.out;
+        // The reader outside the project (h5py) sees each change too; it missed the 1e-8 one.
+        const auto h5 = run_command("/usr/bin/python3 " + std::string(GRANFLOW_SOURCE_DIR) + "/scripts/check-table-h5py " + path);
+        EXPECT_NE(h5.status, 0) << c.edit << "\n" << h5.out;
         std::filesystem::remove(path);
     }
 }
