@@ -47,6 +47,43 @@ void Closures::check(std::span<const double> nu, std::span<const double> T) cons
             throw BadInput(concat("T[", i, "]"), T[i], "[0, inf) m^2/s^2");
 }
 
+void Closures::check_reported(std::span<const double> nu, std::span<const double> T) const {
+    check(nu);
+    const double inf = std::numeric_limits<double>::infinity();
+    bool bad = false;  // branch-free, as check(): T > 0 is false for -0 and NaN
+    for (std::size_t i = 0; i < T.size(); ++i) bad |= !(T[i] > 0) | !(T[i] < inf);
+    if (!bad) return;
+    for (std::size_t i = 0; i < T.size(); ++i) {
+        if (T[i] == 0)
+            throw BadInput(concat("T[", i, "]"), T[i], kReportedTRange,
+                           "at T = 0 (and -0) mu, zeta and k are infinite and gamma is zero, the rate-independent "
+                           "limit (2.49); only the library's unchecked Closures and Model return them (+inf)");
+        if (!(T[i] > 0 && T[i] < inf)) throw BadInput(concat("T[", i, "]"), T[i], kReportedTRange);
+    }
+}
+
+void Closures::check_finite(std::span<const double> nu, std::span<const double> T,
+                            std::initializer_list<std::pair<const char*, std::span<const double>>> closures) {
+    bool bad = false;
+    for (const auto& [name, v] : closures)
+        for (std::size_t i = 0; i < v.size(); ++i) bad |= !std::isfinite(v[i]);
+    if (!bad) return;
+    for (std::size_t i = 0; i < nu.size(); ++i)  // the first state, then its first closure
+        for (const auto& [name, v] : closures)
+            if (i < v.size() && !std::isfinite(v[i]))
+                throw BadInput(concat("T[", i, "]"), T[i], kReportedTRange,
+                               concat("at nu = ", nu[i], " the closure ", name, " = ", v[i],
+                                      " overflows a double; every closure must be finite"));
+}
+
+void Closures::evaluate_checked(std::span<const double> nu, std::span<const double> T, std::span<double> a,
+                                std::span<double> mu, std::span<double> k, std::span<double> gamma) const {
+    same_size(nu.size(), T.size(), "T");
+    check_reported(nu, T);
+    evaluate(nu, T, a, mu, k, gamma);
+    check_finite(nu, T, {{"a", a}, {"mu", mu}, {"k", k}, {"gamma", gamma}});
+}
+
 template <bool kBetaConstant, bool kKappaConstant, bool kSavage>
 bool Closures::kernel(std::span<const double> nu_in, std::span<const double> T_in, double* __restrict a,
                       double* __restrict mu, double* __restrict k, double* __restrict gamma) const {

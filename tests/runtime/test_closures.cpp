@@ -153,6 +153,47 @@ TEST(Closures, DomainPolicy) {
     expect_error([&] { c.a(nu, T, a); }, "nu[2] = 0.95");
 }
 
+TEST(Closures, TheReportedPolicyRefusesWhatNoCallerCanUse) {
+    // evaluate_checked (the CLI's `granflow closures`, Python's granflow.closures): T in (0, inf)
+    // stated one way, -0 refused with 0, every closure finite. The unchecked batch keeps its own.
+    const Closures c(paper(), ModelOptions{}, exact());
+    auto checked = [&](double nu, double T) {
+        double a, mu, k, g;
+        c.evaluate_checked(std::span<const double>(&nu, 1), std::span<const double>(&T, 1), std::span<double>(&a, 1),
+                           std::span<double>(&mu, 1), std::span<double>(&k, 1), std::span<double>(&g, 1));
+        return mu;
+    };
+    const std::string range = " is outside the allowed range (0, inf) m^2/s^2";
+    for (auto [T, says] : {std::pair{0.0, "T[0] = 0" + range + "; at T = 0 (and -0) mu, zeta and k are infinite"},
+                           {-0.0, "T[0] = -0" + range + "; at T = 0 (and -0)"},
+                           {-1.0, "T[0] = -1" + range},
+                           {double(NAN), "T[0] = nan" + range},
+                           {double(INFINITY), "T[0] = inf" + range},
+                           {1e308, "T[0] = 1e+308" + range + "; at nu = 0.8 the closure a = inf overflows a double"}}) {
+        try {
+            checked(0.8, T);
+            ADD_FAILURE() << T << " was not refused";
+        } catch (const BadInput& e) {
+            EXPECT_EQ(e.key(), "T[0]");
+            EXPECT_EQ(e.allowed(), Closures::kReportedTRange);
+            EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        }
+    }
+    expect_error([&] { checked(0.7, 1.0); }, "nu[0] = 0.7 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)");
+    EXPECT_EQ(checked(0.8, 1e-3), one(c, 0.8, 1e-3, 1));  // what it lets through is the batch's value
+    // The unchecked batch still returns the rate-independent limit, and the sign of -0 with it.
+    EXPECT_EQ(one(c, 0.8, 0.0, 1), INFINITY);
+    EXPECT_EQ(one(c, 0.8, -0.0, 1), -INFINITY);
+    EXPECT_EQ(one(c, 0.8, 1e308, 0), INFINITY);
+    // In a batch, the first state that overflows, and the closure that did.
+    const std::vector<double> nu = {0.8, 0.85, 0.85}, T = {1e-3, 1e-3, 1e308};
+    std::vector<double> a(3);
+    expect_error([&] { c.evaluate_checked(nu, T, a, {}, {}, {}); }, "T[2] = 1e+308");
+    const std::vector<double> zeta = {1.0, 2.0, INFINITY};
+    expect_error([&] { Closures::check_finite(nu, T, {{"zeta", std::span<const double>(zeta)}}); },
+                 "at nu = 0.85 the closure zeta = inf overflows a double");
+}
+
 TEST(Closures, MaterialAndOptionsAreValidated) {
     auto bad = [](Material m, const std::string& says) {
         expect_error([&] { Closures(m, ModelOptions{}, exact()); }, says);

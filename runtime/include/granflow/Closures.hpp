@@ -13,10 +13,17 @@
 //   T >= 0               T < 0 is refused. T = 0 is the rate-independent limit: a = a_v, gamma = 0,
 //                        mu = zeta = k = +infinity.
 //   NaN anywhere is refused. Every refusal is an Error naming the index, value and range.
+//
+// The entry points that hand the closures on to a user (the CLI's `granflow closures`, Python's
+// granflow.closures) apply a stricter policy, defined here once (check_reported, check_finite,
+// evaluate_checked): T in (0, inf), -0 included in the refusal (T = +-0 gives mu = k = +-inf), and
+// every closure finite (a huge T overflows a). The unchecked batches above keep their domain.
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/Coefficients.hpp"
@@ -40,6 +47,20 @@ public:
 
     /// Refuses inputs outside the domain policy (see the file comment). T may be empty.
     void check(std::span<const double> nu, std::span<const double> T = {}) const;
+
+    /// The range of T under the reported policy, as every message and help text states it.
+    static constexpr const char* kReportedTRange = "(0, inf) m^2/s^2";
+    /// Refuses what the reported policy refuses before an evaluation: nu as check() does, and T
+    /// outside (0, inf) (-0, NaN and inf included): a BadInput "T[i]" with the range above.
+    void check_reported(std::span<const double> nu, std::span<const double> T) const;
+    /// Refuses the first state i where one of the named closures is not finite (an overflow of a
+    /// double at a huge T): a BadInput "T[i]" with the range above and the closure that overflowed.
+    static void check_finite(std::span<const double> nu, std::span<const double> T,
+                             std::initializer_list<std::pair<const char*, std::span<const double>>> closures);
+    /// evaluate() under the reported policy: check_reported, the batch, then check_finite of the
+    /// outputs asked for. The hot loop is evaluate()'s, unchanged; the checks are passes around it.
+    void evaluate_checked(std::span<const double> nu, std::span<const double> T, std::span<double> a,
+                          std::span<double> mu, std::span<double> k, std::span<double> gamma) const;
 
     /// a, mu, k and gamma together, the set a solver needs; any output may be empty to skip it.
     /// Inputs outside the domain are an Error (the outputs are then unspecified).
