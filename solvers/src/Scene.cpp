@@ -1,12 +1,20 @@
 #include "granflow/solvers/Scene.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <filesystem>
-#include <fstream>
 #include <functional>
+#include <map>
+#include <regex>
+#include <charconv>
+#include <cstdio>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -237,22 +245,96 @@ void set_key(Scene& s, const std::string& section, const std::string& name, cons
                 Error::Kind::BadInput);
 }
 
-// toml++ reads 1e-400 as 0 without a word (it refuses 1e400 itself). A zero or subnormal float is
-// checked against its literal in the text: one that underflows a double is a BadInput, so the
-// value typed, not the 0 it became, is what the message shows.
-void check_floats(const toml::node& n, const std::string& key, const std::string& text) {
-    if (auto t = n.as_table()) {
-        for (const auto& [k, v] : *t) check_floats(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()), text);
+// TOML text as toml++ parsed it. toml++ refuses a number literal that TOML's types cannot hold:
+// an integer beyond 64 bits (99999999999999999999) or a float beyond a double (1e400). That is a
+// number out of range, not a malformed value: such a literal is put back as the float it is (or as
+// +-inf, 0 beyond a double), and `typed` keeps the literal at its (line, column) for the messages.
+struct Toml {
+    toml::table root;
+    std::string text;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::string> typed;
+};
+
+// The offset of a 1-based (line, column) in `text`, or npos.
+std::size_t offset_of(const std::string& text, std::uint32_t line, std::uint32_t column) {
+    std::size_t at = 0;
+    for (std::uint32_t l = 1; l < line && at != std::string::npos; ++l) {
+        at = text.find('\n', at);
+        if (at != std::string::npos) ++at;
+    }
+    return at == std::string::npos || at + column - 1 > text.size() ? std::string::npos : at + column - 1;
+}
+
+// Puts the decimal number literal that ends (or starts) at the parse error `at` back in a form
+// toml++ takes; false if there is none there.
+bool widen_number(Toml& t, std::uint32_t line, std::size_t at) {
+    static const std::regex decimal(R"([+-]?[0-9][0-9_]*(\.[0-9][0-9_]*)?([eE][+-]?[0-9][0-9_]*)?)");
+    auto part = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '+' || c == '-';
+    };
+    std::size_t b = at, e = at;
+    while (b > 0 && t.text[b - 1] != '\n' && part(t.text[b - 1])) --b;
+    while (e < t.text.size() && part(t.text[e])) ++e;
+    std::string literal = t.text.substr(b, e - b);
+    if (literal.empty() || !std::regex_match(literal, decimal)) return false;
+    std::string digits = literal;
+    std::erase(digits, '_');
+    errno = 0;
+    const double v = std::strtod(digits.c_str(), nullptr);
+    const bool range = errno == ERANGE;
+    long long i = 0;
+    const char* first = digits.c_str() + (digits[0] == '+');
+    const bool fits = digits.find_first_of(".eE") == std::string::npos
+                          ? std::from_chars(first, digits.c_str() + digits.size(), i).ec == std::errc{}
+                          : !range;
+    if (fits && literal.size() <= 126) return false;  // a number toml++ takes: the error is another
+    char buf[40] = "0.0";
+    if (!range) *std::to_chars(buf, buf + sizeof buf - 1, v, std::chars_format::scientific).ptr = '\0';
+    else if (std::fabs(v) > 1) std::snprintf(buf, sizeof buf, "%s", v < 0 ? "-inf" : "inf");
+    const std::size_t nl = b == 0 ? std::string::npos : t.text.rfind('\n', b - 1);
+    const auto column = static_cast<std::uint32_t>(b - (nl == std::string::npos ? 0 : nl + 1) + 1);
+    if (range) t.typed[{line, column}] = literal;
+    t.text.replace(b, e - b, buf);
+    return true;
+}
+
+Toml parse_toml(const std::string& text, const std::string& source) {
+    Toml t{{}, text, {}};
+    for (int tries = 0;; ++tries) {
+        try {
+            t.root = toml::parse(t.text, source);
+            return t;
+        } catch (const toml::parse_error& e) {
+            const auto& r = e.source().begin;
+            const std::size_t at = offset_of(t.text, r.line, r.column);
+            if (tries >= 64 || at == std::string::npos || !widen_number(t, r.line, at)) throw;
+        }
+    }
+}
+
+// A float beyond a double's range is a BadInput showing the literal typed, not the 0 or inf it
+// became: toml++ reads 1e-400 as 0 without a word, and parse_toml puts 1e400 back as inf. A zero
+// or subnormal float is checked against its literal in the text.
+void check_floats(const toml::node& n, const std::string& key, const Toml& t) {
+    if (auto tab = n.as_table()) {
+        for (const auto& [k, v] : *tab)
+            check_floats(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()), t);
     } else if (auto a = n.as_array()) {
-        for (const auto& v : *a) check_floats(v, key, text);
+        for (const auto& v : *a) check_floats(v, key, t);
     } else if (auto f = n.as_floating_point()) {
         const double v = f->get();
-        if (v == 0 ? false : std::fabs(v) >= std::numeric_limits<double>::min()) return;
         const auto& r = n.source();
-        std::size_t at = 0;
-        for (std::uint32_t line = 1; line < r.begin.line && at != std::string::npos; ++line) at = text.find('\n', at) + 1;
+        if (const auto it = t.typed.find({r.begin.line, r.begin.column}); it != t.typed.end()) {
+            if (std::isinf(v))
+                throw BadInput(key, it->second, "a number a double can hold (magnitude at most 1.8e308)", {},
+                               "overflows a double");
+            throw BadInput(key, it->second, "a number a double can hold (magnitude 0 or at least 2.2e-308)", {},
+                           "underflows a double");
+        }
+        if (v == 0 ? false : std::fabs(v) >= std::numeric_limits<double>::min()) return;
+        const std::size_t at = offset_of(t.text, r.begin.line, r.begin.column);
         if (at == std::string::npos || r.end.line != r.begin.line) return;
-        std::string literal = text.substr(at + r.begin.column - 1, r.end.column - r.begin.column);
+        std::string literal = t.text.substr(at, r.end.column - r.begin.column);
         std::erase(literal, '_');
         errno = 0;
         std::strtod(literal.c_str(), nullptr);
@@ -285,22 +367,22 @@ void apply_override(Scene& s, const std::string& o, const std::string& via = "--
         throw Error(concat("--set '", section, ".", name, "=...': the value holds a line break or a NUL; a --set value is "
                            "one TOML value on one line"),
                     Error::Kind::BadInput);
-    toml::table parsed;
+    Toml parsed;
     try {
-        parsed = toml::parse("v = " + value);
+        parsed = parse_toml("v = " + value, "--set");
     } catch (const toml::parse_error&) {
-        parsed = toml::table{{"v", value}};
+        parsed.root = toml::table{{"v", value}};
     }
     try {
-        check_floats(parsed, "", "v = " + value);
+        check_floats(parsed.root, "", parsed);
     } catch (BadInput& e) {
         e.rename(section + "." + name);
         e.add_context(via + " " + o);
         throw;
     }
-    if (parsed.size() != 1 || !parsed.contains("v"))
+    if (parsed.root.size() != 1 || !parsed.root.contains("v"))
         throw Error(concat("--set '", o, "': the value must be exactly one TOML value"), Error::Kind::BadInput);
-    set_key(s, section, name, *parsed.get("v"), via + " " + o);
+    set_key(s, section, name, *parsed.root.get("v"), via + " " + o);
 }
 
 [[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
@@ -356,21 +438,21 @@ std::vector<double> Sweep::values(bool logarithmic) const {
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
     Scene s;
     s.source = source;
-    toml::table root;
+    Toml parsed;
     try {
-        root = toml::parse(text, source);
+        parsed = parse_toml(text, source);
     } catch (const toml::parse_error& e) {
         std::ostringstream os;
         os << e.description() << " (line " << e.source().begin.line << ", column " << e.source().begin.column << ")";
         throw Error(concat("scene '", source, "' is not valid TOML: ", os.str()), Error::Kind::BadInput);
     }
     try {
-        check_floats(root, "", text);
+        check_floats(parsed.root, "", parsed);
     } catch (BadInput& e) {
         e.add_context("scene '" + source + "'");
         throw;
     }
-    apply_table(s, root, source);
+    apply_table(s, parsed.root, source);
     for (const auto& o : overrides) apply_override(s, o);
     s.overrides = overrides;
     validate_intrinsic(s);
@@ -410,22 +492,55 @@ std::string Scene::where(const std::string& key) const {
     return it != origin.end() ? it->second : "scene '" + source + "'";
 }
 
-std::string read_scene_file(const std::string& path) {
-    std::error_code ec;
-    const std::string allowed = "a scene file (TOML, docs/scenes.md)";
-    if (path.empty()) throw BadInput("scene", "''", allowed, {}, "is an empty path");
-    if (std::filesystem::is_directory(path, ec)) throw BadInput("scene", "'" + path + "'", allowed, {}, "is a folder");
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-        throw BadInput("scene", "'" + path + "'", allowed, {}, "is not a regular file");
-    constexpr std::uintmax_t kMaxBytes = 1 << 20;  // a scene is a few hundred bytes
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw BadInput("scene", "'" + path + "'", allowed, {}, "cannot be read (missing or unreadable)");
+namespace {
+
+// The text of an open scene file, at most kMaxBytes; every read error is an error (EIO from
+// /proc/self/mem must not read as an empty scene).
+std::string read_all(int fd, const std::string& path, const std::string& allowed) {
+    constexpr std::size_t kMaxBytes = 1 << 20;  // a scene is a few hundred bytes
     std::string text;
     char buf[4096];
-    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-        text.append(buf, static_cast<std::size_t>(in.gcount()));
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0)
+            throw BadInput("scene", "'" + path + "'", allowed, {},
+                           concat("cannot be read (", std::strerror(errno), ")"));
+        if (n == 0) return text;
+        text.append(buf, static_cast<std::size_t>(n));
         if (text.size() > kMaxBytes) throw BadInput("scene", "'" + path + "'", allowed + ", at most 1 MiB", {}, "is too large");
     }
+}
+
+}  // namespace
+
+std::string read_scene_file(const std::string& path) {
+    const std::string allowed = "a scene file (TOML, docs/scenes.md)";
+    auto refuse = [&](const std::string& problem) { return BadInput("scene", "'" + path + "'", allowed, {}, problem); };
+    if (path.empty()) throw BadInput("scene", "''", allowed, {}, "is an empty path");
+    // A device or a FIFO is not even opened (an open can have effects); the open file is checked
+    // again, so what is read is what was checked. O_NONBLOCK: a FIFO's open never waits for a writer.
+    auto kind = [&](const struct stat& st) {
+        if (S_ISDIR(st.st_mode)) throw refuse("is a folder");
+        if (!S_ISREG(st.st_mode)) throw refuse("is not a regular file (a device, a FIFO or a socket)");
+    };
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0) kind(st);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) throw refuse(concat("cannot be read (", std::strerror(errno), ")"));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    if (::fstat(fd, &st) != 0) throw refuse(concat("cannot be read (", std::strerror(errno), ")"));
+    kind(st);
+    std::string text = read_all(fd, path, allowed);
+    // A file with nothing in it is a scene that was never written (a failed copy, `> file`), not a
+    // request for the defaults: those are asked for with a comment, which is TOML's empty document.
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+        throw refuse(concat(text.empty() ? "is empty (zero bytes)" : "holds only white space",
+                            "; to run every key at its default on purpose, give a scene with a comment only, such as "
+                            "'# every key at its default'"));
     return text;
 }
 

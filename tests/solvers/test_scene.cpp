@@ -84,6 +84,38 @@ TEST(Scene, UnknownKeysAndWrongTypesAreErrors) {
     expect_error([] { load_scene("/nonexistent.toml"); }, "'/nonexistent.toml' cannot be read");
 }
 
+TEST(Scene, NumbersTomlCannotHoldAreOutOfRangeNotMalformed) {
+    // toml++ refuses integers beyond 64 bits and floats beyond a double: numbers, out of range.
+    expect_error([] { parse("[chute]\nhalf_width_d = 99999999999999999999\n"); },
+                 "scene 't.toml': chute.half_width_d = 1e+20 is outside the allowed range (0, 1e5]");
+    expect_error([] { parse("", {"chute.half_width_d=-1_000_000_000_000_000_000_000"}); },
+                 "--set chute.half_width_d=-1_000_000_000_000_000_000_000: chute.half_width_d = -1e+21 is outside");
+    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 99999999999999999999]"}); },
+                 "shear.sweep_nu = [0.76, 0.89, 1e+20] is not [min, max, points] with min < max and an integer");
+    expect_error([] { parse("[material]\nd = 0.005\na0 = 1e400 # Pa\n"); },
+                 "scene 't.toml': material.a0 = 1e400 overflows a double; allowed: a number a double can hold");
+    // The literal kept is the one at the value's place, also after a rewrite earlier on its line.
+    expect_error([] { parse("[shear]\ncompare_phi_deg = [99999999999999999999, 1e-400]\n"); },
+                 "shear.compare_phi_deg = 1e-400 underflows a double");
+    // A large number that fits is taken as it is (model.beta has no upper bound), and words stay words.
+    EXPECT_EQ(parse("", {"model.beta=99999999999999999999"}).model.beta, 1e20);
+    expect_error([] { parse("", {"chute.g=12abc"}); }, "chute.g = \"12abc\" is not a number");
+}
+
+TEST(Scene, AnEmptySceneFileIsRefusedAndACommentRunsTheDefaults) {
+    test::TempDir t;
+    std::ofstream(t.path / "empty.toml").close();
+    std::ofstream(t.path / "blank.toml") << "\n  \r\n";
+    std::ofstream(t.path / "comment.toml") << "# every key at its default\n";
+    expect_error([&] { load_scene((t.path / "empty.toml").string()); },
+                 "is empty (zero bytes); to run every key at its default on purpose, give a scene with a comment only");
+    expect_error([&] { load_scene((t.path / "blank.toml").string()); }, "holds only white space");
+    const Scene s = load_scene((t.path / "comment.toml").string());
+    EXPECT_EQ(s.material.phi_deg, Scene().material.phi_deg);
+    EXPECT_EQ(s.chute.half_width_d, Scene().chute.half_width_d);
+    EXPECT_TRUE(s.origin.empty());
+}
+
 TEST(Scene, RangesAreCheckedForTheProblemRun) {
     // Errors name where the value came from: the --set, or the scene file.
     auto bad = [](const std::string& set, const std::string& says) {

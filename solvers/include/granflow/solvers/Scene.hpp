@@ -91,9 +91,12 @@ struct Scene {
 };
 
 /// Reads a scene file, then applies overrides "section.key=value" in order. The path must name a
-/// regular file (a folder, an empty path or a device is a BadInput naming --scene).
+/// regular file (a folder, an empty path, a device or a FIFO is a BadInput naming --scene, found
+/// without reading it).
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
-/// A scene file's text, with load_scene's checks of the path (at most 1 MiB).
+/// A scene file's text, with load_scene's checks of the path (at most 1 MiB). A read that fails
+/// (EIO) is a BadInput, and so is a file with nothing in it (zero bytes or white space only):
+/// the defaults are asked for with a comment-only scene, never by an empty file.
 std::string read_scene_file(const std::string& path);
 /// The same from TOML text; `source` names it in messages.
 Scene parse_scene(const std::string& toml_text, const std::string& source,
