@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -220,11 +221,32 @@ std::vector<std::string> SweepPlan::case_overrides(std::size_t i) const {
 
 namespace {
 
+// A table path the user gave (in the scene, a --set or a --vary) that names no file, or a folder,
+// a device or a FIFO, is a bad input of that key (exit 2), found before the table code is asked
+// to open it; a regular file that is no table stays the table code's BadTable.
+void check_table_path(const Scene& s, const std::string& key, const std::string& path, const char* what) {
+    if (path.empty()) return;  // the shipped table, found at run time
+    std::error_code ec;
+    const auto type = std::filesystem::status(path, ec).type();
+    using T = std::filesystem::file_type;
+    if (type == T::regular || type == T::none || type == T::unknown) return;  // none: status failed (EACCES)
+    BadInput e(key, "'" + path + "'", concat(what, " (HDF5, docs/table-format.md)"), {},
+               type == T::not_found   ? "does not exist"
+               : type == T::directory ? "is a folder"
+                                      : "is not a regular file (a device, a FIFO or a socket)");
+    e.add_context(s.where(key));
+    throw e;
+}
+
 // The tables a scene reads, loaded now in this thread (a sweep's workers then find them in the
 // cache: no load and no fork in a worker), and their checksums.
 nlohmann::ordered_json load_tables(const Scene& t, const std::string& problem) {
+    const bool full = t.average == Scene::Average::Full && problem != "coefficients";
+    if (t.coefficients == CoefficientSource::Kind::Table)
+        check_table_path(t, "model.table", t.table, "a coefficient table file");
+    if (full) check_table_path(t, "model.full_table", t.full_table, "a full-average table file");
     scene_source(t, problem == "coefficients" ? kAllQuantities : kA | kD);
-    if (t.average == Scene::Average::Full && problem != "coefficients") scene_full_average(t);
+    if (full) scene_full_average(t);
     const RunRecord r = make_record(t, "granflow sweep", problem);
     return {r.table_sha256, r.full_table_sha256};
 }

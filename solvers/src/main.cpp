@@ -20,7 +20,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
-#include <sstream>
 #include <iostream>
 
 #include "granflow/DataFiles.hpp"
@@ -52,14 +51,18 @@ Error usage_error(const Parts&... parts) {
     return Error(concat(parts...), Error::Kind::BadInput);
 }
 
-// A whole string as one double: nullopt if it is not a number or if it over- or underflows a
-// double (strtod's ERANGE: 1e-400 would otherwise read as 0, 1e400 as inf).
-std::optional<double> to_double(const std::string& text) {
-    if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
+// A whole string as one double, or a BadInput `key = 'text'` that says why not: not a number, or a
+// number beyond a double's range (strtod's ERANGE: 1e-400 would otherwise read as 0, 1e400 as inf).
+double to_double(const std::string& text, const std::string& key, const std::string& allowed) {
+    auto refuse = [&](const char* problem) { return BadInput(key, "'" + text + "'", allowed, {}, problem); };
+    if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) throw refuse("is not a number");
     char* end = nullptr;
     errno = 0;
     const double x = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || errno == ERANGE) return std::nullopt;
+    if (end == text.c_str() || *end != '\0') throw refuse("is not a number");
+    if (errno == ERANGE)
+        throw refuse(std::fabs(x) > 1 ? "overflows a double (magnitude at most 1.8e308)"
+                                      : "underflows a double (magnitude 0 or at least 2.2e-308)");
     return x;
 }
 
@@ -83,11 +86,7 @@ const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, t
 
 int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table,
                      bool table_given) {
-    const auto parsed = to_double(phi_text);
-    if (!parsed)
-        throw usage_error("--phi = '", phi_text, "' is not a number a double can hold; allowed: [", kPhiMinDeg, ", ",
-                          kPhiMaxDeg, "] deg");
-    const double phi = *parsed;
+    const double phi = to_double(phi_text, "--phi", concat("[", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg"));
     check_phi(phi, "--phi");
     const auto kind = CoefficientSource::parse_kind(source);
     nlohmann::ordered_json j;
@@ -122,9 +121,7 @@ const char* closure_name(const granflow::solvers::Scene& s) {
 // The full average (2.32) along e_xy at m = <e_xy>/eps (docs/full-average.md), from the shipped
 // full-average table or by direct cubature: the keys of `tablegen average`.
 int run_full_average(const std::string& phi_text, double m, const std::string& source, const std::string& full_table) {
-    const auto parsed = to_double(phi_text);
-    if (!parsed) throw usage_error("--phi = '", phi_text, "' is not a number a double can hold");
-    const double phi = *parsed;
+    const double phi = to_double(phi_text, "--phi", concat("[", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg"));
     check_phi(phi, "--phi");
     if (!(m >= 0 && m <= 1e6)) throw usage_error("--mean-xy = ", m, " is outside the allowed range [0, 1e6]; <e_xy>/eps");
     nlohmann::ordered_json j{{"phi_deg", phi}, {"mean_over_eps", {{"xx", 0.0}, {"yy", 0.0}, {"xy", m}}}};
@@ -239,17 +236,14 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     return 0;
 }
 
-// A comma-separated list of numbers; an Error names the option and the entry.
-std::vector<double> parse_list(const std::string& list, const char* option, const char* allowed) {
+// A comma-separated list of numbers; a BadInput names the option and the entry, "--T[2]".
+std::vector<double> parse_list(const std::string& list, const char* option, const std::string& allowed) {
+    if (list.empty()) throw usage_error(option, " is empty; allowed: ", allowed);
     std::vector<double> v;
-    std::stringstream ss(list);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        const auto x = to_double(item);
-        if (!x) throw usage_error(option, " entry '", item, "' is not a number a double can hold; allowed: ", allowed);
-        v.push_back(*x);
+    for (std::size_t from = 0, comma = 0; comma != std::string::npos; from = comma + 1) {  // "1," has an empty 2nd entry
+        comma = list.find(',', from);
+        v.push_back(to_double(list.substr(from, comma - from), concat(option, "[", v.size(), "]"), allowed));
     }
-    if (v.empty()) throw usage_error(option, " is empty; allowed: ", allowed);
     return v;
 }
 
@@ -259,8 +253,10 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
                          const std::string& T_list) {
     const auto s = solvers::load_scene(scene, sets);
     std::vector<double> nu = parse_list(nu_list, "--nu", "a comma-separated list of solids fractions in [nu0, nu_inf)");
-    std::vector<double> T = parse_list(T_list, "--T", "a comma-separated list of temperatures > 0 [m^2/s^2]");
-    if (T.size() == 1) T.assign(nu.size(), T.front());
+    std::vector<double> T =
+        parse_list(T_list, "--T", concat("a comma-separated list of temperatures in ", Closures::kReportedTRange));
+    const bool one_T = T.size() == 1;
+    if (one_T) T.assign(nu.size(), T.front());
     if (T.size() != nu.size())
         throw usage_error("--T has ", T.size(), " entries and --nu ", nu.size(), "; give one T or one per nu");
     const CoefficientSource source = solvers::scene_source(s, kA | kB | kD);
@@ -274,31 +270,27 @@ int run_closures_command(const std::string& scene, const std::vector<std::string
     }();
     const std::size_t n = nu.size();
     std::vector<double> G(n), av(n), aT(n), a(n), mu(n), zeta(n), k(n), gamma(n), beta(n), kappa(n);
+    // The library's reported policy (Closures.hpp), under the options' names: JSON holds no
+    // infinity, and Python's granflow.closures refuses the same states with the same reasons.
+    auto as_options = [&](BadInput& e) {
+        if (e.key().starts_with("nu[")) e.rename("--nu" + e.key().substr(2));
+        else if (e.key().starts_with("T[")) e.rename(one_T ? std::string("--T[0]") : "--T" + e.key().substr(1));
+    };
     try {
-        c.check(nu, T);
+        c.check_reported(nu, T);
+        c.G(nu, G);
+        c.a_v(nu, av);
+        c.a_T(nu, T, aT);
+        c.evaluate(nu, T, a, mu, k, gamma);
+        c.zeta(nu, T, zeta);
+        c.beta(nu, beta);
+        c.kappa(nu, kappa);
+        // a, mu, k, gamma first, as evaluate_checked orders them: Python names the same closure
+        Closures::check_finite(nu, T, {{"a", a}, {"mu", mu}, {"k", k}, {"gamma", gamma}, {"a_T", aT}, {"zeta", zeta}});
     } catch (BadInput& e) {
-        e.rename((e.key().starts_with("nu") ? "--nu" : "--T") + e.key().substr(e.key().find('[')));
+        as_options(e);
         throw;
     }
-    // JSON holds no infinity: a state whose closures are not all finite is refused, with why.
-    for (std::size_t i = 0; i < n; ++i)
-        if (!(T[i] > 0))
-            throw BadInput(concat("--T[", i, "]"), T[i], "(0, inf) m^2/s^2",
-                           "at T = 0 the rate-independent limit has mu, zeta and k infinite and gamma zero (2.49), "
-                           "which JSON cannot hold; the library's Closures and Model return them as +inf");
-    c.G(nu, G);
-    c.a_v(nu, av);
-    c.a_T(nu, T, aT);
-    c.evaluate(nu, T, a, mu, k, gamma);
-    c.zeta(nu, T, zeta);
-    c.beta(nu, beta);
-    c.kappa(nu, kappa);
-    for (std::size_t i = 0; i < n; ++i)
-        for (auto [v, name] : {std::pair{aT[i], "a_T"}, {a[i], "a"}, {mu[i], "mu"}, {zeta[i], "zeta"}, {k[i], "k"},
-                               {gamma[i], "gamma"}})
-            if (!std::isfinite(v))
-                throw BadInput(concat("--T[", i, "]"), T[i], "(0, inf) m^2/s^2, with every closure finite",
-                               concat("at nu = ", nu[i], " the closure ", name, " = ", v, " overflows a double"));
     nlohmann::ordered_json j;
     j["scene"] = s.source;
     j["phi_deg"] = s.material.phi_deg;
@@ -434,6 +426,14 @@ std::string usage_message(const CLI::App& app, int argc, char** argv, const CLI:
         return concat("unknown subcommand '", first, "'", best.empty() ? "" : "; did you mean '" + best + "'?",
                       " (granflow --help lists them)");
     }
+    // CLI11 joins the extras with spaces, so an empty one (granflow figures "") shows as nothing.
+    const auto extras = app.remaining(true);
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) && std::ranges::any_of(extras, &std::string::empty)) {
+        std::string named;
+        for (const auto& x : extras) named += (named.empty() ? "" : ", ") + (x.empty() ? "an empty argument ''" : x);
+        return concat("The following argument", extras.size() > 1 ? "s were" : " was", " not expected: ", named,
+                      " (granflow --help for usage)");
+    }
     return concat(e.what(), " (granflow --help for usage)");
 }
 
@@ -473,6 +473,14 @@ int reporting_errors(const std::function<int()>& command) {
         std::cerr << "granflow: error: " << e.what() << "\n";
         return 1;
     }
+}
+
+// A table option given as "": left out, it means the shipped table, and "" must not quietly mean
+// the same (--scene "" and --out "" are refused where they are read).
+void refuse_empty_path(const CLI::App* sub, const char* option, const std::string& value, const char* what) {
+    if (sub->count(option) > 0 && value.empty())
+        throw BadInput(option, "''", concat(what, " (HDF5); leave ", option, " out for the shipped one"), {},
+                       "is an empty path");
 }
 
 }  // namespace
@@ -535,7 +543,9 @@ int main(int argc, char** argv) {
     clo->add_option("--scene", clo_scene, "scene file (TOML): its [material] and [model]")->required();
     clo->add_option("--set", clo_sets, "override a scene key: section.key=value (repeatable)");
     clo->add_option("--nu", clo_nu, "comma-separated solids fractions, [nu0, nu_inf)")->required();
-    clo->add_option("--T", clo_T, "comma-separated granular temperatures [m^2/s^2], each in [0, inf): one, or one per nu")
+    clo->add_option("--T", clo_T,
+                    concat("comma-separated granular temperatures, each in ", Closures::kReportedTRange,
+                           ": one, or one per nu"))
         ->capture_default_str();
 
     const solvers::SweepCommands sweeps(app);
@@ -543,6 +553,10 @@ int main(int argc, char** argv) {
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
     return reporting_errors([&] {
+        for (auto [sub, t, f] : {std::tuple{coef, &table, &full_table}, {figs, &fig_table, &fig_full}}) {
+            refuse_empty_path(sub, "--table", *t, "a coefficient table file");
+            refuse_empty_path(sub, "--full-table", *f, "a full-average table file");
+        }
         if (*coef && coef->count("--mean-xy")) {
             if (coef->count("--table")) throw usage_error("--table does not apply with --mean-xy (see --full-table)");
             return run_full_average(phi, mean_xy, coef->count("--source") ? source : "table", full_table);

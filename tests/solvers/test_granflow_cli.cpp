@@ -99,7 +99,9 @@ TEST(GranflowCli, ClosuresRefuseStatesOutsideTheDomain) {
     const std::string scene = " --scene " GRANFLOW_SOURCE_DIR "/scenes/paper-fig9.toml";
     for (auto [args, says] : {std::pair{"--nu 0.65", "nu[0] = 0.65 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)"},
                               {"--nu 0.8 --T -1", "T[0] = -1"},
-                              {"--nu 0.8,x", "--nu entry 'x' is not a number"},
+                              {"--nu 0.8,x", "--nu[1] = 'x' is not a number; allowed: a comma-separated list"},
+                              {"--nu 0.8,1e999", "--nu[1] = '1e999' overflows a double (magnitude at most 1.8e308)"},
+                              {"--nu 0.8 --T 1,", "--T[1] = '' is not a number"},
                               {"--nu 0.8,0.85 --T 1,2,3", "--T has 3 entries and --nu 2"}}) {
         const auto r = run_granflow(std::string("closures") + scene + " " + args);
         EXPECT_NE(r.status, 0) << args;
@@ -123,6 +125,12 @@ TEST(GranflowCli, UsageErrorsHaveOneFormAndExitTwo) {
           Case{"shear --scene /dev/null/x", "cannot be read"},
           Case{"chute --scene /dev/zero", "--scene = '/dev/zero' is not a regular file"},
           Case{"chute --scene x --bogus", "granflow: error: The following argument was not expected: --bogus"},
+          // CLI11 joins the extras with spaces: an empty one would be named by nothing at all
+          Case{"figures ''", "granflow: error: The following argument was not expected: an empty argument '' ("},
+          Case{"figures '' x", "The following arguments were not expected: an empty argument '', x ("},
+          Case{"coefficients --phi 1e400",
+               "--phi = '1e400' overflows a double (magnitude at most 1.8e308); allowed: [0.01, 90] deg"},
+          Case{"coefficients --phi 20abc", "--phi = '20abc' is not a number; allowed: [0.01, 90] deg"},
           Case{"chute --scene x --points abc", "granflow: error: "},
           Case{"coefficients --phi 20 --source exakt", "granflow: error: --source = 'exakt'"}}) {
         const auto r = run_granflow(c.args);
@@ -134,10 +142,30 @@ TEST(GranflowCli, UsageErrorsHaveOneFormAndExitTwo) {
     EXPECT_NE(help.out.find("Exit codes: 0 success; 1 the run failed"), std::string::npos) << help.out;
 }
 
+TEST(GranflowCli, AnEmptyTablePathIsRefusedNotTakenForTheShippedTable) {
+    // Left out, --table and --full-table mean the shipped tables; "" is a path that names nothing.
+    test::TempDir t;
+    const auto before = test::snapshot(t.path);
+    for (auto [args, option] :
+         {std::pair{"coefficients --phi 20 --table ''", "--table"},
+          {"coefficients --phi 20 --mean-xy 1 --full-table ''", "--full-table"},
+          {"figures --no-plot --table '' --out ", "--table"},
+          {"figures --no-plot --full-table '' --out ", "--full-table"}}) {
+        const std::string cmd = std::string(args) + (std::string(args).ends_with("--out ") ? t.path.string() : "");
+        const auto r = run_granflow(cmd);
+        EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
+        EXPECT_NE(r.out.find(std::string("granflow: error: ") + option + " = '' is an empty path; allowed: "),
+                  std::string::npos) << cmd << "\n" << r.out;
+        EXPECT_NE(r.out.find(std::string("leave ") + option + " out for the shipped one"), std::string::npos) << r.out;
+    }
+    EXPECT_EQ(test::snapshot(t.path), before);
+}
+
 TEST(GranflowCli, EveryNumericOptionStatesItsRange) {
     for (auto [cmd, option, range] : {std::tuple{"chute", "--points", "odd, [17, 200001]"},
                                       {"chute", "--max-points", "[--points, 1000001]"},
                                       {"chute", "--sample-eta", "[0, b/d]"},
+                                      {"closures", "--T", "each in (0, inf) m^2/s^2"},
                                       {"coefficients", "--phi", "[0.01, 90]"}}) {
         const auto r = run_granflow(std::string(cmd) + " --help");
         ASSERT_EQ(r.status, 0) << r.out;

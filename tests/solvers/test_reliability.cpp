@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,16 +62,96 @@ struct FullDisk {
 }  // namespace
 
 TEST(Reliability, ClosuresRefuseStatesWithNoFiniteAnswer) {
+    // One range for T, stated one way, whatever is wrong with it (Closures::kReportedTRange).
     const std::string base = "closures --scene " + kChute + " --nu 0.8 --T ";
-    for (auto [T, says] : {std::pair{"0", "--T[0] = 0 is outside the allowed range (0, inf) m^2/s^2; at T = 0"},
-                           {"-0", "--T[0] = -0 is outside the allowed range (0, inf)"},
-                           {"1e-400", "--T entry '1e-400' is not a number a double can hold"},
-                           {"1e308", "the closure a_T = inf overflows a double"}}) {
+    const std::string range = " is outside the allowed range (0, inf) m^2/s^2";
+    for (auto [T, says] : {std::pair{"0", "--T[0] = 0" + range + "; at T = 0 (and -0) mu, zeta and k are infinite"},
+                           {"-0", "--T[0] = -0" + range + "; at T = 0 (and -0)"},
+                           {"nan", "--T[0] = nan" + range},
+                           {"-1", "--T[0] = -1" + range},
+                           {"inf", "--T[0] = inf" + range},
+                           {"1e308", "--T[0] = 1e+308" + range + "; at nu = 0.8 the closure a = inf overflows a double"},
+                           {"1e-400", "--T[0] = '1e-400' underflows a double (magnitude 0 or at least 2.2e-308)"}}) {
         const auto r = run_granflow(base + T);
         EXPECT_EQ(r.status, 2) << T << "\n" << r.out;
         EXPECT_NE(r.out.find(says), std::string::npos) << T << "\n" << r.out;
+        EXPECT_EQ(r.out.find("[0, inf)"), std::string::npos) << T << "\n" << r.out;
         EXPECT_EQ(r.out.find("null"), std::string::npos) << T;
     }
+    // One T for two nu: the entry the user typed, --T[0], wherever the state fails.
+    const auto r = run_granflow("closures --scene " + kChute + " --nu 0.8,0.85 --T 1e308");
+    EXPECT_NE(r.out.find("--T[0] = 1e+308" + range + "; at nu = 0.8 "), std::string::npos) << r.out;
+}
+
+TEST(Reliability, NumbersBeyondTheirTypeAreOutOfRangeNotWords) {
+    // toml++ refuses an integer beyond 64 bits; it is a number, out of the key's range.
+    test::TempDir t;
+    const std::string out = " --no-plot --out " + (t.path / "out").string();
+    auto r = run_granflow("chute --scene " + kChute + " --set chute.half_width_d=99999999999999999999" + out);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find("--set chute.half_width_d=99999999999999999999: chute.half_width_d = 1e+20 is outside the "
+                         "allowed range (0, 1e5]"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("is not a number"), std::string::npos) << r.out;
+    r = run_granflow("chute --scene " + kChute + " --set chute.g=-1e999" + out);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find("chute.g = -1e999 overflows a double; allowed: a number a double can hold"), std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(t.path / "out"));
+}
+
+TEST(Reliability, DevicesFoldersAndEmptyFilesAreNoScenes) {
+    // Every read error is an error (EIO from /proc/self/mem is not an empty scene), nothing that is
+    // not a regular file is read (a FIFO must not hang), and an empty file is not the defaults.
+    test::TempDir t;
+    const fs::path fifo = t.path / "fifo", folder = t.path / "folder", empty = t.path / "empty.toml",
+                   blank = t.path / "blank.toml", out = t.path / "out";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+    fs::create_directory(folder);
+    std::ofstream(empty).close();
+    std::ofstream(blank) << " \n\t\n";
+    fs::create_directory(out);
+    std::ofstream(out / "kept.txt") << "a file of an earlier run";
+    const auto before = test::snapshot(t.path);
+    const std::string eio = std::string("cannot be read (") + std::strerror(EIO) + ")";
+    const std::string not_regular = "is not a regular file";
+    const std::vector<std::pair<std::string, std::string>> scenes = {
+        {"/proc/self/mem", eio},     {"/dev/zero", not_regular},   {"/dev/urandom", not_regular},
+        {"/dev/null", not_regular},  {fifo.string(), not_regular}, {folder.string(), "is a folder"},
+        {empty.string(), "is empty (zero bytes); to run every key at its default on purpose, give a scene with a "
+                         "comment only"},
+        {blank.string(), "holds only white space"}};
+    for (const std::string cmd : {"chute --no-plot", "shear --no-plot", "sweep --vary chute.half_width_d=5,6"}) {
+        for (const auto& [scene, says] : scenes) {
+            // timeout: a scene whose read blocks (a FIFO) fails the test instead of hanging it
+            const auto r = test::run_command("timeout 20 " GRANFLOW_EXE " " + cmd + " --scene '" + scene + "' --out " +
+                                             out.string());
+            EXPECT_EQ(r.status, 2) << cmd << " " << scene << "\n" << r.out;
+            EXPECT_NE(r.out.find("granflow: error: --scene = '" + scene + "' " + says), std::string::npos)
+                << cmd << " " << scene << "\n" << r.out;
+        }
+    }
+    EXPECT_EQ(test::snapshot(t.path), before);  // --out as it was, and no scene touched
+}
+
+TEST(Reliability, ASweepTableThatIsNoFileIsABadInputOfItsKey) {
+    // docs/sweeps.md: a bad input found before any case runs is exit 2 and writes nothing.
+    test::TempDir t;
+    const fs::path out = t.path / "out";
+    for (auto [table, says] : {std::pair{std::string("/dev/zero"),
+                                         "is not a regular file (a device, a FIFO or a socket)"},
+                               {t.path.string(), "is a folder"},
+                               {(t.path / "missing.h5").string(), "does not exist"}}) {
+        const auto r = run_granflow("sweep --scene " + kChute + " --vary 'model.table=\"" + table + "\"' --out " +
+                                    out.string());
+        EXPECT_EQ(r.status, 2) << table << "\n" << r.out;
+        EXPECT_NE(r.out.find("--vary model.table=\"" + table + "\": model.table = '" + table + "' " + says +
+                             "; allowed: a coefficient table file"),
+                  std::string::npos)
+            << r.out;
+    }
+    EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Reliability, OneTomlValuePerSetAndNoSilentUnderflow) {
