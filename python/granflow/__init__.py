@@ -6,9 +6,11 @@ The solvers take a scene (a TOML file, or None for the defaults) and `set`, a di
 every core and returns the columns of sweep.csv as numpy arrays (docs/python.md).
 Errors are granflow.Error, a ValueError carrying key, value and allowed (None where a C++ error
 has no such field) and kind ("BadInput", "NoConvergence", "BadTable", "Output", "General").
+A numeric argument of the wrong type (a bool, text, bytes, complex, objects, a buffer of anything but
+floats) is granflow.InputTypeError: a TypeError and a granflow.Error, naming the argument in key.
 """
-from ._granflow import (ChuteResult, Error, ShearResult, Table, chute, closures, coefficients, find_full_table,
-                        find_table, full_average, shear, sweep)
+from ._granflow import (ChuteResult, Error, InputTypeError, ShearResult, Table, chute, closures, coefficients,
+                        find_full_table, find_table, full_average, shear, sweep)
 
-__all__ = ["ChuteResult", "Error", "ShearResult", "Table", "chute", "closures", "coefficients", "find_full_table",
-           "find_table", "full_average", "shear", "sweep"]
+__all__ = ["ChuteResult", "Error", "InputTypeError", "ShearResult", "Table", "chute", "closures", "coefficients",
+           "find_full_table", "find_table", "full_average", "shear", "sweep"]

@@ -27,17 +27,26 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-PyObject* error_type = nullptr;  // granflow.Error, a ValueError; lives as long as the process
+PyObject* error_type = nullptr;       // granflow.Error, a ValueError; lives as long as the process
+PyObject* type_error_type = nullptr;  // granflow.InputTypeError: a granflow.Error and a TypeError
+
+// An argument of the wrong type (a bool, text, bytes, complex, objects): raised as
+// granflow.InputTypeError, which Python code catches as TypeError or as granflow.Error.
+class WrongType : public BadInput {
+public:
+    using BadInput::BadInput;
+};
 
 // granflow.Error with the C++ error's fields: key, value, allowed (None unless a BadInput), kind.
 void raise_error(const Error& e) {
-    py::object inst = py::reinterpret_borrow<py::object>(error_type)(e.what());
+    PyObject* type = dynamic_cast<const WrongType*>(&e) ? type_error_type : error_type;
+    py::object inst = py::reinterpret_borrow<py::object>(type)(e.what());
     const auto* bad = dynamic_cast<const BadInput*>(&e);
     inst.attr("kind") = kind_name(e.kind());
     inst.attr("key") = bad ? py::object(py::str(bad->key())) : py::object(py::none());
     inst.attr("value") = bad ? py::object(py::str(bad->value())) : py::object(py::none());
     inst.attr("allowed") = bad ? py::object(py::str(bad->allowed())) : py::object(py::none());
-    PyErr_SetObject(error_type, inst.ptr());
+    PyErr_SetObject(type, inst.ptr());
 }
 
 // A flat view of x; `scalar` when x was a Python number (0-d).
@@ -47,21 +56,73 @@ struct Input {
     std::span<const double> span() const { return {a.data(), static_cast<std::size_t>(a.size())}; }
 };
 
-Input input(const py::handle& x, const char* name) {
+constexpr const char* kRealNumbers =
+    "a real number (int or float), or a list, tuple or numpy array of them (numpy integer or float dtype; another "
+    "buffer, such as a memoryview, of floats only)";
+
+// repr(x), cut to a line.
+std::string shown(const py::handle& x) {
+    std::string r = py::repr(x);
+    return r.size() > 60 ? r.substr(0, 57) + "..." : r;
+}
+
+}  // namespace
+
+// The one conversion of a numeric argument of the module (solvers.cpp uses it too). Numbers as
+// numpy reads them, but no bool (True is no quantity), no text, bytes or complex, no objects, and a
+// buffer that is not a numpy array only if it holds floats: memoryview(b"abc") is not 97, 98, 99.
+py::array real_array(const py::handle& x, const std::string& name, const char* allowed = kRealNumbers) {
+    auto refuse = [&](const std::string& problem) { return WrongType(name, shown(x), allowed, {}, problem); };
+    if (PyBool_Check(x.ptr())) throw refuse("is a bool, not a number");
+    if (PyUnicode_Check(x.ptr()) || PyBytes_Check(x.ptr()) || PyByteArray_Check(x.ptr()))
+        throw refuse("is text or bytes, not a number");
+    // np.float32(1), np.int64(2) are buffers too. Kept for the process (no decref after Python ends).
+    static const py::handle numpy_scalar = py::object(py::module_::import("numpy").attr("generic")).release();
+    const bool numpy = py::isinstance<py::array>(x) || py::isinstance(x, numpy_scalar);
+    const bool buffer = !numpy && PyObject_CheckBuffer(x.ptr());
     const py::array raw = py::array::ensure(x);
-    const char k = raw ? raw.dtype().kind() : 'O';
-    if (!raw || (k != 'f' && k != 'i' && k != 'u'))
-        throw BadInput(name, std::string(py::repr(x)), "a real number or an array of real numbers", {},
-                       "is not a real number or an array of them");
+    if (!raw) {
+        PyErr_Clear();
+        throw refuse("is not a number or an array of numbers");
+    }
+    const char k = raw.dtype().kind();
+    if (buffer && k != 'f')
+        throw refuse(concat("is a buffer of ", std::string(py::str(raw.dtype())), ", not of floating-point numbers"));
+    if (k == 'f' || k == 'i' || k == 'u') return raw;
+    throw refuse(k == 'b' ? "holds bools, not numbers"
+                 : k == 'c' ? "is complex, not real"
+                 : k == 'U' || k == 'S' ? "holds text, not numbers"
+                 : k == 'O'             ? "holds Python objects (dtype object), not numbers"
+                                        : concat("holds ", std::string(py::str(raw.dtype())), " values, not numbers"));
+}
+
+// One real number (a dict value, a count), by the same rule.
+double real_number(const py::handle& x, const std::string& name) {
+    constexpr const char* kOne = "a real number (int or float, numpy's included)";
+    const py::array raw = real_array(x, name, kOne);
+    if (raw.ndim() != 0) throw WrongType(name, shown(x), kOne, {}, "is not a single number");
+    return *Array::ensure(raw).data();
+}
+
+// A count (points, threads): an int, numpy's included, by the same rule; no float, no bool.
+long long integer_number(const py::handle& x, const std::string& name) {
+    constexpr const char* kInt = "an integer (int, numpy's included)";
+    const py::array raw = real_array(x, name, kInt);
+    const char k = raw.dtype().kind();
+    if (raw.ndim() != 0 || (k != 'i' && k != 'u'))
+        throw WrongType(name, shown(x), kInt, {}, raw.ndim() != 0 ? "is not a single number" : "is not an integer");
+    return py::array_t<long long, py::array::forcecast>::ensure(raw).at();
+}
+
+namespace {
+
+Input input(const py::handle& x, const char* name) {
+    const py::array raw = real_array(x, name);
     return {Array::ensure(raw), raw.ndim() == 0};
 }
 
 // A number or a word from a dict value, as a BadInput naming `key` when it is neither.
-double number_of(const std::string& key, const py::handle& v) {
-    if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v))
-        throw BadInput(key, std::string(py::repr(v)), "a number", {}, "is not a number");
-    return v.cast<double>();
-}
+double number_of(const std::string& key, const py::handle& v) { return real_number(v, key); }
 std::string word_of(const std::string& key, const py::handle& v, const std::string& allowed) {
     if (!py::isinstance<py::str>(v)) throw BadInput(key, std::string(py::repr(v)), allowed, {}, "is not a string");
     return v.cast<std::string>();
@@ -208,18 +269,19 @@ Input broadcast(Input& x, Input& t, const char* t_name, const char* x_name) {
 // the full-average table, as `granflow coefficients --mean-xy`; broadcast as closures are.
 py::dict py_full_average(const py::handle& phi, const py::handle& mean, const std::string& table) {
     static std::map<std::string, FullAverageTable> tables;  // by file version; the GIL is held: no lock
+    Input p = input(phi, "phi_deg"), m = input(mean, "mean_xy");  // the arguments' types before the file
     const std::string path = std::filesystem::absolute(find_full_table(table)).lexically_normal().string();
     const std::string version = solvers::file_version(path);
     auto it = tables.find(version);
     if (it == tables.end()) it = tables.emplace(version, FullAverageTable::load(path)).first;
-    Input p = input(phi, "phi_deg"), m = input(mean, "mean_xy");
+    const bool p_scalar = p.scalar, m_scalar = m.scalar;  // before broadcast widens one
     const Input shape = broadcast(p, m, "mean_xy", "phi_deg");
     std::vector<FullAverageValues> v(shape.span().size());
     try {
         it->second.evaluate(p.span(), m.span(), v);
     } catch (BadInput& e) {
-        if (p.scalar && e.key().starts_with("phi")) e.rename("phi_deg");
-        if (m.scalar && e.key().starts_with("m")) e.rename("mean_xy");
+        if (p_scalar && e.key().starts_with("phi")) e.rename("phi_deg");
+        if (e.key().starts_with("m[")) e.rename(m_scalar ? std::string("mean_xy") : "mean_xy" + e.key().substr(1));
         throw;
     }
     py::dict out;
@@ -242,15 +304,17 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
     std::string source = "table", table;
     const Material m = material_of(material);
     const ModelOptions o = model_of(model, source, table);
-    const Closures c(m, o, source_for(source, table));
     Input x = input(nu, "nu"), t = input(T, "T");
+    const Closures c(m, o, source_for(source, table));
+    // What the caller gave, before one of them is widened: a number is "T", one value "T[0]".
+    const bool x_scalar = x.scalar, t_scalar = t.scalar, x_one = x.span().size() == 1, t_one = t.span().size() == 1;
     const Input shape = broadcast(x, t, "T", "nu");
     Array a = output_like(shape), mu = output_like(shape), k = output_like(shape), g = output_like(shape);
-    try {
-        c.evaluate(x.span(), t.span(), span(a), span(mu), span(k), span(g));
+    try {  // the policy `granflow closures` applies (Closures::evaluate_checked): T > 0, every closure finite
+        c.evaluate_checked(x.span(), t.span(), span(a), span(mu), span(k), span(g));
     } catch (BadInput& e) {
-        if (x.scalar && e.key().starts_with("nu")) e.rename("nu");
-        if (t.scalar && e.key().starts_with("T")) e.rename("T");
+        if (e.key().starts_with("nu[") && (x_scalar || x_one)) e.rename(x_scalar ? "nu" : "nu[0]");
+        if (e.key().starts_with("T[") && (t_scalar || t_one)) e.rename(t_scalar ? "T" : "T[0]");
         throw;
     }
     const bool scalar = shape.scalar;
@@ -270,6 +334,10 @@ PYBIND11_MODULE(_granflow, m) {
     error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, fields.ptr());
     if (!error_type) throw py::error_already_set();
     m.attr("Error") = py::reinterpret_borrow<py::object>(error_type);
+    const py::tuple bases = py::make_tuple(py::handle(error_type), py::handle(PyExc_TypeError));
+    type_error_type = PyErr_NewException("granflow.InputTypeError", bases.ptr(), nullptr);
+    if (!type_error_type) throw py::error_already_set();
+    m.attr("InputTypeError") = py::reinterpret_borrow<py::object>(type_error_type);
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);

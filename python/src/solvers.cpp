@@ -25,6 +25,11 @@ namespace py = pybind11;
 using namespace granflow;
 using namespace granflow::solvers;
 
+// module.cpp's one conversion of the numeric arguments: a TypeError (granflow.InputTypeError)
+// naming the argument for a bool, text, bytes, complex or a buffer of anything but floats.
+py::array real_array(const py::handle& x, const std::string& name, const char* allowed);
+long long integer_number(const py::handle& x, const std::string& name);
+
 namespace {
 
 const std::shared_ptr<TableCache>& tables() {
@@ -106,7 +111,10 @@ struct PyChute {
     RunRecord record;
     py::object summary() const { return to_python(chute_summary(result, record)); }
     py::dict profile() const { return columns_of(profile_table(result)); }
-    py::dict sample(const py::array_t<double, py::array::c_style | py::array::forcecast>& eta_over_d) const {
+    py::dict sample(const py::handle& eta_in) const {
+        using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+        const Array eta_over_d =
+            Array::ensure(real_array(eta_in, "eta_over_d", "real numbers: a list or array of distances eta/d"));
         const double d = result.problem.material.d, b = result.problem.chute.half_width_d;
         std::vector<double> eta;
         for (py::ssize_t i = 0; i < eta_over_d.size(); ++i) {
@@ -139,7 +147,8 @@ struct PyShear {
     }
 };
 
-PyChute py_chute(const py::object& scene, const py::dict& set, int points, int max_points) {
+PyChute py_chute(const py::object& scene, const py::dict& set, const py::handle& points_in, const py::handle& max_in) {
+    const long long points = integer_number(points_in, "points"), max_points = integer_number(max_in, "max_points");
     if (points < 17 || points > 200001 || points % 2 == 0)
         throw BadInput("points", static_cast<double>(points), "odd integers in [17, 200001]",
                        "the extrapolation's meshes share the nodes of N only for odd N");
@@ -149,7 +158,7 @@ PyChute py_chute(const py::object& scene, const py::dict& set, int points, int m
     PyChute r;
     r.record = make_record(s, "granflow.chute (Python)", "chute");
     py::gil_scoped_release free;
-    r.result = run_chute(s, {}, points, max_points);
+    r.result = run_chute(s, {}, static_cast<int>(points), static_cast<int>(max_points));
     return r;
 }
 
@@ -176,13 +185,14 @@ SweepAxis axis_of(const std::string& key, const py::handle& v) {
 }
 
 py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict& set, const std::string& problem,
-                  int threads, const std::string& shard) {
+                  const py::handle& threads_in, const std::string& shard) {
+    const long long threads = integer_number(threads_in, "threads");
     const auto [text, source] = scene_text(scene);
     std::vector<SweepAxis> axes;
     for (auto [k, v] : vary) axes.push_back(axis_of(py::str(k), v));
     if (threads < 0 || threads > 1024) throw BadInput("threads", static_cast<double>(threads), "[0, 1024]", "0 is every core");
     SweepOptions o;
-    o.threads = threads;
+    o.threads = static_cast<int>(threads);
     try {
         o.shard = parse_shard(shard);
     } catch (BadInput& e) {

@@ -3,7 +3,10 @@
 coefficients' closed forms at 90 and 45 deg, and at any angle the sphere averages integrated here
 with scipy (the same eigen-reduction of (2.30) as the C++, but no Carlson integrals); the
 closures of §2 written out from the paper's equations. Never the C++ outputs."""
+import array
 import math
+import pathlib
+import subprocess
 
 import numpy as np
 import pytest
@@ -130,7 +133,7 @@ def test_errors_are_value_errors_with_the_key_value_and_range():
         assert e.value.key == key
     with pytest.raises(granflow.Error) as e:
         granflow.coefficients("twenty")
-    assert e.value.key == "phi_deg"
+    assert e.value.key == "phi_deg" and isinstance(e.value, TypeError)
     with pytest.raises(granflow.Error) as e:
         granflow.coefficients(20.0, table="/nowhere/table.h5")
     assert e.value.kind == "BadTable" and e.value.key is None
@@ -143,3 +146,61 @@ def test_the_shipped_table_is_found(monkeypatch):
     monkeypatch.delenv("GRANFLOW_FULL_TABLE", raising=False)
     assert granflow.find_table().endswith("savage1998.h5")
     assert granflow.find_full_table().endswith("full-average.h5")
+
+
+# The CLI is the reference for what the closures refuse: `granflow closures` at the same state.
+GRANFLOW = pathlib.Path(granflow.__file__).resolve().parents[2] / "bin" / "granflow"
+FIG9 = pathlib.Path(__file__).resolve().parents[2] / "scenes" / "paper-fig9.toml"
+FIG9_MATERIAL = {"phi_deg": 20.0, "rho_s": 1000.0, "d": 0.005, "nu0": 0.75, "nu_inf": 0.9}
+
+
+@pytest.mark.skipif(not GRANFLOW.exists(), reason="the granflow command is not built beside the module")
+@pytest.mark.parametrize("T", [0.0, -0.0, 1e308, float("nan"), -1.0, float("inf")])
+def test_closures_refuse_what_the_cli_refuses_with_its_reasons(T):
+    cli = subprocess.run([str(GRANFLOW), "closures", "--scene", str(FIG9), "--nu", "0.8", "--T", repr(T)],
+                         capture_output=True, text=True, timeout=60)
+    assert cli.returncode == 2, cli.stderr
+    assert cli.stderr.startswith("granflow: error: --T[0] = ")
+    cli_says = cli.stderr.strip().removeprefix("granflow: error: --")
+    for given, key in ((T, "T"), (np.array([T]), "T[0]"), (np.array([1e-3, T]), "T[1]")):
+        nu = 0.8 if key != "T[1]" else np.array([0.8, 0.8])
+        with pytest.raises(granflow.Error) as e:
+            granflow.closures(FIG9_MATERIAL, {}, nu, given)
+        assert e.value.kind == "BadInput" and e.value.key == key
+        assert e.value.allowed == "(0, inf) m^2/s^2"
+        assert str(e.value) == key + cli_says.removeprefix("T[0]")  # the same value, range and reason
+
+
+def test_closures_let_through_what_the_cli_computes():
+    got = granflow.closures(FIG9_MATERIAL, {}, [0.8, 0.85], 1e-3)
+    assert np.all(np.isfinite(got["mu"])) and np.all(got["gamma"] > 0)
+
+
+NOT_REAL = [memoryview(b"abc"), b"abc", bytearray(b"abc"), "20", True, np.bool_(True), [True, False], 20 + 0j,
+            np.array([1 + 2j]), np.array(["20"]), np.array([20.0, None], dtype=object), [20, "x"],
+            memoryview(array.array("i", [20])), None]
+
+
+@pytest.mark.parametrize("bad", NOT_REAL, ids=lambda v: type(v).__name__ + ":" + repr(v)[:20])
+def test_numeric_arguments_refuse_what_is_not_real_numbers(bad):
+    # memoryview(b"abc") must not read as 97, 98, 99: a TypeError (and a granflow.Error) naming the argument
+    calls = ((lambda v: granflow.full_average(20, v), "mean_xy"), (lambda v: granflow.full_average(v, 0.5), "phi_deg"),
+             (lambda v: granflow.coefficients(v), "phi_deg"), (lambda v: granflow.closures({}, {}, v, 1e-3), "nu"),
+             (lambda v: granflow.closures({}, {}, 0.8, v), "T"),
+             (lambda v: granflow.closures({"rho_s": v}, {}, 0.8, 1e-3), "material.rho_s"))
+    for call, name in calls:
+        with pytest.raises(TypeError) as e:
+            call(bad)
+        assert isinstance(e.value, granflow.Error) and isinstance(e.value, granflow.InputTypeError)
+        assert e.value.key == name and str(e.value).startswith(name + " = ")
+
+
+def test_numeric_arguments_take_ints_floats_and_float_buffers_alike():
+    want = granflow.coefficients(25.0)["A"]
+    for phi in (25, np.int64(25), np.float32(25), np.array(25.0), np.uint8(25)):
+        assert granflow.coefficients(phi)["A"] == want
+    for phis in ([25, 30], (25.0, 30.0), np.array([25, 30], dtype=np.int32),
+                 memoryview(array.array("d", [25.0, 30.0]))):
+        assert granflow.coefficients(phis)["A"][0] == want
+    assert granflow.closures({"rho_s": np.float32(1000)}, {"beta": 1}, 0.8, 1e-3)["a"] == \
+        granflow.closures({"rho_s": 1000.0}, {"beta": 1.0}, 0.8, 1e-3)["a"]

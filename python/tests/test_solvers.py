@@ -187,3 +187,34 @@ def test_an_unused_a0_is_an_error_naming_the_closure():
     with pytest.raises(granflow.Error) as e:
         granflow.chute(FIG9, set={"material.a0": 50.0})
     assert e.value.key == "material.a0" and 'chute.closure = "a0"' in str(e.value)
+
+
+def test_scene_files_that_hold_nothing_are_refused_as_the_command_refuses_them(tmp_path):
+    # An empty file is a scene never written, not the defaults (scene=None, or a comment only).
+    (tmp_path / "empty.toml").write_text("")
+    (tmp_path / "comment.toml").write_text("# every key at its default\n")
+    for run in (granflow.shear, granflow.chute):
+        with pytest.raises(granflow.Error) as e:
+            run(tmp_path / "empty.toml")
+        assert e.value.key == "scene" and "is empty (zero bytes)" in str(e.value)
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(tmp_path / "empty.toml", vary={"chute.half_width_d": [5]})
+    assert e.value.key == "scene"
+    assert granflow.shear(tmp_path / "comment.toml").summary["T"] == granflow.shear().summary["T"]
+
+
+def test_counts_and_distances_refuse_what_is_not_a_number():
+    with pytest.raises(TypeError) as e:
+        granflow.chute(FIG9, points=True)
+    assert e.value.key == "points"
+    with pytest.raises(TypeError) as e:
+        granflow.chute(FIG9, points=101.0)
+    assert e.value.key == "points"
+    with pytest.raises(TypeError) as e:
+        granflow.sweep(FIG9, vary={"chute.half_width_d": [5]}, threads=True)
+    assert e.value.key == "threads"
+    r = granflow.chute(FIG9, points=np.int64(17), max_points=np.int64(33), set={"chute.rel_tol": 1e-2})
+    with pytest.raises(TypeError) as e:
+        r.sample(memoryview(b"\x01\x02"))
+    assert e.value.key == "eta_over_d"
+    assert r.sample([0, 1])["nu"].shape == (2,)
