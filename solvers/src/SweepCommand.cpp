@@ -70,12 +70,6 @@ void draw_progress(const SweepProgress& p) {
     std::fflush(stderr);
 }
 
-void write_all(const std::string& out, const SweepFile& head, const std::vector<SweepRow>& rows) {
-    OutputSet files(out);
-    write_sweep(files, head, rows);
-    files.commit();
-}
-
 }  // namespace
 
 namespace {
@@ -107,44 +101,81 @@ SweepFile resumed(const std::string& file, const SweepPlan& plan, const Shard& s
 
 }  // namespace
 
+namespace {
+
+// The options checked before the scene is read.
+void check_sweep_args(const SweepArgs& a) {
+    if (a.resume && a.overwrite)
+        throw Error("--resume and --overwrite ask for opposite things: --resume finishes the sweep.h5 in --out, "
+                    "keeping its rows; --overwrite replaces it with a new sweep; give one of them",
+                    Error::Kind::BadInput);
+    if (a.threads < 0 || a.threads > 1024)
+        throw BadInput("--threads", static_cast<double>(a.threads), "[0, 1024]", "0 is every core");
+}
+
+// The error of a run whose files another run's sweep.h5 kept out of --out: where they are.
+void refuse_moved(const SweepOutput& out, const std::string& what, const std::string& tail = "") {
+    if (!out.moved()) return;
+    throw OutputError((std::filesystem::path(out.asked()) / "sweep.h5").string(),
+                      concat("another run wrote a sweep.h5 there after this one started, and only --overwrite replaces "
+                             "another run's file; ",
+                             what, " are in '", out.dir(), "' instead (sweep.h5, sweep.csv)", tail));
+}
+
+// A checkpoint: once it goes to another folder than the last one did, a line on stderr says so,
+// so that a run killed later still has told where its rows are.
+void checkpoint(SweepOutput& out, const SweepFile& head, const std::vector<SweepRow>& rows, bool tty) {
+    const std::string before = out.dir();
+    out.write(head, rows);
+    if (out.dir() != before)
+        std::fprintf(stderr, "%sgranflow: warning: another run wrote a sweep.h5 into '%s' after this sweep started; "
+                     "this sweep's files go to '%s' instead\n", tty ? "\n" : "", out.asked().c_str(), out.dir().c_str());
+}
+
+}  // namespace
+
 int run_sweep_command(const SweepArgs& a) {
+    check_sweep_args(a);
     const std::string text = read_scene_file(a.scene);
     std::vector<SweepAxis> axes;
     for (const auto& v : a.vary) axes.push_back(parse_vary(v));
     SweepOptions o;
     o.shard = parse_shard(a.shard);
-    if (a.threads < 0 || a.threads > 1024)
-        throw BadInput("--threads", static_cast<double>(a.threads), "[0, 1024]", "0 is every core");
     o.threads = a.threads;
     const SweepPlan plan = plan_sweep(a.problem, text, std::filesystem::absolute(a.scene).lexically_normal().string(),
                                       a.sets, axes);
     const std::string file = (std::filesystem::path(a.out) / "sweep.h5").string();
     SweepFile head = sweep_header(plan, o.shard);
-    if (std::filesystem::exists(file) && !a.resume && !a.overwrite)
+    const FileVersion there = version_of(file);  // before it is read: a later change is another run's
+    if (there.exists && !a.resume && !a.overwrite)
         throw Error(concat("--out '", a.out, "' holds a sweep.h5 already: --resume to finish it, --overwrite to replace it"),
                     Error::Kind::BadInput);
-    if (a.resume && std::filesystem::exists(file)) {
+    if (a.resume && there.exists) {
         SweepFile old = resumed(file, plan, o.shard);
         o.done = std::move(old.rows);
         head.columns = std::move(old.columns);
     }
     { OutputSet probe_out(a.out); probe_out.stage("sweep.csv"); }  // an --out that cannot be written fails now
+    SweepOutput out(a.out, there, a.overwrite);
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     if (tty) o.on_progress = draw_progress;
     o.checkpoint_s = 10;
-    o.on_checkpoint = [&](const std::vector<SweepRow>& rows) { write_all(a.out, head, rows); };
+    o.on_checkpoint = [&](const std::vector<SweepRow>& rows) { checkpoint(out, head, rows, tty); };
     StopOnSignal guard;
     o.stop = &g_stop;
     const SweepOutcome r = run_sweep(plan, o);
     if (tty) std::fprintf(stderr, "\n");
-    write_all(a.out, head, r.rows);
+    out.write(head, r.rows);
     std::size_t failed = 0;
     for (const auto& row : r.rows) failed += row.status != "ok";
+    const std::size_t shard_cases = o.shard.count(plan.size());
     std::printf("sweep of %s: %zu of %zu cases (shard %d/%d: %zu ran now, %zu kept) in %.3f s on %d threads, %.3g ms per "
                 "case; %zu failed\n",
                 plan.problem.c_str(), r.rows.size(), plan.size(), o.shard.shard, o.shard.shards, r.ran, o.done.size(),
                 r.seconds, r.threads, r.ran ? 1e3 * r.seconds / static_cast<double>(r.ran) : 0.0, failed);
-    std::printf("wrote %s (sweep.h5, sweep.csv)\n", a.out.c_str());
+    std::printf("wrote %s (sweep.h5, sweep.csv)\n", out.dir().c_str());
+    refuse_moved(out, concat("this sweep's ", r.rows.size(), " of ", shard_cases, " cases"),
+                 r.complete ? "" : concat("; --resume --out '", out.dir(), "' finishes it"));
     if (r.complete) return 0;
     std::printf("stopped before the end: rerun the same command with --resume to finish\n");
     return 128 + (g_signal ? g_signal.load() : SIGINT);
@@ -167,7 +198,8 @@ std::pair<CLI::App*, CLI::App*> add_sweep_commands(CLI::App& app, SweepArgs& a, 
     sw->add_flag("--overwrite", a.overwrite, "replace a sweep.h5 already in --out");
     auto* mg = app.add_subcommand("merge", "join the shards of one sweep into one sweep.h5 and sweep.csv");
     mg->add_option("dirs", m.dirs, "the shards' output folders (or their sweep.h5 files)")->required();
-    mg->add_option("--out", m.out, "output directory for the joined sweep")->required();
+    mg->add_option("--out", m.out, "output directory for the joined sweep (never one of the inputs)")->required();
+    mg->add_flag("--overwrite", m.overwrite, "replace a sweep.h5 already in --out");
     return {sw, mg};
 }
 
@@ -179,20 +211,74 @@ int SweepCommands::run() const {
     return -1;
 }
 
-int run_merge_command(const MergeArgs& a) {
-    const auto& dirs = a.dirs;
-    const auto& out = a.out;
-    std::vector<SweepFile> parts;
-    for (const auto& d : dirs) {
-        const bool is_file = std::filesystem::is_regular_file(d);
-        parts.push_back(read_sweep(is_file ? d : (std::filesystem::path(d) / "sweep.h5").string()));
+namespace {
+
+// The sweep.h5 that merge input k (from 0) names: the file itself, or the folder's sweep.h5.
+std::string merge_input(const std::string& d, std::size_t k) {
+    namespace fs = std::filesystem;
+    auto bad = [&](const std::string& problem, const std::string& why) {
+        return BadInput(concat("merge input ", k + 1), concat("'", d, "'"), "a sweep's output folder or its sweep.h5",
+                        why, problem);
+    };
+    auto cannot = [&](const std::string& what, const std::error_code& ec) {  // what: "is" or "holds a sweep.h5 that is"
+        const bool loop = ec == std::errc::too_many_symbolic_link_levels;
+        return bad(concat(what, loop ? " a symbolic link loop (" : " unreadable (", ec.message(), ")"),
+                   loop ? "a chain of symbolic links that leads back into itself names no file"
+                        : "merge must read the sweep.h5 of each input");
+    };
+    std::error_code ec;
+    const fs::file_status st = fs::status(d, ec);
+    if (st.type() == fs::file_type::not_found) throw bad("does not exist", "merge reads the sweep.h5 of each input");
+    if (ec) throw cannot("is", ec);
+    if (fs::is_regular_file(st)) return d;
+    if (!fs::is_directory(st)) throw bad("is neither a folder nor a file", "merge reads the sweep.h5 of each input");
+    const std::string file = (fs::path(d) / "sweep.h5").string();
+    const fs::file_status inner = fs::status(file, ec);
+    if (inner.type() == fs::file_type::not_found)
+        throw bad("is a folder without a sweep.h5", "merge joins the sweep.h5 files that granflow sweep writes");
+    if (ec) throw cannot("holds a sweep.h5 that is", ec);
+    if (!fs::is_regular_file(inner)) throw bad("holds a sweep.h5 that is not a file", "merge reads it as a file");
+    return file;
+}
+
+// An --out whose sweep.h5 is one of the inputs: merge would replace what it reads. Refused
+// whatever --overwrite says. Canonical paths see through symbolic links, equivalent() through
+// hard links.
+void refuse_own_input(const MergeArgs& a, const std::vector<std::string>& inputs) {
+    namespace fs = std::filesystem;
+    const fs::path target = fs::path(a.out) / "sweep.h5";
+    std::error_code ec;
+    fs::path t = fs::weakly_canonical(target, ec);
+    if (ec) t = fs::absolute(target, ec).lexically_normal();
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+        const fs::path in = fs::canonical(inputs[k], ec);
+        const bool same = (!ec && in == t) || fs::equivalent(inputs[k], target, ec);
+        if (same)
+            throw BadInput("--out", concat("'", a.out, "'"), "a folder whose sweep.h5 is none of the inputs",
+                           "merge reads that file and would replace it, even with --overwrite: choose another --out",
+                           concat("holds merge input ", k + 1, " ('", a.dirs[k], "')"));
     }
+}
+
+}  // namespace
+
+int run_merge_command(const MergeArgs& a) {
+    std::vector<std::string> inputs;
+    for (std::size_t k = 0; k < a.dirs.size(); ++k) inputs.push_back(merge_input(a.dirs[k], k));
+    refuse_own_input(a, inputs);
+    if (version_of((std::filesystem::path(a.out) / "sweep.h5").string()).exists && !a.overwrite)
+        throw Error(concat("--out '", a.out, "' holds a sweep.h5 already: --overwrite to replace it, or choose another --out"),
+                    Error::Kind::BadInput);
+    std::vector<SweepFile> parts;
+    for (const auto& f : inputs) parts.push_back(read_sweep(f));
     const SweepFile m = merge_sweeps(parts);
-    write_all(out, m, m.rows);
+    SweepOutput out(a.out, FileVersion{}, a.overwrite);  // none there when it started, or --overwrite
+    out.write(m, m.rows);
     std::size_t failed = 0;
     for (const auto& row : m.rows) failed += row.status != "ok";
-    std::printf("merged %zu folders: %zu cases, %zu failed\nwrote %s (sweep.h5, sweep.csv)\n", parts.size(), m.rows.size(),
-                failed, out.c_str());
+    std::printf("merged %zu folders: %zu cases, %zu failed\nwrote %s (sweep.h5, sweep.csv)\n", parts.size(),
+                m.rows.size(), failed, out.dir().c_str());
+    refuse_moved(out, concat("the merged ", m.rows.size(), " cases"));
     return 0;
 }
 

@@ -17,6 +17,7 @@ struct SweepArgs {
 struct MergeArgs {
     std::vector<std::string> dirs;
     std::string out;
+    bool overwrite = false;
 };
 
 /// Adds the two subcommands to `app`, their options stored in `s` and `m`; returns them.
@@ -38,7 +39,9 @@ private:
 };
 
 /// Exit code: 0 when every case of the shard has a row, 128 + the signal (130 for Ctrl-C, 143 for
-/// SIGTERM) when a signal stopped it first.
+/// SIGTERM) when a signal stopped it first. A run that finds another run's sweep.h5 in its --out
+/// when it commits leaves it, writes into a sibling folder (SweepOutput) and throws an
+/// OutputError naming that folder.
 int run_sweep_command(const SweepArgs& a);
 int run_merge_command(const MergeArgs& a);
 

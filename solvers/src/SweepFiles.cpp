@@ -1,8 +1,13 @@
 #include "granflow/solvers/SweepFiles.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -222,6 +227,69 @@ SweepFile read_sweep(const std::string& path) {
         throw Error(concat("sweep file '", path, "' is not a granflow sweep file: ", e.what()), Error::Kind::BadInput);
     }
     return f;
+}
+
+namespace {
+
+// Thrown under the commit lock: the folder holds a sweep.h5 that this run may not replace.
+struct NotThisRunsFile {};
+
+// A new, empty sibling of `dir`: DIR-2, DIR-3, ..., the first that does not exist. mkdir claims
+// a name atomically, so two runs sent aside at once get two folders.
+std::string new_sibling(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::string base = dir;
+    while (base.size() > 1 && base.back() == '/') base.pop_back();
+    if (const auto name = fs::path(base).filename(); name == "." || name == ".." || base == "/") {
+        base = fs::absolute(base).lexically_normal().string();
+        while (base.size() > 1 && base.back() == '/') base.pop_back();
+    }
+    for (int k = 2; k < 10000; ++k) {
+        const std::string s = concat(base, "-", k);
+        if (::mkdir(s.c_str(), 0755) == 0) return s;
+        if (errno != EEXIST)
+            throw OutputError(s, concat("cannot create it for this run's files, which another run's sweep.h5 in '",
+                                        dir, "' keeps out of there: ", std::strerror(errno)));
+    }
+    throw OutputError(base + "-2", "it and the next 9997 sibling names are taken");
+}
+
+}  // namespace
+
+SweepOutput::SweepOutput(std::string dir, FileVersion start, bool overwrite)
+    : asked_(dir), dir_(std::move(dir)), last_(start), overwrite_(overwrite) {}
+
+// One commit into dir_, refused (false, nothing moved) when its sweep.h5 is neither absent nor
+// the version this run started from or wrote last.
+bool SweepOutput::try_commit(const SweepFile& head, const std::vector<SweepRow>& rows) {
+    const std::string file = (std::filesystem::path(dir_) / "sweep.h5").string();
+    OutputSet files(dir_);
+    write_sweep(files, head, rows);
+    try {
+        files.commit(
+            [&] {
+                const FileVersion now = version_of(file);
+                if (now.exists && !overwrite_ && !(now == last_)) throw NotThisRunsFile{};
+            },
+            [&] { last_ = version_of(file); });
+    } catch (const NotThisRunsFile&) {
+        return false;
+    }
+    return true;
+}
+
+void SweepOutput::write(const SweepFile& head, const std::vector<SweepRow>& rows) {
+    if (try_commit(head, rows)) return;
+    for (;;) {  // another run's sweep.h5 is there: a new sibling, until one takes the files
+        dir_ = new_sibling(asked_);
+        last_ = {};
+        try {
+            if (try_commit(head, rows)) return;
+        } catch (...) {
+            ::rmdir(dir_.c_str());  // the empty folder claimed above, if nothing went in
+            throw;
+        }
+    }
 }
 
 SweepFile merge_sweeps(const std::vector<SweepFile>& parts) {

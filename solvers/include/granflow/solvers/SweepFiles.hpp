@@ -43,6 +43,30 @@ std::string sweep_csv(const std::vector<SweepColumn>& columns);
 /// is wrong; the read runs in a child process, bounded in time and CPU.
 SweepFile read_sweep(const std::string& path);
 
+/// Where one run writes its sweep.csv and sweep.h5, and which sweep.h5 it may replace there: the
+/// one it started from (`start`: the file it resumed, or none), or the one it wrote last; with
+/// `overwrite`, any. Each write decides that under the folder's commit lock (OutputSet::commit),
+/// so two runs into one folder cannot both think the folder theirs. A write that finds another
+/// run's sweep.h5 commits into a new sibling folder instead, DIR-2 (or -3, …: the first name
+/// that is free), and every later write of the run goes there too.
+class SweepOutput {
+public:
+    SweepOutput(std::string dir, FileVersion start, bool overwrite);
+    /// Writes the pair (write_sweep) into dir(); an OutputError if it cannot.
+    void write(const SweepFile& head, const std::vector<SweepRow>& rows);
+    /// The folder asked for, and the one the files are in now.
+    const std::string& asked() const { return asked_; }
+    const std::string& dir() const { return dir_; }
+    /// True once another run's sweep.h5 in asked() sent the files to a sibling.
+    bool moved() const { return dir_ != asked_; }
+
+private:
+    bool try_commit(const SweepFile& head, const std::vector<SweepRow>& rows);
+    std::string asked_, dir_;
+    FileVersion last_;
+    bool overwrite_;
+};
+
 /// Joins the shards of one sweep: one fingerprint, the same case count, every case exactly once.
 /// An Error names the files that disagree, the cases missing (the first ones and how many) or
 /// the case held twice and by which files.
