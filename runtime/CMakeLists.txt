@@ -28,10 +28,17 @@ target_link_libraries(granflow_runtime PUBLIC GSL::gsl PRIVATE ${HDF5_C_LIBRARIE
                                                                $<INSTALL_INTERFACE:nettle>)
 # Where DataFiles.cpp looks for the shipped tables at run time, and their SHA-256 (private: no
 # public header uses them). A changed table in tables/ configures again (CMAKE_CONFIGURE_DEPENDS).
-file(SHA256 ${PROJECT_SOURCE_DIR}/tables/savage1998.h5 granflow_table_sha256)
-file(SHA256 ${PROJECT_SOURCE_DIR}/tables/full-average.h5 granflow_full_table_sha256)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tables/savage1998.h5
-                                                               ${PROJECT_SOURCE_DIR}/tables/full-average.h5)
+# A table missing then (scripts/run makes one) is known by no checksum: nothing is compared.
+foreach(pair "table;savage1998.h5" "full_table;full-average.h5")
+  list(GET pair 0 name)
+  list(GET pair 1 file)
+  set(path ${PROJECT_SOURCE_DIR}/tables/${file})
+  set(granflow_${name}_sha256 "")
+  if(EXISTS ${path})
+    file(SHA256 ${path} granflow_${name}_sha256)
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
+endforeach()
 set_source_files_properties(src/DataFiles.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANFLOW_INSTALL_DATADIR=\"${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}\";GRANFLOW_SOURCE_TABLES=\"${PROJECT_SOURCE_DIR}/tables\";GRANFLOW_SHIPPED_TABLE_SHA256=\"${granflow_table_sha256}\";GRANFLOW_SHIPPED_FULL_TABLE_SHA256=\"${granflow_full_table_sha256}\"")
 # The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.

@@ -9,6 +9,7 @@
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FullTableSchema.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableFile.hpp"
 
 namespace granflow {
 
@@ -169,6 +170,7 @@ const char* quantity_name(Quantity q) {
 
 CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree) {
     check_request(quantities, degree);
+    check_table_file(path);     // a device, FIFO or folder is a BadInput here (TableFile.hpp)
     check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
     // libhdf5 trusts a file's metadata, which nothing checksums: one flipped bit there can crash
     // it (a chunk size of 0: SIGFPE in H5D__chunk_set_info) or make it loop (a damaged global

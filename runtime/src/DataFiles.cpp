@@ -73,11 +73,15 @@ void check_shipped_table(const std::string& path, const std::vector<std::string>
     for (const char* name : {kTableName, kFullTableName})
         for (const std::string& dir : shipped_dirs) {
             if (!same_file(path, (std::filesystem::path(dir) / name).string())) continue;
-            const std::string want = shipped_sha256(name), got = table_sha256(path);
+            const std::string want = shipped_sha256(name);
+            if (want.empty()) return;  // the build found no such file to take a checksum of
+            const std::string got = table_sha256(path);
             if (got != want)
                 throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
                                             " as this granflow was built with: the file is damaged or was edited; "
-                                            "restore it (git checkout tables/", name, ", or cmake --install again)"));
+                                            "restore it (git checkout tables/", name, ", or cmake --install again), or, "
+                                            "if you made it anew with tablegen, build again (cmake --build build) so "
+                                            "that the build knows its checksum"));
             return;
         }
 }

@@ -13,6 +13,7 @@
 #include "granflow/ExactCoefficients.hpp"
 #include "granflow/FullTableSchema.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableFile.hpp"
 
 namespace granflow {
 
@@ -605,6 +606,7 @@ void check_leave_one_out(const std::string& path, const StoredFull& s) {
 }  // namespace
 
 FullTableContents FullAverageTable::read_unchecked(const std::string& path) {
+    check_table_file(path);             // a device, FIFO or folder is a BadInput here (TableFile.hpp)
     const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     return unpack_full(read_in_child(path, [&] { return read_full(path); }));
 }
@@ -618,6 +620,7 @@ void FullAverageTable::check_contents(const std::string& path, const FullTableCo
 }
 
 FullTableContents FullAverageTable::read_checked(const std::string& path) {
+    check_table_file(path);
     check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
     FullTableContents s = read_unchecked(path);
     check_contents(path, s);

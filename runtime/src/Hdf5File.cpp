@@ -20,7 +20,6 @@
 #include <new>
 
 #include "granflow/Error.hpp"
-#include "granflow/TableFile.hpp"
 
 namespace granflow {
 
@@ -356,7 +355,10 @@ Hdf5File Hdf5File::create(const std::string& path) {
 Hdf5File Hdf5File::open_read(const std::string& path) {
     auto p = std::make_unique<Impl>();
     p->path = path;
-    check_table_file(path);  // a device, FIFO or folder is refused before HDF5 opens it
+    // The readers of tables checked the path in the calling process (check_table_file,
+    // TableFile.hpp); this stops a device or FIFO here too, before H5Fis_hdf5 would block on it.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw BadTable(path, "does not exist or is not a regular file");
     if (H5Fis_hdf5(path.c_str()) <= 0) {
         H5Eclear2(H5E_DEFAULT);
         throw BadTable(path, "not an HDF5 file (no HDF5 signature: wrong format or corrupted)");

@@ -10,6 +10,7 @@
 #include "granflow/FrictionAngle.hpp"
 #include "granflow/FullTableSchema.hpp"
 #include "granflow/Hdf5File.hpp"
+#include "granflow/TableFile.hpp"
 
 namespace granflow::schema {
 
@@ -301,6 +302,7 @@ StoredColumns read_stored_columns(const std::string& path, Column c) {
     if (spec(c).shape != Shape::PerPhi)
         throw BadInput("column", concat("'", column_name(c), "'"), column_list(true), "", "is not one value per phi");
     // In a child process, as every reader of a table that may be damaged (Hdf5File.hpp).
+    check_table_file(path);  // a device, FIFO or folder: a BadInput before any child (TableFile.hpp)
     const std::string bytes = read_in_child(path, [&] {
         const Hdf5File f = Hdf5File::open_read(path);
         read_provenance(f);

@@ -186,6 +186,7 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
 
 bool is_full_table(const std::string& path) {
     namespace fs = full_schema;
+    check_table_file(path);
     const std::string kind = read_in_child(path, [&] {
         const Hdf5File f = Hdf5File::open_read(path);
         ByteWriter w;
@@ -231,6 +232,7 @@ std::pair<double, double> node_mismatch(const FullTableContents& st, std::size_t
 FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
     FullVerifyReport rep;
     rep.path = path;
+    check_table_file(path);
     check_shipped_table(path);
     const FullTableContents st = FullAverageTable::read_unchecked(path);
     rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;

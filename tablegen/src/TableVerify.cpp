@@ -472,6 +472,7 @@ bool VerifyReport::ok() const {
 VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned threads) {
     VerifyReport rep;
     rep.path = path;
+    check_table_file(path);     // a device, FIFO or folder: a BadInput (TableFile.hpp)
     check_shipped_table(path);  // a damaged shipped table: a BadTable before anything else
     const StoredTable t = unpack_stored(read_in_child(path, [&] { return read_stored(path); }));
     rep.generator_version = t.prov.generator_version;

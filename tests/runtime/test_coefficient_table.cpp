@@ -98,7 +98,15 @@ TEST(CoefficientTable, ReadsOnlyWhatItIsAskedFor) {
 
 TEST(CoefficientTable, BadFilesGetClearErrors) {
     TempDir d;
-    expect_load_error((d.path / "missing.h5").string(), {"missing.h5", "does not exist"});
+    // A path that names no file is the user's input, not a damaged table (TableFile.hpp).
+    try {
+        CoefficientTable::load((d.path / "missing.h5").string());
+        ADD_FAILURE() << "loaded a missing file";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "table");
+        EXPECT_NE(std::string(e.what()).find("missing.h5' does not exist; allowed: a regular"), std::string::npos)
+            << e.what();
+    }
     const auto junk = (d.path / "junk.h5").string();
     {
         std::ofstream o(junk, std::ios::binary);

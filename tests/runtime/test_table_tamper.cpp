@@ -538,31 +538,40 @@ TEST(FullTableTamper, WhatGetsPastTheLoaderIsWhatTheDocsSay) {
 // ---------------------------------------------------------------- issue 24: one checked open
 
 TEST(TableFiles, DevicesFifosAndFoldersAreRefusedAtOnceByEveryReader) {
+    // A path that names no table file is the user's input: a BadInput of "table" naming the path,
+    // what it is and what is allowed, from every reader, at once (a FIFO must not hang).
     TempDir d;
-    const std::string fifo = (d.path / "fifo").string();
+    const std::string fifo = (d.path / "fifo").string(), empty = (d.path / "empty.h5").string();
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    write_bytes(empty, "");
     struct Case {
         std::string path, says;
     };
     for (const Case& c : {Case{"/dev/zero", "is a character device"}, Case{"/dev/urandom", "is a character device"},
                           Case{"/dev/null", "is a character device"}, Case{"/proc/self/mem", "is empty (0 bytes"},
                           Case{fifo, "is a FIFO"}, Case{d.path.string(), "is a folder"}, Case{"", "is an empty path"},
-                          Case{(d.path / "missing.h5").string(), "does not exist"}}) {
+                          Case{empty, "is empty (0 bytes"}, Case{(d.path / "missing.h5").string(), "does not exist"}}) {
         const auto t0 = std::chrono::steady_clock::now();
         for (int reader = 0; reader < 4; ++reader) {
             try {
-                if (reader == 0) table_sha256(c.path);
+                if (reader == 0) check_table_file(c.path);
                 if (reader == 1) CoefficientTable::load(c.path);
                 if (reader == 2) FullAverageTable::read_checked(c.path);
-                if (reader == 3) Hdf5File::open_read(c.path);
+                if (reader == 3) schema::read_stored_columns(c.path, "A");
                 ADD_FAILURE() << "reader " << reader << " read " << c.path;
-            } catch (const BadTable& e) {
-                EXPECT_EQ(e.file(), c.path);
-                EXPECT_NE(e.problem().find(c.says), std::string::npos) << c.path << ": " << e.what();
+            } catch (const BadInput& e) {
+                EXPECT_EQ(e.key(), "table");
+                EXPECT_EQ(e.value(), "'" + c.path + "'");
+                EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.path << ": " << e.what();
+                EXPECT_NE(std::string(e.what()).find("; allowed: a regular, non-empty HDF5 file"), std::string::npos)
+                    << e.what();
             }
         }
         EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0) << c.path;
     }
+    // The checksum of a device is refused the same way; an empty file has one (the standard vector).
+    EXPECT_THROW(table_sha256("/dev/zero"), BadInput);
+    EXPECT_EQ(table_sha256(empty), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 TEST(TableFiles, TheBuildKnowsTheShippedTablesChecksumsAndADamagedOneIsNamed) {

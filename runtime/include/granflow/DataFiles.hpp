@@ -28,8 +28,9 @@ std::string find_full_table(const std::string& explicit_path = {});
 namespace granflow {
 
 /// The SHA-256 this build knows for a shipped table file name ("savage1998.h5",
-/// "full-average.h5"), taken from the source tree's tables/ when CMake configured; empty for any
-/// other name.
+/// "full-average.h5"), taken from the source tree's tables/ when CMake configured (a changed
+/// file there configures again at the next build); empty for any other name, and for a file the
+/// build did not find (then nothing is compared).
 std::string shipped_sha256(const std::string& file_name);
 
 /// When `path` is one of the shipped tables (the same file as the source tree's tables/NAME or

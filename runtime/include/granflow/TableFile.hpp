@@ -11,13 +11,16 @@ namespace granflow {
 /// The largest table file a reader opens [bytes]: the shipped ones are 0.5 and 2.1 MB.
 inline constexpr std::uint64_t kMaxTableBytes = std::uint64_t{1} << 30;
 
-/// Checks that `path` names a regular file of at most kMaxTableBytes that this process can open
-/// for reading (opened without blocking, so a FIFO does not hang), and returns its size [bytes].
-/// A BadTable names the path and what it is instead ("is a character device", "is a folder").
+/// Checks that `path` names a regular, non-empty file of at most kMaxTableBytes that this process
+/// can open for reading (opened without blocking, so a FIFO does not hang), and returns its size
+/// [bytes]. Otherwise a BadInput of the key "table" names the path and what it is ("is a
+/// character device", "is a folder", "does not exist"): a path that names no table file is the
+/// user's input (exit 2 in granflow), where a file that is damaged is a BadTable. The readers
+/// call it in the calling process, before any child reads the file.
 std::uint64_t check_table_file(const std::string& path);
 
-/// The SHA-256 of a table file, lower-case hex, through check_table_file (GNU Nettle). A read
-/// that fails or a file that changes size while read is a BadTable.
+/// The SHA-256 of a table file, lower-case hex, through the same checks (an empty file has one);
+/// GNU Nettle. A read that fails or a file that changes size while read is a BadTable.
 std::string table_sha256(const std::string& path);
 
 }  // namespace granflow
