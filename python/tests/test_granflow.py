@@ -136,7 +136,8 @@ def test_errors_are_value_errors_with_the_key_value_and_range():
     assert e.value.key == "phi_deg" and isinstance(e.value, TypeError)
     with pytest.raises(granflow.Error) as e:
         granflow.coefficients(20.0, table="/nowhere/table.h5")
-    assert e.value.kind == "BadTable" and e.value.key is None
+    # A path that names no file is the caller's input (issue 24), named as the argument.
+    assert e.value.kind == "BadInput" and e.value.key == "table" and "does not exist" in str(e.value)
     mine = granflow.Error("raised in Python")
     assert mine.kind == "General" and mine.key is None
 

@@ -147,7 +147,7 @@ def test_table_objects():
     assert granflow.coefficients(np.array([33.3]), table=t)["A"][0] == got["A"]
     with pytest.raises(granflow.Error) as e:
         granflow.Table("/nonexistent/table.h5")
-    assert e.value.kind == "BadTable"
+    assert e.value.kind == "BadInput" and "does not exist" in str(e.value)
     with pytest.raises(granflow.Error):
         granflow.coefficients(20.0, source="exact", table=t)
 

@@ -548,13 +548,28 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     return parse_scene(read_scene_file(path), path, overrides);
 }
 
+namespace {
+
+// Where a table came from, added to an error from loading it: a path that names no table file
+// (the library's BadInput "table") becomes a BadInput of the scene key, once.
+void name_table_key(Error& e, const Scene& s, const char* key, const std::string& path, const char* shipped) {
+    auto* bad = dynamic_cast<BadInput*>(&e);
+    if (bad && bad->key() == "table" && !path.empty()) {
+        bad->rename(key);
+        e.add_context(s.where(key));
+        return;
+    }
+    e.add_context(path.empty() ? std::string(shipped) : concat(s.where(key), ": ", key, " = '", path, "'"));
+}
+
+}  // namespace
+
 CoefficientSource scene_source(const Scene& s, unsigned quantities) {
     if (s.coefficients == CoefficientSource::Kind::Exact) return CoefficientSource::exact();
     try {
         return s.tables ? s.tables->coefficients(s.table, quantities) : CoefficientSource::table(s.table, quantities);
     } catch (Error& e) {
-        e.add_context(s.table.empty() ? std::string("the shipped coefficient table (model.table not set)")
-                                      : concat(s.where("model.table"), ": model.table = '", s.table, "'"));
+        name_table_key(e, s, "model.table", s.table, "the shipped coefficient table (model.table not set)");
         throw;
     }
 }
@@ -564,8 +579,7 @@ FullAverageTable::Slice scene_full_average(const Scene& s) {
         if (s.tables) return s.tables->full_average(s.full_table, s.material.phi_deg);
         return FullAverageTable::load(s.full_table).slice(s.material.phi_deg);
     } catch (Error& e) {
-        e.add_context(s.full_table.empty() ? std::string("the shipped full-average table (model.full_table not set)")
-                                           : concat(s.where("model.full_table"), ": model.full_table = '", s.full_table, "'"));
+        name_table_key(e, s, "model.full_table", s.full_table, "the shipped full-average table (model.full_table not set)");
         throw;
     }
 }

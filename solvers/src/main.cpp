@@ -84,6 +84,17 @@ void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coeffi
 const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, the installed data directory, the source tree";
 const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, the installed data directory, the source tree";
 
+// A table path that names no table file is a BadInput of the library's "table": the option typed.
+template <class F>
+auto as_option(const char* option, F&& load) {
+    try {
+        return load();
+    } catch (BadInput& e) {
+        if (e.key() == "table") e.rename(option);
+        throw;
+    }
+}
+
 int run_coefficients(const std::string& phi_text, const std::string& source, const std::string& table,
                      bool table_given) {
     const double phi = to_double(phi_text, "--phi", concat("[", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg"));
@@ -96,7 +107,7 @@ int run_coefficients(const std::string& phi_text, const std::string& source, con
         j = coefficients_json(phi, "exact", e.value, e.error, propagate_bound(e.value, e.error), e.evaluations);
         add_response(j, e.value, e.error, "absolute error bound");
     } else {
-        const auto s = CoefficientSource::table(table);
+        const auto s = as_option("--table", [&] { return CoefficientSource::table(table); });
         const auto& t = *s.table_or_null();
         if (!(phi >= t.phi_min() && phi <= t.phi_max()))
             throw usage_error("--phi = ", phi, " is outside the table's grid [", t.phi_min(), ", ", t.phi_max(),
@@ -136,17 +147,19 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
         j["error_kind"] = "bound (truncation estimate plus rounding)";
     } else if (source == "table") {
         const std::string path = find_full_table(full_table);
-        const FullAverageTable t = FullAverageTable::load(path);
+        const FullAverageTable t = as_option("--full-table", [&] { return FullAverageTable::load(path); });
         if (!(phi >= t.phi_min() && phi <= t.phi_max()))
             throw usage_error("--phi = ", phi, " is outside the full-average table's range [", t.phi_min(), ", ",
                               t.phi_max(), "] deg; use --source direct");
         const FullAverageValues v = t.at(phi, m);
         H = v.H_xy, deficit = v.yield_deficit, diss = v.dissipation, E = v.E_Delta;
-        // The interpolation's tested accuracy (FullTable.TheShippedTableMatches..., §6 there).
-        constexpr double kTableRel = 1e-10;
-        eH = kTableRel * std::fabs(H), ed = kTableRel * deficit, eg = kTableRel * diss, eE = kTableRel * E;
+        // What the table states and its load checked: 1e-10, the shipped table's tested accuracy
+        // (FullTable.TheShippedTableMatches...), or its leave-one-out tolerance if larger.
+        const double rel = t.stated_error();
+        eH = rel * std::fabs(H), ed = rel * deficit, eg = rel * diss, eE = rel * E;
         j["method"] = "table";
-        j["error_kind"] = "1e-10 relative: the table's tested interpolation accuracy against direct cubature";
+        j["error_kind"] = concat(rel, " relative: the table's stated interpolation accuracy (1e-10 tested against direct "
+                                      "cubature, or its leave-one-out tolerance if larger; checked at load)");
         j["table"] = path;
     } else {
         throw usage_error("--source = '", source, "' with --mean-xy: allowed table, direct (the full average has no "
@@ -391,7 +404,8 @@ int run_figures_command(const std::string& out, const std::string& table, const 
 
 constexpr const char* kExitCodes =
     "Exit codes: 0 success; 1 the run failed (no convergence, a bad table, an output that could not be written, "
-    "a failed plot) and nothing was written; 2 a usage error or an input out of range; 130 (143) a sweep stopped "
+    "a failed plot) and nothing was written (but a sweep that found another run's sweep.h5 in --out: its files are "
+    "in the sibling folder its message names); 2 a usage error or an input out of range; 130 (143) a sweep stopped "
     "by Ctrl-C (SIGTERM), its finished cases written: finish with --resume.\n";
 
 // Levenshtein distance, for "did you mean".

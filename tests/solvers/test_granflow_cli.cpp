@@ -61,7 +61,7 @@ TEST(GranflowCli, BadInputGetsAClearError) {
          {Case{"coefficients --phi 0", "--phi = 0 is outside the allowed range [0.01, 90] deg"},
           Case{"coefficients --phi abc", "--phi = 'abc' is not a number"},
           Case{"coefficients --phi 20 --source tabel", "--source = 'tabel' is not one of the sources; allowed: \"table\" or \"exact\""},
-          Case{"coefficients --phi 20 --table /nonexistent.h5", "'/nonexistent.h5': does not exist"},
+          Case{"coefficients --phi 20 --table /nonexistent.h5", "--table = '/nonexistent.h5' does not exist; allowed: a regular"},
           Case{"coefficients --phi 20 --table /etc/hostname", "not an HDF5 file"},
           Case{"coefficients --phi 20 --source exact --table /tmp/x.h5", "--table does not apply to --source exact"},
           Case{"coefficients --phi 0.005 --source table", "--phi = 0.005 is outside the allowed range"}}) {

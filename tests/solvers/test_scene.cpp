@@ -157,7 +157,8 @@ TEST(Scene, RangesAreCheckedForTheProblemRun) {
 
 TEST(Scene, TableProblemsNameTheKey) {
     expect_error([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); },
-                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5': table '/nonexistent.h5': does not exist");
+                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5' does not exist; allowed: a regular, "
+                 "non-empty HDF5 file");
     expect_error([] { shear_closures(parse("", {"material.phi_deg=0.005"})); }, "material.phi_deg = 0.005 is outside");
     // A relative table path in a scene file is relative to the file's folder.
     const Scene s = parse_scene("[model]\ntable = \"t.h5\"\n", "/some/where/scene.toml");
