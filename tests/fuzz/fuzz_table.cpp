@@ -2,7 +2,7 @@
 // FullAverageTable::load(path) (issue 24: its leave-one-out and bound checks), on any bytes
 // written to a temporary file (one per process, rewritten for every input). A table that loads is
 // then interpolated at both ends of its grid and in the middle (with its error estimate; a
-// full-average table in 2-D, in a slice and inverted).
+// full-average table in 2-D and inverted).
 // A granflow::Error (BadTable above all) is the expected answer to a bad file; anything else
 // escaping, a crash, a hang (-timeout), a leak or a sanitizer report is a finding; HDF5 itself is
 // Debian's library (not instrumented), so a crash inside it is a finding against HDF5.
@@ -82,9 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const double lo = t.phi_min(), hi = t.phi_max(), mid = 0.5 * (lo + hi);
         for (double p : {lo, mid, hi})
             for (double m : {0.0, 0.7, 3e3}) (void)t.at(p, m);
-        const granflow::FullAverageTable::Slice sl = t.slice(mid);
-        for (double m : {0.0, 2.0, 1e5}) (void)sl.at(m);
-        (void)t.m_of_deficit(mid, 0.5 * sl.at(1.0).yield_deficit);
+        // Not a slice: its re-tabulation to 1e-11 doubles the cells of a coarse table's grid for
+        // seconds under ASan (8 s for the 15 x 13 seed), which left the fuzzer 5 inputs a second.
+        (void)t.m_of_deficit(mid, 0.5 * t.at(mid, 1.0).yield_deficit);
     } catch (const granflow::Error&) {
     }
     return 0;
