@@ -36,7 +36,7 @@ std::string shipped_sha256(const std::string& file_name);
 /// When `path` is one of the shipped tables (the same file as the source tree's tables/NAME or
 /// the installed data directory's NAME), its SHA-256 must be the build's: else a BadTable saying
 /// the shipped table is damaged and how to restore it. Any other path: nothing is checked here
-/// (the loaders' own checks apply to every table). Costs one SHA-256 of the file (~5 ms for the
+/// (the loaders' own checks apply to every table). Costs one SHA-256 of the file (1.5 ms for the
 /// 2.1 MB full-average table).
 void check_shipped_table(const std::string& path);
 /// The same with the folders that hold shipped tables given (for tests: a copy in a folder of
