@@ -1,4 +1,4 @@
-# The README's three tasks from C++, against an installed granflow:
+# The three tasks of docs/tasks.md from C++, against an installed granflow:
 #     cmake -S examples/tasks -B build-tasks -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build-tasks
 #     build-tasks/coefficients 33.3          # A, A_normal, B, D at phi = 33.3 deg
 #     build-tasks/chute scenes/paper-fig9.toml [key=value ...]   # the chute for a material

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The Python examples the README and docs/python.md show run as printed (examples/python/):
+"""The Python examples docs/tasks.md and docs/python.md show run as printed (examples/python/):
 each writes its figure; layers.py's thickest layer is the sweep's own, checked against a solve."""
 import os
 import pathlib
