@@ -34,5 +34,6 @@ if(GRANFLOW_BUILD_TESTS)
   # pytest (python3-pytest) against the same independent truths as the C++ tests.
   add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                       --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 120)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRANFLOW_BUILD_DIR=${PROJECT_BINARY_DIR}"
+                      TIMEOUT 120)
 endif()
