@@ -78,6 +78,7 @@ const char* slip_law_name(WallSlip::Law law) {
 }
 
 ChuteProblem chute_problem(const Scene& s) {
+    check_scene_problem(s, "chute");
     check_mode_keys(s);
     ChuteProblem p;
     p.material = s.material;

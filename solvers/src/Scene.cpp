@@ -108,7 +108,7 @@ std::vector<Key> chute_keys() {
          [](Scene& s, auto& key, auto& n) { s.chute.wall_friction_deg = number(key, n, "(0, arctan(sin phi)] deg"); }},
         {"chute", "nu_wall", [](Scene& s, auto& key, auto& n) { s.chute.nu_wall = number(key, n, "(nu0, nu_center)"); }},
         {"chute", "nu_center", [](Scene& s, auto& key, auto& n) { s.chute.nu_center = number(key, n, "(nu_wall, nu_inf)"); }},
-        {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, inf) m/s^2"); }},
+        {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, 1e4] m/s^2"); }},
         {"chute", "rel_tol", [](Scene& s, auto& key, auto& n) { s.chute.rel_tol = number(key, n, "[1e-12, 1e-2]"); }},
         {"chute", "closure",
          [](Scene& s, auto& key, auto& n) {
@@ -546,6 +546,20 @@ std::string read_scene_file(const std::string& path) {
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
     return parse_scene(read_scene_file(path), path, overrides);
+}
+
+void check_scene_problem(const Scene& s, const std::string& problem) {
+    const std::string other = problem == "chute" ? "shear" : "chute";
+    std::string mine, theirs;  // the first key of each section the scene sets
+    for (const auto& [key, from] : s.origin) {
+        if (mine.empty() && key.rfind(problem + ".", 0) == 0) mine = key;
+        if (theirs.empty() && key.rfind(other + ".", 0) == 0) theirs = key;
+    }
+    if (!mine.empty() || theirs.empty()) return;
+    throw BadInput("scene", "'" + s.source + "'", concat("a scene with a [", problem, "] section (docs/scenes.md)"),
+                   concat("run granflow ", other, " --scene ", s.source, ", or give it a [", problem, "] section"),
+                   concat("has no [", problem, "] section: it is a ", other == "shear" ? "simple-shear" : "chute",
+                          " scene (it sets ", theirs, ")"));
 }
 
 namespace {

@@ -189,6 +189,7 @@ void figure7(const Scene& s, const CoefficientSource& source, const Closures& c,
 }  // namespace
 
 ShearResult run_shear(const Scene& s) {
+    check_scene_problem(s, "shear");
     validate_shear(s);
     // One source for the state, the sweeps and Figure 7: the table is read once.
     const CoefficientSource source = scene_source(s, kA | kD);

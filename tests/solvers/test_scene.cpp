@@ -155,6 +155,12 @@ TEST(Scene, RangesAreCheckedForTheProblemRun) {
     EXPECT_NO_THROW(validate_shear(parse("", {"chute.wall_friction_deg=80"})));
 }
 
+TEST(Scene, EachNumberIsRefusedWithTheRangeItsCheckUses) {
+    // chute.g said "(0, inf)" when it was not a number and "(0, 1e4]" when out of range.
+    expect_error([] { parse("", {"chute.g=\"strong\""}); }, "(0, 1e4] m/s^2");
+    expect_error([] { parse("", {"chute.g=2e4"}); }, "chute.g = 20000 is outside the allowed range (0, 1e4] m/s^2");
+}
+
 TEST(Scene, TableProblemsNameTheKey) {
     expect_error([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); },
                  "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5' does not exist; allowed: a regular, "
@@ -163,4 +169,40 @@ TEST(Scene, TableProblemsNameTheKey) {
     // A relative table path in a scene file is relative to the file's folder.
     const Scene s = parse_scene("[model]\ntable = \"t.h5\"\n", "/some/where/scene.toml");
     EXPECT_EQ(s.table, "/some/where/t.h5");
+}
+
+TEST(Scene, AScenesProblemIsTheOneItsSectionsName) {
+    // Issue 25 §8: a simple-shear scene given to `granflow chute` was blamed on material.a0, and
+    // a chute scene given to `granflow shear` ran the shear defaults without a word.
+    const Scene shear = parse("[shear]\nnu = 0.8\n");
+    try {
+        check_scene_problem(shear, "chute");
+        ADD_FAILURE() << "a shear scene passed as a chute's";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "scene");
+        EXPECT_NE(std::string(e.what()).find("'t.toml' has no [chute] section: it is a simple-shear scene (it sets "
+                                             "shear.nu); allowed: a scene with a [chute] section"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("run granflow shear --scene t.toml"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(check_scene_problem(shear, "shear"));
+    expect_error([] { check_scene_problem(parse("[chute]\nhalf_width_d = 10\n"), "shear"); },
+                 "has no [shear] section: it is a chute scene (it sets chute.half_width_d)");
+    // A key of the problem's own, from a --set or the file, makes it that problem's; a scene with
+    // neither section (the defaults, a [material] only) is any problem's.
+    EXPECT_NO_THROW(check_scene_problem(parse("[shear]\nnu = 0.8\n", {"chute.half_width_d=10"}), "chute"));
+    EXPECT_NO_THROW(check_scene_problem(parse("[material]\nphi_deg = 25\n"), "chute"));
+    EXPECT_NO_THROW(check_scene_problem(parse("[material]\nphi_deg = 25\n"), "shear"));
+    // The same from the command line, exit 2 and nothing written.
+    const test::TempDir d;
+    for (const auto& [cmd, scene] : {std::pair{"chute", "simple-shear.toml"}, {"shear", "paper-fig9.toml"}}) {
+        const auto out = d.path / cmd;
+        const auto r = test::run_command(std::string(GRANFLOW_EXE) + " " + cmd + " --scene " + GRANFLOW_SOURCE_DIR +
+                                         "/scenes/" + scene + " --out " + out.string());
+        EXPECT_EQ(r.status, 2) << r.out;
+        EXPECT_NE(r.out.find("--scene = '"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(std::string("has no [") + cmd + "] section"), std::string::npos) << r.out;
+        EXPECT_FALSE(std::filesystem::exists(out)) << r.out;
+    }
 }

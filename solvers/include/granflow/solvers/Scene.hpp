@@ -107,6 +107,12 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
 /// names where they came from in messages ("--set chute.nu_wall=0.9", "--vary ...").
 void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const std::string& via = "--set");
 
+/// The scene is one of `problem`'s ("chute" or "shear"): a scene that sets keys of the other
+/// problem's section and none of this one's is a BadInput "scene" that says whose it is and how to
+/// run it (issue 25 §8: a simple-shear scene given to `granflow chute` was blamed on material.a0,
+/// and a chute scene given to `granflow shear` ran the shear defaults without a word).
+void check_scene_problem(const Scene& s, const std::string& problem);
+
 /// The scene's coefficient source (table or exact), reading only `quantities` from a table;
 /// a table that cannot be read is an Error naming model.table and where it was set.
 CoefficientSource scene_source(const Scene& s, unsigned quantities);
