@@ -138,7 +138,7 @@ endif()  # NOT GRANFLOW_RUNTIME_ONLY
 # The generator version (git describe), refreshed at every build, not only at configure time.
 add_custom_target(granflow_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/granflow/Version.hpp
-          -DFALLBACK=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake
+          -DFALLBACK=${PROJECT_VERSION} -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/Version.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/granflow/Version.hpp
   COMMENT "granflow version header")
 

@@ -14,6 +14,9 @@ pybind11_add_module(granflow_python MODULE NO_EXTRAS src/module.cpp src/solvers.
 set_target_properties(granflow_python PROPERTIES OUTPUT_NAME _granflow
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/granflow)
 target_link_libraries(granflow_python PRIVATE granflow_solvers)
+# Version.hpp (generated, private to each target that includes it): granflow.__version__.
+target_include_directories(granflow_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(granflow_python granflow_version)
 configure_file(granflow/__init__.py ${PROJECT_BINARY_DIR}/python/granflow/__init__.py COPYONLY)
 if(GRANFLOW_INSTALL)
   # An extension module: platlib of the posix_prefix scheme, lib/python3.X/site-packages

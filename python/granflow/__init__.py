@@ -9,8 +9,8 @@ has no such field) and kind ("BadInput", "NoConvergence", "BadTable", "Output", 
 A numeric argument of the wrong type (a bool, text, bytes, complex, objects, a buffer of anything but
 floats) is granflow.InputTypeError: a TypeError and a granflow.Error, naming the argument in key.
 """
-from ._granflow import (ChuteResult, Error, InputTypeError, ShearResult, Table, chute, closures, coefficients,
-                        find_full_table, find_table, full_average, shear, sweep)
+from ._granflow import (ChuteResult, Error, InputTypeError, ShearResult, Table, __version__, chute, closures,
+                        coefficients, find_full_table, find_table, full_average, git_describe, shear, sweep)
 
 __all__ = ["ChuteResult", "Error", "InputTypeError", "ShearResult", "Table", "chute", "closures", "coefficients",
-           "find_full_table", "find_table", "full_average", "shear", "sweep"]
+           "find_full_table", "find_table", "full_average", "git_describe", "shear", "sweep"]

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/Version.hpp"
 #include "granflow/Closures.hpp"
 #include "granflow/CoefficientSource.hpp"
 #include "granflow/DataFiles.hpp"
@@ -298,7 +299,7 @@ py::dict py_full_average(const py::handle& phi, const py::handle& mean, const st
     return out;
 }
 
-// closures(material, model, nu, T): {"a", "mu", "k", "gamma"} at each (nu, T); a scalar of either
+// closures(material, model, nu, T): {"a", "mu", "zeta", "k", "gamma"} at each (nu, T); a scalar of either
 // is taken with every element of the other.
 py::dict py_closures(const py::dict& material, const py::dict& model, const py::handle& nu, const py::handle& T) {
     std::string source = "table", table;
@@ -310,8 +311,11 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
     const bool x_scalar = x.scalar, t_scalar = t.scalar, x_one = x.span().size() == 1, t_one = t.span().size() == 1;
     const Input shape = broadcast(x, t, "T", "nu");
     Array a = output_like(shape), mu = output_like(shape), k = output_like(shape), g = output_like(shape);
+    Array z = output_like(shape);
     try {  // the policy `granflow closures` applies (Closures::evaluate_checked): T > 0, every closure finite
         c.evaluate_checked(x.span(), t.span(), span(a), span(mu), span(k), span(g));
+        c.zeta(x.span(), t.span(), span(z));
+        Closures::check_finite(x.span(), t.span(), {{"zeta", span(z)}});
     } catch (BadInput& e) {
         if (e.key().starts_with("nu[") && (x_scalar || x_one)) e.rename(x_scalar ? "nu" : "nu[0]");
         if (e.key().starts_with("T[") && (t_scalar || t_one)) e.rename(t_scalar ? "T" : "T[0]");
@@ -319,7 +323,8 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
     }
     const bool scalar = shape.scalar;
     py::dict out;
-    out["a"] = result(a, scalar), out["mu"] = result(mu, scalar), out["k"] = result(k, scalar), out["gamma"] = result(g, scalar);
+    out["a"] = result(a, scalar), out["mu"] = result(mu, scalar), out["zeta"] = result(z, scalar);
+    out["k"] = result(k, scalar), out["gamma"] = result(g, scalar);
     return out;
 }
 
@@ -329,6 +334,8 @@ void bind_solvers(py::module_& m);
 
 PYBIND11_MODULE(_granflow, m) {
     m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
+    m.attr("__version__") = kVersion;          // the package's, as `granflow --version` prints it
+    m.attr("git_describe") = kGitDescribe;
     py::dict fields;  // an Error raised from Python has them too
     fields["kind"] = "General", fields["key"] = py::none(), fields["value"] = py::none(), fields["allowed"] = py::none();
     error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, fields.ptr());
@@ -363,7 +370,8 @@ PYBIND11_MODULE(_granflow, m) {
           "the table (interpolated; the shipped one unless `table` names another) or the exact Carlson evaluation");
     m.def("closures", &py_closures, py::arg("material") = py::dict(), py::arg("model") = py::dict(), py::arg("nu"),
           py::arg("T"),
-          "a [Pa], mu [Pa s], k [Pa s] and gamma [W/m^3] of Savage (1998) §2 at solids fraction nu and T [m^2/s^2] "
+          "a [Pa], mu [Pa s], zeta [Pa s], k [Pa s] and gamma [W/m^3] of Savage (1998) §2 at solids fraction nu and "
+          "T [m^2/s^2] "
           "(numbers or arrays); material and model take the scene's [material] and [model] keys");
     m.def("full_average", &py_full_average, py::arg("phi_deg"), py::arg("mean_xy"), py::arg("table") = "",
           "the full Gaussian average (2.32) at <e_xy>/eps = mean_xy (numbers or arrays) from the full-average table: "

@@ -86,13 +86,14 @@ def test_closures_are_the_papers_equations():
     for radial, nu_inf in (("savage", 0.92), ("jenkins", 1.0)):
         model = {"beta": 0.3, "conductivity_ratio": 3.0, "radial_distribution": radial, "coefficients": "exact"}
         got = granflow.closures(mat, model, nu, T)
-        A, D = (coefficients_by_quadrature(25.0)[k] for k in ("A", "D"))
+        A, B, D = (coefficients_by_quadrature(25.0)[k] for k in ("A", "B", "D"))
         G = G_savage(nu, nu_inf)  # (2.46), or Jenkins' (2.45) = (2.46) at nu_inf = 1
         a = 6.0 * np.log((0.92 - 0.72) / (0.92 - nu)) + 2500.0 * nu * (1 + 2 * G) * T  # (2.43)-(2.47)
         mu = a * A * 0.002 / (0.3 * np.sqrt(T))                                         # (2.49)
         gamma = a * 0.3 * np.sqrt(T) * D / 0.002                                        # (2.54)
         np.testing.assert_allclose(got["a"], a, rtol=1e-12)
         np.testing.assert_allclose(got["mu"], mu, rtol=1e-9)
+        np.testing.assert_allclose(got["zeta"], mu * B / A, rtol=1e-9)                   # (2.37): zeta = aB/eps
         np.testing.assert_allclose(got["k"], 3.0 * mu, rtol=1e-9)
         np.testing.assert_allclose(got["gamma"], gamma, rtol=1e-9)
 
@@ -205,3 +206,12 @@ def test_numeric_arguments_take_ints_floats_and_float_buffers_alike():
         assert granflow.coefficients(phis)["A"][0] == want
     assert granflow.closures({"rho_s": np.float32(1000)}, {"beta": 1}, 0.8, 1e-3)["a"] == \
         granflow.closures({"rho_s": 1000.0}, {"beta": 1.0}, 0.8, 1e-3)["a"]
+
+
+def test_the_version_is_the_packages_as_the_command_line_prints_it():
+    import pathlib
+    import subprocess
+    build = pathlib.Path(granflow.__file__).resolve().parents[2]  # build/python/granflow/__init__.py
+    out = subprocess.run([str(build / "bin" / "granflow"), "--version"], capture_output=True, text=True).stdout
+    assert out == f"granflow {granflow.__version__} ({granflow.git_describe})\n"
+    assert granflow.__version__.count(".") == 2 and all(p.isdigit() for p in granflow.__version__.split("."))

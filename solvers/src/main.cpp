@@ -502,7 +502,7 @@ void refuse_empty_path(const CLI::App* sub, const char* option, const std::strin
 int main(int argc, char** argv) {
     install_signal_cleanup();  // SIGINT/SIGTERM: what is staged is removed (OutputSet)
     CLI::App app{"granflow: Savage (1998) slow dense granular flow — coefficients, simple shear, vertical chute"};
-    app.set_version_flag("--version", std::string(kGitDescribe));
+    app.set_version_flag("--version", concat("granflow ", kVersion, " (", kGitDescribe, ")"));
     app.require_subcommand(1);
 
     auto* coef = app.add_subcommand("coefficients", "A, A_normal, B, D, zeta/mu and (AD)^1/2 at one phi, as JSON");

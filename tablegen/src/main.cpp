@@ -622,7 +622,7 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 256 << 20);
     mallopt(M_TRIM_THRESHOLD, 512 << 20);
     CLI::App app{"tablegen: coefficient tables of Savage (1998) by cubature, Monte Carlo and Carlson's integrals"};
-    app.set_version_flag("--version", std::string(kGitDescribe));
+    app.set_version_flag("--version", concat("granflow ", kVersion, " (", kGitDescribe, ")"));
     app.require_subcommand(1);
     Args a;
     CLI::App* point = add_point(app, a);

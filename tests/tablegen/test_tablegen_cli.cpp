@@ -152,9 +152,13 @@ TEST(TablegenCli, HelpStatesTheExitCodesAndEveryNumericRange) {
             }
         }
     }
+    // The package version (project()'s) and the git describe (issue 25 §5).
     const auto v = tablegen("--version");
     EXPECT_EQ(v.status, 0) << v.out;
-    EXPECT_FALSE(v.out.empty());
+    EXPECT_TRUE(std::regex_search(v.out, std::regex(R"(^granflow 0\.1\.0 \(\S+\)\n$)"))) << v.out;
+    const auto g = run_command(std::string(GRANFLOW_TABLEGEN_EXE).replace(std::string(GRANFLOW_TABLEGEN_EXE).rfind("tablegen"), 8,
+                                                                          "granflow") + " --version");
+    EXPECT_EQ(g.out, v.out);
 }
 
 TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
