@@ -310,7 +310,8 @@ void ChuteProblem::validate() const {
                               std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
                               full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
                               ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
-                              "have to enter through the wall condition (4.9), which supplies none in this model "
+                              "have to enter through the wall condition (4.9), which supplies none in this model; "
+                              "chute.slip = \"johnson-jackson\" is the wall that supplies it, by its slip work "
                               "(docs/chute.md, 'The admissible wall friction')"));
 }
 

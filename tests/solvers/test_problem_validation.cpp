@@ -56,6 +56,10 @@ TEST(ChuteProblemValidation, NamesTheFieldOfEveryImpossibleProblem) {
     p = paper();
     p.chute.wall_friction_deg = 19;  // above arctan(sin 20 deg) = 18.8876 deg
     expect_refused(p, "chute.wall_friction_deg", "cannot exceed");
+    // Below the simple-shear ratio nothing heats the flow; the refusal names the wall that does
+    // (issue 25 §8).
+    p.chute.wall_friction_deg = 10;
+    expect_refused(p, "chute.wall_friction_deg", "chute.slip = \"johnson-jackson\" is the wall that supplies it");
     p = paper();
     p.material.rho_s = 0;
     expect_refused(p, "material.rho_s");
