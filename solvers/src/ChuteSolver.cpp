@@ -252,6 +252,42 @@ void validate_slip(const WallSlip& w) {
 
 }  // namespace
 
+namespace {
+
+// The lower bound of delta: the wall's stress ratio below which nothing heats the flow. A
+// Johnson-Jackson wall heats it by its slip work, and adds tau_c/a to the ratio: there the
+// solution's wall ratio decides (solve_chute checks it against yield).
+void check_wall_heats(const ChuteProblem& p) {
+    const auto& c = p.chute;
+    const auto& m = p.material;
+    const bool full_average = p.full_average.has_value();
+    if (p.slip.law == WallSlip::Law::JohnsonJackson) return;
+    const ChuteProblem::DeltaRange r = p.delta_range();
+    if (!(r.lower_deg < r.upper_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       "no value at this phi with the first-order closure (it needs phi > 18.414 deg)",
+                       concat("at phi = ", m.phi_deg, " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " is at or above the yield ratio sin(phi) = ",
+                              std::sin(m.phi_deg * std::numbers::pi / 180),
+                              " (it is below phi = 18.414 deg), so no wall with tan(delta) <= sin(phi) makes shear heating "
+                              "beat dissipation anywhere; model.average = \"full\" stays below sin(phi) at every phi "
+                              "(docs/chute.md, 'The admissible wall friction')"),
+                       "is not admissible");
+    if (!(c.wall_friction_deg > r.lower_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
+                       concat("tan(delta) = ", std::tan(c.wall_friction_deg * std::numbers::pi / 180),
+                              " is at or below the simple-shear stress ratio ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
+                              full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
+                              ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
+                              "have to enter through the wall condition (4.9), which supplies none in this model; "
+                              "chute.slip = \"johnson-jackson\" is the wall that supplies it, by its slip work "
+                              "(docs/chute.md, 'The admissible wall friction')"));
+}
+
+}  // namespace
+
 void ChuteProblem::validate() const {
     granflow::validate(material);
     granflow::validate(model);
@@ -287,32 +323,7 @@ void ChuteProblem::validate() const {
     if (full_average && std::fabs(full_average->phi_deg() - m.phi_deg) > 1e-12 * m.phi_deg)
         throw make_error("chute: the full-average slice is at phi = ", full_average->phi_deg(), " deg, the material's phi is ",
                          m.phi_deg, " deg");
-    // The lower bound is the wall's stress ratio below which nothing heats the flow. A
-    // Johnson-Jackson wall heats it by its slip work, and adds tau_c/a to the ratio: there the
-    // solution's wall ratio decides (solve_chute checks it against yield).
-    if (slip.law == WallSlip::Law::JohnsonJackson) return;
-    const DeltaRange r = delta_range();
-    if (!(r.lower_deg < r.upper_deg))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
-                       "no value at this phi with the first-order closure (it needs phi > 18.414 deg)",
-                       concat("at phi = ", m.phi_deg, " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
-                              std::tan(r.lower_deg * std::numbers::pi / 180), " is at or above the yield ratio sin(phi) = ",
-                              std::sin(m.phi_deg * std::numbers::pi / 180),
-                              " (it is below phi = 18.414 deg), so no wall with tan(delta) <= sin(phi) makes shear heating "
-                              "beat dissipation anywhere; model.average = \"full\" stays below sin(phi) at every phi "
-                              "(docs/chute.md, 'The admissible wall friction')"),
-                       "is not admissible");
-    if (!(c.wall_friction_deg > r.lower_deg))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
-                       concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
-                       concat("tan(delta) = ", std::tan(c.wall_friction_deg * std::numbers::pi / 180),
-                              " is at or below the simple-shear stress ratio ",
-                              std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
-                              full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
-                              ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
-                              "have to enter through the wall condition (4.9), which supplies none in this model; "
-                              "chute.slip = \"johnson-jackson\" is the wall that supplies it, by its slip work "
-                              "(docs/chute.md, 'The admissible wall friction')"));
+    check_wall_heats(*this);
 }
 
 ShearClosure ChuteProblem::shear_closure() const {
