@@ -65,16 +65,16 @@ std::string shipped_sha256(const std::string& file_name) {
     return {};
 }
 
-void check_shipped_table(const std::string& path) {
-    check_shipped_table(path, {GRANFLOW_INSTALL_DATADIR, GRANFLOW_SOURCE_TABLES});
+bool check_shipped_table(const std::string& path) {
+    return check_shipped_table(path, {GRANFLOW_INSTALL_DATADIR, GRANFLOW_SOURCE_TABLES});
 }
 
-void check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs) {
+bool check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs) {
     for (const char* name : {kTableName, kFullTableName})
         for (const std::string& dir : shipped_dirs) {
             if (!same_file(path, (std::filesystem::path(dir) / name).string())) continue;
             const std::string want = shipped_sha256(name);
-            if (want.empty()) return;  // the build found no such file to take a checksum of
+            if (want.empty()) return false;  // the build found no such file to take a checksum of
             const std::string got = table_sha256(path);
             if (got != want)
                 throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
@@ -82,8 +82,9 @@ void check_shipped_table(const std::string& path, const std::vector<std::string>
                                             "restore it (git checkout tables/", name, ", or cmake --install again), or, "
                                             "if you made it anew with tablegen, build again (cmake --build build) so "
                                             "that the build knows its checksum"));
-            return;
+            return true;
         }
+    return false;
 }
 
 std::string find_table(const std::string& explicit_path) {

@@ -233,11 +233,10 @@ FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, un
     FullVerifyReport rep;
     rep.path = path;
     check_table_file(path);
-    check_shipped_table(path);
+    rep.shipped = check_shipped_table(path);  // one SHA-256: the check says whether it matched
     const FullTableContents st = FullAverageTable::read_unchecked(path);
     rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;
     rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size(), rep.leave_one_out_tol = st.leave_one_out_tol;
-    rep.shipped = table_sha256(path) == shipped_sha256(std::filesystem::path(path).filename().string());
     try {
         FullAverageTable::check_contents(path, st);
     } catch (const BadTable& e) {

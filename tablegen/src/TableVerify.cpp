@@ -473,7 +473,8 @@ VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned t
     VerifyReport rep;
     rep.path = path;
     check_table_file(path);     // a device, FIFO or folder: a BadInput (TableFile.hpp)
-    check_shipped_table(path);  // a damaged shipped table: a BadTable before anything else
+    // A damaged shipped table: a BadTable before anything else; one SHA-256, which says whether it matched.
+    rep.shipped = check_shipped_table(path);
     const StoredTable t = unpack_stored(read_in_child(path, [&] { return read_stored(path); }));
     rep.generator_version = t.prov.generator_version;
     rep.created_utc = t.prov.created_utc;
@@ -483,8 +484,6 @@ VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned t
     rep.n_phi = t.phi.size();
     rep.phi_min = t.phi.front();
     rep.phi_max = t.phi.back();
-    rep.shipped = !shipped_sha256(std::filesystem::path(path).filename().string()).empty() &&
-                  table_sha256(path) == shipped_sha256(std::filesystem::path(path).filename().string());
     check_all(path, t, rep);
     if (!rep.failure.empty()) return rep;
     summarise(t, rep);

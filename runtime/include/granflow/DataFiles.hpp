@@ -38,9 +38,10 @@ std::string shipped_sha256(const std::string& file_name);
 /// the shipped table is damaged and how to restore it. Any other path: nothing is checked here
 /// (the loaders' own checks apply to every table). Costs one SHA-256 of the file (1.5 ms for the
 /// 2.1 MB full-average table).
-void check_shipped_table(const std::string& path);
+/// Returns whether it was a shipped table whose checksum matched (verify says so).
+bool check_shipped_table(const std::string& path);
 /// The same with the folders that hold shipped tables given (for tests: a copy in a folder of
 /// their own stands for the installed one).
-void check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs);
+bool check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs);
 
 }  // namespace granflow
