@@ -142,7 +142,7 @@ add_custom_target(granflow_version
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/granflow/Version.hpp
   COMMENT "granflow version header")
 
-# The shipped tables. The libraries find them when the program runs (runtime/src/DataFiles.cpp:
+# The shipped tables. The libraries find them when the program runs (runtime/src/io/DataFiles.cpp:
 # $GRANFLOW_TABLE, the installed data directory, this source tree); the tests and benchmarks
 # name them directly.
 set(GRANFLOW_DEFAULT_TABLE ${PROJECT_SOURCE_DIR}/tables/savage1998.h5)

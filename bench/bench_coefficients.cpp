@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granflow/tablegen/GaussianAverage.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

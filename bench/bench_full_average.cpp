@@ -6,10 +6,10 @@
 #include <cmath>
 #include <vector>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/TableFile.hpp"
-#include "granflow/tablegen/FullAverage.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/io/TableFile.hpp"
+#include "granflow/averaging/FullAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

@@ -14,10 +14,10 @@ extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
 #include <random>
 #include <vector>
 
-#include "granflow/Closures.hpp"
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/PhiInterpolant.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/PhiInterpolant.hpp"
 #include "grid.hpp"
 
 using namespace granflow;

@@ -9,13 +9,13 @@
 #include <numbers>
 #include <utility>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/PhiInterpolant.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/Sweeps.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/tables/PhiInterpolant.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Sweeps.hpp"
 #include "grid.hpp"
 
 using namespace granflow;

@@ -15,7 +15,7 @@ install(TARGETS ${granflow_targets} EXPORT granflowTargets
 install(DIRECTORY ${granflow_header_dirs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${GRANFLOW_DEFAULT_TABLE} ${GRANFLOW_DEFAULT_FULL_TABLE} DESTINATION ${GRANFLOW_INSTALL_DATADIR})
 # The libraries look for the tables in the data directory of the prefix they were configured
-# with (runtime/src/DataFiles.cpp). `cmake --install --prefix P` to another prefix moves the
+# with (runtime/src/io/DataFiles.cpp). `cmake --install --prefix P` to another prefix moves the
 # files but not that: say so.
 install(CODE "
   if(NOT \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"${CMAKE_INSTALL_PREFIX}\")

@@ -1,22 +1,22 @@
 # granflow::runtime: the coefficient tables, exact coefficients, closures and the full-average
 # table. Needs GSL, HDF5 and GNU Nettle (the SHA-256 of a table: TableFile.hpp).
 add_library(granflow_runtime STATIC
-  src/CoefficientTable.cpp
-  src/Coefficients.cpp
-  src/CoefficientSource.cpp
-  src/Closures.cpp
-  src/DataFiles.cpp
-  src/ErrorHandlers.cpp
-  src/ExactCoefficients.cpp
-  src/FrictionAngle.cpp
-  src/FullAverageTable.cpp
-  src/ShearClosure.cpp
-  src/Model.cpp
-  src/TableSchema.cpp
-  src/Hdf5File.cpp
-  src/TableFile.cpp
-  src/PhiInterpolant.cpp
-  src/AtomicFile.cpp)
+  src/base/ErrorHandlers.cpp
+  src/io/AtomicFile.cpp
+  src/io/DataFiles.cpp
+  src/io/Hdf5File.cpp
+  src/io/TableFile.cpp
+  src/model/Coefficients.cpp
+  src/model/ExactCoefficients.cpp
+  src/model/FrictionAngle.cpp
+  src/model/Model.cpp
+  src/tables/CoefficientSource.cpp
+  src/tables/CoefficientTable.cpp
+  src/tables/FullAverageTable.cpp
+  src/tables/PhiInterpolant.cpp
+  src/tables/TableSchema.cpp
+  src/closures/Closures.cpp
+  src/closures/ShearClosure.cpp)
 add_library(granflow::runtime ALIAS granflow_runtime)
 set_target_properties(granflow_runtime PROPERTIES EXPORT_NAME runtime)
 add_dependencies(granflow_runtime granflow_version)
@@ -39,8 +39,8 @@ foreach(pair "table;savage1998.h5" "full_table;full-average.h5")
   endif()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
 endforeach()
-set_source_files_properties(src/DataFiles.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/io/DataFiles.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANFLOW_INSTALL_DATADIR=\"${CMAKE_INSTALL_PREFIX}/${GRANFLOW_INSTALL_DATADIR}\";GRANFLOW_SOURCE_TABLES=\"${PROJECT_SOURCE_DIR}/tables\";GRANFLOW_SHIPPED_TABLE_SHA256=\"${granflow_table_sha256}\";GRANFLOW_SHIPPED_FULL_TABLE_SHA256=\"${granflow_full_table_sha256}\"")
 # The closure kernel vectorises with OpenMP SIMD pragmas (no OpenMP runtime) and libmvec.
-set_source_files_properties(src/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+set_source_files_properties(src/closures/Closures.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 target_link_libraries(granflow_runtime PUBLIC mvec)

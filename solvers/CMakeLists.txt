@@ -2,8 +2,25 @@
 find_package(tomlplusplus REQUIRED)
 # SHA-256 of the table in every output's record: GNU Nettle (found in the top CMakeLists.txt; no
 # start-up cost, where OpenSSL 3's first digest spends 1.3 ms loading its provider).
-add_library(granflow_solvers STATIC src/Chute.cpp src/ChuteContinuation.cpp src/ChuteGrid.cpp src/ChuteNewton.cpp src/ChuteResidual.cpp src/ChuteSolver.cpp src/ChuteRefinement.cpp src/ChuteSampling.cpp src/ChuteControl.cpp src/FiguresExperiment.cpp src/Figures.cpp src/Record.cpp src/Scene.cpp
-  src/SimpleShear.cpp src/SweepFiles.cpp src/Sweeps.cpp src/Writers.cpp)
+add_library(granflow_solvers STATIC
+  src/problems/shear/SimpleShear.cpp
+  src/problems/chute/ChuteContinuation.cpp
+  src/problems/chute/ChuteControl.cpp
+  src/problems/chute/ChuteGrid.cpp
+  src/problems/chute/ChuteNewton.cpp
+  src/problems/chute/ChuteRefinement.cpp
+  src/problems/chute/ChuteResidual.cpp
+  src/problems/chute/ChuteSampling.cpp
+  src/problems/chute/ChuteSolver.cpp
+  src/app/Chute.cpp
+  src/app/Figures.cpp
+  src/app/FiguresExperiment.cpp
+  src/app/Record.cpp
+  src/app/Scene.cpp
+  src/app/Shear.cpp
+  src/app/SweepFiles.cpp
+  src/app/Sweeps.cpp
+  src/app/Writers.cpp)
 add_library(granflow::solvers ALIAS granflow_solvers)
 add_dependencies(granflow_solvers granflow_version)
 set_target_properties(granflow_solvers PROPERTIES EXPORT_NAME solvers)
@@ -21,7 +38,7 @@ target_link_libraries(granflow_solvers PUBLIC granflow_runtime nlohmann_json::nl
                       PRIVATE ${granflow_toml} $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
                               $<INSTALL_INTERFACE:nettle>)
 
-add_executable(granflow src/main.cpp src/SweepCommand.cpp)
+add_executable(granflow apps/granflow/main.cpp apps/granflow/SweepCommand.cpp)
 # granflow_tablegen: `coefficients --mean-xy --source direct` integrates the full average itself.
 target_link_libraries(granflow PRIVATE granflow_solvers granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(granflow PRIVATE ${PROJECT_BINARY_DIR}/generated)

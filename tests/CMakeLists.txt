@@ -20,6 +20,7 @@ add_executable(test_runtime
   runtime/test_shear_closure.cpp
   runtime/test_hdf5_file.cpp
   runtime/test_phi_interpolant.cpp
+  runtime/test_plastic_law.cpp
   runtime/test_table_tamper.cpp)
 target_link_libraries(test_runtime PRIVATE granflow_test_paths granflow_runtime GTest::gtest_main)
 # test_error_handlers calls HDF5 and GSL itself, as a host program would.
@@ -36,7 +37,6 @@ add_executable(test_tablegen
   tablegen/test_full_table.cpp
   tablegen/test_monte_carlo.cpp
   tablegen/test_phi_grid.cpp
-  tablegen/test_plastic_law.cpp
   tablegen/test_shipped_table.cpp
   tablegen/test_table_writer.cpp
   tablegen/test_tablegen_cli.cpp)
@@ -68,3 +68,7 @@ target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_S
 
 # Thread safety (issue 12): run in every build, and under ThreadSanitizer by scripts/sanitize thread.
 add_subdirectory(threads)
+
+# The module layering (docs/architecture.md): no module includes one above it.
+add_test(NAME layering.includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.detects_upward_includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers --self-test)

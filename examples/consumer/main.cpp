@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "granflow/Closures.hpp"
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/DataFiles.hpp"
-#include "granflow/Error.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Error.hpp"
 
 int main() {
     try {

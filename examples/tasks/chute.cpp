@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "granflow/Error.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/Record.hpp"
-#include "granflow/solvers/Writers.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/app/Record.hpp"
+#include "granflow/app/Writers.hpp"
 
 int main(int argc, char** argv) {
     namespace gs = granflow::solvers;

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/Error.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/base/Error.hpp"
 
 int main(int argc, char** argv) {
     try {

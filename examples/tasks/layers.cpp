@@ -2,9 +2,9 @@
 // CSV on stdout: a sweep of the scene's chute on every core, each case to its chute.rel_tol.
 #include <cstdio>
 
-#include "granflow/Error.hpp"
-#include "granflow/solvers/SweepFiles.hpp"
-#include "granflow/solvers/Sweeps.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/app/SweepFiles.hpp"
+#include "granflow/app/Sweeps.hpp"
 
 int main(int argc, char** argv) {
     namespace gs = granflow::solvers;

@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "granflow/Version.hpp"
-#include "granflow/Closures.hpp"
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/DataFiles.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/Record.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/app/Record.hpp"
 
 namespace py = pybind11;
 using namespace granflow;

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "granflow/Error.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/Record.hpp"
-#include "granflow/solvers/Scene.hpp"
-#include "granflow/solvers/SimpleShear.hpp"
-#include "granflow/solvers/Sweeps.hpp"
-#include "granflow/solvers/Writers.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Record.hpp"
+#include "granflow/app/Scene.hpp"
+#include "granflow/app/Shear.hpp"
+#include "granflow/app/Sweeps.hpp"
+#include "granflow/app/Writers.hpp"
 
 namespace py = pybind11;
 using namespace granflow;

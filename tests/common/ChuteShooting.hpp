@@ -8,8 +8,8 @@
 #include <cmath>
 #include <utility>
 
-#include "granflow/Closures.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
 
 namespace granflow::test {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Hdf5File.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/io/Hdf5File.hpp"
 
 namespace granflow::test {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "granflow/Error.hpp"
-#include "granflow/solvers/Scene.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/app/Scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string override_text(reinterpret_cast<const char*>(data), size);

@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/FullAverageTable.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 
 extern "C" pid_t fork() noexcept {
     errno = EAGAIN;

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/AtomicFile.hpp"
-#include "granflow/Error.hpp"
+#include "granflow/io/AtomicFile.hpp"
+#include "granflow/base/Error.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <vector>
 
-#include "granflow/Closures.hpp"
-#include "granflow/Error.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/base/Error.hpp"
 #include "../common/TestSupport.hpp"
 
 using namespace granflow;

@@ -11,12 +11,12 @@
 #include <random>
 #include <tuple>
 
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/TableSchema.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/tables/TableSchema.hpp"
 #include "../common/TestSupport.hpp"
 
 using namespace granflow;

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/DataFiles.hpp"
-#include "granflow/Error.hpp"
+#include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Error.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;

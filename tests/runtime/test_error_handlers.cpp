@@ -10,10 +10,10 @@
 #include <thread>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/ErrorHandlers.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Hdf5File.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/base/ErrorHandlers.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/io/Hdf5File.hpp"
 
 using namespace granflow;
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FrictionAngle.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/model/FrictionAngle.hpp"
 
 using namespace granflow;
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "granflow/Error.hpp"
-#include "granflow/FrictionAngle.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/FrictionAngle.hpp"
 
 using namespace granflow;
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/Error.hpp"
-#include "granflow/FullAverageTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 
 using namespace granflow;
 

@@ -14,8 +14,8 @@
 #include <iterator>
 #include <random>
 
-#include "granflow/Error.hpp"
-#include "granflow/Hdf5File.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/io/Hdf5File.hpp"
 #include "../common/TestSupport.hpp"
 #include "../tablegen/full_disk.hpp"
 

@@ -8,10 +8,10 @@
 #include <random>
 #include <vector>
 
-#include "granflow/Closures.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Model.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/model/Model.hpp"
 
 using namespace granflow;
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/PhiInterpolant.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/PhiInterpolant.hpp"
 
 using namespace granflow;
 

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/ShearClosure.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/closures/ShearClosure.hpp"
 
 using namespace granflow;
 

@@ -24,13 +24,13 @@
 
 #include <sys/stat.h>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/DataFiles.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/TableFile.hpp"
-#include "granflow/TableSchema.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/io/TableFile.hpp"
+#include "granflow/tables/TableSchema.hpp"
 #include "../common/TestSupport.hpp"
 
 using namespace granflow;

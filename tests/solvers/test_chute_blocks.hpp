@@ -7,7 +7,7 @@
 #include <functional>
 #include <vector>
 
-#include "../../solvers/src/ChuteNewton.hpp"
+#include "../../solvers/src/problems/chute/ChuteNewton.hpp"
 
 namespace granflow::test {
 

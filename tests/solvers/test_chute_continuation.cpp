@@ -1,4 +1,4 @@
-// Where a chute solve starts (solvers/src/ChuteContinuation): the widened initial guess keeps the
+// Where a chute solve starts (solvers/src/problems/chute/ChuteContinuation): the widened initial guess keeps the
 // wall conditions' scaling, continuation in the half-width reaches wide channels and agrees with a
 // direct solve from the crude start where both work, the coarse-start rules, and the error that
 // names where the solution branch ends.
@@ -8,10 +8,10 @@
 #include <numbers>
 #include <string>
 
-#include "../../solvers/src/ChuteContinuation.hpp"
-#include "../../solvers/src/ChuteResidual.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
+#include "../../solvers/src/problems/chute/ChuteContinuation.hpp"
+#include "../../solvers/src/problems/chute/ChuteResidual.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/Scene.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Scene.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

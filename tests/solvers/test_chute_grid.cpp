@@ -1,4 +1,4 @@
-// The chute's mesh (solvers/src/ChuteGrid): the decay length it follows, the grading alpha from
+// The chute's mesh (solvers/src/problems/chute/ChuteGrid): the decay length it follows, the grading alpha from
 // alpha/sinh(alpha) = 25 L/b, the wall spacing against the formula, and nesting: the mesh on
 // 2N + 1 points halves every interval of the one on N + 1.
 #include <gtest/gtest.h>
@@ -6,10 +6,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "../../solvers/src/ChuteGrid.hpp"
-#include "granflow/Closures.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
+#include "../../solvers/src/problems/chute/ChuteGrid.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

@@ -1,4 +1,4 @@
-// The chute's linear algebra and Newton iteration (solvers/src/ChuteNewton): solve_blocks against
+// The chute's linear algebra and Newton iteration (solvers/src/problems/chute/ChuteNewton): solve_blocks against
 // a dense LU (Eigen) on random bordered block-tridiagonal matrices; damped_newton on a nonlinear
 // system with a known root, where it must converge quadratically, and from a start where full
 // Newton steps diverge.
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "../../solvers/src/ChuteNewton.hpp"
-#include "granflow/Error.hpp"
+#include "../../solvers/src/problems/chute/ChuteNewton.hpp"
+#include "granflow/base/Error.hpp"
 #include "test_chute_blocks.hpp"
 
 using namespace granflow;

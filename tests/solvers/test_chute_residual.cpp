@@ -1,4 +1,4 @@
-// The chute's discrete equations (solvers/src/ChuteResidual): the analytic Jacobian in bordered
+// The chute's discrete equations (solvers/src/problems/chute/ChuteResidual): the analytic Jacobian in bordered
 // block-tridiagonal form against central finite differences of the residual, for the constant
 // and the kinetic closures, on uniform and graded meshes; Newton with it converges quadratically;
 // and the residual vanishes on a solve.
@@ -8,8 +8,8 @@
 
 #include <cmath>
 
-#include "../../solvers/src/ChuteResidual.hpp"
-#include "granflow/ExactCoefficients.hpp"
+#include "../../solvers/src/problems/chute/ChuteResidual.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
 #include "test_chute_blocks.hpp"
 
 using namespace granflow;

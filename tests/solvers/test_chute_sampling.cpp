@@ -8,10 +8,10 @@
 #include <cmath>
 #include <string>
 
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

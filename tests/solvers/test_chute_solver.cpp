@@ -17,10 +17,10 @@
 
 #include "../common/ChuteShooting.hpp"
 #include "../common/TestSupport.hpp"
-#include "granflow/Closures.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

@@ -9,12 +9,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/Closures.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Shear.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

@@ -17,9 +17,9 @@
 #include <sstream>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/Closures.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 
 using namespace granflow;
 

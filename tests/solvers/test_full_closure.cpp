@@ -14,12 +14,12 @@
 
 #include "../common/ChuteShooting.hpp"
 #include "../common/TestSupport.hpp"
-#include "granflow/Closures.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Shear.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

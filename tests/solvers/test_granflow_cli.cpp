@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/ExactCoefficients.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
 
 using namespace granflow;
 

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <string>
 
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

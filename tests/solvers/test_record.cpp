@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/solvers/Record.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/app/Record.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;

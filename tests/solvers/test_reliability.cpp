@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/Hdf5File.hpp"
+#include "granflow/io/Hdf5File.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;

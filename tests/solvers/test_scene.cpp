@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/solvers/Scene.hpp"
-#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/app/Scene.hpp"
+#include "granflow/app/Shear.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

@@ -11,7 +11,7 @@
 #include <numbers>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/solvers/SimpleShear.hpp"
+#include "granflow/app/Shear.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

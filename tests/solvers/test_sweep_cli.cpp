@@ -15,7 +15,7 @@
 #include <tuple>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/solvers/SweepFiles.hpp"
+#include "granflow/app/SweepFiles.hpp"
 
 using namespace granflow;
 

@@ -9,11 +9,11 @@
 #include <span>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/solvers/Chute.hpp"
-#include "granflow/solvers/SweepFiles.hpp"
-#include "granflow/solvers/Sweeps.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/app/Chute.hpp"
+#include "granflow/app/SweepFiles.hpp"
+#include "granflow/app/Sweeps.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

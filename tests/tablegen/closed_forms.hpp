@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/Coefficients.hpp"
+#include "granflow/model/Coefficients.hpp"
 
 namespace granflow::test {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "closed_forms.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/FrictionAngle.hpp"
-#include "granflow/tablegen/GaussianAverage.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/FrictionAngle.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

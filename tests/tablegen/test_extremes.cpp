@@ -8,8 +8,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/tablegen/GaussianAverage.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

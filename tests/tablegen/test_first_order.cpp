@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "granflow/tablegen/GaussianAverage.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

@@ -10,9 +10,9 @@
 #include <functional>
 #include <numbers>
 
-#include "granflow/Error.hpp"
-#include "granflow/FrictionAngle.hpp"
-#include "granflow/tablegen/FullAverage.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/FrictionAngle.hpp"
+#include "granflow/averaging/FullAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

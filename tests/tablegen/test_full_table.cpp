@@ -10,13 +10,13 @@
 #include <numbers>
 
 #include "../common/TestSupport.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/FullAverageTable.hpp"
-#include "granflow/FullTableSchema.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/tablegen/FullAverage.hpp"
-#include "granflow/tablegen/FullTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/tables/FullTableSchema.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/averaging/FullAverage.hpp"
+#include "granflow/averaging/FullTable.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

@@ -6,8 +6,8 @@
 
 #include "closed_forms.hpp"
 #include "../common/TestSupport.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/tablegen/GaussianAverage.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "granflow/Error.hpp"
-#include "granflow/TableSchema.hpp"
-#include "granflow/tablegen/PhiGrid.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/tables/TableSchema.hpp"
+#include "granflow/averaging/PhiGrid.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "granflow/ExactCoefficients.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/tablegen/TableVerify.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/averaging/TableVerify.hpp"
 
 using namespace granflow;
 using namespace granflow::tablegen;

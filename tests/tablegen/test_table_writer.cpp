@@ -13,12 +13,12 @@
 #include <filesystem>
 #include <thread>
 
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/Hdf5File.hpp"
-#include "granflow/TableSchema.hpp"
-#include "granflow/tablegen/TableVerify.hpp"
-#include "granflow/tablegen/TableWriter.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/io/Hdf5File.hpp"
+#include "granflow/tables/TableSchema.hpp"
+#include "granflow/averaging/TableVerify.hpp"
+#include "granflow/averaging/TableWriter.hpp"
 #include "../common/TestSupport.hpp"
 #include "full_disk.hpp"
 

@@ -26,13 +26,13 @@
 #include <thread>
 #include <vector>
 
-#include "granflow/Closures.hpp"
-#include "granflow/CoefficientSource.hpp"
-#include "granflow/CoefficientTable.hpp"
-#include "granflow/Error.hpp"
-#include "granflow/Model.hpp"
-#include "granflow/solvers/ChuteSolver.hpp"
-#include "granflow/solvers/Sweeps.hpp"
+#include "granflow/closures/Closures.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/base/Error.hpp"
+#include "granflow/model/Model.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+#include "granflow/app/Sweeps.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;

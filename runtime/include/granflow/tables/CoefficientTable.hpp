@@ -1,0 +1,61 @@
+#pragma once
+// Loads a coefficient table written by tablegen (schema: TableSchema.hpp, docs/table-format.md),
+// checks it, and interpolates the coefficients it was asked for. Only those datasets are read: a
+// scene that needs A and D never reads B. The file is read in a child process (read_in_child,
+// Hdf5File.hpp): a damaged file is a BadTable, never a crash or a hang of the caller.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "granflow/model/Coefficients.hpp"
+#include "granflow/tables/PhiInterpolant.hpp"
+#include "granflow/tables/TableSchema.hpp"
+
+namespace granflow {
+
+/// Which coefficients a caller needs: a bit set.
+enum Quantity : unsigned { kA = 1, kANormal = 2, kB = 4, kD = 8, kAllQuantities = 15 };
+/// Parses "A", "A_normal", "B", "D"; a BadInput "quantity" names the allowed values.
+Quantity parse_quantity(const std::string& name);
+const char* quantity_name(Quantity q);
+
+/// The default interpolation degree (docs/performance.md: lookup).
+inline constexpr int kDefaultDegree = 7;
+
+class CoefficientTable {
+public:
+    /// Reads and checks `path`: schema version, provenance, the grid against its description,
+    /// shapes (before any read) and values of the requested quantities, and every row of each
+    /// against the exact value at its angle (ExactCoefficients) within its stored error bound.
+    /// Every failure of the file is a BadTable naming the file, the dataset and what was expected.
+    /// degree: interpolation degree in [1, 9]; quantities: a non-empty set (a BadInput otherwise).
+    static CoefficientTable load(const std::string& path, unsigned quantities = kAllQuantities,
+                                 int degree = kDefaultDegree);
+
+    const std::string& path() const { return path_; }
+    const TableProvenance& provenance() const { return prov_; }
+    unsigned quantities() const { return loaded_; }
+    bool has(Quantity q) const { return (loaded_ & q) != 0; }
+    double phi_min() const { return interp_->phi_min(); }
+    double phi_max() const { return interp_->phi_max(); }
+    const PhiInterpolant& interpolant() const { return *interp_; }
+
+    /// Batch: coefficients at each phi [deg] inside the grid (a BadInput otherwise, never
+    /// extrapolated). Quantities not loaded come out as NaN.
+    void evaluate(std::span<const double> phi_deg, std::span<Coefficients> out) const;
+    /// Batch of one quantity, which must have been loaded.
+    void evaluate(std::span<const double> phi_deg, Quantity q, std::span<double> out) const;
+    /// The table's own error bound at phi (cubature error, interpolated linearly) plus an
+    /// interpolation error estimate (degree p against degree p - 2), per quantity.
+    Coefficients error_estimate(double phi_deg) const;
+
+private:
+    std::string path_;
+    TableProvenance prov_;
+    unsigned loaded_ = 0;
+    int slot_[4] = {-1, -1, -1, -1};  // position of A, A_normal, B, D among the interpolated quantities
+    std::optional<PhiInterpolant> interp_, lower_, err_;
+};
+
+}  // namespace granflow

@@ -1,0 +1,98 @@
+#include "granflow/io/DataFiles.hpp"
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "granflow/base/Error.hpp"
+#include "granflow/io/TableFile.hpp"
+
+// Private to this file, from runtime/CMakeLists.txt: the installed data directory and the
+// source tree's tables/ [absolute paths].
+#ifndef GRANFLOW_INSTALL_DATADIR
+#error "GRANFLOW_INSTALL_DATADIR must be defined by the build"
+#endif
+#ifndef GRANFLOW_SOURCE_TABLES
+#error "GRANFLOW_SOURCE_TABLES must be defined by the build"
+#endif
+// The SHA-256 of the source tree's shipped tables when CMake configured (runtime/CMakeLists.txt).
+#if !defined(GRANFLOW_SHIPPED_TABLE_SHA256) || !defined(GRANFLOW_SHIPPED_FULL_TABLE_SHA256)
+#error "GRANFLOW_SHIPPED_TABLE_SHA256 and GRANFLOW_SHIPPED_FULL_TABLE_SHA256 must be defined by the build"
+#endif
+
+namespace granflow {
+
+std::vector<std::string> table_search_path(const std::string& file, const char* env, const std::string& explicit_path) {
+    if (!explicit_path.empty()) return {explicit_path};
+    // A set variable is as explicit as a path: a typo there must not fall through to another table.
+    if (const char* v = env ? std::getenv(env) : nullptr; v && *v) return {v};
+    std::vector<std::string> out;
+    out.push_back((std::filesystem::path(GRANFLOW_INSTALL_DATADIR) / file).string());
+    out.push_back((std::filesystem::path(GRANFLOW_SOURCE_TABLES) / file).string());
+    return out;
+}
+
+std::string find_data_file(const std::string& file, const char* env, const std::string& explicit_path) {
+    const std::vector<std::string> places = table_search_path(file, env, explicit_path);
+    if (places.size() == 1) return places.front();  // explicit, or named by the variable: as given
+    std::string tried;
+    for (const std::string& p : places) {
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(p, ec)) return p;
+        tried += (tried.empty() ? "" : ", ") + p;
+    }
+    throw BadTable(file, concat("not found; tried ", tried, " (", env ? concat("$", env, " is not set; ") : "", "set ",
+                                env ? env : "the path", " to the table, or install granflow: cmake --install)"));
+}
+
+namespace {
+
+constexpr const char* kTableName = "savage1998.h5";
+constexpr const char* kFullTableName = "full-average.h5";
+
+// The same file (device and inode), however each path spells it.
+bool same_file(const std::string& a, const std::string& b) {
+    struct stat x {}, y {};
+    return ::stat(a.c_str(), &x) == 0 && ::stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}
+
+}  // namespace
+
+std::string shipped_sha256(const std::string& file_name) {
+    if (file_name == kTableName) return GRANFLOW_SHIPPED_TABLE_SHA256;
+    if (file_name == kFullTableName) return GRANFLOW_SHIPPED_FULL_TABLE_SHA256;
+    return {};
+}
+
+bool check_shipped_table(const std::string& path) {
+    return check_shipped_table(path, {GRANFLOW_INSTALL_DATADIR, GRANFLOW_SOURCE_TABLES});
+}
+
+bool check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs) {
+    for (const char* name : {kTableName, kFullTableName})
+        for (const std::string& dir : shipped_dirs) {
+            if (!same_file(path, (std::filesystem::path(dir) / name).string())) continue;
+            const std::string want = shipped_sha256(name);
+            if (want.empty()) return false;  // the build found no such file to take a checksum of
+            const std::string got = table_sha256(path);
+            if (got != want)
+                throw BadTable(path, concat("is the shipped ", name, " but its SHA-256 is ", got, ", not ", want,
+                                            " as this granflow was built with: the file is damaged or was edited; "
+                                            "restore it (git checkout tables/", name, ", or cmake --install again), or, "
+                                            "if you made it anew with tablegen, build again (cmake --build build) so "
+                                            "that the build knows its checksum"));
+            return true;
+        }
+    return false;
+}
+
+std::string find_table(const std::string& explicit_path) {
+    return find_data_file(kTableName, "GRANFLOW_TABLE", explicit_path);
+}
+
+std::string find_full_table(const std::string& explicit_path) {
+    return find_data_file(kFullTableName, "GRANFLOW_FULL_TABLE", explicit_path);
+}
+
+}  // namespace granflow

@@ -1,0 +1,84 @@
+#include "granflow/base/ErrorHandlers.hpp"
+#include "granflow/model/ExactCoefficients.hpp"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_sf_ellint.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+
+#include "granflow/base/Error.hpp"
+#include "granflow/model/FrictionAngle.hpp"
+
+namespace granflow {
+
+namespace {
+
+// In the eigenbasis of the yield quadratic form, Delta^2 = sum_i lam_i w_i^2 with
+// w = (e_kk/sqrt2, (e_xx-e_yy)/sqrt2, e_xy) standard normal and lam = (2, 2/e^2, 4/e^2),
+// (2.30) with NOTES 3. With d_i = <u_i^2 / Delta(u)^3> over the unit sphere = R_D(lam_j, lam_k, lam_i)/3
+// and M_j = <w_j^2 / Delta(w)> = sqrt(2/pi) sum_{i != j} lam_i d_i (Stein's lemma):
+//   B = M_1,  A_normal = M_2 / e^2,  A = M_3 / e^2,  D = <Delta> = sum_j lam_j M_j.
+// Every sum has positive terms only, so nothing cancels as phi -> 0.
+ExactEstimate exact_one(double phi_deg) {
+    check_phi(phi_deg);
+    const double s2 = sin2_phi(phi_deg);  // 1/e^2
+    const double lam[3] = {2.0, 2.0 * s2, 4.0 * s2};
+    double d[3], derr[3];
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        gsl_sf_result r;
+        const int status = gsl_sf_ellint_RD_e(lam[j], lam[k], lam[i], GSL_PREC_DOUBLE, &r);
+        if (status != GSL_SUCCESS)
+            throw make_error("exact_coefficients: GSL R_D(", lam[j], ", ", lam[k], ", ", lam[i],
+                             ") failed at phi_deg = ", phi_deg, ": ", gsl_strerror(status));
+        d[i] = r.val / 3.0;
+        derr[i] = r.err / 3.0 + 2.0 * std::numeric_limits<double>::epsilon() * std::fabs(d[i]);
+    }
+    const double c = std::sqrt(2.0 / std::numbers::pi);
+    const double lsum = lam[0] + lam[1] + lam[2];
+    double M[3], Merr[3];
+    for (int j = 0; j < 3; ++j) {
+        M[j] = Merr[j] = 0;
+        for (int i = 0; i < 3; ++i)
+            if (i != j) {
+                M[j] += lam[i] * d[i];
+                Merr[j] += lam[i] * derr[i];
+            }
+        M[j] *= c;
+        Merr[j] *= c;
+    }
+    double D = 0, Derr = 0;
+    for (int i = 0; i < 3; ++i) {
+        D += lam[i] * d[i] * (lsum - lam[i]);
+        Derr += lam[i] * derr[i] * (lsum - lam[i]);
+    }
+    const double eps = std::numeric_limits<double>::epsilon();
+    ExactEstimate out;
+    out.value = {s2 * M[2], s2 * M[1], M[0], c * D};
+    // GSL's R_D estimates, plus a few roundings in the sums above.
+    out.error = {s2 * Merr[2] + 4 * eps * out.value.A, s2 * Merr[1] + 4 * eps * out.value.A_normal,
+                 Merr[0] + 4 * eps * out.value.B, c * Derr + 8 * eps * out.value.D};
+    out.evaluations = 3;
+    return out;
+}
+
+}  // namespace
+
+void exact_coefficients(std::span<const double> phi_deg, std::span<ExactEstimate> out) {
+    if (out.size() != phi_deg.size())
+        throw make_error("exact_coefficients: out.size() = ", out.size(),
+                         " but phi_deg.size() = ", phi_deg.size(), " is required");
+    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
+    for (std::size_t i = 0; i < phi_deg.size(); ++i) out[i] = exact_one(phi_deg[i]);
+}
+
+ExactEstimate exact_coefficients(double phi_deg) {
+    ExactEstimate e;
+    exact_coefficients(std::span<const double>(&phi_deg, 1), std::span<ExactEstimate>(&e, 1));
+    return e;
+}
+
+}  // namespace granflow

@@ -1,0 +1,26 @@
+#include "granflow/model/FrictionAngle.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "granflow/base/Error.hpp"
+
+namespace granflow {
+
+void check_phi(double phi_deg, const char* key) {
+    if (!std::isfinite(phi_deg) || phi_deg < kPhiMinDeg || phi_deg > kPhiMaxDeg)
+        throw BadInput(key, phi_deg, concat("[", kPhiMinDeg, ", ", kPhiMaxDeg, "] deg"),
+                       "the critical-state friction angle (90 deg is e = 1)");
+}
+
+void check_phi(std::span<const double> phi_deg, const char* key) {
+    for (double p : phi_deg) check_phi(p, key);
+}
+
+double sin2_phi(double phi_deg) {
+    if (phi_deg == 90.0) return 1.0;
+    const double s = std::sin(phi_deg * (std::numbers::pi / 180.0));
+    return s * s;
+}
+
+}  // namespace granflow

@@ -1,0 +1,131 @@
+#pragma once
+// Scenes: TOML files (scenes/*.toml, docs/scenes.md) that say which material, which model
+// options and which problem. Every key has a default; an unknown key, a value of the wrong type
+// or out of range is an Error naming the key, the value and the allowed range.
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/closures/Closures.hpp"
+#include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
+#include "granflow/closures/ShearClosure.hpp"
+#include "granflow/problems/chute/ChuteSolver.hpp"
+
+namespace granflow::solvers {
+
+/// A sweep: `points` values from `min` to `max`, linear (nu) or logarithmic (shear rate).
+struct Sweep {
+    double min = 0, max = 0;
+    int points = 0;
+    std::vector<double> values(bool logarithmic) const;
+};
+
+struct ShearScene {
+    double nu = 0.8;                         ///< solids fraction [-], [nu0, nu_inf)
+    double shear_rate = 10.0;                ///< du/dy [1/s], (0, 1e8]
+    std::optional<double> restitution;       ///< e_r for the kinetic-theory comparison, (0, 1]
+    std::optional<Sweep> sweep_nu;           ///< [min, max, points] of nu at shear_rate
+    std::optional<Sweep> sweep_shear_rate;   ///< [min, max, points] of du/dy at nu, log-spaced
+    std::vector<double> compare_phi_deg;     ///< Figure 7: (3.5) at these phi over sweep_nu
+    std::vector<double> compare_restitution; ///< Figure 7: kinetic theory at these e_r over sweep_nu
+};
+
+struct ChuteScene {
+    double half_width_d = 10.0;        ///< b/d [-]
+    double wall_friction_deg = 18.88;  ///< delta [deg]
+    double nu_wall = 0.86;             ///< [-]
+    double nu_center = 0.89;           ///< nu_c [-]
+    double g = 9.81;                   ///< [m/s^2]
+    double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, [1e-12, 1e-2]
+    ChuteClosure closure = ChuteClosure::NuCenter;  ///< "nu_center" (the paper's) or "a0" (material.a0 given)
+    ChuteControl control = ChuteControl::NuWall;    ///< "nu_wall" (given) or "mass_flux" (nu_w adjusts)
+    double mass_flux = 0;              ///< the given flux over the width 2b [kg/(m s)], (0, 1e9]
+    WallSlip slip;                     ///< "none", "given", "navier", "johnson-jackson" and their parameters
+};
+
+/// The tables a group of runs reads, each loaded once and shared: a sweep's cases and threads
+/// read one copy of each file. Keyed by the file's absolute path, size and modification time (a
+/// table rewritten in place is read again), and the quantities read or the friction angle of a
+/// full-average slice; at most kMaxSlices slices are kept. Thread-safe; a load holds the lock.
+class TableCache {
+public:
+    /// The coefficient table at `path` (empty: the shipped one), reading `quantities`.
+    CoefficientSource coefficients(const std::string& path, unsigned quantities);
+    /// The full-average table at `path` (empty: the shipped one), sliced at `phi_deg`.
+    FullAverageTable::Slice full_average(const std::string& path, double phi_deg);
+    static constexpr std::size_t kMaxSlices = 256;
+
+private:
+    std::mutex m_;
+    std::map<std::pair<std::string, unsigned>, CoefficientSource> coefficients_;
+    std::map<std::string, FullAverageTable> full_;
+    std::map<std::pair<std::string, double>, FullAverageTable::Slice> slices_;
+};
+
+struct Scene {
+    std::string source;  ///< the file (or "<text>") it came from
+    std::vector<std::string> overrides;  ///< the --set overrides applied, as given
+    /// Where each key that was set came from: "scene 'file'" or "--set key=value".
+    std::map<std::string, std::string> origin;
+    /// The origin of a key, for messages: its --set, or the scene file (defaults included).
+    std::string where(const std::string& key) const;
+    Material material;
+    ModelOptions model;
+    CoefficientSource::Kind coefficients = CoefficientSource::Kind::Table;
+    std::string table;  ///< [model] table: the coefficient table file (empty: the shipped one, find_table())
+    /// [model] average: "first-order", the paper's closure (2.36)-(2.39), or "full", the
+    /// Gaussian average (2.32) at the flow's own <e_xy>/eps (docs/full-average.md).
+    enum class Average { FirstOrder, Full } average = Average::FirstOrder;
+    /// [model] full_table: the full-average table, opened only when average = "full" (empty: the
+    /// shipped one, find_full_table()).
+    std::string full_table;
+    ShearScene shear;
+    ChuteScene chute;
+    /// Where its runs get their tables: null, loaded at each use; set, from the cache (sweeps,
+    /// the Python module).
+    std::shared_ptr<TableCache> tables;
+};
+
+/// Reads a scene file, then applies overrides "section.key=value" in order. The path must name a
+/// regular file (a folder, an empty path, a device or a FIFO is a BadInput naming --scene, found
+/// without reading it).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// A scene file's text, with load_scene's checks of the path (at most 1 MiB). A read that fails
+/// (EIO) is a BadInput, and so is a file with nothing in it (zero bytes or white space only):
+/// the defaults are asked for with a comment-only scene, never by an empty file.
+std::string read_scene_file(const std::string& path);
+/// The same from TOML text; `source` names it in messages.
+Scene parse_scene(const std::string& toml_text, const std::string& source,
+                  const std::vector<std::string>& overrides = {});
+
+/// Applies overrides "section.key=value" to a scene already read, in order, and checks each key's
+/// own range again (what parse_scene does after the file). Appends them to s.overrides. `via`
+/// names where they came from in messages ("--set chute.nu_wall=0.9", "--vary ...").
+void apply_overrides(Scene& s, const std::vector<std::string>& overrides, const std::string& via = "--set");
+
+/// The scene is one of `problem`'s ("chute" or "shear"): a scene that sets keys of the other
+/// problem's section and none of this one's is a BadInput "scene" that says whose it is and how to
+/// run it (issue 25 §8: a simple-shear scene given to `granflow chute` was blamed on material.a0,
+/// and a chute scene given to `granflow shear` ran the shear defaults without a word).
+void check_scene_problem(const Scene& s, const std::string& problem);
+
+/// The scene's coefficient source (table or exact), reading only `quantities` from a table;
+/// a table that cannot be read is an Error naming model.table and where it was set.
+CoefficientSource scene_source(const Scene& s, unsigned quantities);
+
+/// The full-average table at the material's phi, as a slice (average = "full" only: the first
+/// order never opens the file). An Error names model.full_table and where it was set.
+FullAverageTable::Slice scene_full_average(const Scene& s);
+
+/// The closure along e_xy the scene asks for (model.average), at the material's phi, from
+/// coefficients A and D already read.
+ShearClosure scene_shear_closure(const Scene& s, double A, double D);
+
+/// Every key a scene accepts, "section.key", for documentation and tests.
+std::vector<std::string> scene_keys();
+
+}  // namespace granflow::solvers

@@ -1,0 +1,169 @@
+#include "granflow/io/DataFiles.hpp"
+#include "granflow/app/Record.hpp"
+#include "granflow/app/Chute.hpp"
+
+#include <nettle/sha2.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <vector>
+
+#include "granflow/base/Error.hpp"
+#include "granflow/io/TableFile.hpp"
+#include "granflow/Version.hpp"
+
+namespace granflow::solvers {
+
+namespace {
+
+std::string now_utc() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+nlohmann::ordered_json number_or_kinetic(bool kinetic, double v) {
+    return kinetic ? nlohmann::ordered_json("kinetic") : nlohmann::ordered_json(v);
+}
+
+nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section) {
+    if (section == "chute") {
+        const auto& c = s.chute;
+        nlohmann::ordered_json j = {{"half_width_d", c.half_width_d}, {"wall_friction_deg", c.wall_friction_deg},
+                                    {"nu_wall", c.nu_wall},           {"nu_center", c.nu_center},
+                                    {"g", c.g},                       {"rel_tol", c.rel_tol}};
+        // The modes only where they leave the paper's, so that its runs record what they did before.
+        if (c.closure == ChuteClosure::A0) j["closure"] = "a0", j.erase("nu_center");
+        if (c.control == ChuteControl::MassFlux) j["control"] = "mass_flux", j["mass_flux"] = c.mass_flux;
+        if (c.slip.law != WallSlip::Law::None) {
+            j["slip"] = slip_law_name(c.slip.law);
+            if (c.slip.law == WallSlip::Law::Given) j["slip_velocity"] = c.slip.velocity;
+            if (c.slip.law == WallSlip::Law::Navier) j["slip_length_d"] = c.slip.length_d;
+            if (c.slip.law == WallSlip::Law::JohnsonJackson)
+                j["specularity"] = c.slip.specularity, j["wall_restitution"] = c.slip.restitution;
+        }
+        return j;
+    }
+    if (section == "shear") {
+        const auto& h = s.shear;
+        nlohmann::ordered_json j = {{"nu", h.nu}, {"shear_rate", h.shear_rate}};
+        if (h.restitution) j["restitution"] = *h.restitution;
+        auto sweep = [](const Sweep& w) { return nlohmann::ordered_json::array({w.min, w.max, w.points}); };
+        if (h.sweep_nu) j["sweep_nu"] = sweep(*h.sweep_nu);
+        if (h.sweep_shear_rate) j["sweep_shear_rate"] = sweep(*h.sweep_shear_rate);
+        if (!h.compare_phi_deg.empty()) j["compare_phi_deg"] = h.compare_phi_deg;
+        if (!h.compare_restitution.empty()) j["compare_restitution"] = h.compare_restitution;
+        return j;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+namespace {
+
+std::string hex_digest(sha256_ctx& ctx) {
+    std::uint8_t md[SHA256_DIGEST_SIZE];
+    sha256_digest(&ctx, SHA256_DIGEST_SIZE, md);
+    std::string hex;
+    char two[3];
+    for (std::uint8_t byte : md) std::snprintf(two, sizeof two, "%02x", byte), hex += two;
+    return hex;
+}
+
+// The checksum of a table once per process and file version (path, size, modification time): a
+// program that solves many scenes (Python, a sweep's record) reads each table once for it.
+std::string table_checksum(const std::string& path) {
+    static std::mutex m;
+    static std::map<std::string, std::string> known;  // by file_version
+    const std::string key = file_version(path);
+    {
+        std::lock_guard lock(m);
+        if (const auto it = known.find(key); it != known.end()) return it->second;
+    }
+    std::string sum = sha256_file(path);
+    std::lock_guard lock(m);
+    return known.emplace(key, std::move(sum)).first->second;
+}
+
+}  // namespace
+
+// Through the one checked open of a table (TableFile.hpp): a device given as a table is refused
+// at once, before any read (a checksum of /dev/zero never ends).
+std::string sha256_file(const std::string& path) { return table_sha256(path); }
+
+std::string file_version(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    const auto time = ec ? fs::file_time_type{} : fs::last_write_time(path, ec);
+    return ec ? path : concat(path, "|", size, "|", time.time_since_epoch().count());
+}
+
+std::string sha256_text(const std::string& text) {
+    sha256_ctx ctx;
+    sha256_init(&ctx);
+    sha256_update(&ctx, text.size(), reinterpret_cast<const std::uint8_t*>(text.data()));
+    return hex_digest(ctx);
+}
+
+RunRecord make_record(const Scene& s, const std::string& command, const std::string& section) {
+    namespace fs = std::filesystem;
+    RunRecord r;
+    r.command = command;
+    // "<text>", "<defaults>": a scene that is no file keeps its name.
+    const bool named = s.source.size() > 1 && s.source.front() == '<' && s.source.back() == '>';
+    r.scene = named ? s.source : fs::absolute(s.source).lexically_normal().string();
+    r.overrides = s.overrides;
+    const auto& m = s.material;
+    const auto& o = s.model;
+    r.inputs["material"] = {{"phi_deg", m.phi_deg}, {"rho_s", m.rho_s},   {"d", m.d},
+                            {"nu0", m.nu0},         {"nu_inf", m.nu_inf}, {"a0", m.a0}};
+    r.inputs["model"] = {
+        {"coefficients", s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table"},
+        {"beta", number_or_kinetic(o.beta_mode == ModelOptions::Beta::Kinetic, o.beta)},
+        {"conductivity_ratio", number_or_kinetic(o.conductivity_mode == ModelOptions::Conductivity::Kinetic, o.kappa)},
+        {"radial_distribution", o.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
+    r.inputs["model"]["average"] = s.average == Scene::Average::Full ? "full" : "first-order";
+    if (s.average == Scene::Average::Full) {
+        r.full_table = fs::absolute(find_full_table(s.full_table)).lexically_normal().string();
+        r.inputs["model"]["full_table"] = r.full_table;
+        r.full_table_sha256 = table_checksum(r.full_table);
+    }
+    if (auto j = section_inputs(s, section); !j.is_null()) r.inputs[section] = std::move(j);  // "coefficients": none
+    r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
+    if (s.coefficients == CoefficientSource::Kind::Table) {
+        r.table = fs::absolute(find_table(s.table)).lexically_normal().string();
+        r.inputs["model"]["table"] = r.table;
+        r.table_sha256 = table_checksum(r.table);
+    }
+    r.version = kGitDescribe;
+    r.dirty = r.version.ends_with("-dirty");
+    r.date_utc = now_utc();
+    return r;
+}
+
+nlohmann::ordered_json to_json(const RunRecord& r) {
+    nlohmann::ordered_json j;
+    j["command"] = r.command;
+    j["scene"] = r.scene;
+    j["overrides"] = r.overrides;
+    j["inputs"] = r.inputs;
+    j["coefficients"] = r.coefficients;
+    if (!r.table.empty()) j["table"] = {{"path", r.table}, {"sha256", r.table_sha256}};
+    if (!r.full_table.empty()) j["full_table"] = {{"path", r.full_table}, {"sha256", r.full_table_sha256}};
+    j["granflow_version"] = r.version;
+    j["dirty"] = r.dirty;
+    j["date_utc"] = r.date_utc;
+    return j;
+}
+
+}  // namespace granflow::solvers

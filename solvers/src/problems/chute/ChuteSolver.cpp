@@ -1,0 +1,345 @@
+// solve_chute: the parts, each in its own file and tested on its own (as Cantera's oneD is split):
+//   ChuteGrid          the wall-graded mesh and its alpha from the decay length;
+//   ChuteResidual      the discrete equations and their bordered block-tridiagonal Jacobian;
+//   ChuteNewton        the block solve (solve_blocks) and the damped Newton iteration;
+//   ChuteContinuation  the coarse start: continuation in the half-width, or a 201-point solve.
+// ChuteRefinement builds on solve_chute: Richardson extrapolation, Romberg's sixth-order column,
+// refinement to a tolerance and the boundary layers; ChuteSampling: sample() between the nodes.
+#include "granflow/problems/chute/ChuteSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ChuteContinuation.hpp"
+#include "ChuteGrid.hpp"
+#include "ChuteNewton.hpp"
+#include "ChuteResidual.hpp"
+#include "granflow/base/Error.hpp"
+
+namespace granflow::solvers {
+
+std::string heating_threshold(const ChuteProblem& p) {
+    if (!p.full_average) return concat("(AD)^1/2 = ", std::sqrt(p.coefficients.A * p.coefficients.D));
+    return concat("the full closure's simple-shear ratio ", p.shear_closure().simple_shear_ratio());
+}
+
+namespace {
+
+// Why Newton stopped short. When some damped step needed nu below nu0, that is most likely the
+// model's limit (shear heating in the wall layer), not the grid's.
+NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations& eq, const std::vector<double>& X,
+                             const chute::NewtonResult& r) {
+    const int N = eq.intervals();
+    if (!r.left_domain)
+        return NoConvergence(concat("chute: Newton did not converge in ", r.iterations, " iterations (scaled residual ",
+                                    r.residual, ") at b/d = ", p.chute.half_width_d, ", nu_wall = ", p.chute.nu_wall,
+                                    "; no profile returned"),
+                             r.iterations, r.residual);
+    double Tmax = 0, numin = 1;
+    for (int i = 0; i <= N; ++i) Tmax = std::max(Tmax, X[i] * X[i]), numin = std::min(numin, eq.nu()[i].nu);
+    const double tand = p.tan_delta();
+    return NoConvergence(
+        concat("chute: no solution with nu >= nu0 found at b/d = ", p.chute.half_width_d, ", nu_wall = ", p.chute.nu_wall,
+               ", phi = ", p.material.phi_deg, " deg, delta = ", p.chute.wall_friction_deg,
+               " deg: Newton stalled at scaled residual ", r.residual, " after ", r.iterations, " iterations, with T up to ",
+               Tmax, " m^2/s^2 against T_w = ", X[N] * X[N], " and nu down to ", numin,
+               ", and its steps needed nu below nu0 = ", p.material.nu0,
+               ", where the collisional pressure alone exceeds a. This is most likely the model's limit, not the grid's: "
+               "shear heating near the wall (tan(delta) = ", tand, " against ", heating_threshold(p),
+               ") raises T above its wall value inside the layer, more so the wider the channel, and nu must fall "
+               "below nu_wall there (docs/extremes.md). No profile returned."),
+        r.iterations, r.residual);
+}
+
+// Newton from X. A start outside the equations' domain (a given a0 with a at or below a0 L_w:
+// nu_w at or above nu_c) is no solution found, not an internal error.
+chute::NewtonResult newton_from(const ChuteProblem& p, chute::ChuteEquations& eq, std::vector<double>& X,
+                                chute::NewtonWork& work) {
+    try {
+        return chute::damped_newton(eq, X, work);
+    } catch (const Error& e) {
+        if (e.kind() != Error::Kind::General) throw;
+        throw NoConvergence(concat("chute: no solution found at b/d = ", p.chute.half_width_d, ", nu_wall = ",
+                                   p.chute.nu_wall, ": the start is outside the equations' domain (", e.what(),
+                                   "); no profile returned"),
+                            0, 0);
+    }
+}
+
+// A converged discrete solution that is not a physical profile: s (so T) not finite, or with an
+// interior local minimum (admit() takes |s|, so a sign change shows as a minimum at zero; the
+// physical s has none: convex where dissipation wins, concave where heating does), nu at nu0
+// (the yield part (2.43) is not defined below it), S = a h(m) not increasing, or beyond yield.
+// Empty: physical. Zeros from the centre outward are the plug's T = 0 (at ν_w → ν_c, b = 2000d,
+// s underflows over most of the channel) and are accepted.
+std::string unphysical(const ChuteProblem& p, const ChuteSolution& x, double yield_ratio) {
+    const double nu_floor = p.material.nu0 + 1e-9 * (x.nu_center - p.material.nu0);
+    for (std::size_t i = 1; i < x.y.size(); ++i) {
+        const double eta_d = (x.y.back() - x.y[i]) / p.material.d;
+        if (!(x.s[i] >= 0 && std::isfinite(x.s[i]))) return concat("s = T^1/2 = ", x.s[i], " at ", eta_d, " d from the wall");
+        if (i + 1 < x.y.size() && x.s[i] <= x.s[i - 1] && x.s[i] < x.s[i + 1] && x.s[i - 1] > 1e-10 * x.s.back() &&
+            x.s[i + 1] > 1e-10 * x.s.back())
+            return concat("s = T^1/2 has an interior minimum ", x.s[i], " at ", eta_d,
+                          " d from the wall (s changes sign there, or T dips between two layers)");
+        if (!(x.nu[i] > nu_floor))
+            return concat("nu = ", x.nu[i], " at ", eta_d, " d from the wall is pinned at nu0 = ", p.material.nu0);
+        if (!(x.S[i] > x.S[i - 1]))
+            return concat("the shear stress S is not increasing toward the wall at ", eta_d, " d");
+        if (!(x.S[i] < yield_ratio * x.a)) return concat("S/a = ", x.S[i] / x.a, " at ", eta_d, " d is at or beyond yield");
+    }
+    return {};
+}
+
+// With a given a0 the centre's nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) approaches nu_inf
+// exponentially in b (a ~ b): below kMinCenterGap it is lost in the rounding of nu_inf, where G
+// diverges. `a` is the solution's (or the estimate's); the error names the widest b it allows.
+void check_center_gap(const ChuteProblem& p, double a) {
+    const double gap = p.material.nu_inf - p.nu_center_at(a);
+    if (gap >= ChuteProblem::kMinCenterGap) return;
+    const double Lmax = std::log((p.material.nu_inf - p.material.nu0) / ChuteProblem::kMinCenterGap);
+    const double Lc = a / p.material.a0;
+    throw BadInput("chute.half_width_d", p.chute.half_width_d,
+                   concat("(0, about ", p.chute.half_width_d * Lmax / Lc, "] with chute.closure = \"a0\" and material.a0 = ",
+                          p.material.a0, " Pa"),
+                   concat("with the material's a0 the centre's solids fraction follows from T(0) = 0, nu_c = nu_inf - "
+                          "(nu_inf - nu0) e^(-a/a0), and a = rho_bar g b/tan(delta) grows with b: here a = ", a,
+                          " Pa puts nu_c within ", gap, " of nu_inf = ", p.material.nu_inf, ", below ",
+                          ChuteProblem::kMinCenterGap, " (2^-43), where G(nu) diverges and nu_c is lost in the rounding of "
+                          "a double. A larger material.a0 (at least ", a / Lmax, " Pa at this width) or a narrower channel "
+                          "keeps nu_c representable (docs/chute.md, 'Wide channels with a given a0')"));
+}
+
+// With a given a0 the wall's nu_w must lie below nu_c(a): a > a0 L_w. Where even the largest a
+// the width allows, rho_s g nu_inf b/tan(delta) (the wall's ratio at least tan(delta)), is below
+// a0 L_w, no solution exists: a BadInput naming nu_wall, with the width that would do.
+void check_a0_wall(const ChuteProblem& p) {
+    const auto& m = p.material;
+    const double Lw = p.yield_log(p.chute.nu_wall), amax = p.a_max();
+    if (m.a0 * Lw < amax) return;
+    throw BadInput("chute.nu_wall", p.chute.nu_wall,
+                   concat("(nu0, ", p.nu_of_yield_log(amax / m.a0), ") at b/d = ",
+                          p.chute.half_width_d, " with material.a0 = ", m.a0, " Pa"),
+                   concat("with chute.closure = \"a0\" the wall must be looser than the centre, a(nu_w, T_w) = a with "
+                          "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", m.a0 * Lw,
+                          " Pa, and a channel this narrow carries at most a = rho_s g nu_inf b/tan(delta) = ", amax,
+                          " Pa; a half-width above about ", p.narrowest_a0_width_d(), " d or a smaller material.a0 admits it"));
+}
+
+// The Johnson-Jackson wall's total shear ratio S_w/a = tan(delta) + tau_c/a is the material's
+// stress ratio at the wall: at most sin(phi), the yield ellipse's largest (the full average keeps
+// it below by itself; the first-order closure does not).
+}  // namespace
+
+void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points) {
+    if (p.slip.law != WallSlip::Law::JohnsonJackson) return;
+    const double ratio = x.S.back() / x.a, sphi = std::sin(p.material.phi_deg * std::numbers::pi / 180);
+    if (ratio <= sphi) return;
+    throw NoConvergence(
+        concat("chute: the Johnson-Jackson wall's shear ratio S_w/a = tan(delta) + tau_c/a = ", ratio, " at b/d = ",
+               p.chute.half_width_d, " on ", points, " points is beyond yield, sin(phi) = ", sphi,
+               ": the collisional wall shear tau_c = phi' rho_s G_w T_w^1/2 u_s/sqrt(2 pi) (chute.specularity = ",
+               p.slip.specularity, ") is too large for the room tan(delta) = ",
+               p.tan_delta(),
+               " leaves below sin(phi). A smaller chute.specularity or chute.wall_friction_deg gives a wall within "
+               "yield (docs/chute.md, 'Where the Johnson-Jackson wall has a solution'); no profile returned"),
+        0, ratio - sphi);
+}
+
+double ChuteProblem::tan_delta() const { return std::tan(chute.wall_friction_deg * std::numbers::pi / 180); }
+
+double ChuteProblem::yield_log(double nu) const {
+    return std::log((material.nu_inf - material.nu0) / (material.nu_inf - nu));
+}
+
+double ChuteProblem::nu_of_yield_log(double L) const {
+    return material.nu_inf - (material.nu_inf - material.nu0) * std::exp(-L);
+}
+
+double ChuteProblem::a_max() const { return material.rho_s * chute.g * material.nu_inf * b() / tan_delta(); }
+
+double ChuteProblem::narrowest_a0_width_d() const {
+    // a(nu_w, T_w) = a with T_w > 0 needs a > a0 L_w, and a = S_b/h_w > rho_s g nu_w b/sin(phi)
+    // (S_b = rho_bar g b > rho_s g nu_w b, the wall ratio h_w at most sin(phi)).
+    const auto& m = material;
+    return m.a0 * yield_log(chute.nu_wall) * std::sin(m.phi_deg * std::numbers::pi / 180) / (m.rho_s * chute.g * chute.nu_wall * m.d);
+}
+
+double ChuteProblem::nu_center_estimate() const {
+    if (!a0_given()) return chute.nu_center;
+    // a = rho_s g nu_bar b/tan(delta) with nu_bar ~ nu_c: a contraction (its slope is
+    // (nu_inf - nu_c) a/(a0 nu_c) < 0.1 here), a few steps from nu_inf.
+    const double k = material.rho_s * chute.g * b() / tan_delta();
+    double nu = material.nu_inf;
+    for (int i = 0; i < 60; ++i) nu = nu_center_at(k * nu);
+    return nu;
+}
+
+double ChuteProblem::nu_center_at(double a) const {
+    if (!a0_given()) return chute.nu_center;
+    return nu_of_yield_log(a / material.a0);
+}
+
+namespace {
+
+ChuteSolution solve_chute_impl(const ChuteProblem& p, int points, const ChuteSolution* start, bool check_yield) {
+    if (points < 8) throw BadInput("points", points, "[8, inf)");
+    const Model model = p.closure_model();  // validates the problem
+    if (p.a0_given()) {
+        check_a0_wall(p);
+        // The estimate's a itself (ln of a gap that rounds to 0 would be infinite).
+        check_center_gap(p, p.material.rho_s * p.chute.g * p.nu_center_estimate() * p.b() / p.tan_delta());
+    }
+    ChuteSolution coarse;
+    if (!start) {
+        coarse = chute::coarse_start(p, points);
+        if (!coarse.y.empty()) start = &coarse;
+    }
+    chute::ChuteEquations eq(p, model, chute::chute_grid(p, model, points));
+    std::vector<double> X = eq.initial_guess(start);
+    chute::NewtonWork work;  // live until `out` is built (ChuteNewton.hpp says why)
+    chute::NewtonResult r = newton_from(p, eq, X, work);
+    if (!r.converged && coarse.y.empty() && !start && p.full_average) {
+        // The full average's wall layer heats far more than the first order's: from the crude
+        // start Newton can stall where a solution exists. Continue in the width from a narrow
+        // channel instead; that also finds where the branch ends if it does.
+        if (const double b0 = chute::full_start_width(p, std::min(points, 201), p.chute.half_width_d); b0 > 0) {
+            coarse = chute::continue_in_width(p, std::min(points, 201), b0);
+            X = eq.initial_guess(&coarse);
+            r = newton_from(p, eq, X, work);
+        }
+    }
+    if (!r.converged) throw newton_failure(p, eq, X, r);
+    ChuteSolution out = eq.solution(X);
+    if (p.a0_given()) check_center_gap(p, out.a);
+    if (check_yield) chute::check_wall_yield(p, out, points);
+    out.iterations = r.iterations + coarse.iterations;  // with the continuation's, if one was made
+    out.residual = r.residual;
+    if (const std::string why = unphysical(p, out, p.shear_closure().yield_ratio()); !why.empty())
+        throw NoConvergence(concat("chute: Newton converged at b/d = ", p.chute.half_width_d, " on ", points,
+                                   " points to a profile that is not physical: ", why, "; no profile returned"),
+                            r.iterations, r.residual);
+    return out;
+}
+
+}  // namespace
+
+ChuteSolution solve_chute(const ChuteProblem& p, int points, const ChuteSolution* start) {
+    return solve_chute_impl(p, points, start, true);
+}
+
+ChuteSolution chute::solve_chute_step(const ChuteProblem& p, int points, const ChuteSolution* start) {
+    return solve_chute_impl(p, points, start, false);
+}
+
+namespace {
+
+void validate_slip(const WallSlip& w) {
+    using L = WallSlip::Law;
+    if (w.law == L::Given && !(w.velocity >= 0 && w.velocity <= 1e6))
+        throw BadInput("chute.slip_velocity", w.velocity, "[0, 1e6] m/s", "the wall slip u_s, downward along the flow");
+    if (w.law == L::Navier && !(w.length_d >= 0 && w.length_d <= 1e6))
+        throw BadInput("chute.slip_length_d", w.length_d, "[0, 1e6]", "the slip length l/d of u_s = l |du/dy|_w");
+    if (w.law == L::JohnsonJackson) {
+        if (!(w.specularity > 0 && w.specularity <= 1))
+            throw BadInput("chute.specularity", w.specularity, "(0, 1]",
+                           "the fraction phi' of wall collisions that are diffuse; at 0 (a specular wall) no wall "
+                           "shear balances the slip work and no steady slip exists (docs/chute.md)");
+        if (!(w.restitution >= 0 && w.restitution <= 1))
+            throw BadInput("chute.wall_restitution", w.restitution, "[0, 1]", "a coefficient of restitution e_w");
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// The lower bound of delta: the wall's stress ratio below which nothing heats the flow. A
+// Johnson-Jackson wall heats it by its slip work, and adds tau_c/a to the ratio: there the
+// solution's wall ratio decides (solve_chute checks it against yield).
+void check_wall_heats(const ChuteProblem& p) {
+    const auto& c = p.chute;
+    const auto& m = p.material;
+    const bool full_average = p.full_average.has_value();
+    if (p.slip.law == WallSlip::Law::JohnsonJackson) return;
+    const ChuteProblem::DeltaRange r = p.delta_range();
+    if (!(r.lower_deg < r.upper_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       "no value at this phi with the first-order closure (it needs phi > 18.414 deg)",
+                       concat("at phi = ", m.phi_deg, " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " is at or above the yield ratio sin(phi) = ",
+                              std::sin(m.phi_deg * std::numbers::pi / 180),
+                              " (it is below phi = 18.414 deg), so no wall with tan(delta) <= sin(phi) makes shear heating "
+                              "beat dissipation anywhere; model.average = \"full\" stays below sin(phi) at every phi "
+                              "(docs/chute.md, 'The admissible wall friction')"),
+                       "is not admissible");
+    if (!(c.wall_friction_deg > r.lower_deg))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                       concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
+                       concat("tan(delta) = ", std::tan(c.wall_friction_deg * std::numbers::pi / 180),
+                              " is at or below the simple-shear stress ratio ",
+                              std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
+                              full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
+                              ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
+                              "have to enter through the wall condition (4.9), which supplies none in this model; "
+                              "chute.slip = \"johnson-jackson\" is the wall that supplies it, by its slip work "
+                              "(docs/chute.md, 'The admissible wall friction')"));
+}
+
+}  // namespace
+
+void ChuteProblem::validate() const {
+    granflow::validate(material);
+    granflow::validate(model);
+    const auto& c = chute;
+    const auto& m = material;
+    if (!(c.half_width_d > 0 && c.half_width_d <= 1e5)) throw BadInput("chute.half_width_d", c.half_width_d, "(0, 1e5]");
+    const double dmax = std::atan(std::sin(m.phi_deg * std::numbers::pi / 180)) * 180 / std::numbers::pi;
+    if (!(c.wall_friction_deg > 0 && c.wall_friction_deg <= dmax + 1e-12))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"),
+                       "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
+    if (full_average && !(c.wall_friction_deg < dmax))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", dmax, ") deg"),
+                       "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
+                       "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
+    if (a0_given()) {
+        if (!(m.a0 > 0 && std::isfinite(m.a0)))
+            throw BadInput("material.a0", m.a0, "(0, inf) Pa",
+                           "with chute.closure = \"a0\" the yield constant a0 of (2.47) fixes nu_c; at a0 = 0 the "
+                           "material has no yield part");
+        if (!(c.nu_wall > m.nu0 && c.nu_wall < m.nu_inf))
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", m.nu0, ", ", m.nu_inf, ")"));
+    } else {
+        if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
+        if (!(c.nu_center < m.nu_inf))
+            throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
+    }
+    validate_slip(slip);
+    if (!(c.g > 0 && c.g <= 1e4)) throw BadInput("chute.g", c.g, "(0, 1e4] m/s^2");
+    for (auto [v, key] : {std::pair{coefficients.A, "coefficients.A"}, {coefficients.D, "coefficients.D"}})
+        if (!(v > 0 && std::isfinite(v)))
+            throw BadInput(key, v, "(0, inf)", "the chute needs A and D at the material's phi (NaN: not loaded)");
+    if (full_average && std::fabs(full_average->phi_deg() - m.phi_deg) > 1e-12 * m.phi_deg)
+        throw make_error("chute: the full-average slice is at phi = ", full_average->phi_deg(), " deg, the material's phi is ",
+                         m.phi_deg, " deg");
+    check_wall_heats(*this);
+}
+
+ShearClosure ChuteProblem::shear_closure() const {
+    if (full_average) return ShearClosure::full(*full_average, coefficients.A, coefficients.D);
+    return ShearClosure::first_order(coefficients.A, coefficients.D);
+}
+
+ChuteProblem::DeltaRange ChuteProblem::delta_range() const {
+    constexpr double kDeg = 180 / std::numbers::pi;
+    const double upper = std::atan(std::sin(material.phi_deg / kDeg)) * kDeg;
+    return {std::atan(shear_closure().simple_shear_ratio()) * kDeg, upper, full_average.has_value()};
+}
+
+Model ChuteProblem::closure_model() const {
+    validate();
+    return Model(material, model, coefficients);
+}
+
+}  // namespace granflow::solvers

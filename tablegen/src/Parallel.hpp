@@ -1,7 +1,0 @@
-#pragma once
-// tablegen's name for the one thread pool (runtime/include/granflow/Parallel.hpp).
-#include "granflow/Parallel.hpp"
-
-namespace granflow::tablegen::detail {
-using granflow::parallel_for;
-}  // namespace granflow::tablegen::detail
