@@ -38,7 +38,9 @@ target_link_libraries(granflow_solvers PUBLIC granflow_runtime nlohmann_json::nl
                       PRIVATE ${granflow_toml} $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:PkgConfig::NETTLE>
                               $<INSTALL_INTERFACE:nettle>)
 
-add_executable(granflow apps/granflow/main.cpp apps/granflow/SweepCommand.cpp)
+add_executable(granflow apps/granflow/main.cpp apps/granflow/Cli.cpp apps/granflow/CoefficientsCommand.cpp
+                        apps/granflow/ShearCommand.cpp apps/granflow/ChuteCommand.cpp apps/granflow/FiguresCommand.cpp
+                        apps/granflow/ClosuresCommand.cpp apps/granflow/SweepCommand.cpp)
 # granflow_tablegen: `coefficients --mean-xy --source direct` integrates the full average itself.
 target_link_libraries(granflow PRIVATE granflow_solvers granflow_tablegen CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(granflow PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -1,8 +1,11 @@
 // `granflow sweep` and `granflow merge` (docs/sweeps.md).
 #include "SweepCommand.hpp"
 
+#include "Cli.hpp"
+
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -283,3 +286,24 @@ int run_merge_command(const MergeArgs& a) {
 }
 
 }  // namespace granflow::solvers
+
+namespace granflow::cli {
+
+namespace {
+
+// `granflow sweep` and `granflow merge`, held by main() like every other subcommand.
+class SweepAndMerge final : public Command {
+public:
+    explicit SweepAndMerge(CLI::App& app) : commands_(app) {}
+    bool parsed() const override { return commands_.parsed(); }
+    int run() const override { return std::max(commands_.run(), 0); }
+
+private:
+    solvers::SweepCommands commands_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> sweep_commands(CLI::App& app) { return std::make_unique<SweepAndMerge>(app); }
+
+}  // namespace granflow::cli

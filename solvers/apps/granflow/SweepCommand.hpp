@@ -30,6 +30,7 @@ public:
     explicit SweepCommands(CLI::App& app);
     SweepCommands(const SweepCommands&) = delete;  // the app holds references to its members
     SweepCommands& operator=(const SweepCommands&) = delete;
+    bool parsed() const { return static_cast<bool>(*commands_.first) || static_cast<bool>(*commands_.second); }
     int run() const;
 
 private:
