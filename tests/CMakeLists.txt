@@ -72,3 +72,6 @@ add_subdirectory(threads)
 # The module layering (docs/architecture.md): no module includes one above it.
 add_test(NAME layering.includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers ${PROJECT_SOURCE_DIR})
 add_test(NAME layering.detects_upward_includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers --self-test)
+# Functions fit on a screen: none over 60 lines unless it says it is a declarative table.
+add_test(NAME layering.function_length COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-function-length ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.function_length_counts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-function-length --self-test)

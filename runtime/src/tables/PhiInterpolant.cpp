@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "granflow/base/Error.hpp"
+#include "granflow/numerics/Lagrange.hpp"
 
 namespace granflow {
 
@@ -45,13 +46,12 @@ int detect_per_octave(std::span<const double> x, long& second) {
     return 0;
 }
 
-}  // namespace
-
-PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<std::vector<double>>& values,
-                               int degree)
-    : nq_(values.size()), degree_(degree) {
-    const std::size_t n = phi.size();
-    if (nq_ == 0 || nq_ > kLanes) throw BadInput("quantities", concat(nq_), concat("[1, ", kLanes, "]"));
+// The nodes and values a PhiInterpolant is built from: finite, strictly increasing nodes, enough
+// of them for the degree, and one value per node for each quantity.
+void check_nodes(std::span<const double> phi, const std::vector<std::vector<double>>& values, int degree,
+                 std::size_t lanes) {
+    const std::size_t n = phi.size(), nq = values.size();
+    if (nq == 0 || nq > lanes) throw BadInput("quantities", concat(nq), concat("[1, ", lanes, "]"));
     if (degree < 1 || degree > 9) throw BadInput("degree", concat(degree), "[1, 9]");
     if (n < static_cast<std::size_t>(degree) + 1)
         throw BadInput("degree", concat(degree), concat("[1, ", n > 0 ? n - 1 : 0, "]"),
@@ -60,9 +60,18 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
         if (!std::isfinite(phi[i]) || (i > 0 && !(phi[i] > phi[i - 1])))
             throw BadInput(concat("phi[", i, "]"), phi[i], i > 0 ? concat("(", phi[i - 1], ", inf)") : "(-inf, inf)",
                            "the nodes must be finite and strictly increasing");
-    for (std::size_t q = 0; q < nq_; ++q)
+    for (std::size_t q = 0; q < nq; ++q)
         if (values[q].size() != n)
             throw make_error("PhiInterpolant: quantity ", q, " has ", values[q].size(), " values for ", n, " nodes");
+}
+
+}  // namespace
+
+PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<std::vector<double>>& values,
+                               int degree)
+    : nq_(values.size()), degree_(degree) {
+    const std::size_t n = phi.size();
+    check_nodes(phi, values, degree, kLanes);
     lo_ = phi.front();
     hi_ = phi.back();
     n_ = n - 1;
@@ -93,23 +102,7 @@ PhiInterpolant::PhiInterpolant(std::span<const double> phi, const std::vector<st
         std::vector<long double> t(static_cast<std::size_t>(degree) + 1);
         for (int a = 0; a <= degree; ++a) t[a] = (static_cast<long double>(X[s + a]) - phi[i]) / h;
         for (std::size_t q = 0; q < nq_; ++q) {
-            std::fill(poly.begin(), poly.end(), 0.0L);
-            for (int a = 0; a <= degree; ++a) {
-                // Lagrange basis polynomial of node a, expanded in monomials of t (lowest power first).
-                std::fill(basis.begin(), basis.end(), 0.0L);
-                basis[0] = 1.0L;
-                int deg = 0;
-                long double denom = 1.0L;
-                for (int b = 0; b <= degree; ++b) {
-                    if (b == a) continue;
-                    for (int k = deg + 1; k > 0; --k) basis[k] = basis[k - 1] - t[b] * basis[k];
-                    basis[0] = -t[b] * basis[0];
-                    ++deg;
-                    denom *= t[a] - t[b];
-                }
-                const long double w = Y[q][s + a] / denom;
-                for (int k = 0; k <= degree; ++k) poly[k] += w * basis[k];
-            }
+            numerics::lagrange_monomials(std::span<const long double>(t), [&](int a) { return Y[q][s + a]; }, poly, basis);
             for (int k = 0; k <= degree; ++k)
                 coef_[i * stride_ + static_cast<std::size_t>(degree - k) * kLanes + q] = static_cast<double>(poly[k]);
         }

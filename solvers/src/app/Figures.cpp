@@ -429,6 +429,20 @@ std::vector<double> map_deltas(const ChuteProblem::DeltaRange& r, bool full, dou
     return d;
 }
 
+// What the map found: where the first order stays below the cap, and the full branch's end at the
+// paper's delta (the columns of delta_map_figure's table: full, delta, widest, cap, paper_delta).
+std::string map_findings(const ColumnTable& t, double paper_delta) {
+    double first_min = kMapCapD, full_at_paper = 0;
+    for (std::size_t i = 0; i < t[0].values.size(); ++i) {
+        if (t[0].values[i] == 0) first_min = std::min(first_min, t[2].values[i]);
+        if (t[0].values[i] == 1 && t[4].values[i] == 1) full_at_paper = t[2].values[i];
+    }
+    return concat(first_min >= kMapCapD ? std::string(" The first order reaches the cap at every δ sampled.")
+                                        : concat(" The first order's widest channel falls to ", g4(first_min), " d."),
+                  full_at_paper > 0 ? concat(" Full average at δ = ", paper_delta, "°: widest b = ", g4(full_at_paper), " d.")
+                                    : std::string());
+}
+
 // Figure 16: the admissible (b, delta) map at the material of the paper's first chute scene:
 // for each closure and wall friction, the widest b/d with a steady solution (widest_channel).
 void delta_map_figure(FiguresRun& run, OutputSet& out, const std::vector<PaperChute>& cases, const FullSources& src,
@@ -464,17 +478,7 @@ void delta_map_figure(FiguresRun& run, OutputSet& out, const std::vector<PaperCh
                             delta == paper_delta ? 1.0 : 0.0, range[i].lower_deg, range[i].upper_deg, kMapCapD};
         for (std::size_t k = 0; k < t.size(); ++k) t[k].values.push_back(v[k]);
     }
-    // What the map found: where the first order stays below the cap, and the full branch's end at the paper's delta.
-    double first_min = kMapCapD, full_at_paper = 0;
-    for (std::size_t i = 0; i < t[0].values.size(); ++i) {
-        if (t[0].values[i] == 0) first_min = std::min(first_min, t[2].values[i]);
-        if (t[0].values[i] == 1 && t[4].values[i] == 1) full_at_paper = t[2].values[i];
-    }
-    const std::string findings =
-        concat(first_min >= kMapCapD ? std::string(" The first order reaches the cap at every δ sampled.")
-                                     : concat(" The first order's widest channel falls to ", g4(first_min), " d."),
-               full_at_paper > 0 ? concat(" Full average at δ = ", paper_delta, "°: widest b = ", g4(full_at_paper), " d.")
-                                 : std::string());
+    const std::string findings = map_findings(t, paper_delta);
     nlohmann::ordered_json points = nlohmann::ordered_json::array();
     for (const PaperChute& c : cases)
         if (c.scene.chute.nu_wall == base.scene.chute.nu_wall && c.scene.chute.wall_friction_deg == paper_delta)

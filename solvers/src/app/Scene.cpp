@@ -143,7 +143,7 @@ std::vector<Key> chute_keys() {
     };
 }
 
-const std::vector<Key>& keys() {
+const std::vector<Key>& keys() {  // declarative table: one row per scene key
     static const std::vector<Key> k = [] {
         std::vector<Key> v = {
             {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},

@@ -284,6 +284,28 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
     return r;
 }
 
+namespace {
+
+// Where refinement stops short of the tolerance: the best estimate, of which order, at how many
+// points, the refinement that would come next, and the Newton iterations spent.
+struct RefinementState {
+    double best;
+    int best_order;
+    std::size_t points;
+    int next, iterations;
+};
+
+[[noreturn]] void refinement_limit(const ChuteProblem& p, double rel_tol, int max_points, const RefinementState& s) {
+    throw RefinementLimit(concat("chute: the estimated relative error ", s.best, " (order ", s.best_order, ") at ",
+                                 s.points, " points is above chute.rel_tol = ", rel_tol, ", and the next refinement (",
+                                 s.next, " points) exceeds the limit of ", max_points, " (b/d = ", p.chute.half_width_d,
+                                 ", phi = ", p.material.phi_deg,
+                                 " deg); no profile returned. Raise chute.rel_tol or --max-points."),
+                          s.iterations, s.best);
+}
+
+}  // namespace
+
 ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int start_points, int max_points) {
     if (!(rel_tol >= 1e-12 && rel_tol <= 1e-2))
         throw BadInput("chute.rel_tol", rel_tol, "[1e-12, 1e-2]");
@@ -332,13 +354,7 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
             }
         }
         const int next = 2 * static_cast<int>(fine.y.size()) - 1;
-        if (next > max_points)
-            throw RefinementLimit(concat("chute: the estimated relative error ", best, " (order ", best_order, ") at ",
-                                       coarse.y.size(), " points is above chute.rel_tol = ", rel_tol,
-                                       ", and the next refinement (", next, " points) exceeds the limit of ", max_points,
-                                       " (b/d = ", p.chute.half_width_d, ", phi = ", p.material.phi_deg,
-                                       " deg); no profile returned. Raise chute.rel_tol or --max-points."),
-                                iterations, best);
+        if (next > max_points) refinement_limit(p, rel_tol, max_points, {best, best_order, coarse.y.size(), next, iterations});
         lower = std::move(lo), lower_estimate = raw;
         lo = std::move(coarse);
         coarse = std::move(fine);
