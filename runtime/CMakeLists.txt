@@ -2,6 +2,7 @@
 # table. Needs GSL, HDF5 and GNU Nettle (the SHA-256 of a table: TableFile.hpp).
 add_library(granflow_runtime STATIC
   src/base/ErrorHandlers.cpp
+  src/numerics/BlockNewton.cpp
   src/io/AtomicFile.cpp
   src/io/DataFiles.cpp
   src/io/Hdf5File.cpp

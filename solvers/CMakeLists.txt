@@ -7,7 +7,6 @@ add_library(granflow_solvers STATIC
   src/problems/chute/ChuteContinuation.cpp
   src/problems/chute/ChuteControl.cpp
   src/problems/chute/ChuteGrid.cpp
-  src/problems/chute/ChuteNewton.cpp
   src/problems/chute/ChuteRefinement.cpp
   src/problems/chute/ChuteResidual.cpp
   src/problems/chute/ChuteSampling.cpp

@@ -1,4 +1,4 @@
-#include "ChuteNewton.hpp"
+#include "granflow/numerics/BlockNewton.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,12 @@
 
 #include "granflow/base/Error.hpp"
 
-namespace granflow::solvers::chute {
+namespace granflow::numerics {
 
 namespace {
 
 [[noreturn]] void singular_pivot(int i, double det) {
-    throw make_error("chute: the Newton matrix is singular at node ", i, " (pivot block determinant ", det, ")");
+    throw make_error("the Newton matrix is singular at node ", i, " (pivot block determinant ", det, ")");
 }
 
 inline void invert(const double* M, std::array<double, 4>& out, int i) {
@@ -76,7 +76,7 @@ void solve_blocks(const Blocks& J, const std::vector<double>& rhs, std::vector<d
         num -= J.border_s[k] * pn[0] + bm * pn[1];
         den -= J.border_s[k] * zn[0] + bm * zn[1];
     }
-    if (!(std::fabs(den) > 0)) throw make_error("chute: the Newton matrix is singular in its border row");
+    if (!(std::fabs(den) > 0)) throw make_error("the Newton matrix is singular in its border row");
     const double x_a = num / den;
     x[2 * n] = x_a;
     double* x_s = x.data();
@@ -157,4 +157,4 @@ NewtonResult damped_newton(NewtonSystem& f, std::vector<double>& X, NewtonWork& 
     return r;
 }
 
-}  // namespace granflow::solvers::chute
+}  // namespace granflow::numerics
