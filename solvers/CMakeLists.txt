@@ -14,6 +14,7 @@ add_library(granflow_solvers STATIC
   src/app/Chute.cpp
   src/app/Figures.cpp
   src/app/FiguresExperiment.cpp
+  src/app/Problems.cpp
   src/app/Record.cpp
   src/app/Scene.cpp
   src/app/Shear.cpp

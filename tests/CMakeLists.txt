@@ -62,7 +62,7 @@ target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/
                                     solvers/test_full_closure.cpp solvers/test_scene.cpp
                                     solvers/test_simple_shear.cpp solvers/test_record.cpp
                                     solvers/test_problem_validation.cpp solvers/test_reliability.cpp solvers/test_sweeps.cpp
-                                    solvers/test_sweep_cli.cpp solvers/test_chute_experiment.cpp)
+                                    solvers/test_sweep_cli.cpp solvers/test_chute_experiment.cpp solvers/test_problems.cpp)
 target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_solvers GSL::gsl Eigen3::Eigen)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

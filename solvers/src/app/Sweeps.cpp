@@ -14,6 +14,7 @@
 
 #include "granflow/base/Error.hpp"
 #include "granflow/app/Chute.hpp"
+#include "granflow/app/Problems.hpp"
 #include "granflow/app/Shear.hpp"
 #include "granflow/app/Writers.hpp"
 
@@ -123,23 +124,6 @@ void flatten_scalars(const nlohmann::ordered_json& j, const std::string& prefix,
     }
 }
 
-// The coefficients at the material's phi from the scene's source, as `granflow coefficients`
-// names them, with (2.36)-(2.39)'s simple-shear stress ratio (A D)^1/2 (3.5).
-nlohmann::ordered_json coefficients_summary(const Scene& s) {
-    const CoefficientSource src = scene_source(s, kAllQuantities);
-    const double phi = s.material.phi_deg;
-    Coefficients v, e;
-    src.evaluate(std::span<const double>(&phi, 1), std::span<Coefficients>(&v, 1), std::span<Coefficients>(&e, 1));
-    const double ratio = std::sqrt(v.A * v.D);
-    return {{"phi_deg", phi},
-            {"A", v.A},
-            {"A_normal", v.A_normal},
-            {"B", v.B},
-            {"D", v.D},
-            {"stress_ratio", ratio},
-            {"error", {{"A", e.A}, {"A_normal", e.A_normal}, {"B", e.B}, {"D", e.D},
-                       {"stress_ratio", 0.5 * ratio * (e.A / v.A + e.D / v.D)}}}};
-}
 
 // A text value as the scene reads it: a TOML literal string '...' without its quotes, a basic
 // string "..." without its quotes and with its simple escapes (\" \\ \n \t) undone, a bare
@@ -241,11 +225,12 @@ void check_table_path(const Scene& s, const std::string& key, const std::string&
 // The tables a scene reads, loaded now in this thread (a sweep's workers then find them in the
 // cache: no load and no fork in a worker), and their checksums.
 nlohmann::ordered_json load_tables(const Scene& t, const std::string& problem) {
-    const bool full = t.average == Scene::Average::Full && problem != "coefficients";
+    const ProblemEntry& entry = find_problem(problem, "problem");
+    const bool full = t.average == Scene::Average::Full && entry.full_average;
     if (t.coefficients == CoefficientSource::Kind::Table)
         check_table_path(t, "model.table", t.table, "a coefficient table file");
     if (full) check_table_path(t, "model.full_table", t.full_table, "a full-average table file");
-    scene_source(t, problem == "coefficients" ? kAllQuantities : kA | kD);
+    scene_source(t, entry.quantities);
     if (full) scene_full_average(t);
     const RunRecord r = make_record(t, "granflow sweep", problem);
     return {r.table_sha256, r.full_table_sha256};
@@ -326,8 +311,7 @@ SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, 
 
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
-    if (problem != "chute" && problem != "shear" && problem != "coefficients")
-        throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\", \"coefficients\"");
+    find_problem(problem, "problem", true);
     if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
     double n = 1;
     for (const auto& a : axes) n *= static_cast<double>(a.values.size());
@@ -352,16 +336,18 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
 }
 
 std::string sweep_problem(const Scene& s, const std::string& given) {
-    if (!given.empty()) {
-        if (given != "chute" && given != "shear" && given != "coefficients")
-            throw BadInput("--problem", "'" + given + "'", "chute, shear, coefficients", {}, "is not a problem a sweep runs");
-        return given;
+    if (!given.empty()) return std::string(find_problem(given, "--problem", false, "is not a problem a sweep runs").name);
+    if (const ProblemEntry* p = problem_of_scene(s)) return std::string(p->name);
+    // Neither, or more than one, problem's section: the sections by name, [chute] and [shear].
+    std::string sections[2];
+    bool any = false;
+    for (const auto& p : problems()) {
+        if (p.section.empty()) continue;
+        for (int k = 0; k < 2; ++k) sections[k] += concat(sections[k].empty() ? "" : k ? " or " : " and ", "[", p.section, "]");
+        for (const auto& [key, where] : s.origin) any |= key.starts_with(concat(p.section, "."));
     }
-    bool chute = false, shear = false;
-    for (const auto& [key, where] : s.origin) chute |= key.starts_with("chute."), shear |= key.starts_with("shear.");
-    if (chute != shear) return chute ? "chute" : "shear";
-    throw Error(concat("scene '", s.source, "' sets ", chute ? "both [chute] and [shear] keys" : "no [chute] or [shear] key",
-                       "; say which problem to sweep with --problem chute, shear or coefficients"),
+    throw Error(concat("scene '", s.source, "' sets ", any ? "both " + sections[0] + " keys" : "no " + sections[1] + " key",
+                       "; say which problem to sweep with --problem ", problem_names(false, " or ")),
                 Error::Kind::BadInput);
 }
 
@@ -371,10 +357,7 @@ SweepRow run_case(const SweepPlan& plan, std::size_t i) {
     try {
         Scene s = plan.base;
         apply_overrides(s, plan.case_overrides(i), "--vary");
-        const RunRecord none;
-        const auto j = plan.problem == "chute"   ? chute_summary(run_chute(s), none)
-                       : plan.problem == "shear" ? shear_summary(run_shear(s), none)
-                                                 : coefficients_summary(s);
+        const auto j = find_problem(plan.problem, "problem").sweep_case(s);
         flatten_scalars(j, "", row.values);
         row.status = "ok";
     } catch (const Error& e) {
