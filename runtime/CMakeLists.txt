@@ -3,6 +3,7 @@
 add_library(granflow_runtime STATIC
   src/base/ErrorHandlers.cpp
   src/numerics/BlockNewton.cpp
+  src/numerics/Roots.cpp
   src/io/AtomicFile.cpp
   src/io/DataFiles.cpp
   src/io/Hdf5File.cpp

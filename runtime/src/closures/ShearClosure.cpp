@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
 
 #include "granflow/base/Error.hpp"
+#include "granflow/numerics/Roots.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 
 namespace granflow {
@@ -99,22 +99,10 @@ void ShearClosure::at_ratio(std::span<const double> h, std::span<ShearPoint> out
 
 double ShearClosure::simple_shear_m() const {
     if (!full_) return 0.5 * std::sqrt(D_ / A_);
-    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent.
     double hi = 1;
     while (at_m(hi).B > 0) hi *= 2;
-    auto B = [](double m, void* self) { return static_cast<const ShearClosure*>(self)->at_m(m).B; };
-    gsl_function F{B, const_cast<ShearClosure*>(this)};
-    gsl_root_fsolver* r = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_root_fsolver_set(r, &F, hi == 1 ? 0.0 : 0.5 * hi, hi);
-    double m = 0;
-    for (int it = 0; it < 200; ++it) {
-        gsl_root_fsolver_iterate(r);
-        m = gsl_root_fsolver_root(r);
-        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(r), gsl_root_fsolver_x_upper(r), 0, 1e-14) != GSL_CONTINUE)
-            break;
-    }
-    gsl_root_fsolver_free(r);
+    const double m = numerics::brent([this](double x) { return at_m(x).B; }, hi == 1 ? 0.0 : 0.5 * hi, hi).root;
     return m;
 }
 

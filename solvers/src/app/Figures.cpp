@@ -19,6 +19,7 @@
 
 #include "granflow/tables/CoefficientTable.hpp"
 #include "granflow/base/Error.hpp"
+#include "granflow/numerics/Roots.hpp"
 #include "granflow/base/Parallel.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
 #include "granflow/closures/ShearClosure.hpp"
@@ -161,17 +162,6 @@ struct FullSources {
     }
 };
 
-// The root of an increasing f in [lo, hi] by bisection (f(lo) < 0 < f(hi)), to the last bit.
-template <class F>
-double bisect(const F& f, double lo, double hi) {
-    for (int k = 0; k < 200; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        if (mid <= lo || mid >= hi) break;
-        (f(mid) < 0 ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-}
-
 // Figure 13's angles [deg]: 60 uniform in u = ln(phi) + phi/30 deg (the full-average table's own
 // coordinate, denser at small phi) from 0.5 to 90 deg, and the paper's 20 deg.
 std::vector<double> shear_ratio_angles() {
@@ -180,7 +170,7 @@ std::vector<double> shear_ratio_angles() {
     std::vector<double> phi = {20.0};
     for (int k = 0; k < 60; ++k) {
         const double target = u0 + (u1 - u0) * k / 59;
-        phi.push_back(k == 0 ? 0.5 : k == 59 ? 90.0 : bisect([&](double x) { return u(x) - target; }, 0.5, 90));
+        phi.push_back(k == 0 ? 0.5 : k == 59 ? 90.0 : numerics::bisect([&](double x) { return u(x) - target; }, 0.5, 90));
     }
     std::sort(phi.begin(), phi.end());
     return phi;
@@ -204,7 +194,7 @@ void shear_ratio_figure(FiguresRun& run, OutputSet& out, const FullSources& src,
         for (std::size_t k = 0; k < t.size(); ++k) t[k].values.push_back(v[k]);
     }
     // Where (AD)^1/2 = sin(phi): below it the first order's simple shear is beyond yield.
-    const double cross = bisect(
+    const double cross = numerics::bisect(
         [&](double phi) {
             const Coefficients c = src.at(phi);
             return std::sin(phi * kRad) - std::sqrt(c.A * c.D);

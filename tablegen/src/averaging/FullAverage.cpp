@@ -4,7 +4,6 @@
 #include <cubature.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
-#include <gsl/gsl_roots.h>
 #include <gsl/gsl_sf_erf.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/model/FrictionAngle.hpp"
 #include "granflow/model/PlasticLaw.hpp"
+#include "granflow/numerics/Roots.hpp"
 #include "Parallel.hpp"
 #include "Random.hpp"
 
@@ -490,19 +490,16 @@ double balance_residual(double m, void* data) {
 
 ShearBalance balance_one(double phi, const CubatureOptions& o) {
     BalanceWork w{phi, o, 0, {}};
-    gsl_function f{balance_residual, &w};
-    std::unique_ptr<gsl_root_fsolver, decltype(&gsl_root_fsolver_free)> s(
-        gsl_root_fsolver_alloc(gsl_root_fsolver_brent), &gsl_root_fsolver_free);
-    if (!s) throw make_error("shear_balance: cannot allocate the GSL root solver");
     double lo = 1e-3, hi = 1e3;
-    if (gsl_root_fsolver_set(s.get(), &f, lo, hi) != GSL_SUCCESS)
-        throw make_error("shear_balance: 2 H_xy m - gamma/(a eps) does not change sign on [", lo, ", ", hi, "] at phi_deg = ", phi);
-    double m = 0;
-    for (int it = 0; it < 200; ++it) {
-        gsl_root_fsolver_iterate(s.get());
-        m = gsl_root_fsolver_root(s.get()), lo = gsl_root_fsolver_x_lower(s.get()), hi = gsl_root_fsolver_x_upper(s.get());
-        if (gsl_root_test_interval(lo, hi, 0, 1e-14) == GSL_SUCCESS) break;
+    numerics::BrentRoot root;
+    try {
+        root = numerics::brent([&w](double m) { return balance_residual(m, &w); }, lo, hi, {1e-14, 200}, {},
+                               "shear_balance: 2 H_xy m - gamma/(a eps)");
+    } catch (const Error& e) {
+        throw make_error(e.what(), " at phi_deg = ", phi);
     }
+    const double m = root.root;
+    lo = root.lower, hi = root.upper;
     // At the root: the residual's error bound over its slope bounds the root's error, and H's
     // slope carries that into the stress ratio.
     const FullAverage at = cubature_full({phi, {0, 0, m}}, o);

@@ -4,7 +4,6 @@
 // from its largest value (a loose wall, nu_w near nu0, or where the solution branch ends) to its
 // smallest (nu_w -> nu_c: T_w -> 0, the wall layer vanishes and only the slip carries the flow).
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +14,7 @@
 
 #include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/base/Error.hpp"
+#include "granflow/numerics/Roots.hpp"
 #include "granflow/problems/chute/ChuteSolver.hpp"
 
 namespace granflow::solvers {
@@ -132,34 +132,18 @@ void walk(FluxOf& F, double xmax, bool looser, Bracket& b, bool seek = true) {
                " (docs/chute.md, 'A given flow rate')"));
 }
 
-// Brent (GSL) on ln(Q/target) in L_w inside the bracket, to |ln Q/target| <= ftol. Failures of
-// the function (no solution inside a bracket whose ends have one) are rethrown after GSL returns.
+// Brent on ln(Q/target) in L_w inside the bracket, to |ln Q/target| <= ftol. Failures of the
+// function (no solution inside a bracket whose ends have one) are rethrown after GSL returns.
 void brent(FluxOf& F, const Bracket& b, double ftol) {
-    struct Ctx {
-        FluxOf* F;
-        std::exception_ptr error;
-    } ctx{&F, nullptr};
-    gsl_function fn{[](double x, void* c) {
-                        auto& k = *static_cast<Ctx*>(c);
-                        try {
-                            const auto f = k.F->at(x);
-                            return f ? *f : std::nan("");
-                        } catch (...) {
-                            k.error = std::current_exception();
-                            return std::nan("");
-                        }
-                    },
-                    &ctx};
-    gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_root_fsolver_set(s, &fn, b.lo, b.hi);
-    for (int it = 0; it < 60 && !ctx.error; ++it) {
-        if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
-        const double x = gsl_root_fsolver_root(s);
-        if (const auto f = F.at(x); f && std::fabs(*f) <= ftol) break;
-        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0, 1e-14) != GSL_CONTINUE) break;
-    }
-    gsl_root_fsolver_free(s);
-    if (ctx.error) std::rethrow_exception(ctx.error);
+    auto f = [&F](double x) {
+        const auto v = F.at(x);
+        return v ? *v : std::nan("");
+    };
+    auto close_enough = [&F, ftol](double x) {
+        const auto v = F.at(x);
+        return v && std::fabs(*v) <= ftol;
+    };
+    numerics::brent(f, b.lo, b.hi, {1e-14, 60}, close_enough, "ln(Q/target)");
 }
 
 }  // namespace
