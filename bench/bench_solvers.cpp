@@ -9,6 +9,7 @@
 #include <numbers>
 #include <utility>
 
+#include "granflow/base/Angles.hpp"
 #include "granflow/tables/CoefficientTable.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
@@ -191,7 +192,7 @@ void BM_ChuteCoefficientSource(benchmark::State& state) {
     const double phi = kSourcePhi[state.range(0)];
     ChuteProblem p = paper(10);
     p.material.phi_deg = phi;
-    p.chute.wall_friction_deg = 0.999 * std::atan(std::sin(phi * std::numbers::pi / 180)) * 180 / std::numbers::pi;
+    p.chute.wall_friction_deg = 0.999 * degrees(std::atan(sin_deg(phi)));
     ChuteProblem q = p;
     q.coefficients = exact_coefficients(phi).value;
     const ChuteSolution ref = solve_chute_extrapolated(q, 201).solution;

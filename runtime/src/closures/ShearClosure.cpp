@@ -1,3 +1,4 @@
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/closures/ShearClosure.hpp"
 
@@ -18,7 +19,7 @@ ShearClosure::ShearClosure(double A, double D, std::optional<FullAverageTable::S
     : A_(A), D_(D), full_(std::move(s)) {
     if (!(A > 0 && D > 0 && std::isfinite(A) && std::isfinite(D)))
         throw make_error("ShearClosure: A = ", A, " and D = ", D, " must be positive and finite");
-    if (full_) sin_phi_ = std::sin(full_->phi_deg() * std::numbers::pi / 180);
+    if (full_) sin_phi_ = sin_deg(full_->phi_deg());
 }
 
 ShearClosure ShearClosure::first_order(double A, double D) { return ShearClosure(A, D, std::nullopt); }

@@ -1,5 +1,7 @@
 #include "granflow/model/FrictionAngle.hpp"
 
+#include "granflow/base/Angles.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -19,7 +21,7 @@ void check_phi(std::span<const double> phi_deg, const char* key) {
 
 double sin2_phi(double phi_deg) {
     if (phi_deg == 90.0) return 1.0;
-    const double s = std::sin(phi_deg * (std::numbers::pi / 180.0));
+    const double s = std::sin(radians_by_constant(phi_deg));
     return s * s;
 }
 

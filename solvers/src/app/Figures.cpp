@@ -1,3 +1,4 @@
+#include "granflow/base/Angles.hpp"
 #include "granflow/io/DataFiles.hpp"
 #include "granflow/app/Figures.hpp"
 
@@ -145,7 +146,6 @@ ChuteResult chute_figure(FiguresRun& run, OutputSet& out, int number, const std:
 
 // ---- Figures 13-16: the full Gaussian average (2.32) against the paper's first order (issue 13) ----
 
-constexpr double kRad = std::numbers::pi / 180;  // [rad/deg]
 constexpr double kMapCapD = 1000;                 // Figures 15-16: widest_channel's cap on b/d [-]
 constexpr int kMapPoints = 101;                   // and its mesh (its default)
 
@@ -188,7 +188,7 @@ void shear_ratio_figure(FiguresRun& run, OutputSet& out, const FullSources& src,
         const double v[] = {phi,
                             std::sqrt(c.A * c.D),  // (3.5)
                             full.simple_shear_ratio(),
-                            std::sin(phi * kRad),        // the yield limit
+                            std::sin(radians_by_constant(phi)),  // the yield limit
                             0.5 * std::sqrt(c.D / c.A),  // (3.2): 4 A m^2 = D
                             full.simple_shear_m()};
         for (std::size_t k = 0; k < t.size(); ++k) t[k].values.push_back(v[k]);
@@ -197,7 +197,7 @@ void shear_ratio_figure(FiguresRun& run, OutputSet& out, const FullSources& src,
     const double cross = numerics::bisect(
         [&](double phi) {
             const Coefficients c = src.at(phi);
-            return std::sin(phi * kRad) - std::sqrt(c.A * c.D);
+            return std::sin(radians_by_constant(phi)) - std::sqrt(c.A * c.D);
         },
         5, 40);
     out.write_text("fig13-full-shear-ratio.csv", to_csv(t));

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <utility>
 
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/Error.hpp"
 
 namespace granflow::solvers::chute {
@@ -45,7 +46,7 @@ ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
     // The border row's scale: for the full average the wall's deficit sin(phi) - tan(delta)
     // (3.4e-5 in the paper's case), which m_N follows from, not tan(delta).
     if (sc_.is_full()) {
-        wall_deficit_ = std::sin(p.material.phi_deg * std::numbers::pi / 180) - tand_;
+        wall_deficit_ = sin_deg(p.material.phi_deg) - tand_;
         wall_scale_ = wall_deficit_;
     } else {
         wall_scale_ = tand_;
