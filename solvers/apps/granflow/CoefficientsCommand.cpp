@@ -96,11 +96,7 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
         throw usage_error("--source = '", source, "' with --mean-xy: allowed table, direct (the full average has no "
                           "closed form)");
     }
-    j["sigma_over_a"] = {{"xx", -1.0}, {"yy", -1.0}, {"xy", H}};
-    j["sigma_over_a_error"] = {{"xx", 0.0}, {"yy", 0.0}, {"xy", eH}};
-    j["mean_Delta_over_eps"] = E, j["mean_Delta_over_eps_error"] = eE;
-    j["yield_deficit_xy"] = deficit, j["yield_deficit_xy_error"] = ed;
-    j["dissipation_over_a_eps"] = diss, j["dissipation_over_a_eps_error"] = eg;
+    add_full_average_json(j, {{0, 0, H}, {0, 0, eH}, E, eE, deficit, ed, diss, eg});
     std::cout << j.dump(2) << "\n";
     return 0;
 }

@@ -357,14 +357,8 @@ int run_average(const Args& a, const CLI::App* cmd) {
     json j = {{"phi_deg", phi}, {"mean_over_eps", {{"xx", mean[0]}, {"yy", mean[1]}, {"xy", mean[2]}}},
               {"method", to_string(m)}, {"evaluations", r.evaluations}};
     j["error_kind"] = cub ? "bound (truncation estimate plus rounding)" : "one standard error";
-    j["sigma_over_a"] = {{"xx", r.H[0] - 1}, {"yy", r.H[1] - 1}, {"xy", r.H[2]}};
-    j["sigma_over_a_error"] = {{"xx", r.H_error[0]}, {"yy", r.H_error[1]}, {"xy", r.H_error[2]}};
-    j["mean_Delta_over_eps"] = r.E_Delta;
-    j["mean_Delta_over_eps_error"] = r.E_Delta_error;
-    j["yield_deficit_xy"] = r.H_xy_deficit;  // sin(phi) - sigma_xy/a, integrated as such
-    j["yield_deficit_xy_error"] = r.H_xy_deficit_error;
-    j["dissipation_over_a_eps"] = r.dissipation;
-    j["dissipation_over_a_eps_error"] = r.dissipation_error;
+    add_full_average_json(j, {{r.H[0], r.H[1], r.H[2]}, {r.H_error[0], r.H_error[1], r.H_error[2]}, r.E_Delta,
+                              r.E_Delta_error, r.H_xy_deficit, r.H_xy_deficit_error, r.dissipation, r.dissipation_error});
     // First order, (2.36) with the full response, and (2.39): gamma = a eps D.
     j["first_order"] = {{"sigma_over_a", {{"xx", -1 + c.B * ekk + c.A_normal * dif},
                                           {"yy", -1 + c.B * ekk - c.A_normal * dif},
