@@ -354,21 +354,7 @@ void sample(double inv_e2, const double* m, const double* x, double* f) {
     f[5] = g2 >= 0 ? small : 2.0 * sn - small;
 }
 
-// Running means and variances by Welford's update: near yield g_xy varies by 1e-12 of itself,
-// and sum-of-squares minus squared sum would cancel to nothing (a zero standard error).
-struct Sums {
-    double n = 0, mu[kNs] = {}, m2[kNs] = {};
-    void add(const double* f) {
-        n += 1;
-        for (unsigned c = 0; c < kNs; ++c) {
-            const double d = f[c] - mu[c];
-            mu[c] += d / n;
-            m2[c] += d * (f[c] - mu[c]);
-        }
-    }
-    double mean(unsigned c) const { return mu[c]; }
-    double stderr_of_mean(unsigned c) const { return std::sqrt(std::max(0.0, m2[c] / (n - 1) / n)); }
-};
+using Sums = detail::Moments<kNs>;  // Welford: near yield g_xy varies by 1e-12 of itself (Random.hpp)
 
 FullAverage from_estimates(const FullAveragePoint& pt, Method method, const double* val, const double* err,
                            std::size_t n) {
@@ -383,16 +369,21 @@ FullAverage from_estimates(const FullAveragePoint& pt, Method method, const doub
     return r;
 }
 
+constexpr std::size_t kSampleBlock = 4096;
+
 FullAverage montecarlo_full(const FullAveragePoint& pt, const MonteCarloOptions& o) {
     const double inv_e2 = sin2_phi(pt.phi_deg), m[3] = {pt.mean.xx, pt.mean.yy, pt.mean.xy};
     auto rng = detail::make_rng(stream_seed(o.seed, pt.phi_deg));
     Sums sums;
-    for (std::size_t k = 0; k < o.samples; ++k) {
-        double x[3], f[kNs];
-        for (int j = 0; j < 3; ++j) x[j] = m[j] + gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
-        sample(inv_e2, m, x, f);
-        sums.add(f);
-    }
+    std::vector<double> z(3 * kSampleBlock);
+    detail::for_each_gaussian_block(rng.get(), o.samples, z, [&](const double* g, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) {
+            double x[3], f[kNs];
+            for (int j = 0; j < 3; ++j) x[j] = m[j] + g[3 * i + j];
+            sample(inv_e2, m, x, f);
+            sums.add(f);
+        }
+    });
     double val[kNs], err[kNs];
     for (unsigned c = 0; c < kNs; ++c) val[c] = sums.mean(c), err[c] = sums.stderr_of_mean(c);
     return from_estimates(pt, Method::MonteCarlo, val, err, o.samples);

@@ -187,8 +187,14 @@ CoefficientEstimate cubature_one(double phi, const CubatureOptions& o) {
 
 // ---------------------------------------------------------------- Monte Carlo
 
-// Running sums of the integrand components and of the cross terms the derived errors need.
-struct Moments {
+// Running sums of the integrand components and of the cross terms the derived errors need: raw
+// sums, not Welford's update (detail::Moments, which every other estimator uses). The shipped
+// table's Monte Carlo columns were made with these sums, and a fresh regeneration of its rows
+// reproduces them bit for bit (ShippedTable.CoversTheRangeAndPassesItsCrossChecks); Welford's
+// update moves them by 1e-10 of a standard error (measured: 0.14 of verify's 1e-9 sigma
+// allowance). The components are O(1) with O(1) variance, so the sums do not cancel here; they go
+// when those columns are regenerated (docs/developer-notes.md).
+struct RawMoments {
     double n = 0, s[kNc] = {}, ss[kNc] = {}, sAD = 0, sAB = 0;
     void add(const double* f, std::size_t npt) {
         for (std::size_t i = 0; i < npt; ++i, f += kNc) {
@@ -199,9 +205,12 @@ struct Moments {
         n += static_cast<double>(npt);
     }
     double mean(unsigned c) const { return s[c] / n; }
-    // Variance of the mean of component c, and covariance of the means of (a, b).
+    // Variance of the mean of component c, and covariance of the means of the pair k: (A, D), (A, B).
     double var_mean(unsigned c) const { return (ss[c] / n - mean(c) * mean(c)) / (n - 1); }
-    double cov_mean(double sab, unsigned a, unsigned b) const { return (sab / n - mean(a) * mean(b)) / (n - 1); }
+    double stderr_of_mean(unsigned c) const { return std::sqrt(var_mean(c)); }
+    double cov_mean(int k) const {
+        return ((k == 0 ? sAD : sAB) / n - mean(kA) * mean(k == 0 ? kD : kB)) / (n - 1);
+    }
 };
 
 // SplitMix64 finaliser: decorrelates the streams of neighbouring (seed, phi).
@@ -220,23 +229,20 @@ CoefficientEstimate montecarlo_one(double phi, const MonteCarloOptions& o) {
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
     std::vector<double> x(3 * kBlock), f(kNc * kBlock);
-    Moments m;
-    for (std::size_t done = 0; done < o.samples;) {
-        const std::size_t n = std::min(kBlock, o.samples - done);
-        for (std::size_t i = 0; i < 3 * n; ++i) x[i] = gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
-        integrand(inv_e2, x.data(), n, f.data());
+    RawMoments m;
+    detail::for_each_gaussian_block(rng.get(), o.samples, x, [&](const double* z, std::size_t n) {
+        integrand(inv_e2, z, n, f.data());
         m.add(f.data(), n);
-        done += n;
-    }
+    });
     double val[kNc], err[kNc];
-    for (unsigned c = 0; c < kNc; ++c) val[c] = m.mean(c), err[c] = std::sqrt(m.var_mean(c));
+    for (unsigned c = 0; c < kNc; ++c) val[c] = m.mean(c), err[c] = m.stderr_of_mean(c);
     CoefficientEstimate r = from_components(phi, Method::MonteCarlo, val, err);
     r.evaluations = o.samples;
     // Delta method with the sample covariances: the ratios share their samples.
     const double A = val[kA], B = val[kB], D = val[kD];
     const double vr = 0.25 * (m.var_mean(kA) / (A * A) + m.var_mean(kD) / (D * D) +
-                              2.0 * m.cov_mean(m.sAD, kA, kD) / (A * D));
-    const double vz = m.var_mean(kA) / (A * A) + m.var_mean(kB) / (B * B) - 2.0 * m.cov_mean(m.sAB, kA, kB) / (A * B);
+                              2.0 * m.cov_mean(0) / (A * D));
+    const double vz = m.var_mean(kA) / (A * A) + m.var_mean(kB) / (B * B) - 2.0 * m.cov_mean(1) / (A * B);
     r.derived_error = {r.value.zeta_over_mu() * std::sqrt(std::max(vz, 0.0)),
                        r.value.stress_ratio() * std::sqrt(std::max(vr, 0.0))};
     return r;
@@ -251,29 +257,23 @@ CoefficientEstimate sobol_one(double phi, const MonteCarloOptions& o) {
     const std::size_t per = o.samples / o.shifts;
     const std::size_t K = o.shifts;
     std::vector<double> x(3 * kBlock), f(kNc * kBlock);
-    std::vector<double> est(K * (kNc + 2));  // per shift: components, zeta/mu, stress ratio
+    detail::Moments<kNc + 2> across;  // over the shifts' estimates: components, zeta/mu, stress ratio
     for (std::size_t k = 0; k < K; ++k) {
         double shift[3];
         for (double& s : shift) s = gsl_rng_uniform(rng.get());
-        Moments m;
+        detail::Moments<kNc> m;
         detail::for_each_sobol_block(q.get(), shift, per, x, [&](const double* z, std::size_t n) {
             integrand(inv_e2, z, n, f.data());
             m.add(f.data(), n);
         });
-        double* e = &est[k * (kNc + 2)];
+        double e[kNc + 2];
         for (unsigned c = 0; c < kNc; ++c) e[c] = m.mean(c);
         e[kNc] = e[kB] / e[kA];
         e[kNc + 1] = std::sqrt(e[kA] * e[kD]);
+        across.add(e);
     }
     double val[kNc + 2], err[kNc + 2];
-    for (unsigned c = 0; c < kNc + 2; ++c) {
-        double s = 0, ss = 0;
-        for (std::size_t k = 0; k < K; ++k) s += est[k * (kNc + 2) + c];
-        const double mean = s / static_cast<double>(K);
-        for (std::size_t k = 0; k < K; ++k) ss += std::pow(est[k * (kNc + 2) + c] - mean, 2);
-        val[c] = mean;
-        err[c] = std::sqrt(ss / static_cast<double>(K - 1) / static_cast<double>(K));
-    }
+    for (unsigned c = 0; c < kNc + 2; ++c) val[c] = across.mean(c), err[c] = across.stderr_of_mean(c);
     CoefficientEstimate r = from_components(phi, Method::Sobol, val, err);
     r.evaluations = per * K;
     r.derived_error = {err[kNc], err[kNc + 1]};
@@ -298,20 +298,11 @@ CoefficientEstimate exact_one(double phi) {
 
 namespace {
 
-// Running mean and variance of the three stress components, for the full-average estimators.
-struct StressSums {
-    double n = 0, s[3] = {}, ss[3] = {};
-    void add(const double v[3]) {
-        for (int c = 0; c < 3; ++c) s[c] += v[c], ss[c] += v[c] * v[c];
-        n += 1;
-    }
+// The three stress components' running moments, for the mean-stress estimators.
+struct StressSums : detail::Moments<3> {
     StressAverage result() const {
-        double m[3], e[3];
-        for (int c = 0; c < 3; ++c) {
-            m[c] = s[c] / n;
-            e[c] = std::sqrt(std::max(0.0, (ss[c] / n - m[c] * m[c]) / (n - 1)));
-        }
-        return {m[0], m[1], m[2], e[0], e[1], e[2], static_cast<std::size_t>(n)};
+        return {mean(0), mean(1), mean(2), stderr_of_mean(0), stderr_of_mean(1), stderr_of_mean(2),
+                static_cast<std::size_t>(count())};
     }
 };
 
@@ -338,15 +329,15 @@ std::vector<StressAverage> mean_stress_average(double phi, std::span<const doubl
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
     std::vector<StressSums> sums(mxx.size());
-    for (std::size_t k = 0; k < o.samples; ++k) {
-        double z[3];
-        for (double& v : z) v = gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
-        for (std::size_t i = 0; i < mxx.size(); ++i) {
-            double v[3];
-            stress_at(inv_e2, z[0] + mxx[i], z[1] + myy[i], z[2] + mxy[i], v);
-            sums[i].add(v);
-        }
-    }
+    std::vector<double> x(3 * kBlock);
+    detail::for_each_gaussian_block(rng.get(), o.samples, x, [&](const double* z, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k, z += 3)
+            for (std::size_t i = 0; i < mxx.size(); ++i) {
+                double v[3];
+                stress_at(inv_e2, z[0] + mxx[i], z[1] + myy[i], z[2] + mxy[i], v);
+                sums[i].add(v);
+            }
+    });
     std::vector<StressAverage> out;
     for (const auto& s : sums) out.push_back(s.result());
     return out;
@@ -360,14 +351,16 @@ StressAverage mean_stress_slope(double phi, const double dir[3], double delta, c
     const double inv_e2 = sin2_phi(phi);
     auto rng = make_rng(stream_seed(o.seed, phi));
     StressSums sums;
-    for (std::size_t k = 0; k < o.samples; ++k) {
-        double z[3], hi[3], lo[3], g[3];
-        for (double& v : z) v = gsl_ran_gaussian_ziggurat(rng.get(), 1.0);
-        stress_at(inv_e2, z[0] + delta * dir[0], z[1] + delta * dir[1], z[2] + delta * dir[2], hi);
-        stress_at(inv_e2, z[0] - delta * dir[0], z[1] - delta * dir[1], z[2] - delta * dir[2], lo);
-        for (int c = 0; c < 3; ++c) g[c] = (hi[c] - lo[c]) / (2 * delta);
-        sums.add(g);
-    }
+    std::vector<double> x(3 * kBlock);
+    detail::for_each_gaussian_block(rng.get(), o.samples, x, [&](const double* z, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k, z += 3) {
+            double hi[3], lo[3], g[3];
+            stress_at(inv_e2, z[0] + delta * dir[0], z[1] + delta * dir[1], z[2] + delta * dir[2], hi);
+            stress_at(inv_e2, z[0] - delta * dir[0], z[1] - delta * dir[1], z[2] - delta * dir[2], lo);
+            for (int c = 0; c < 3; ++c) g[c] = (hi[c] - lo[c]) / (2 * delta);
+            sums.add(g);
+        }
+    });
     return sums.result();
 }
 
