@@ -487,6 +487,15 @@ FullAverageTable::Slice TableCache::full_average(const std::string& path, double
     return slices_.emplace(std::pair{key, phi_deg}, t->second.slice(phi_deg)).first->second;
 }
 
+const FullAverageTable& TableCache::full_table(const std::string& path) {
+    const std::string abs = std::filesystem::absolute(find_full_table(path)).lexically_normal().string();
+    const std::string key = file_version(abs);
+    std::lock_guard lock(m_);
+    auto t = full_.find(key);
+    if (t == full_.end()) t = full_.emplace(key, FullAverageTable::load(abs)).first;
+    return t->second;
+}
+
 std::string Scene::where(const std::string& key) const {
     const auto it = origin.find(key);
     return it != origin.end() ? it->second : "scene '" + source + "'";

@@ -313,7 +313,8 @@ void check_axes(const SweepPlan& p) {
 }  // namespace
 
 SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, const std::string& source,
-                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
+                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
+                     std::shared_ptr<TableCache> tables) {
     Scene probe = parse_scene(scene_text, source, overrides);
     std::vector<std::string> first;  // the varied keys name the problem too
     for (const auto& a : axes) first.push_back(a.key + "=" + a.values.front());
@@ -321,11 +322,12 @@ SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, 
         apply_overrides(probe, first, "--vary");
     } catch (const BadInput&) {  // a range the cases decide: the keys set are what counts here
     }
-    return make_sweep_plan(sweep_problem(probe, problem), scene_text, source, overrides, axes);
+    return make_sweep_plan(sweep_problem(probe, problem), scene_text, source, overrides, axes, std::move(tables));
 }
 
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
-                          const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes) {
+                          const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
+                          std::shared_ptr<TableCache> tables) {
     if (problem != "chute" && problem != "shear" && problem != "coefficients")
         throw BadInput("problem", "'" + problem + "'", "\"chute\", \"shear\", \"coefficients\"");
     if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
@@ -339,7 +341,7 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
     p.scene_text = scene_text;
     p.axes = axes;
     p.base = parse_scene(scene_text, source, overrides);
-    p.base.tables = std::make_shared<TableCache>();
+    p.base.tables = tables ? std::move(tables) : std::make_shared<TableCache>();
     check_axes(p);
     const auto sums = load_all_tables(p);
     p.record = make_record(p.base, "granflow sweep", problem);

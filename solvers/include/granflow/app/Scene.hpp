@@ -57,6 +57,9 @@ public:
     CoefficientSource coefficients(const std::string& path, unsigned quantities);
     /// The full-average table at `path` (empty: the shipped one), sliced at `phi_deg`.
     FullAverageTable::Slice full_average(const std::string& path, double phi_deg);
+    /// The full-average table itself at `path` (empty: the shipped one), the one its slices come
+    /// from; the reference lives as long as the cache (a table is never dropped from it).
+    const FullAverageTable& full_table(const std::string& path);
     static constexpr std::size_t kMaxSlices = 256;
 
 private:

@@ -56,9 +56,11 @@ std::size_t case_count(const std::vector<SweepAxis>& axes);
 std::vector<std::string> case_values(const std::vector<SweepAxis>& axes, std::size_t i);
 
 /// The plan as the command line and Python make it: `problem` empty is found by sweep_problem()
-/// from the scene, its --set overrides and the first value of each axis.
+/// from the scene, its --set overrides and the first value of each axis. `tables`: the cache its
+/// tables are read through (the Python module's one cache); null, a cache of the plan's own.
 SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, const std::string& source,
-                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes);
+                     const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
+                     std::shared_ptr<TableCache> tables = {});
 
 /// The plan of a sweep of `problem` over the scene text (`source` names it, "<defaults>" for
 /// none), its --set `overrides` and `axes`. Every axis value is tried on the scene alone first: an
@@ -68,7 +70,8 @@ SweepPlan plan_sweep(const std::string& problem, const std::string& scene_text, 
 /// varied table keys) is loaded now. The fingerprint hashes the problem, the scene text, the
 /// overrides, the axes, those tables' SHA-256 and the granflow version.
 SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_text, const std::string& source,
-                          const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes);
+                          const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
+                          std::shared_ptr<TableCache> tables = {});
 
 /// The problem to sweep: `given` ("chute", "shear" or "coefficients", named --problem in errors) or, when empty,
 /// the one of [chute] and [shear] the scene sets keys of; an Error when it sets both or neither.
