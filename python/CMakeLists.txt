@@ -10,7 +10,7 @@ find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 # NO_EXTRAS: no link-time optimisation (its serial LTRANS link cost CI ~20 s; the module is a thin
 # layer over the static libraries, which are not LTO objects) and no stripping.
-pybind11_add_module(granflow_python MODULE NO_EXTRAS src/module.cpp src/solvers.cpp)
+pybind11_add_module(granflow_python MODULE NO_EXTRAS src/module.cpp src/solvers.cpp src/Tables.cpp)
 set_target_properties(granflow_python PROPERTIES OUTPUT_NAME _granflow
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/granflow)
 target_link_libraries(granflow_python PRIVATE granflow_solvers)
@@ -18,6 +18,14 @@ target_link_libraries(granflow_python PRIVATE granflow_solvers)
 target_include_directories(granflow_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(granflow_python granflow_version)
 configure_file(granflow/__init__.py ${PROJECT_BINARY_DIR}/python/granflow/__init__.py COPYONLY)
+# The shipped tables as the package's data (granflow/data): __init__.py gives the module their
+# folder, so that the build tree, cmake --install and pip install all read the package's own copy
+# (no compiled-in path; Tables.cpp checks each against the build's SHA-256 of the shipped file).
+set(granflow_python_tables ${PROJECT_SOURCE_DIR}/tables/savage1998.h5 ${PROJECT_SOURCE_DIR}/tables/full-average.h5)
+foreach(table IN LISTS granflow_python_tables)
+  get_filename_component(name ${table} NAME)
+  configure_file(${table} ${PROJECT_BINARY_DIR}/python/granflow/data/${name} COPYONLY)
+endforeach()
 if(GRANFLOW_INSTALL)
   # An extension module: platlib of the posix_prefix scheme, lib/python3.X/site-packages
   # (Debian's own /usr/local uses dist-packages: set GRANFLOW_PYTHON_SITEDIR for that).
@@ -32,6 +40,7 @@ if(GRANFLOW_INSTALL)
   set(granflow_python_site ${GRANFLOW_PYTHON_SITEDIR})
   install(TARGETS granflow_python LIBRARY DESTINATION ${granflow_python_site}/granflow)
   install(FILES granflow/__init__.py DESTINATION ${granflow_python_site}/granflow)
+  install(FILES ${granflow_python_tables} DESTINATION ${granflow_python_site}/granflow/data)
 endif()
 if(GRANFLOW_BUILD_TESTS)
   # pytest (python3-pytest) against the same independent truths as the C++ tests.

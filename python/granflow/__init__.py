@@ -9,8 +9,18 @@ has no such field) and kind ("BadInput", "NoConvergence", "BadTable", "Output", 
 A numeric argument of the wrong type (a bool, text, bytes, complex, objects, a buffer of anything but
 floats) is granflow.InputTypeError: a TypeError and a granflow.Error, naming the argument in key.
 """
+import os as _os
+
+from . import _granflow
 from ._granflow import (ChuteResult, Error, InputTypeError, ShearResult, Table, __version__, chute, closures,
                         coefficients, find_full_table, find_table, full_average, git_describe, shear, sweep)
 
 __all__ = ["ChuteResult", "Error", "InputTypeError", "ShearResult", "Table", "chute", "closures", "coefficients",
            "find_full_table", "find_table", "full_average", "git_describe", "shear", "sweep"]
+
+# The shipped tables are the package's data (granflow/data, installed with it): their folder is
+# given to the module explicitly. Without it (a module copied alone), the library's search applies.
+_data = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), "data")
+if _os.path.isdir(_data):
+    _granflow._set_data_dir(_data)
+del _data

@@ -13,16 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "Common.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/closures/Closures.hpp"
 #include "granflow/tables/CoefficientSource.hpp"
 #include "granflow/io/DataFiles.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
-#include "granflow/app/Record.hpp"
 
 namespace py = pybind11;
 using namespace granflow;
+using namespace granflow::python;
 
 namespace {
 
@@ -38,10 +39,11 @@ public:
     using BadInput::BadInput;
 };
 
-// granflow.Error with the C++ error's fields: key, value, allowed (None unless a BadInput), kind.
-void raise_error(const Error& e) {
+// granflow.Error with the C++ error's fields: key, value, allowed (None unless a BadInput), kind;
+// its message e.what(), or `message` where the Python layer words it (Reworded).
+void raise_error(const Error& e, const std::string& message) {
     PyObject* type = dynamic_cast<const WrongType*>(&e) ? type_error_type : error_type;
-    py::object inst = py::reinterpret_borrow<py::object>(type)(e.what());
+    py::object inst = py::reinterpret_borrow<py::object>(type)(message);
     const auto* bad = dynamic_cast<const BadInput*>(&e);
     inst.attr("kind") = kind_name(e.kind());
     inst.attr("key") = bad ? py::object(py::str(bad->key())) : py::object(py::none());
@@ -61,13 +63,17 @@ constexpr const char* kRealNumbers =
     "a real number (int or float), or a list, tuple or numpy array of them (numpy integer or float dtype; another "
     "buffer, such as a memoryview, of floats only)";
 
-// repr(x), cut to a line.
+}  // namespace
+
+namespace granflow::python {
+
+// repr(x) on one line (numpy prints long arrays over several), cut to 60 characters.
 std::string shown(const py::handle& x) {
     std::string r = py::repr(x);
+    for (char& c : r)
+        if (c == '\n') c = ' ';
     return r.size() > 60 ? r.substr(0, 57) + "..." : r;
 }
-
-}  // namespace
 
 // The one conversion of a numeric argument of the module (solvers.cpp uses it too). Numbers as
 // numpy reads them, but no bool (True is no quantity), no text, bytes or complex, no objects, and a
@@ -115,6 +121,8 @@ long long integer_number(const py::handle& x, const std::string& name) {
     return py::array_t<long long, py::array::forcecast>::ensure(raw).at();
 }
 
+}  // namespace granflow::python
+
 namespace {
 
 Input input(const py::handle& x, const char* name) {
@@ -136,19 +144,13 @@ Array output_like(const Input& like) {
 std::span<double> span(Array& a) { return {a.mutable_data(), static_cast<std::size_t>(a.size())}; }
 py::object result(Array a, bool scalar) { return scalar ? py::object(py::float_(a.at(0))) : py::object(a); }
 
-// The coefficient source for "table" (cached per path: a load reads and checks the file) or
-// "exact". Called with the GIL held, so the cache needs no lock of its own.
-const CoefficientSource& source_for(const std::string& source, const std::string& table) {
-    static const CoefficientSource exact = CoefficientSource::exact();
-    if (source == "exact") return exact;
+// The coefficient source for "table" (from the module's one cache, tables(): by absolute path, so
+// that a chdir does not matter, and file version, so that a table rewritten is read again) or
+// "exact".
+CoefficientSource source_for(const std::string& source, const std::string& table) {
+    if (source == "exact") return CoefficientSource::exact();
     if (source != "table") throw BadInput("source", "'" + source + "'", "\"table\", \"exact\"");
-    // By absolute path (a chdir must not matter) and file version (a table rewritten is read again).
-    static std::map<std::string, CoefficientSource> tables;
-    const std::string path = std::filesystem::absolute(find_table(table)).lexically_normal().string();
-    const std::string version = solvers::file_version(path);
-    auto it = tables.find(version);
-    if (it == tables.end()) it = tables.emplace(version, CoefficientSource::table(path)).first;
-    return it->second;
+    return tables()->coefficients(table_file(table), kAllQuantities);
 }
 
 // granflow.Table: a coefficient table read and checked once, its interpolant kept.
@@ -163,8 +165,8 @@ py::dict py_coefficients(const py::handle& phi, const std::string& source, const
     const Input in = input(phi, "phi_deg");
     const bool given = py::isinstance<PyTable>(table);
     if (given && source != "table") throw BadInput("source", "'" + source + "'", "\"table\" with a Table");
-    const CoefficientSource& src = given ? table.cast<const PyTable&>().source
-                                         : source_for(source, py::str(py::module_::import("os").attr("fspath")(table)));
+    const CoefficientSource src = given ? table.cast<const PyTable&>().source
+                                        : source_for(source, py::str(py::module_::import("os").attr("fspath")(table)));
     std::vector<Coefficients> v(in.span().size()), e(v.size());
     try {
         src.evaluate(in.span(), v, e);
@@ -269,17 +271,13 @@ Input broadcast(Input& x, Input& t, const char* t_name, const char* x_name) {
 // full_average(phi_deg, mean_xy, table): the Gaussian average (2.32) at <e_xy>/eps = mean_xy from
 // the full-average table, as `granflow coefficients --mean-xy`; broadcast as closures are.
 py::dict py_full_average(const py::handle& phi, const py::handle& mean, const std::string& table) {
-    static std::map<std::string, FullAverageTable> tables;  // by file version; the GIL is held: no lock
     Input p = input(phi, "phi_deg"), m = input(mean, "mean_xy");  // the arguments' types before the file
-    const std::string path = std::filesystem::absolute(find_full_table(table)).lexically_normal().string();
-    const std::string version = solvers::file_version(path);
-    auto it = tables.find(version);
-    if (it == tables.end()) it = tables.emplace(version, FullAverageTable::load(path)).first;
+    const FullAverageTable& full = tables()->full_table(full_table_file(table));  // the one cache
     const bool p_scalar = p.scalar, m_scalar = m.scalar;  // before broadcast widens one
     const Input shape = broadcast(p, m, "mean_xy", "phi_deg");
     std::vector<FullAverageValues> v(shape.span().size());
     try {
-        it->second.evaluate(p.span(), m.span(), v);
+        full.evaluate(p.span(), m.span(), v);
     } catch (BadInput& e) {
         if (p_scalar && e.key().starts_with("phi")) e.rename("phi_deg");
         if (e.key().starts_with("m[")) e.rename(m_scalar ? std::string("mean_xy") : "mean_xy" + e.key().substr(1));
@@ -332,10 +330,8 @@ py::dict py_closures(const py::dict& material, const py::dict& model, const py::
 
 void bind_solvers(py::module_& m);
 
-PYBIND11_MODULE(_granflow, m) {
-    m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
-    m.attr("__version__") = kVersion;          // the package's, as `granflow --version` prints it
-    m.attr("git_describe") = kGitDescribe;
+// granflow.Error and granflow.InputTypeError, and the translation of the C++ errors into them.
+static void register_errors(py::module_& m) {
     py::dict fields;  // an Error raised from Python has them too
     fields["kind"] = "General", fields["key"] = py::none(), fields["value"] = py::none(), fields["allowed"] = py::none();
     error_type = PyErr_NewException("granflow.Error", PyExc_ValueError, fields.ptr());
@@ -348,14 +344,28 @@ PYBIND11_MODULE(_granflow, m) {
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);
+        } catch (const Reworded& r) {
+            try {
+                std::rethrow_exception(r.original);
+            } catch (const Error& e) {
+                raise_error(e, r.message);
+            }
         } catch (const Error& e) {
-            raise_error(e);
+            raise_error(e, e.what());
         }
     });
+}
+
+PYBIND11_MODULE(_granflow, m) {
+    m.doc() = "granflow: Savage (1998) slow dense granular flow (the C++ runtime, batch-first)";
+    m.attr("__version__") = kVersion;          // the package's, as `granflow --version` prints it
+    m.attr("git_describe") = kGitDescribe;
+    register_errors(m);
     py::class_<PyTable>(m, "Table", "a coefficient table (HDF5), read and checked once")
         .def(py::init([](const py::object& path) {
-                 const std::string p = find_table(py::str(py::module_::import("os").attr("fspath")(path)));
-                 return PyTable{std::filesystem::absolute(p).lexically_normal().string(), CoefficientSource::table(p)};
+                 const std::string p = table_file(py::str(py::module_::import("os").attr("fspath")(path)));
+                 return PyTable{std::filesystem::absolute(p).lexically_normal().string(),
+                                tables()->coefficients(p, kAllQuantities)};
              }),
              py::arg("path") = "", "reads `path` (empty: the shipped table, found as find_table finds it)")
         .def_property_readonly("path", [](const PyTable& t) { return t.path; }, "the file, absolute")
@@ -377,9 +387,12 @@ PYBIND11_MODULE(_granflow, m) {
           "the full Gaussian average (2.32) at <e_xy>/eps = mean_xy (numbers or arrays) from the full-average table: "
           "sigma_xy_over_a (H_xy), mean_Delta_over_eps (E_Delta), yield_deficit_xy (sin phi - H_xy) and "
           "dissipation_over_a_eps (docs/full-average.md)");
-    m.def("find_table", [](const std::string& p) { return find_table(p); }, py::arg("path") = "",
-          "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the installed data directory, the source tree");
-    m.def("find_full_table", [](const std::string& p) { return find_full_table(p); }, py::arg("path") = "",
+    m.def("find_table", &table_file, py::arg("path") = "",
+          "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the package's own copy (granflow/data)");
+    m.def("find_full_table", &full_table_file, py::arg("path") = "",
           "the full-average table that will be read, found as find_table finds the coefficient table");
+    m.def("_set_data_dir", &set_data_dir, py::arg("folder"),
+          "where the package's shipped tables are (__init__.py gives granflow/data; empty: the library's search)");
+    m.def("_data_dir", &data_dir, "the folder _set_data_dir gave");
     bind_solvers(m);
 }

@@ -1,17 +1,20 @@
 // The solvers from Python (issue 14): granflow.shear, granflow.chute and granflow.sweep take a
 // scene (a TOML file, or None for the defaults) and `set`, a dict of scene keys to values, as
 // --set does on the command line. The solves run with the GIL released; every table is read once
-// per process (a TableCache shared by all calls, with its own lock).
+// per process (the module's one TableCache, tables(), with its own lock). An error about a key of
+// `set` or `vary` names it as the user wrote it: set={'chute.nu_wall': 1.5}, not --set.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "Common.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/app/Chute.hpp"
 #include "granflow/problems/chute/ChuteSolver.hpp"
@@ -24,18 +27,13 @@
 namespace py = pybind11;
 using namespace granflow;
 using namespace granflow::solvers;
-
-// module.cpp's one conversion of the numeric arguments: a TypeError (granflow.InputTypeError)
-// naming the argument for a bool, text, bytes, complex or a buffer of anything but floats.
-py::array real_array(const py::handle& x, const std::string& name, const char* allowed);
-long long integer_number(const py::handle& x, const std::string& name);
+using namespace granflow::python;
 
 namespace {
 
-const std::shared_ptr<TableCache>& tables() {
-    static const auto cache = std::make_shared<TableCache>();
-    return cache;
-}
+// The origin the library gives a default table the Python layer names explicitly (the package's).
+constexpr const char* kShippedTable = "the shipped coefficient table (model.table not set)";
+constexpr const char* kShippedFullTable = "the shipped full-average table (model.full_table not set)";
 
 // A Python value as one TOML value, as --set takes it: numbers in their shortest exact form,
 // strings quoted (JSON's escapes are TOML's), lists as arrays.
@@ -54,13 +52,83 @@ std::string toml_value(const std::string& key, const py::handle& v) {
                    "is not a value a scene key takes");
 }
 
-std::vector<std::string> overrides_of(const py::dict& set) {
-    std::vector<std::string> out;
+// "set={'chute.nu_wall': 1.5}": an entry of `set` or `vary` as the user wrote it.
+std::string python_origin(const char* argument, const py::handle& key, const py::handle& value) {
+    return concat(argument, "={", std::string(py::repr(key)), ": ", shown(value), "}");
+}
+
+// The edit distance of two keys (Levenshtein), for "did you mean".
+std::size_t distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// A key of set= or vary= that is no scene key is a BadInput naming it, with its section's keys
+// (or the sections) as allowed and the nearest key, when one is close, as the reason.
+void check_key(const std::string& key, const py::handle& value, const std::string& origin) {
+    const std::vector<std::string> keys = scene_keys();
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) return;
+    const std::string section = key.substr(0, key.find('.'));
+    std::string same, nearest;
+    std::size_t best = 3;  // at most two edits away
+    for (const auto& k : keys) {
+        if (k.starts_with(section + ".")) same += (same.empty() ? "" : ", ") + k.substr(section.size() + 1);
+        if (const std::size_t d = distance(key, k); d < best) best = d, nearest = k;
+    }
+    const std::string allowed = same.empty() ? "section.key, of the sections material, model, shear, chute (docs/scenes.md)"
+                                             : concat("the keys of [", section, "]: ", same);
+    const BadInput e(key, shown(value), allowed, nearest.empty() ? "" : "did you mean '" + nearest + "'?",
+                     "is not a scene key");
+    throw Reworded(std::make_exception_ptr(e), origin + ": " + e.what());
+}
+
+// An entry of `set`: its key, its value as --set takes it, and the origin the library gives it
+// ("--set key=value") with the same as the user wrote it in Python.
+struct Given {
+    std::string key, override, library, python;
+};
+
+std::vector<Given> given_of(const py::dict& set) {
+    std::vector<Given> out;
     for (auto [k, v] : set) {
-        const std::string key = py::str(k);
-        out.push_back(key + "=" + toml_value(key, v));
+        const std::string key = py::str(k), origin = python_origin("set", k, v);
+        check_key(key, v, origin);
+        try {
+            const std::string o = key + "=" + toml_value(key, v);
+            out.push_back({key, o, "--set " + o, origin});
+        } catch (const Error& e) {
+            throw Reworded(std::current_exception(), origin + ": " + e.what());
+        }
     }
     return out;
+}
+
+std::vector<std::string> overrides_of(const std::vector<Given>& given) {
+    std::vector<std::string> out;
+    for (const auto& g : given) out.push_back(g.override);
+    return out;
+}
+
+Origins origins_of(const std::vector<Given>& given) {
+    Origins o;
+    for (const auto& g : given) o.add(g.library, g.python);
+    return o;
+}
+
+// The keys set= gave, and the tables the Python layer named, under the origins the user wrote.
+void speak_python(Scene& s, const std::vector<Given>& given) {
+    for (const auto& g : given)
+        if (auto it = s.origin.find(g.key); it != s.origin.end() && it->second == g.library) it->second = g.python;
 }
 
 // The scene's text and name: a file, or none (every key at its default).
@@ -70,9 +138,26 @@ std::pair<std::string, std::string> scene_text(const py::object& scene) {
     return {read_scene_file(path), path};
 }
 
+// The package's own tables where the scene names none, as explicit paths (Tables.cpp), so that
+// every load and the record read the package's copy; the full average's only when it is used.
+void use_package_tables(Scene& s) {
+    if (s.coefficients == CoefficientSource::Kind::Table && s.table.empty() && package_table_is_default(false))
+        s.table = table_file(""), s.origin["model.table"] = kShippedTable;
+    if (s.average == Scene::Average::Full && s.full_table.empty() && package_table_is_default(true))
+        s.full_table = full_table_file(""), s.origin["model.full_table"] = kShippedFullTable;
+}
+
 Scene scene_of(const py::object& scene, const py::dict& set) {
     const auto [text, source] = scene_text(scene);
-    Scene s = parse_scene(text, source, overrides_of(set));
+    const std::vector<Given> given = given_of(set);
+    Scene s;
+    try {
+        s = parse_scene(text, source, overrides_of(given));
+    } catch (...) {
+        origins_of(given).rethrow();
+    }
+    speak_python(s, given);
+    use_package_tables(s);
     s.tables = tables();
     return s;
 }
@@ -171,55 +256,123 @@ PyShear py_shear(const py::object& scene, const py::dict& set) {
     return r;
 }
 
-// An axis from a dict entry: a "start:stop:count[:log]" or "a,b,c" string as --vary takes it, or
-// a list (or array) of values.
-SweepAxis axis_of(const std::string& key, const py::handle& v) {
-    if (py::isinstance<py::str>(v)) return parse_vary(key + "=" + v.cast<std::string>());
-    if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v) && !py::isinstance<py::array>(v))
-        throw BadInput(key, std::string(py::repr(v)), "a list (or array) of values, or \"a,b,c\" or \"start:stop:count[:log]\"",
-                       {}, "is not a list of values to vary");
-    std::string list;
-    for (const auto& x : v) list += (list.empty() ? "" : ",") + toml_value(key, x);
-    if (list.empty()) throw BadInput(key, "[]", "a list of values or \"start:stop:count[:log]\"", {}, "has no values");
-    return parse_vary(key + "=" + list);
+// An axis from a vary= entry: a "start:stop:count[:log]" or "a,b,c" string as --vary takes it, or
+// a list (or array) of values. Errors name the entry as the user wrote it (`origin`).
+SweepAxis axis_of(const std::string& key, const py::handle& v, const std::string& origin) {
+    constexpr const char* kAllowed =
+        "a list (or array) of values, or a string \"a,b,c\" or \"start:stop:count[:log]\" (start and stop numbers, "
+        "count an integer in [1, 1e6], start > 0 and stop > 0 with log)";
+    auto refuse = [&](const std::string& problem) {
+        const BadInput e(key, shown(v), kAllowed, {}, problem);
+        return Reworded(std::make_exception_ptr(e), origin + ": " + e.what());
+    };
+    check_key(key, v, origin);
+    const bool text = py::isinstance<py::str>(v);
+    if (!text && !py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v) && !py::isinstance<py::array>(v))
+        throw refuse("is not a list of values to vary");
+    std::string list = text ? v.cast<std::string>() : std::string();
+    try {
+        if (!text)
+            for (const auto& x : v) list += (list.empty() ? "" : ",") + toml_value(key, x);
+    } catch (const Error& e) {
+        throw Reworded(std::current_exception(), origin + ": " + e.what());
+    }
+    if (list.empty()) throw refuse("has no values");
+    try {
+        return parse_vary(key + "=" + list);
+    } catch (const Error&) {  // --vary's own words: the Python entry, with every rule in `allowed`
+        throw refuse(text ? "is not a list of values or a range" : "is not a list of values");
+    }
 }
 
-py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict& set, const std::string& problem,
-                  const py::handle& threads_in, const std::string& shard) {
-    const long long threads = integer_number(threads_in, "threads");
-    const auto [text, source] = scene_text(scene);
-    std::vector<SweepAxis> axes;
-    for (auto [k, v] : vary) axes.push_back(axis_of(py::str(k), v));
-    if (threads < 0 || threads > 1024) throw BadInput("threads", static_cast<double>(threads), "[0, 1024]", "0 is every core");
-    SweepOptions o;
-    o.threads = static_cast<int>(threads);
-    try {
-        o.shard = parse_shard(shard);
-    } catch (BadInput& e) {
-        e.rename("shard");
-        throw;
-    }
-    const SweepPlan plan = [&] {
-        try {
-            return plan_sweep(problem, text, source, overrides_of(set), axes);
-        } catch (BadInput& e) {
-            if (e.key() == "--problem") e.rename("problem");
-            throw;
-        }
-    }();
-    std::atomic<bool> stop{false};
-    bool interrupted = false;
-    o.stop = &stop;
-    o.on_progress = [&](const SweepProgress&) {  // Ctrl-C: Python's signal check, with the GIL
-        py::gil_scoped_acquire held;
-        if (PyErr_CheckSignals() != 0) interrupted = true, stop = true;
+// The origins of a sweep's entries: set= as in scene_of, each value of each axis as the library
+// names it ("--vary key=value") and the vary= entry it came from.
+Origins sweep_origins(const std::vector<Given>& given, const std::vector<SweepAxis>& axes,
+                      const std::vector<std::string>& vary_origins) {
+    Origins o = origins_of(given);
+    for (std::size_t k = 0; k < axes.size(); ++k)
+        for (const auto& v : axes[k].values) o.add("--vary " + axes[k].key + "=" + v, vary_origins[k]);
+    return o;
+}
+
+// The package's tables, as overrides, for a sweep whose scene, set= and vary= name none (as
+// use_package_tables does for one scene); their origins are the shipped tables'.
+void add_package_tables(const Scene& probe, const std::vector<SweepAxis>& axes, std::vector<Given>& given) {
+    auto named = [&](const char* key) {
+        return probe.origin.count(key) > 0 ||
+               std::any_of(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == key; });
     };
-    SweepOutcome r;
-    {
-        py::gil_scoped_release free;
-        r = run_sweep(plan, o);
+    auto add = [&](const char* key, const std::string& path, const char* origin) {
+        const std::string o = std::string(key) + "=" + nlohmann::json(path).dump();
+        given.push_back({key, o, "--set " + o, origin});
+    };
+    if (!named("model.table") && package_table_is_default(false)) add("model.table", table_file(""), kShippedTable);
+    const bool full = probe.average == Scene::Average::Full || named("model.average");
+    if (full && !named("model.full_table") && package_table_is_default(true))
+        add("model.full_table", full_table_file(""), kShippedFullTable);
+}
+
+// The problem a sweep with problem="" runs: the one of [chute] and [shear] the scene, set= and
+// the first value of each vary= entry set keys of (sweep_problem); an error names `problem`.
+std::string problem_of(Scene probe, const std::vector<SweepAxis>& axes) {
+    std::vector<std::string> first;
+    for (const auto& a : axes) first.push_back(a.key + "=" + a.values.front());
+    try {
+        apply_overrides(probe, first, "--vary");
+    } catch (const BadInput&) {  // a range the cases decide: the keys set are what counts here
     }
-    if (interrupted) throw py::error_already_set();
+    try {
+        return sweep_problem(probe, "");
+    } catch (const BadInput&) {
+        throw;
+    } catch (const Error&) {  // neither section or both: sweep_problem's one other error
+        bool chute = false, shear = false;
+        for (const auto& [key, where] : probe.origin) chute |= key.starts_with("chute."), shear |= key.starts_with("shear.");
+        throw BadInput("problem", "''", "\"chute\", \"shear\", \"coefficients\"",
+                       "say which problem to sweep: problem=\"chute\", \"shear\" or \"coefficients\"",
+                       concat("is not given, and the scene, set= and vary= set keys of ",
+                              chute ? "both [chute] and [shear]" : "neither [chute] nor [shear]"));
+    }
+}
+
+// The sweep's plan through the module's one cache, its errors in the words of the Python call;
+// `vary_origins` gets each vary= entry as the user wrote it.
+SweepPlan plan_of(const py::object& scene, const py::dict& vary, const py::dict& set, const std::string& problem,
+                  std::vector<std::string>& vary_origins) {
+    const auto [text, source] = scene_text(scene);
+    std::vector<Given> given = given_of(set);
+    if (vary.empty())
+        throw BadInput("vary", "{}", "a dict of at least one scene key to its values", {}, "has no keys to vary");
+    std::vector<SweepAxis> axes;
+    for (auto [k, v] : vary) {
+        vary_origins.push_back(python_origin("vary", k, v));
+        axes.push_back(axis_of(py::str(k), v, vary_origins.back()));
+    }
+    try {
+        const Scene probe = parse_scene(text, source, overrides_of(given));
+        add_package_tables(probe, axes, given);
+        const std::string p = problem.empty() ? problem_of(probe, axes) : problem;
+        SweepPlan plan = plan_sweep(p, text, source, overrides_of(given), axes, tables());
+        speak_python(plan.base, given);
+        return plan;
+    } catch (BadInput& e) {
+        if (e.key() == "--problem") e.rename("problem");
+        sweep_origins(given, axes, vary_origins).rethrow();
+    } catch (...) {
+        sweep_origins(given, axes, vary_origins).rethrow();
+    }
+}
+
+// A failed row's error in the words of the Python call: its case's --vary origins as vary= entries.
+void reword_row(const SweepPlan& plan, const std::vector<std::string>& vary_origins, SweepRow& row) {
+    if (row.status != "failed") return;
+    Origins o;
+    const auto values = case_values(plan.axes, static_cast<std::size_t>(row.index));
+    for (std::size_t k = 0; k < plan.axes.size(); ++k) o.add("--vary " + plan.axes[k].key + "=" + values[k], vary_origins[k]);
+    row.error = o.reword(row.error);
+}
+
+py::dict columns_of(const SweepPlan& plan, const SweepOutcome& r) {
     py::dict out;
     for (const auto& c : sweep_columns(plan.axes, r.rows)) {
         if (c.name == "case") {  // integers, as in sweep.h5
@@ -235,6 +388,37 @@ py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict&
         }
     }
     return out;
+}
+
+py::dict py_sweep(const py::object& scene, const py::dict& vary, const py::dict& set, const std::string& problem,
+                  const py::handle& threads_in, const std::string& shard) {
+    const long long threads = integer_number(threads_in, "threads");
+    if (threads < 0 || threads > 1024) throw BadInput("threads", static_cast<double>(threads), "[0, 1024]", "0 is every core");
+    SweepOptions o;
+    o.threads = static_cast<int>(threads);
+    try {
+        o.shard = parse_shard(shard);
+    } catch (BadInput& e) {
+        e.rename("shard");
+        throw;
+    }
+    std::vector<std::string> vary_origins;
+    const SweepPlan plan = plan_of(scene, vary, set, problem, vary_origins);
+    std::atomic<bool> stop{false};
+    bool interrupted = false;
+    o.stop = &stop;
+    o.on_progress = [&](const SweepProgress&) {  // Ctrl-C: Python's signal check, with the GIL
+        py::gil_scoped_acquire held;
+        if (PyErr_CheckSignals() != 0) interrupted = true, stop = true;
+    };
+    SweepOutcome r;
+    {
+        py::gil_scoped_release free;
+        r = run_sweep(plan, o);
+    }
+    if (interrupted) throw py::error_already_set();
+    for (auto& row : r.rows) reword_row(plan, vary_origins, row);
+    return columns_of(plan, r);
 }
 
 }  // namespace

@@ -209,9 +209,9 @@ def test_numeric_arguments_take_ints_floats_and_float_buffers_alike():
 
 
 def test_the_version_is_the_packages_as_the_command_line_prints_it():
-    import pathlib
-    import subprocess
-    build = pathlib.Path(granflow.__file__).resolve().parents[2]  # build/python/granflow/__init__.py
+    import os
+    # The build the tests run with (ctest sets it; the module may be a pip-installed one).
+    build = pathlib.Path(os.environ.get("GRANFLOW_BUILD_DIR") or pathlib.Path(granflow.__file__).resolve().parents[2])
     out = subprocess.run([str(build / "bin" / "granflow"), "--version"], capture_output=True, text=True).stdout
     # The package version; the git describe of two builds may differ (a partial rebuild).
     assert out.startswith(f"granflow {granflow.__version__} (") and out.endswith(")\n"), out

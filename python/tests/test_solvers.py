@@ -79,7 +79,7 @@ def test_set_takes_python_values_and_refuses_others():
     assert e.value.key == "chute.nu_wall" and e.value.value == "1.5"
     with pytest.raises(granflow.Error) as e:
         granflow.chute(set={"chute.points": 3})
-    assert "unknown key" in str(e.value)
+    assert e.value.kind == "BadInput" and e.value.key == "chute.points" and e.value.value == "3"
 
 
 def test_sweep_rows_carry_their_weight_and_match_separate_solves():
@@ -109,10 +109,12 @@ def test_sweep_records_failures_and_refuses_bad_axes():
     assert np.isnan(w["a_Pa"][0]) and w["a_Pa"][1] > 0
     with pytest.raises(granflow.Error) as e:
         granflow.sweep(FIG9, vary={"chute.nu_wal": [0.86]})
-    assert "--vary chute.nu_wal=0.86" in str(e.value) and "unknown key" in str(e.value)
-    with pytest.raises(granflow.Error) as e:
+    assert e.value.kind == "BadInput" and e.value.key == "chute.nu_wal" and e.value.value == "[0.86]"
+    with pytest.raises(granflow.Error) as e:  # a scene of neither problem: say which
         granflow.sweep(vary={"material.phi_deg": [20, 25]})
-    assert "--problem" in str(e.value)
+    assert e.value.key == "problem" and '"coefficients"' in e.value.allowed and "--problem" not in str(e.value)
+    assert granflow.sweep(vary={"material.phi_deg": [20, 25]}, problem="coefficients")["A"][0] == \
+        granflow.coefficients(20.0)["A"]
     with pytest.raises(granflow.Error):
         granflow.sweep(FIG9, vary={"chute.nu_wall": []})
     with pytest.raises(granflow.Error) as e:
@@ -218,3 +220,87 @@ def test_counts_and_distances_refuse_what_is_not_a_number():
         r.sample(memoryview(b"\x01\x02"))
     assert e.value.key == "eta_over_d"
     assert r.sample([0, 1])["nu"].shape == (2,)
+
+
+# Issue 25 §6: an error about a key of set= or vary= carries kind, key, value and allowed, and names
+# the entry as the Python call wrote it, never as the command line's --set or --vary.
+def scene_keys_of(section):
+    """The keys of [section] as docs/scenes.md tables them (the reference users read)."""
+    text = (SCENES.parent / "docs" / "scenes.md").read_text()
+    part = text[text.index(f"### `[{section}]`"):]
+    part = part[:part.index("\n#", 1)]
+    return {line.split("`")[1] for line in part.splitlines() if line.startswith("| `")}
+
+
+def speaks_python(error, origin):
+    text = str(error)
+    return text.startswith(origin + ": ") and "--set" not in text and "--vary" not in text
+
+
+def test_a_misspelt_key_in_set_is_named_as_python_wrote_it():
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(set={"material.phi_dg": 20})
+    x = e.value
+    assert (x.kind, x.key, x.value) == ("BadInput", "material.phi_dg", "20")
+    assert set(x.allowed.split(": ")[1].split(", ")) == scene_keys_of("material")
+    assert speaks_python(x, "set={'material.phi_dg': 20}") and "did you mean 'material.phi_deg'" in str(x)
+    with pytest.raises(granflow.Error) as e:  # no such section: the sections are allowed
+        granflow.shear(set={"materials.phi_deg": 20})
+    assert e.value.key == "materials.phi_deg" and "material, model, shear, chute" in e.value.allowed
+
+
+def test_a_value_out_of_range_in_set_is_named_as_python_wrote_it():
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(set={"material.phi_deg": 95})
+    x = e.value
+    assert (x.kind, x.key, x.value, x.allowed) == ("BadInput", "material.phi_deg", "95", "[0.01, 90] deg")
+    assert speaks_python(x, "set={'material.phi_deg': 95}")
+    with pytest.raises(granflow.Error) as e:  # a value no scene key takes
+        granflow.chute(set={"chute.half_width_d": {"x": 1}})
+    assert (e.value.key, e.value.value) == ("chute.half_width_d", "{'x': 1}")
+    assert speaks_python(e.value, "set={'chute.half_width_d': {'x': 1}}")
+
+
+def test_a_range_that_depends_on_other_keys_names_the_set_entry_when_the_solve_refuses_it():
+    # delta <= arctan(sin phi) (4.7): 18.88 deg at the scene's phi = 20 deg, computed here.
+    limit = math.degrees(math.atan(math.sin(math.radians(20.0))))
+    with pytest.raises(granflow.Error) as e:
+        granflow.chute(FIG9, set={"chute.wall_friction_deg": 30})
+    x = e.value
+    assert (x.kind, x.key, x.value) == ("BadInput", "chute.wall_friction_deg", "30")
+    assert float(x.allowed.split("= (0, ")[1].split("]")[0]) == pytest.approx(limit, rel=1e-12)
+    assert speaks_python(x, "set={'chute.wall_friction_deg': 30}")
+
+
+def test_vary_entries_are_named_as_python_wrote_them():
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={"chute.nu_wal": [0.86]})
+    assert e.value.key == "chute.nu_wal" and "nu_wall" in e.value.allowed.split(": ")[1].split(", ")
+    assert speaks_python(e.value, "vary={'chute.nu_wal': [0.86]}")
+    with pytest.raises(granflow.Error) as e:  # one value out of its own range, before any case runs
+        granflow.sweep(FIG9, vary={"material.phi_deg": [20, 95]})
+    assert (e.value.key, e.value.value, e.value.allowed) == ("material.phi_deg", "95", "[0.01, 90] deg")
+    assert speaks_python(e.value, "vary={'material.phi_deg': [20, 95]}")
+    with pytest.raises(granflow.Error) as e:  # a range with no values
+        granflow.sweep(FIG9, vary={"chute.half_width_d": "5:20:0"})
+    assert (e.value.key, e.value.value) == ("chute.half_width_d", "'5:20:0'") and "start:stop:count" in e.value.allowed
+    assert speaks_python(e.value, "vary={'chute.half_width_d': '5:20:0'}")
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={"chute.half_width_d": [5]}, set={"chute.nu_wall": 1.5})
+    assert (e.value.key, e.value.value) == ("chute.nu_wall", "1.5") and speaks_python(e.value, "set={'chute.nu_wall': 1.5}")
+    with pytest.raises(granflow.Error) as e:
+        granflow.sweep(FIG9, vary={})
+    assert e.value.key == "vary" and "--vary" not in str(e.value)
+
+
+def test_a_failed_case_names_its_vary_entry_as_python_wrote_it():
+    # 18.0 deg is below the simple-shear ratio's angle, 25 above arctan(sin 20 deg): both cases fail.
+    w = granflow.sweep(FIG9, vary={"chute.wall_friction_deg": [18.0, 18.88, 25.0]})
+    assert list(w["status"]) == ["failed", "ok", "failed"]
+    origin = "vary={'chute.wall_friction_deg': [18.0, 18.88, 25.0]}: "
+    assert w["error"][0].startswith(origin + "chute.wall_friction_deg = 18 is outside")
+    assert w["error"][2].startswith(origin + "chute.wall_friction_deg = 25 is outside")
+    w = granflow.sweep(FIG9, vary={"chute.half_width_d": [5, 10]}, set={"chute.wall_friction_deg": 25.0})
+    assert all(e.startswith("set={'chute.wall_friction_deg': 25.0}: ") for e in w["error"])
+    assert not any("--set" in e or "--vary" in e for e in w["error"])
+
