@@ -1,7 +1,8 @@
 # The Python module (issue 14): pybind11 from Debian (pybind11-dev) for /usr/bin/python3. The
 # importable package is build/python/granflow/ (PYTHONPATH=build/python); cmake --install puts
 # it in the prefix's Python site directory, <prefix>/lib/python3.X/site-packages (the posix_prefix
-# scheme: PYTHONPATH=<prefix>/lib/python3.X/site-packages).
+# scheme: PYTHONPATH=<prefix>/lib/python3.X/site-packages). pip install --no-build-isolation ./python
+# (pyproject.toml, setup.py) configures this project for the module alone and builds this target.
 # Debian's interpreter (numpy, scipy, pytest from apt), not the first python3 on PATH.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -48,4 +49,11 @@ if(GRANFLOW_BUILD_TESTS)
                                       --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRANFLOW_BUILD_DIR=${PROJECT_BINARY_DIR}"
                       TIMEOUT 120)
+  # The package as users install it: a fresh venv, pip install --no-build-isolation ./python (its
+  # own Release build of the module alone, no ccache), the same pytest suite against the installed
+  # module (tests/pip_install_check.py). It builds on two cores: PROCESSORS 2 tells ctest -j.
+  add_test(NAME python.pip-install COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install_check.py
+                                           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(python.pip-install PROPERTIES ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2" PROCESSORS 2
+                       TIMEOUT 1200)
 endif()

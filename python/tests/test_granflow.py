@@ -5,6 +5,7 @@ with scipy (the same eigen-reduction of (2.30) as the C++, but no Carlson integr
 closures of §2 written out from the paper's equations. Never the C++ outputs."""
 import array
 import math
+import os
 import pathlib
 import subprocess
 
@@ -151,7 +152,9 @@ def test_the_shipped_table_is_found(monkeypatch):
 
 
 # The CLI is the reference for what the closures refuse: `granflow closures` at the same state.
-GRANFLOW = pathlib.Path(granflow.__file__).resolve().parents[2] / "bin" / "granflow"
+# The build the tests run with (ctest sets GRANFLOW_BUILD_DIR; the module may be a pip-installed one).
+BUILD = pathlib.Path(os.environ.get("GRANFLOW_BUILD_DIR") or pathlib.Path(granflow.__file__).resolve().parents[2])
+GRANFLOW = BUILD / "bin" / "granflow"
 FIG9 = pathlib.Path(__file__).resolve().parents[2] / "scenes" / "paper-fig9.toml"
 FIG9_MATERIAL = {"phi_deg": 20.0, "rho_s": 1000.0, "d": 0.005, "nu0": 0.75, "nu_inf": 0.9}
 
@@ -209,10 +212,7 @@ def test_numeric_arguments_take_ints_floats_and_float_buffers_alike():
 
 
 def test_the_version_is_the_packages_as_the_command_line_prints_it():
-    import os
-    # The build the tests run with (ctest sets it; the module may be a pip-installed one).
-    build = pathlib.Path(os.environ.get("GRANFLOW_BUILD_DIR") or pathlib.Path(granflow.__file__).resolve().parents[2])
-    out = subprocess.run([str(build / "bin" / "granflow"), "--version"], capture_output=True, text=True).stdout
+    out = subprocess.run([str(GRANFLOW), "--version"], capture_output=True, text=True).stdout
     # The package version; the git describe of two builds may differ (a partial rebuild).
     assert out.startswith(f"granflow {granflow.__version__} (") and out.endswith(")\n"), out
     assert granflow.git_describe and " " not in granflow.git_describe
