@@ -1,5 +1,7 @@
 #include "ChuteGrid.hpp"
 
+#include "granflow/numerics/Roots.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,12 +16,8 @@ double decay_length(const ChuteProblem& p, const Model& m) {
 }
 
 double grading(double r) {
-    double lo = 1e-6, hi = 50;
-    for (int i = 0; i < 200; ++i) {
-        const double m = 0.5 * (lo + hi);
-        (m / std::sinh(m) > r ? lo : hi) = m;
-    }
-    return 0.5 * (lo + hi);
+    // m/sinh(m) falls from 1 to 0: the root of r - m/sinh(m), increasing in m.
+    return numerics::bisect([r](double m) { return r - m / std::sinh(m); }, 1e-6, 50);
 }
 
 Grid graded_grid(double b, int points, double alpha) {
