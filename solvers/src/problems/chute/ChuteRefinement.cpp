@@ -10,6 +10,7 @@
 #include "ChuteGrid.hpp"
 #include "ChuteResidual.hpp"
 #include "granflow/base/Error.hpp"
+#include "granflow/numerics/Refinement.hpp"
 #include "granflow/problems/chute/ChuteSolver.hpp"
 
 namespace granflow::solvers {
@@ -247,17 +248,6 @@ ChuteSolution predict(const ChuteSolution& coarser, const ChuteSolution& x) {
 
 namespace {
 
-// The fourth-order estimate, checked against its own order once the triple below it is known:
-// for errors b h^q the estimates fall 2^q-fold per doubling, so with an observed fall r < 16
-// the error is the difference of the two extrapolations over r - 1, 15/(r - 1) times the h^4
-// estimate (5x where the error is second order: nu_c within 1e-6 of nu_inf, docs/chute.md).
-// Never lowered; left alone near the rounding floor, where the fall means nothing.
-double with_observed_order(double estimate, double lower_estimate) {
-    if (!(estimate > 1e-12)) return estimate;
-    const double fall = std::max(lower_estimate / estimate, 1.5);
-    return fall < 16 ? estimate * 15 / (fall - 1) : estimate;
-}
-
 // The point counts the drivers accept: odd, so that ceil(P/2), P and 2P - 1 nest (each mesh
 // halves every interval of the one before, node k of one is node 2k of the next).
 void check_points(int points) {
@@ -286,23 +276,41 @@ ChuteRun solve_chute_extrapolated(const ChuteProblem& p, int points) {
 
 namespace {
 
-// Where refinement stops short of the tolerance: the best estimate, of which order, at how many
-// points, the refinement that would come next, and the Newton iterations spent.
-struct RefinementState {
-    double best;
-    int best_order;
-    std::size_t points;
-    int next, iterations;
+// The chute as numerics::refine_to_tolerance sees it: its solves on nested meshes, their
+// Richardson and Romberg combinations, and what an accepted run gets (the wall's yield check on
+// the extrapolated profile, the boundary layers).
+struct RefinableChute {
+    using Solution = ChuteSolution;
+    using Run = ChuteRun;
+    const ChuteProblem& p;
+    double rel_tol;
+    int max_points;
+    Solution solve(int points, const Solution* start) const { return chute::solve_chute_step(p, points, start); }
+    Solution predict(const Solution& coarser, const Solution& x) const { return granflow::solvers::predict(coarser, x); }
+    Run combine(const Solution& lo, const Solution& coarse, const Solution& fine) const {
+        return granflow::solvers::combine(p, lo, coarse, fine);
+    }
+    std::optional<Run> romberg(const Solution& lower, const Solution& lo, const Solution& coarse, const Solution& fine,
+                               const Run& upper, double raw, double lower_estimate) const {
+        return granflow::solvers::romberg(p, lower, lo, coarse, fine, upper, raw, lower_estimate);
+    }
+    Run accept(Run r, int iterations) const {
+        r.solution.iterations = iterations;
+        chute::check_wall_yield(p, r.solution, static_cast<int>(r.solution.y.size()));
+        r.layers = boundary_layers(r.solution);  // once, for the accepted solution
+        return r;
+    }
+    static int points(const Solution& s) { return static_cast<int>(s.y.size()); }
+    static int iterations(const Solution& s) { return s.iterations; }
+    [[noreturn]] void limit(const numerics::RefinementState& s) const {
+        throw RefinementLimit(concat("chute: the estimated relative error ", s.best, " (order ", s.best_order, ") at ",
+                                     s.points, " points is above chute.rel_tol = ", rel_tol,
+                                     ", and the next refinement (", s.next, " points) exceeds the limit of ", max_points,
+                                     " (b/d = ", p.chute.half_width_d, ", phi = ", p.material.phi_deg,
+                                     " deg); no profile returned. Raise chute.rel_tol or --max-points."),
+                              s.iterations, s.best);
+    }
 };
-
-[[noreturn]] void refinement_limit(const ChuteProblem& p, double rel_tol, int max_points, const RefinementState& s) {
-    throw RefinementLimit(concat("chute: the estimated relative error ", s.best, " (order ", s.best_order, ") at ",
-                                 s.points, " points is above chute.rel_tol = ", rel_tol, ", and the next refinement (",
-                                 s.next, " points) exceeds the limit of ", max_points, " (b/d = ", p.chute.half_width_d,
-                                 ", phi = ", p.material.phi_deg,
-                                 " deg); no profile returned. Raise chute.rel_tol or --max-points."),
-                          s.iterations, s.best);
-}
 
 }  // namespace
 
@@ -310,58 +318,8 @@ ChuteRun solve_chute_to_tolerance(const ChuteProblem& p, double rel_tol, int sta
     if (!(rel_tol >= 1e-12 && rel_tol <= 1e-2))
         throw BadInput("chute.rel_tol", rel_tol, "[1e-12, 1e-2]");
     check_points(start_points);
-    // Each refinement doubles the intervals; the new triple (P, 2P - 1, 4P - 3) reuses two solves.
-    // Where the fourth-order estimate misses the tolerance, Romberg's next column is tried first:
-    // it needs one more solve, on the coarsest mesh (ceil(P/4) points, a sixteenth of the next
-    // refinement's), or none once a refinement has been made.
-    ChuteSolution lo = chute::solve_chute_step(p, (start_points + 1) / 2);
-    ChuteSolution coarse = chute::solve_chute_step(p, start_points, &lo);
-    const ChuteSolution first = predict(lo, coarse);
-    ChuteSolution fine = chute::solve_chute_step(p, 2 * start_points - 1, &first);
-    std::optional<ChuteSolution> lower;
-    double lower_estimate = 0;  // the fourth-order estimate of (lower, lo, coarse)
-    int iterations = lo.iterations + coarse.iterations + fine.iterations;
-    auto done = [&](ChuteRun r) {
-        r.solution.iterations = iterations;
-        chute::check_wall_yield(p, r.solution, static_cast<int>(r.solution.y.size()));
-        r.layers = boundary_layers(r.solution);  // once, for the accepted solution
-        return r;
-    };
-    for (bool tried = false;;) {  // tried: the coarsest solve, below lo
-        ChuteRun r = combine(p, lo, coarse, fine);
-        const double raw = r.error_estimate;
-        if (lower) r.error_estimate = with_observed_order(raw, lower_estimate);
-        if (r.error_estimate <= rel_tol) return done(r);
-        const int below = (static_cast<int>(lo.y.size()) + 1) / 2;
-        if (!tried && below >= 9) {  // the coarsest solve, once: a failure there only rules the column out
-            tried = true;
-            try {
-                lower = chute::solve_chute_step(p, below, &lo);
-                iterations += lower->iterations;
-                lower_estimate = combine(p, *lower, lo, coarse).error_estimate;
-                r.error_estimate = with_observed_order(raw, lower_estimate);
-            } catch (const NoConvergence&) {
-                lower.reset();
-            }
-        }
-        double best = r.error_estimate;
-        int best_order = 4;
-        if (lower) {
-            // The column's guard compares the h^4 estimates themselves (raw, not order-checked).
-            if (std::optional<ChuteRun> r6 = romberg(p, *lower, lo, coarse, fine, r, raw, lower_estimate)) {
-                if (r6->error_estimate <= rel_tol) return done(*r6);
-                best = r6->error_estimate, best_order = 6;
-            }
-        }
-        const int next = 2 * static_cast<int>(fine.y.size()) - 1;
-        if (next > max_points) refinement_limit(p, rel_tol, max_points, {best, best_order, coarse.y.size(), next, iterations});
-        lower = std::move(lo), lower_estimate = raw;
-        lo = std::move(coarse);
-        coarse = std::move(fine);
-        const ChuteSolution start = predict(lo, coarse);
-        fine = chute::solve_chute_step(p, next, &start);
-        iterations += fine.iterations;
-    }
+    RefinableChute chute{p, rel_tol, max_points};
+    return numerics::refine_to_tolerance(chute, rel_tol, start_points, max_points);
 }
 
 }  // namespace granflow::solvers
