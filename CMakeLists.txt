@@ -143,12 +143,24 @@ add_custom_target(granflow_version
   COMMENT "granflow version header")
 
 # The shipped tables. The libraries find them when the program runs (runtime/src/io/DataFiles.cpp:
-# $GRANFLOW_TABLE, the installed data directory, this source tree); the tests and benchmarks
-# name them directly.
+# $GRANFLOW_TABLE, share/granflow beside the library's or the program's file, the configured
+# installed data directory); the tests and benchmarks name them directly.
 set(GRANFLOW_DEFAULT_TABLE ${PROJECT_SOURCE_DIR}/tables/savage1998.h5)
 # The shipped full-average table (issue 13), read only by scenes with model.average = "full".
 set(GRANFLOW_DEFAULT_FULL_TABLE ${PROJECT_SOURCE_DIR}/tables/full-average.h5)
 set(GRANFLOW_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/granflow)
+# The build tree mirrors the installed layout of the data: <build>/share/granflow links to the
+# shipped tables, the scenes and the scripts, so that the build's programs, libraries and Python
+# module find them where an installed granflow finds its own (share/granflow beside bin/ and
+# lib/), with no source-tree path compiled into anything. In the top-level build directory, so
+# that a parent project's programs (granflow as a subproject) find them too.
+set(granflow_build_datadir ${CMAKE_BINARY_DIR}/share/granflow)
+file(MAKE_DIRECTORY ${granflow_build_datadir})
+foreach(item tables/savage1998.h5 tables/full-average.h5 scenes scripts)
+  get_filename_component(name ${item} NAME)
+  file(REMOVE ${granflow_build_datadir}/${name})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${item} ${granflow_build_datadir}/${name} SYMBOLIC)
+endforeach()
 
 add_subdirectory(runtime)
 if(NOT GRANFLOW_RUNTIME_ONLY)

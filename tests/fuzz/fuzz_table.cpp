@@ -9,16 +9,14 @@
 // Seeds: generated at build time by tests/fuzz/make-table-seeds from tables/savage1998.h5.
 // Built by scripts/fuzz (clang++-14, ASan + UBSan, GRANFLOW_BUILD_FUZZ=ON).
 //
-// The loader reads a file in a child process (read_in_child, Hdf5File.hpp), which neither the
-// fuzzer's coverage nor the sanitizers' reports would leave: fuzzed that way, the reading code is
-// invisible and every input costs a fork of an ASan process (7 inputs/s). Where no child can be
-// had, read_in_child reads in this process, the path it takes when fork fails; this program
-// defines fork() to fail, so the reads (read_stored: Hdf5File, TableSchema, libhdf5) run here.
-// Only this executable is affected: it overrides the C library's fork for its own calls.
-#include <sys/types.h>
+// The loaders read in this process (the libraries' default, TableReader.hpp), so the fuzzer's
+// coverage and the sanitizers see every read. Two paths are fuzzed: inputs that begin with a
+// checksum block (the sealed-* seeds, and shipped.h5) go through verify_table_checksum, where any
+// mutation outside the block, and any inside it, is refused before libhdf5 sees a byte; inputs
+// that begin with the HDF5 signature (the other seeds) have no block and go to libhdf5 as they
+// are, as before: its crashes on them are the known third-party findings (tests/fuzz/findings/),
+// which the command-line tools avoid by reading such a file in a child (--table-reader auto).
 #include <unistd.h>
-
-#include <cerrno>
 
 #include <cstddef>
 #include <cstdint>
@@ -30,11 +28,6 @@
 #include "granflow/tables/CoefficientTable.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
-
-extern "C" pid_t fork() noexcept {
-    errno = EAGAIN;
-    return -1;
-}
 
 namespace {
 

@@ -1,5 +1,7 @@
 // Where the shipped tables are found at run time (DataFiles.hpp): an explicit path, then the
-// environment variable, then the installed data directory, then the source tree.
+// environment variable, then share/granflow beside the code (here: the test program, in the
+// build tree's bin/, whose ../share/granflow mirrors an installation), then the configured
+// installed data directory. Never the source tree by a compiled-in path.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -38,7 +40,7 @@ TEST(DataFiles, AnExplicitPathIsUsedAsGiven) {
     EXPECT_EQ(find_full_table("rel/full.h5"), "rel/full.h5");
 }
 
-TEST(DataFiles, TheEnvironmentComesBeforeTheInstalledAndSourceTables) {
+TEST(DataFiles, TheEnvironmentComesBeforeTheDataDirectory) {
     test::TempDir d;
     const fs::path mine = d.path / "my-table.h5";
     std::ofstream(mine) << "x";
@@ -53,9 +55,19 @@ TEST(DataFiles, TheEnvironmentComesBeforeTheInstalledAndSourceTables) {
     const ScopedEnv unset("GRANFLOW_TABLE", "");
     const auto places = table_search_path("savage1998.h5", "GRANFLOW_TABLE");
     ASSERT_EQ(places.size(), 2u);
-    EXPECT_EQ(fs::path(places[0]).filename(), "savage1998.h5");
-    EXPECT_EQ(fs::path(places[0]).parent_path().filename(), "granflow");  // <prefix>/share/granflow
-    EXPECT_EQ(fs::path(places[1]).parent_path().filename(), "tables");    // the source tree
+    EXPECT_EQ(places[0], (fs::path(data_dir()) / "savage1998.h5").string());
+    EXPECT_EQ(fs::path(places[1]).parent_path().filename(), "granflow");  // <configured prefix>/share/granflow
+    for (const auto& p : places) EXPECT_EQ(p.find(fs::path(GRANFLOW_DEFAULT_TABLE).parent_path().string()), std::string::npos) << p;
+}
+
+TEST(DataFiles, TheDataDirectoryIsShareGranflowBesideTheProgram) {
+    // This program is build/bin/test_runtime, linking the static library: its data directory is
+    // build/share/granflow, found from /proc/self/exe, whatever the current directory.
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    EXPECT_EQ(fs::path(data_dir()), exe.parent_path().parent_path() / "share" / "granflow");
+    EXPECT_TRUE(fs::equivalent(fs::path(data_dir()) / "savage1998.h5", GRANFLOW_DEFAULT_TABLE));
+    EXPECT_TRUE(fs::is_regular_file(fs::path(data_dir()) / "scenes" / "paper-fig9.toml"));
+    EXPECT_TRUE(fs::is_regular_file(fs::path(data_dir()) / "scripts" / "granflow_plots.py"));
 }
 
 TEST(DataFiles, WithoutTheEnvironmentTheShippedTablesAreFound) {
@@ -74,8 +86,8 @@ TEST(DataFiles, AMissingFileNamesEveryPlaceTried) {
     } catch (const BadTable& e) {
         const std::string m = e.what();
         EXPECT_EQ(e.file(), "no-such-table.h5");
-        EXPECT_NE(m.find("share/granflow/no-such-table.h5"), std::string::npos) << m;
-        EXPECT_NE(m.find("tables/no-such-table.h5"), std::string::npos) << m;
+        EXPECT_NE(m.find(data_dir() + "/no-such-table.h5"), std::string::npos) << m;
+        EXPECT_EQ(m.find("tables/no-such-table.h5"), std::string::npos) << m;
         EXPECT_NE(m.find("$GRANFLOW_NO_SUCH_TABLE is not set; set GRANFLOW_NO_SUCH_TABLE"), std::string::npos) << m;
     }
 }

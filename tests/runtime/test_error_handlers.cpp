@@ -1,5 +1,6 @@
-// A host program's GSL error handler and HDF5 error printing survive granflow's calls (issue 14):
-// granflow turns them off only while it works, and puts the program's back.
+// A host program's GSL error handler and HDF5 error printing survive granflow's calls (issues 14,
+// 25): the runtime never touches GSL's handler (its GSL calls cannot fail), and HDF5's printing is
+// off only inside each call into HDF5, in the calling thread.
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_sf_ellint.h>
 #include <gtest/gtest.h>
@@ -7,10 +8,13 @@
 
 #include <filesystem>
 #include <string>
-#include <thread>
+#include <cmath>
+#include <vector>
 
 #include "../common/TestSupport.hpp"
+#include "granflow/closures/ShearClosure.hpp"
 #include "granflow/tables/CoefficientSource.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 #include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/io/Hdf5File.hpp"
@@ -21,11 +25,9 @@ namespace {
 
 int gsl_calls = 0;
 void host_gsl_handler(const char*, const char*, int, int) { ++gsl_calls; }
-herr_t host_hdf5_printer(hid_t, void*) { return 0; }
-
-bool H5is_library_threadsafe_ok() {
-    hbool_t ts = false;
-    return H5is_library_threadsafe(&ts) >= 0 && ts;
+herr_t host_hdf5_printer(hid_t, void* count) {
+    ++*static_cast<int*>(count);
+    return 0;
 }
 
 }  // namespace
@@ -52,26 +54,56 @@ TEST(ErrorHandlers, TheHostsGslHandlerIsBackAfterEveryCall) {
     gsl_set_error_handler(before);
 }
 
-TEST(ErrorHandlers, TheHostsHdf5PrintingIsBackAfterAFileIsClosed) {
+TEST(ErrorHandlers, TheRuntimeNeverCallsGslsErrorHandler) {
+    // Every GSL routine the runtime calls gets inputs it has checked: with a host's handler that
+    // counts, nothing reaches it, for every angle the runtime admits and for those it refuses;
+    // and the handler is the host's throughout (the runtime never sets it).
+    gsl_error_handler_t* before = gsl_set_error_handler(&host_gsl_handler);
+    gsl_calls = 0;
+    for (double phi = 0.01; phi <= 90; phi = phi < 1 ? phi + 0.01 : phi + 0.25) exact_coefficients(phi);
+    exact_coefficients(90.0);
+    for (double bad : {0.0, -1.0, 90.0001, std::nan("")}) EXPECT_THROW(exact_coefficients(bad), BadInput);
+    const CoefficientSource t = CoefficientSource::table(GRANFLOW_DEFAULT_TABLE);
+    const FullAverageTable full = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE);
+    for (double phi : {0.5, 5.0, 20.0, 45.0, 89.0}) {
+        const ExactEstimate e = exact_coefficients(phi);
+        const ShearClosure c = ShearClosure::full(full.slice(phi), e.value.A, e.value.D);
+        EXPECT_GT(c.simple_shear_m(), 0) << phi;
+    }
+    EXPECT_EQ(gsl_calls, 0);
+    EXPECT_EQ(gsl_set_error_handler(before), &host_gsl_handler);
+}
+
+TEST(ErrorHandlers, TheHostsHdf5PrintingIsItsOwnBetweenAndAfterCalls) {
+    // A host's printer stays installed while an Hdf5File is open (between calls), and hears
+    // nothing of the failures inside granflow's calls, which are granflow's Errors.
     H5E_auto2_t old_func = nullptr;
     void* old_data = nullptr;
     H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-    int tag = 0;
-    H5Eset_auto2(H5E_DEFAULT, &host_hdf5_printer, &tag);
+    int printed = 0;
+    H5Eset_auto2(H5E_DEFAULT, &host_hdf5_printer, &printed);
+    auto printer_is_the_hosts = [&] {
+        H5E_auto2_t now = nullptr;
+        void* data = nullptr;
+        H5Eget_auto2(H5E_DEFAULT, &now, &data);
+        return now == &host_hdf5_printer && data == &printed;
+    };
     test::TempDir d;
     {
         Hdf5File f = Hdf5File::create((d.path / "x.h5").string());
-        H5E_auto2_t inside = nullptr;
-        void* inside_data = nullptr;
-        H5Eget_auto2(H5E_DEFAULT, &inside, &inside_data);
-        EXPECT_EQ(inside, nullptr) << "quiet while granflow works";
+        EXPECT_TRUE(printer_is_the_hosts()) << "between granflow's calls";
+        const std::vector<double> v = {1, 2};
+        f.write("x", v);
+        EXPECT_TRUE(printer_is_the_hosts());
+        EXPECT_THROW(f.write("x", v), OutputError);  // HDF5 fails: the dataset exists
         f.close();
+        const Hdf5File g = Hdf5File::open_read((d.path / "x.h5").string());
+        EXPECT_THROW(g.read_double("missing"), BadTable);
+        EXPECT_THROW(g.attribute_double("missing"), BadTable);
+        EXPECT_TRUE(printer_is_the_hosts());
     }
-    H5E_auto2_t after = nullptr;
-    void* after_data = nullptr;
-    H5Eget_auto2(H5E_DEFAULT, &after, &after_data);
-    EXPECT_EQ(after, &host_hdf5_printer);
-    EXPECT_EQ(after_data, &tag);
+    EXPECT_EQ(printed, 0) << "HDF5 printed inside a granflow call";
+    EXPECT_TRUE(printer_is_the_hosts());
     H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
 }
 
@@ -82,21 +114,4 @@ TEST(ErrorHandlers, AHandlerTheHostSetsDuringAScopeStays) {
         gsl_set_error_handler(&host_gsl_handler);  // e.g. from a progress callback
     }
     EXPECT_EQ(gsl_set_error_handler(before), &host_gsl_handler);
-}
-
-TEST(ErrorHandlers, Hdf5PrintingIsPerThread) {
-    // Debian's HDF5 is thread-safe: each thread has its own error stack and printing. A file
-    // open in this thread leaves another thread's printing as that thread had it.
-    test::TempDir d;
-    Hdf5File f = Hdf5File::create((d.path / "x.h5").string());
-    H5E_auto2_t other = nullptr;
-    void* other_data = nullptr;
-    H5E_auto2_t mine = reinterpret_cast<H5E_auto2_t>(1);
-    std::thread([&] { H5Eget_auto2(H5E_DEFAULT, &other, &other_data); }).join();
-    H5Eget_auto2(H5E_DEFAULT, &mine, nullptr);
-    EXPECT_EQ(mine, nullptr);
-    if (H5is_library_threadsafe_ok()) {
-        EXPECT_NE(other, nullptr) << "the other thread's default printer";
-    }
-    f.close();
 }

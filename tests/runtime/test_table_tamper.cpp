@@ -1,6 +1,9 @@
 // Tampered copies of the shipped table (issue 12: no crash, no hang, no silently wrong number).
-// Every tampered table is made here, from tables/savage1998.h5, with h5py (Debian's
-// /usr/bin/python3) or by flipping bytes found through the schema's names; none is committed.
+// Every tampered table is made here, from tables/savage1998.h5 without its checksum block (so
+// that the loader's own checks are what is tested: with the block, every change below is refused
+// by it first, test_table_reader.cpp), with h5py (Debian's /usr/bin/python3) or by flipping bytes
+// found through the schema's names; none is committed. Each is loaded as the command-line tools
+// load it (TableIsolation::Auto: a table without a block is read in a child process).
 // Independent truths: the untouched table's values, bit for bit, and the shipped grid's rule.
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -32,6 +35,7 @@
 #include "granflow/io/TableFile.hpp"
 #include "granflow/tables/TableSchema.hpp"
 #include "../common/TestSupport.hpp"
+#include "TableBytes.hpp"
 
 using namespace granflow;
 namespace fs = std::filesystem;
@@ -42,18 +46,18 @@ using test::TempDir;
 
 const std::string kShipped = GRANFLOW_DEFAULT_TABLE;
 
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
+using test::read_bytes;
+using test::write_bytes;
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+// The shipped table's bytes without its checksum block (TableBytes.hpp).
+const std::string& shipped_bytes() {
+    static const std::string b = test::without_block(read_bytes(kShipped));
+    return b;
 }
 
 std::string copy_of_shipped(const TempDir& d, const std::string& name) {
     const std::string path = (d.path / name).string();
-    fs::copy_file(kShipped, path);
+    write_bytes(path, shipped_bytes());
     return path;
 }
 
@@ -67,7 +71,7 @@ void h5py_edit(const std::string& path, const std::string& code) {
 // The load must fail with a BadTable naming the file and saying each of `says`.
 void expect_bad_table(const std::string& path, const std::vector<std::string>& says, unsigned q = kAllQuantities) {
     try {
-        CoefficientTable::load(path, q);
+        CoefficientTable::load(path, q, kDefaultDegree, TableIsolation::Auto);
         ADD_FAILURE() << "loaded " << path;
     } catch (const BadTable& e) {
         EXPECT_EQ(e.file(), path);
@@ -214,7 +218,7 @@ TEST(TableTamper, AGlobalHeapThatMakesHdf5LoopIsABadTableInBoundedTime) {
     // before, `granflow coefficients` spun forever. The reading child is stopped at its CPU bound.
     TempDir d;
     const std::string path = (d.path / "heap.h5").string();
-    std::string bytes = read_bytes(kShipped);
+    std::string bytes = shipped_bytes();
     const auto heap = global_heap(bytes);
     const auto it = std::find_if(heap.begin(), heap.end(), [](const HeapObject& o) { return o.data == "cubature"; });
     ASSERT_NE(it, heap.end()) << "no heap object holds 'cubature'";
@@ -301,7 +305,7 @@ std::vector<double> answers(const CoefficientTable& t, const std::vector<double>
         std::fclose(f);
         std::string outcome;
         try {
-            const CoefficientTable t = CoefficientTable::load(path);
+            const CoefficientTable t = CoefficientTable::load(path, kAllQuantities, kDefaultDegree, TableIsolation::Auto);
             const std::vector<double> got = answers(t, phi);
             outcome = std::memcmp(got.data(), want.data(), got.size() * sizeof(double)) == 0 ? "ok" : "wrong";
         } catch (const BadTable&) {
@@ -431,7 +435,7 @@ private:
 }  // namespace
 
 TEST(TableTamper, NoSingleBitFlipCrashesHangsOrServesAWrongValue) {
-    const std::string bytes = read_bytes(kShipped);
+    const std::string& bytes = shipped_bytes();
     const std::vector<std::uint64_t> bits = sweep_bits(bytes);
     TempDir d;
     Sweep sweep(bytes, bits, d.path);

@@ -1,7 +1,8 @@
 // Thread safety (issue 12): one shared object, used from several threads at once, must give
 // each thread exactly what it gives one thread alone, bit for bit:
 //   - a CoefficientTable and a CoefficientSource (table and exact): evaluate, at, error_estimate;
-//     and the table loaded by several threads at once, each its own;
+//     and the tables (coefficients and full average) loaded by several threads at once, each its
+//     own, in this process (the libraries' default) and in child processes;
 //   - a Closures and its Model: every batch call, Model::point, Model::values, nu_of_a, and the
 //     domain errors;
 //   - a ChuteProblem: solve_chute_to_tolerance, solve_chute from a start, sample, and the
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <barrier>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include "granflow/closures/Closures.hpp"
 #include "granflow/tables/CoefficientSource.hpp"
 #include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/model/Model.hpp"
 #include "granflow/problems/chute/ChuteSolver.hpp"
@@ -196,8 +199,8 @@ TEST(Threads, SharedCoefficientSourcesAreExact) {
 }
 
 TEST(Threads, ConcurrentLoadsOfOneTableAgree) {
-    // Each thread loads the table itself (the file is read in a child process, Hdf5File.hpp), as
-    // threads that each build their own source would.
+    // Each thread loads the table itself, in this process (HDF5 is thread-safe: one call at a
+    // time inside it), as threads that each build their own source would.
     const CoefficientTable& ref_table = shipped(kAllQuantities);
     const Doubles phi = linspace(ref_table.phi_min(), ref_table.phi_max(), 500);
     Vec<Coefficients> ref(phi.size());
@@ -211,6 +214,39 @@ TEST(Threads, ConcurrentLoadsOfOneTableAgree) {
                 CoefficientSource::table().evaluate(phi, out);
             }
             bad += !same_pods(out, ref);
+        }
+    });
+    expect_no_mismatch(bad);
+}
+
+TEST(Threads, ConcurrentLoadsInThisProcessAndInChildrenAgree) {
+    // Both tables, every thread loading them in this process, then (after a barrier) every thread
+    // in a child (the tools' option): every thread's values are one thread's, bit for bit. Never
+    // the two at once: a fork while another thread is inside libhdf5 leaves its lock taken in
+    // the child (docs/cpp.md), which then hangs to its time limit.
+    const FullAverageTable ref_full = FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE);
+    const Doubles phi = linspace(1.0, 85.0, 97), m = linspace(0.0, 40.0, 97);
+    auto full_values = [&](const FullAverageTable& t) {
+        std::vector<double> out;
+        for (std::size_t i = 0; i < phi.size(); ++i) {
+            const FullAverageValues v = t.at(phi[i], m[i]);
+            out.insert(out.end(), {v.H_xy, v.yield_deficit, v.dissipation, v.E_Delta});
+        }
+        return out;
+    };
+    const std::vector<double> want_full = full_values(ref_full);
+    Vec<Coefficients> want(phi.size());
+    shipped(kAllQuantities).evaluate(phi, want);
+    std::barrier rounds(kThreads);
+    const auto bad = in_threads([&](int, int& bad) {
+        for (int round = 0; round < 2; ++round) {
+            rounds.arrive_and_wait();
+            const TableIsolation how = round ? TableIsolation::Child : TableIsolation::InProcess;
+            Vec<Coefficients> out(phi.size());
+            CoefficientTable::load(GRANFLOW_DEFAULT_TABLE, kAllQuantities, kDefaultDegree, how).evaluate(phi, out);
+            bad += !same_pods(out, want);
+            const std::vector<double> got = full_values(FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE, 9, how));
+            bad += std::memcmp(got.data(), want_full.data(), got.size() * sizeof(double)) != 0;
         }
     });
     expect_no_mismatch(bad);

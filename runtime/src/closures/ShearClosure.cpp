@@ -1,4 +1,3 @@
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/closures/ShearClosure.hpp"
 
 #include <algorithm>
@@ -99,14 +98,20 @@ void ShearClosure::at_ratio(std::span<const double> h, std::span<ShearPoint> out
 
 double ShearClosure::simple_shear_m() const {
     if (!full_) return 0.5 * std::sqrt(D_ / A_);
-    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
-    // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent.
+    // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent. No GSL error handler
+    // is touched (docs/cpp.md): Brent raises only on a bracket that does not straddle the root or
+    // a value that is not finite, and both are ruled out here first; B is the checked table's
+    // interpolant at a finite m, finite everywhere inside the bracket.
     double hi = 1;
     while (at_m(hi).B > 0) hi *= 2;
+    const double lo = hi == 1 ? 0.0 : 0.5 * hi;
+    if (!(at_m(lo).B > 0 && at_m(hi).B <= 0 && std::isfinite(at_m(hi).B)))
+        throw make_error("ShearClosure::simple_shear_m: B(m) does not change sign between m = ", lo, " and ", hi);
     auto B = [](double m, void* self) { return static_cast<const ShearClosure*>(self)->at_m(m).B; };
     gsl_function F{B, const_cast<ShearClosure*>(this)};
     gsl_root_fsolver* r = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_root_fsolver_set(r, &F, hi == 1 ? 0.0 : 0.5 * hi, hi);
+    if (!r) throw make_error("ShearClosure::simple_shear_m: out of memory");
+    gsl_root_fsolver_set(r, &F, lo, hi);
     double m = 0;
     for (int it = 0; it < 200; ++it) {
         gsl_root_fsolver_iterate(r);

@@ -1,5 +1,6 @@
 #include "granflow/io/DataFiles.hpp"
 
+#include <dlfcn.h>
 #include <sys/stat.h>
 
 #include <cstdlib>
@@ -8,13 +9,11 @@
 #include "granflow/base/Error.hpp"
 #include "granflow/io/TableFile.hpp"
 
-// Private to this file, from runtime/CMakeLists.txt: the installed data directory and the
-// source tree's tables/ [absolute paths].
+// Private to this file, from runtime/CMakeLists.txt: the installed data directory as configured
+// [absolute path], the fallback where the data are not beside this code (a static library linked
+// into a program elsewhere).
 #ifndef GRANFLOW_INSTALL_DATADIR
 #error "GRANFLOW_INSTALL_DATADIR must be defined by the build"
-#endif
-#ifndef GRANFLOW_SOURCE_TABLES
-#error "GRANFLOW_SOURCE_TABLES must be defined by the build"
 #endif
 // The SHA-256 of the source tree's shipped tables when CMake configured (runtime/CMakeLists.txt).
 #if !defined(GRANFLOW_SHIPPED_TABLE_SHA256) || !defined(GRANFLOW_SHIPPED_FULL_TABLE_SHA256)
@@ -23,19 +22,53 @@
 
 namespace granflow {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// The file that holds this function: the shared library, or the program it is linked into
+// (whose dladdr name may be its argv[0], so /proc/self/exe instead).
+fs::path this_code_file() {
+    Dl_info info{};
+    std::error_code ec;
+    if (::dladdr(reinterpret_cast<void*>(&this_code_file), &info) != 0 && info.dli_fname && *info.dli_fname) {
+        const fs::path p(info.dli_fname);
+        if (p.is_absolute()) return fs::weakly_canonical(p, ec);
+    }
+    return fs::read_symlink("/proc/self/exe", ec);
+}
+
+std::string find_data_dir() {
+    std::error_code ec;
+    fs::path dir = this_code_file().parent_path();
+    for (int up = 0; up <= 4 && !dir.empty(); ++up, dir = dir.parent_path()) {
+        const fs::path d = dir / "share" / "granflow";
+        if (fs::is_directory(d, ec)) return d.string();
+        if (dir == dir.root_path()) break;
+    }
+    return GRANFLOW_INSTALL_DATADIR;
+}
+
+}  // namespace
+
+std::string data_dir() {
+    static const std::string dir = find_data_dir();  // thread-safe initialisation
+    return dir;
+}
+
 std::vector<std::string> table_search_path(const std::string& file, const char* env, const std::string& explicit_path) {
     if (!explicit_path.empty()) return {explicit_path};
     // A set variable is as explicit as a path: a typo there must not fall through to another table.
     if (const char* v = env ? std::getenv(env) : nullptr; v && *v) return {v};
-    std::vector<std::string> out;
-    out.push_back((std::filesystem::path(GRANFLOW_INSTALL_DATADIR) / file).string());
-    out.push_back((std::filesystem::path(GRANFLOW_SOURCE_TABLES) / file).string());
+    std::vector<std::string> out{(fs::path(data_dir()) / file).string()};
+    if (data_dir() != GRANFLOW_INSTALL_DATADIR) out.push_back((fs::path(GRANFLOW_INSTALL_DATADIR) / file).string());
     return out;
 }
 
 std::string find_data_file(const std::string& file, const char* env, const std::string& explicit_path) {
     const std::vector<std::string> places = table_search_path(file, env, explicit_path);
-    if (places.size() == 1) return places.front();  // explicit, or named by the variable: as given
+    if (!explicit_path.empty() || (env && std::getenv(env) && *std::getenv(env)))
+        return places.front();  // explicit, or named by the variable: as given
     std::string tried;
     for (const std::string& p : places) {
         std::error_code ec;
@@ -66,7 +99,7 @@ std::string shipped_sha256(const std::string& file_name) {
 }
 
 bool check_shipped_table(const std::string& path) {
-    return check_shipped_table(path, {GRANFLOW_INSTALL_DATADIR, GRANFLOW_SOURCE_TABLES});
+    return check_shipped_table(path, {data_dir(), GRANFLOW_INSTALL_DATADIR});
 }
 
 bool check_shipped_table(const std::string& path, const std::vector<std::string>& shipped_dirs) {

@@ -1,4 +1,3 @@
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/io/Hdf5File.hpp"
 
 #include <fcntl.h>
@@ -20,10 +19,36 @@
 #include <new>
 
 #include "granflow/base/Error.hpp"
+#include "granflow/io/TableFile.hpp"
 
 namespace granflow {
 
 namespace {
+
+// HDF5's automatic error printing off for one call into HDF5 (what H5E_BEGIN_TRY does), in this
+// thread: Debian's HDF5 is thread-safe and keeps the setting, as the error stack, per thread. The
+// thread's own function is back when the call returns, unless it was changed meanwhile (a nested
+// scope saved "off" and puts back "off"). HDF5 has no per-call error stack for its reading calls:
+// this is the narrowest scope it allows.
+class Quiet {
+public:
+    Quiet() {
+        H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~Quiet() {
+        H5E_auto2_t now = nullptr;
+        void* now_data = nullptr;
+        H5Eget_auto2(H5E_DEFAULT, &now, &now_data);
+        if (now == nullptr) H5Eset_auto2(H5E_DEFAULT, func_, data_);
+    }
+    Quiet(const Quiet&) = delete;
+    Quiet& operator=(const Quiet&) = delete;
+
+private:
+    H5E_auto2_t func_ = nullptr;
+    void* data_ = nullptr;
+};
 
 // HDF5's descriptions can span lines (its sec2 driver prints ctime()): ours are one line.
 std::string one_line(std::string s) {
@@ -105,16 +130,16 @@ constexpr std::size_t kImageIncrement = std::size_t{1} << 20;
 }  // namespace
 
 struct Hdf5File::Impl {
-    // HDF5's printing off while the file is open (reset by close()), the thread's own back after.
-    std::optional<Hdf5ErrorsQuiet> quiet{std::in_place};
     std::string path;
     hid_t file = -1;
     int fd = -1;  // a file being written: the file on disk, filled from the in-memory image at close
+    bool checksum_block = false;  // written after a checksum block of it (TableFile.hpp)
 
     Impl() = default;
     Impl(const Impl&) = delete;
     Impl& operator=(const Impl&) = delete;
     ~Impl() {
+        const Quiet quiet;
         if (file >= 0) {
             if (fd >= 0) {
                 try {
@@ -147,7 +172,11 @@ struct Hdf5File::Impl {
         const std::string why = imaged ? std::string() : problem("cannot assemble the file in memory", "");
         H5Fclose(file);
         file = -1;
-        int err = imaged ? write_fully(fd, image.data(), image.size()) : 0;
+        // The user block HDF5 left room for (H5Pset_userblock: the image's addresses start after
+        // it) holds the SHA-256 of the image.
+        const std::string block = checksum_block ? granflow::checksum_block({image.data(), image.size()}) : "";
+        int err = imaged ? write_fully(fd, block.data(), block.size()) : 0;
+        if (imaged && err == 0) err = write_fully(fd, image.data(), image.size());
         if (::close(fd) != 0 && err == 0) err = errno;
         fd = -1;
         if (!imaged) throw OutputError(path, why);
@@ -336,9 +365,11 @@ Hdf5File::Hdf5File(Hdf5File&&) noexcept = default;
 Hdf5File& Hdf5File::operator=(Hdf5File&&) noexcept = default;
 Hdf5File::~Hdf5File() = default;
 
-Hdf5File Hdf5File::create(const std::string& path) {
+Hdf5File Hdf5File::create(const std::string& path, Checksum checksum) {
+    const Quiet quiet;
     auto p = std::make_unique<Impl>();
     p->path = path;
+    p->checksum_block = checksum == Checksum::Block;
     // HDF5 builds the file in memory (its core driver, no backing store) and close() writes it.
     // Writing through HDF5 instead, a full disk fails H5Fclose half way, and the file id it
     // leaves behind crashes HDF5's atexit cleanup (SIGSEGV in H5F__close_cb, HDF5 1.10.8).
@@ -347,12 +378,16 @@ Hdf5File Hdf5File::create(const std::string& path) {
     Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), kImageIncrement, false) < 0)
         p->fail_write("cannot set up the in-memory file", "");
-    p->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+    Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    if (!fcpl.ok() || (p->checksum_block && H5Pset_userblock(fcpl.get(), kChecksumBlockBytes) < 0))
+        p->fail_write("cannot set up the checksum block (an HDF5 user block)", "");
+    p->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
     if (p->file < 0) p->fail_write("cannot create file", "");
     return Hdf5File(std::move(p));
 }
 
 Hdf5File Hdf5File::open_read(const std::string& path) {
+    const Quiet quiet;
     auto p = std::make_unique<Impl>();
     p->path = path;
     // The readers of tables checked the path in the calling process (check_table_file,
@@ -371,13 +406,16 @@ Hdf5File Hdf5File::open_read(const std::string& path) {
 const std::string& Hdf5File::path() const { return impl_->path; }
 
 void Hdf5File::write(const std::string& name, std::span<const double> data, std::vector<std::size_t> dims) {
+    const Quiet quiet;
     impl_->write(name, data, dims, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
 }
 void Hdf5File::write(const std::string& name, std::span<const std::int64_t> data, std::vector<std::size_t> dims) {
+    const Quiet quiet;
     impl_->write(name, data, dims, H5T_NATIVE_INT64, H5T_STD_I64LE);
 }
 
 void Hdf5File::write(const std::string& name, std::span<const std::string> data) {
+    const Quiet quiet;
     // Variable-length UTF-8: each string costs its own length (one long error message does not
     // widen every row).
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -388,15 +426,21 @@ void Hdf5File::write(const std::string& name, std::span<const std::string> data)
     impl_->write(name, std::span<const char* const>(ptr), {data.size()}, type.get(), type.get(), 1, false);
 }
 
-std::vector<std::string> Hdf5File::read_strings(const std::string& name) const { return impl_->read_strings(name); }
+std::vector<std::string> Hdf5File::read_strings(const std::string& name) const {
+    const Quiet quiet;
+    return impl_->read_strings(name);
+}
 
 void Hdf5File::set_attribute(const std::string& name, double value) {
+    const Quiet quiet;
     impl_->set_scalar_attr(name, H5T_NATIVE_DOUBLE, value);
 }
 void Hdf5File::set_attribute(const std::string& name, std::int64_t value) {
+    const Quiet quiet;
     impl_->set_scalar_attr(name, H5T_NATIVE_INT64, value);
 }
 void Hdf5File::set_attribute(const std::string& name, const std::string& value) {
+    const Quiet quiet;
     // Variable-length UTF-8: h5py reads it as str, not bytes.
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type.get(), H5T_VARIABLE);
@@ -409,10 +453,17 @@ void Hdf5File::set_attribute(const std::string& name, const std::string& value) 
     if (!attr.ok() || H5Awrite(attr.get(), type.get(), &text) < 0) impl_->fail_write("cannot write attribute", name);
 }
 
-bool Hdf5File::has_dataset(const std::string& name) const { return impl_->exists(name); }
-bool Hdf5File::has_attribute(const std::string& name) const { return impl_->has_attr(name); }
+bool Hdf5File::has_dataset(const std::string& name) const {
+    const Quiet quiet;
+    return impl_->exists(name);
+}
+bool Hdf5File::has_attribute(const std::string& name) const {
+    const Quiet quiet;
+    return impl_->has_attr(name);
+}
 
 std::vector<std::string> Hdf5File::dataset_names() const {
+    const Quiet quiet;
     std::vector<std::string> links;
     hsize_t at = 0;
     const herr_t st = H5Literate(
@@ -434,6 +485,7 @@ std::vector<std::string> Hdf5File::dataset_names() const {
 }
 
 std::vector<std::string> Hdf5File::attribute_names() const {
+    const Quiet quiet;
     std::vector<std::string> names;
     hsize_t at = 0;
     const herr_t st = H5Aiterate2(
@@ -448,6 +500,7 @@ std::vector<std::string> Hdf5File::attribute_names() const {
 }
 
 std::vector<std::size_t> Hdf5File::shape(const std::string& name) const {
+    const Quiet quiet;
     if (!impl_->exists(name)) impl_->fail("dataset is missing", name);
     Id set(H5Dopen2(impl_->file, name.c_str(), H5P_DEFAULT), H5Dclose);
     if (!set.ok()) impl_->fail("cannot open dataset", name);
@@ -455,30 +508,36 @@ std::vector<std::size_t> Hdf5File::shape(const std::string& name) const {
 }
 
 std::vector<double> Hdf5File::read_double(const std::string& name) const {
+    const Quiet quiet;
     return impl_->read<double>(name, H5T_NATIVE_DOUBLE, H5T_FLOAT, "floating-point");
 }
 std::vector<std::int64_t> Hdf5File::read_int(const std::string& name) const {
+    const Quiet quiet;
     return impl_->read<std::int64_t>(name, H5T_NATIVE_INT64, H5T_INTEGER, "integer");
 }
 double Hdf5File::attribute_double(const std::string& name) const {
+    const Quiet quiet;
     return impl_->scalar_attr<double>(name, H5T_NATIVE_DOUBLE, H5T_FLOAT, "a floating-point value");
 }
 std::int64_t Hdf5File::attribute_int(const std::string& name) const {
+    const Quiet quiet;
     return impl_->scalar_attr<std::int64_t>(name, H5T_NATIVE_INT64, H5T_INTEGER, "an integer value");
 }
-std::string Hdf5File::attribute_string(const std::string& name) const { return impl_->string_attr(name); }
+std::string Hdf5File::attribute_string(const std::string& name) const {
+    const Quiet quiet;
+    return impl_->string_attr(name);
+}
 
 void Hdf5File::close() {
+    const Quiet quiet;
     if (!impl_ || impl_->file < 0) return;
     if (impl_->fd >= 0) {
         impl_->finish_write();
-        impl_->quiet.reset();
         return;
     }
     const herr_t st = H5Fclose(impl_->file);
     impl_->file = -1;
     if (st < 0) impl_->fail("cannot close file", "");
-    impl_->quiet.reset();
 }
 
 }  // namespace granflow

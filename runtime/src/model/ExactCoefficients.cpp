@@ -1,4 +1,3 @@
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 
 #include <gsl/gsl_errno.h>
@@ -71,7 +70,10 @@ void exact_coefficients(std::span<const double> phi_deg, std::span<ExactEstimate
     if (out.size() != phi_deg.size())
         throw make_error("exact_coefficients: out.size() = ", out.size(),
                          " but phi_deg.size() = ", phi_deg.size(), " is required");
-    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
+    // No GSL error handler is touched (docs/cpp.md): check_phi admits [0.01, 90] deg only, where
+    // the arguments of R_D lie in [6e-8, 4], inside GSL's domain [lolim, uplim] = [2/DBL_MAX^(2/3),
+    // (0.1 errtol/DBL_MIN)^(2/3)], and R_D converges in a few steps: gsl_sf_ellint_RD_e never
+    // raises (test ErrorHandlers.TheRuntimeNeverCallsGslsErrorHandler).
     for (std::size_t i = 0; i < phi_deg.size(); ++i) out[i] = exact_one(phi_deg[i]);
 }
 

@@ -8,8 +8,8 @@
 #include "granflow/base/Error.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/tables/FullTableSchema.hpp"
-#include "granflow/io/Hdf5File.hpp"
 #include "granflow/io/TableFile.hpp"
+#include "granflow/io/TableReader.hpp"
 
 namespace granflow {
 
@@ -67,48 +67,26 @@ struct Stored {
     schema::GridDescription grid;
 };
 
-// Runs in the reading child (read_in_child). The checksummed datasets first: Fletcher-32 fails a
-// damaged chunk at its read. Then the attributes, which nothing checksums. A dataset that fails
-// in a table of another schema version is reported as that version.
-std::string read_stored(const std::string& path, unsigned quantities) {
-    const Hdf5File f = Hdf5File::open_read(path);
-    ByteWriter w;
+// The checksummed datasets first: Fletcher-32 fails a damaged chunk at its read. Then the
+// attributes, which nothing checksums. A dataset that fails in a table of another schema version
+// is reported as that version.
+Stored read_stored(const TableReader& f, unsigned quantities) {
+    Stored s;
     try {
-        const std::vector<double> phi = schema::read_phi(f);
-        w.put(phi);
+        s.phi = schema::read_phi(f);
         for (int i = 0; i < 4; ++i) {
             if (!(quantities & kOrder[i])) continue;
             const Column c = schema::kCoefficientColumns[i];
-            w.put(schema::read_column(f, schema::value_dataset(Source::Cubature, c), phi.size()));
-            w.put(schema::read_column(f, schema::error_dataset(Source::Cubature, c), phi.size()));
+            s.value.push_back(schema::read_column(f, schema::value_dataset(Source::Cubature, c), s.phi.size()));
+            s.error.push_back(schema::read_column(f, schema::error_dataset(Source::Cubature, c), s.phi.size()));
         }
     } catch (const BadTable&) {
         schema::refuse_full_average_table(f);
         schema::check_version(f);
         throw;
     }
-    const TableProvenance p = schema::read_provenance(f);
-    for (const std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) w.put(*t);
-    w.put(p.schema_version), w.put(p.rel_tol), w.put(p.abs_tol), w.put(p.mc_samples), w.put(p.mc_seed), w.put(p.n_phi);
-    const schema::GridDescription g = schema::read_grid_description(f);
-    w.put(g.kind), w.put(g.phi_min), w.put(g.phi_max), w.put(g.n_phi), w.put(g.per_octave), w.put(g.step);
-    return w.bytes();
-}
-
-Stored unpack_stored(const std::string& bytes, unsigned quantities) {
-    ByteReader r(bytes);
-    Stored s;
-    s.phi = r.get_doubles();
-    for (int i = 0; i < 4; ++i)
-        if (quantities & kOrder[i]) s.value.push_back(r.get_doubles()), s.error.push_back(r.get_doubles());
-    TableProvenance& p = s.prov;
-    for (std::string* t : {&p.generator_version, &p.created_utc, &p.method, &p.grid}) *t = r.get_string();
-    p.schema_version = r.get_int(), p.rel_tol = r.get_double(), p.abs_tol = r.get_double();
-    p.mc_samples = r.get_int(), p.mc_seed = r.get_int();
-    p.n_phi = r.get_int();
-    schema::GridDescription& g = s.grid;
-    g.kind = r.get_string(), g.phi_min = r.get_double(), g.phi_max = r.get_double(), g.n_phi = r.get_int();
-    g.per_octave = r.get_int(), g.step = r.get_double();
+    s.prov = schema::read_provenance(f);
+    s.grid = schema::read_grid_description(f);
     return s;
 }
 
@@ -168,15 +146,17 @@ const char* quantity_name(Quantity q) {
     return i < 0 ? "?" : schema::column_name(schema::kCoefficientColumns[i]);
 }
 
-CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree) {
+CoefficientTable CoefficientTable::load(const std::string& path, unsigned quantities, int degree,
+                                        TableIsolation isolation) {
     check_request(quantities, degree);
     check_table_file(path);     // a device, FIFO or folder is a BadInput here (TableFile.hpp)
     check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
-    // libhdf5 trusts a file's metadata, which nothing checksums: one flipped bit there can crash
-    // it (a chunk size of 0: SIGFPE in H5D__chunk_set_info) or make it loop (a damaged global
-    // heap: H5HG_read, under the string attributes). So the file is read in a child process with
-    // bounded time; everything it sends back is checked here.
-    Stored s = unpack_stored(read_in_child(path, [&] { return read_stored(path, quantities); }), quantities);
+    // libhdf5 trusts a file's metadata, which HDF5 does not checksum: one flipped bit there can
+    // crash it (a chunk size of 0: SIGFPE in H5D__chunk_set_info) or make it loop (a damaged global
+    // heap: H5HG_read, under the string attributes). read_table refuses a file whose checksum
+    // block does not match before libhdf5 sees it, and reads in a child where `isolation` says.
+    Stored s;
+    read_table(path, isolation, [&](const TableReader& f) { s = read_stored(f, quantities); });
     schema::check_grid(path, s.phi, s.grid);
     if (s.phi.size() < static_cast<std::size_t>(degree) + 1)
         throw BadTable(path, concat("dataset '", schema::kPhiDeg, "' has ", s.phi.size(), " values; degree ", degree,

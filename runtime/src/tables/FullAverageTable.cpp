@@ -1,4 +1,3 @@
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
 
 #include <algorithm>
@@ -12,8 +11,8 @@
 #include "granflow/base/Error.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/tables/FullTableSchema.hpp"
-#include "granflow/io/Hdf5File.hpp"
 #include "granflow/io/TableFile.hpp"
+#include "granflow/io/TableReader.hpp"
 
 namespace granflow {
 
@@ -444,66 +443,50 @@ namespace fs = full_schema;
 // What the reading child sends back: the grid description and every dataset.
 using StoredFull = FullTableContents;
 
-std::vector<double> read_grid_column(const Hdf5File& f, const char* name) {
+std::vector<double> read_grid_column(const TableReader& f, const char* name) {
     const auto shape = f.shape(name);
     if (shape.size() != 1 || shape[0] < 2 || shape[0] > 4096)
         throw BadTable(f.path(), concat("dataset '", name, "' must be 1-D of 2 to 4096 values"));
     return f.read_double(name);
 }
 
-std::vector<double> read_function(const Hdf5File& f, const std::string& name, std::size_t n_phi, std::size_t n_xi) {
+std::vector<double> read_function(const TableReader& f, const std::string& name, std::size_t n_phi, std::size_t n_xi) {
     const auto shape = f.shape(name);
     if (shape.size() != 2 || shape[0] != n_phi || shape[1] != n_xi)
         throw BadTable(f.path(), concat("dataset '", name, "' must have shape [", n_phi, ", ", n_xi, "]"));
     return f.read_double(name);
 }
 
-// In the child: the checksummed datasets first, then the attributes.
-std::string read_full(const std::string& path) {
-    const Hdf5File f = Hdf5File::open_read(path);
-    ByteWriter w;
+// The checksummed datasets first, then the attributes.
+StoredFull read_full(const TableReader& f) {
+    StoredFull s;
     try {
-        const std::vector<double> phi = read_grid_column(f, fs::kPhiDeg), xi = read_grid_column(f, fs::kXi);
-        w.put(phi), w.put(xi);
-        for (const char* q : fs::kFunctions) {
-            const std::string n = q;
-            for (const std::string& d : {n, n + fs::kErrorSuffix, fs::kMcPrefix + n, fs::kMcPrefix + n + fs::kMcSuffix})
-                w.put(read_function(f, d, phi.size(), xi.size()));
+        s.phi = read_grid_column(f, fs::kPhiDeg), s.xi = read_grid_column(f, fs::kXi);
+        for (int q = 0; q < 3; ++q) {
+            const std::string n = fs::kFunctions[q];
+            std::vector<double>* out[] = {&s.value[q], &s.error[q], &s.mc[q], &s.mc_stderr[q]};
+            const std::string names[] = {n, n + fs::kErrorSuffix, fs::kMcPrefix + n, fs::kMcPrefix + n + fs::kMcSuffix};
+            for (int k = 0; k < 4; ++k) *out[k] = read_function(f, names[k], s.phi.size(), s.xi.size());
         }
     } catch (const BadTable&) {
         // Another kind of file (a coefficient table, say) is named as such, not by its first gap.
         if (!f.has_attribute(fs::attr::kKind) || f.attribute_string(fs::attr::kKind) != fs::kKind)
-            throw BadTable(path, concat("is not a full-average table (its attribute '", fs::attr::kKind, "' is not '",
-                                        fs::kKind, "'; `tablegen full-table` writes one; a coefficient table such as "
-                                        "savage1998.h5 goes in model.table or --table)"));
+            throw BadTable(f.path(), concat("is not a full-average table (its attribute '", fs::attr::kKind, "' is not '",
+                                            fs::kKind, "'; `tablegen full-table` writes one; a coefficient table such as "
+                                            "savage1998.h5 goes in model.table or --table)"));
         throw;
     }
-    w.put(f.attribute_int(fs::attr::kSchemaVersion)), w.put(f.attribute_string(fs::attr::kKind));
-    for (const char* a : {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax, fs::attr::kYScale})
-        w.put(f.attribute_double(a));
-    w.put(f.attribute_int(fs::attr::kNPhi)), w.put(f.attribute_int(fs::attr::kNXi));
-    w.put(f.attribute_double(fs::attr::kRelTol));
-    w.put(f.attribute_int(fs::attr::kMcSamples)), w.put(f.attribute_int(fs::attr::kMcSeed));
-    w.put(f.attribute_string(fs::attr::kGeneratorVersion)), w.put(f.attribute_string(fs::attr::kCreatedUtc));
-    w.put(f.has_attribute(fs::attr::kLeaveOneOutTol) ? f.attribute_double(fs::attr::kLeaveOneOutTol)
-                                                     : fs::kDefaultLeaveOneOutTol);
-    return w.bytes();
-}
-
-StoredFull unpack_full(const std::string& bytes) {
-    ByteReader r(bytes);
-    StoredFull s;
-    s.phi = r.get_doubles(), s.xi = r.get_doubles();
-    for (int q = 0; q < 3; ++q)
-        s.value[q] = r.get_doubles(), s.error[q] = r.get_doubles(), s.mc[q] = r.get_doubles(),
-        s.mc_stderr[q] = r.get_doubles();
-    s.version = r.get_int(), s.kind = r.get_string();
-    s.phi_min = r.get_double(), s.phi_max = r.get_double(), s.phi_scale = r.get_double(), s.y_max = r.get_double();
-    s.y_scale = r.get_double();
-    s.n_phi = r.get_int(), s.n_xi = r.get_int();
-    s.rel_tol = r.get_double(), s.mc_samples = r.get_int(), s.mc_seed = r.get_int();
-    s.generator_version = r.get_string(), s.created_utc = r.get_string();
-    s.leave_one_out_tol = r.get_double();
+    s.version = f.attribute_int(fs::attr::kSchemaVersion), s.kind = f.attribute_string(fs::attr::kKind);
+    double* grid[] = {&s.phi_min, &s.phi_max, &s.phi_scale, &s.y_max, &s.y_scale};
+    const char* grid_names[] = {fs::attr::kPhiMin, fs::attr::kPhiMax, fs::attr::kPhiScale, fs::attr::kYMax, fs::attr::kYScale};
+    for (int k = 0; k < 5; ++k) *grid[k] = f.attribute_double(grid_names[k]);
+    s.n_phi = f.attribute_int(fs::attr::kNPhi), s.n_xi = f.attribute_int(fs::attr::kNXi);
+    s.rel_tol = f.attribute_double(fs::attr::kRelTol);
+    s.mc_samples = f.attribute_int(fs::attr::kMcSamples), s.mc_seed = f.attribute_int(fs::attr::kMcSeed);
+    s.generator_version = f.attribute_string(fs::attr::kGeneratorVersion);
+    s.created_utc = f.attribute_string(fs::attr::kCreatedUtc);
+    s.leave_one_out_tol = f.has_attribute(fs::attr::kLeaveOneOutTol) ? f.attribute_double(fs::attr::kLeaveOneOutTol)
+                                                                      : fs::kDefaultLeaveOneOutTol;
     return s;
 }
 
@@ -605,30 +588,33 @@ void check_leave_one_out(const std::string& path, const StoredFull& s) {
 
 }  // namespace
 
-FullTableContents FullAverageTable::read_unchecked(const std::string& path) {
-    check_table_file(path);             // a device, FIFO or folder is a BadInput here (TableFile.hpp)
-    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
-    return unpack_full(read_in_child(path, [&] { return read_full(path); }));
+FullTableContents FullAverageTable::read_unchecked(const std::string& path, TableIsolation isolation,
+                                                   TableChecksum* checksum) {
+    check_table_file(path);  // a device, FIFO or folder is a BadInput here (TableFile.hpp)
+    StoredFull s;
+    const TableChecksum sum = read_table(path, isolation, [&](const TableReader& f) { s = read_full(f); },
+                                         checksum ? OnMismatch::Report : OnMismatch::Refuse);  // TableReader.hpp
+    if (checksum) *checksum = sum;
+    return s;
 }
 
 void FullAverageTable::check_contents(const std::string& path, const FullTableContents& s) {
-    const GslErrorsOff gsl_errors_off;  // the m = 0 column's Carlson values
     check_full(path, s);
     check_full_bounds(path, s);
     check_leave_one_out(path, s);
     check_full_values(path, s);
 }
 
-FullTableContents FullAverageTable::read_checked(const std::string& path) {
+FullTableContents FullAverageTable::read_checked(const std::string& path, TableIsolation isolation) {
     check_table_file(path);
     check_shipped_table(path);  // the shipped file bit for bit (DataFiles.hpp)
-    FullTableContents s = read_unchecked(path);
+    FullTableContents s = read_unchecked(path, isolation);
     check_contents(path, s);
     return s;
 }
 
-FullAverageTable FullAverageTable::load(const std::string& path, int degree) {
-    const StoredFull s = read_checked(find_full_table(path));
+FullAverageTable FullAverageTable::load(const std::string& path, int degree, TableIsolation isolation) {
+    const StoredFull s = read_checked(find_full_table(path), isolation);
     FullAverageTable t(s.phi_min, s.phi_max, s.phi.size(), s.phi_scale, s.xi.size(), s.y_max, s.y_scale, s.value[0],
                        s.value[1], s.value[2], degree);
     t.stated_error_ = std::max(fs::kDefaultLeaveOneOutTol, s.leave_one_out_tol);

@@ -9,8 +9,8 @@
 #include "granflow/base/Error.hpp"
 #include "granflow/model/FrictionAngle.hpp"
 #include "granflow/tables/FullTableSchema.hpp"
-#include "granflow/io/Hdf5File.hpp"
 #include "granflow/io/TableFile.hpp"
+#include "granflow/io/TableReader.hpp"
 
 namespace granflow::schema {
 
@@ -69,7 +69,7 @@ const ColumnSpec& spec(Column c) { return kColumns[static_cast<int>(c)]; }
 const SourceSpec& spec(Source s) { return kSources[static_cast<int>(s)]; }
 const char* column_name(Column c) { return spec(c).name; }
 
-void require_attributes(const Hdf5File& f, Need need) {
+void require_attributes(const TableReader& f, Need need) {
     for (const auto& a : kAttributes) {
         if (a.need != need) continue;
         if (!f.has_attribute(a.name))
@@ -114,7 +114,7 @@ std::vector<DatasetSpec> datasets() {
     return d;
 }
 
-void check_version(const Hdf5File& f) {
+void check_version(const TableReader& f) {
     if (!f.has_attribute(attr::kSchemaVersion))
         throw BadTable(f.path(), concat("attribute '", attr::kSchemaVersion, "' is missing; is this a granflow table?"));
     const std::int64_t v = f.attribute_int(attr::kSchemaVersion);
@@ -123,7 +123,7 @@ void check_version(const Hdf5File& f) {
                                         " is required (regenerate the table with this version's tablegen)"));
 }
 
-TableProvenance read_provenance(const Hdf5File& f) {
+TableProvenance read_provenance(const TableReader& f) {
     check_version(f);
     require_attributes(f, Need::Load);
     TableProvenance p;
@@ -156,7 +156,7 @@ void check_cubature_bounds(const std::string& path, const std::string& name, con
                                         attr::kRelTol, " = ", p.rel_tol, "): an error bound nothing could have computed"));
 }
 
-void refuse_full_average_table(const Hdf5File& f) {
+void refuse_full_average_table(const TableReader& f) {
     if (f.has_attribute(full_schema::attr::kKind) && f.attribute_string(full_schema::attr::kKind) == full_schema::kKind)
         throw BadTable(f.path(), "is a full-average table (tablegen full-table), not a coefficient table: give it as "
                                  "model.full_table in a scene, --full-table to granflow coefficients, or full_table in "
@@ -186,7 +186,7 @@ double uniform_step_count(double lo, double hi, double step) {
     return std::fabs(steps - n) > 1e-9 * steps ? std::nan("") : n;
 }
 
-std::vector<double> read_phi(const Hdf5File& f) {
+std::vector<double> read_phi(const TableReader& f) {
     auto bad = [&](const auto&... parts) { throw BadTable(f.path(), concat(parts...)); };
     // The dataspace before the data: a damaged one claims up to 2^64 - 1 values.
     const auto shape = f.shape(kPhiDeg);
@@ -205,7 +205,7 @@ std::vector<double> read_phi(const Hdf5File& f) {
     return phi;
 }
 
-GridDescription read_grid_description(const Hdf5File& f) {
+GridDescription read_grid_description(const TableReader& f) {
     GridDescription g;
     g.kind = f.attribute_string(attr::kGrid);
     check_grid_kind(f.path(), g.kind);
@@ -272,7 +272,7 @@ void check_grid(const std::string& path, const std::vector<double>& phi, const G
                 g.phi_min, " to ", g.phi_max, " deg, ", nodes[i], " (a moved node)");
 }
 
-std::vector<double> read_grid(const Hdf5File& f) {
+std::vector<double> read_grid(const TableReader& f) {
     std::vector<double> phi = read_phi(f);
     check_grid(f.path(), phi, read_grid_description(f));
     return phi;
@@ -280,7 +280,7 @@ std::vector<double> read_grid(const Hdf5File& f) {
 
 namespace {
 // The shape before the data: a damaged dataspace claims up to 2^64 - 1 values.
-void check_per_phi(const Hdf5File& f, const std::string& name, std::size_t n) {
+void check_per_phi(const TableReader& f, const std::string& name, std::size_t n) {
     const auto s = f.shape(name);
     if (s != std::vector<std::size_t>{n})
         throw BadTable(f.path(), concat("dataset '", name, "' has shape ", shape_text(s), " but [", n,
@@ -288,43 +288,35 @@ void check_per_phi(const Hdf5File& f, const std::string& name, std::size_t n) {
 }
 }  // namespace
 
-std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n) {
+std::vector<double> read_column(const TableReader& f, const std::string& name, std::size_t n) {
     check_per_phi(f, name, n);
     return f.read_double(name);
 }
 
-std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n) {
+std::vector<std::int64_t> read_int_column(const TableReader& f, const std::string& name, std::size_t n) {
     check_per_phi(f, name, n);
     return f.read_int(name);
 }
 
-StoredColumns read_stored_columns(const std::string& path, Column c) {
+StoredColumns read_stored_columns(const std::string& path, Column c, TableIsolation isolation) {
     if (spec(c).shape != Shape::PerPhi)
         throw BadInput("column", concat("'", column_name(c), "'"), column_list(true), "", "is not one value per phi");
-    // In a child process, as every reader of a table that may be damaged (Hdf5File.hpp).
-    check_table_file(path);  // a device, FIFO or folder: a BadInput before any child (TableFile.hpp)
-    const std::string bytes = read_in_child(path, [&] {
-        const Hdf5File f = Hdf5File::open_read(path);
-        read_provenance(f);
-        const std::vector<double> phi = read_grid(f);
-        ByteWriter w;
-        w.put(phi);
-        for (Source src : {Source::Cubature, Source::Exact, Source::MonteCarlo}) {
-            w.put(read_column(f, value_dataset(src, c), phi.size()));
-            w.put(read_column(f, error_dataset(src, c), phi.size()));
-        }
-        return w.bytes();
-    });
-    ByteReader r(bytes);
     StoredColumns s;
-    s.phi_deg = r.get_doubles();
-    for (std::vector<double>* v : {&s.value, &s.error, &s.exact, &s.exact_error, &s.montecarlo, &s.montecarlo_stderr})
-        *v = r.get_doubles();
+    read_table(path, isolation, [&](const TableReader& f) {  // TableReader.hpp: checked, then read
+        read_provenance(f);
+        s.phi_deg = read_grid(f);
+        std::vector<double>* out[] = {&s.value, &s.error, &s.exact, &s.exact_error, &s.montecarlo, &s.montecarlo_stderr};
+        std::size_t k = 0;
+        for (Source src : {Source::Cubature, Source::Exact, Source::MonteCarlo}) {
+            *out[k++] = read_column(f, value_dataset(src, c), s.phi_deg.size());
+            *out[k++] = read_column(f, error_dataset(src, c), s.phi_deg.size());
+        }
+    });
     return s;
 }
 
-StoredColumns read_stored_columns(const std::string& path, const std::string& column) {
-    return read_stored_columns(path, parse_column(column));
+StoredColumns read_stored_columns(const std::string& path, const std::string& column, TableIsolation isolation) {
+    return read_stored_columns(path, parse_column(column), isolation);
 }
 
 }  // namespace granflow::schema

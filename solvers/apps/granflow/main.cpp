@@ -23,6 +23,7 @@
 #include <iostream>
 
 #include "granflow/io/DataFiles.hpp"
+#include "granflow/io/TableReader.hpp"
 #include "granflow/tables/CoefficientSource.hpp"
 #include "granflow/averaging/CoefficientsJson.hpp"
 #include "granflow/base/Error.hpp"
@@ -81,8 +82,8 @@ void add_response(nlohmann::ordered_json& j, const Coefficients& v, const Coeffi
 }
 
 // Where the shipped tables are looked for when no path is given (DataFiles.hpp).
-const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, the installed data directory, the source tree";
-const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, the installed data directory, the source tree";
+const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, else share/granflow beside this program";
+const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, else share/granflow beside this program";
 
 // A table path that names no table file is a BadInput of the library's "table": the option typed.
 template <class F>
@@ -174,10 +175,11 @@ int run_full_average(const std::string& phi_text, double m, const std::string& s
     return 0;
 }
 
-// Runs a plotting script of the source tree with Debian's python, without a shell. It writes
+// Runs a plotting script of the data directory (share/granflow/scripts beside this program, the
+// build tree's or the installed one: DataFiles.hpp) with Debian's python, without a shell. It writes
 // into the output set's staging folder, so a failed plot leaves nothing behind.
 void plot(const std::string& script, std::vector<std::string> args) {
-    args.insert(args.begin(), {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/" + script});
+    args.insert(args.begin(), {"/usr/bin/python3", data_dir() + "/scripts/" + script});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -384,7 +386,7 @@ int run_figures_command(const std::string& out, const std::string& table, const 
         std::fflush(stderr);
     };
     OutputSet files(out);
-    const auto run = solvers::make_figures(files, table, GRANFLOW_SOURCE_DIR "/scenes", !no_plot, progress, full_table);
+    const auto run = solvers::make_figures(files, table, data_dir() + "/scenes", !no_plot, progress, full_table);
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!no_plot) {
         for (const auto& f : run.figures) files.stage(f.png);
@@ -504,6 +506,12 @@ int main(int argc, char** argv) {
     CLI::App app{"granflow: Savage (1998) slow dense granular flow — coefficients, simple shear, vertical chute"};
     app.set_version_flag("--version", concat("granflow ", kVersion, " (", kGitDescribe, ")"));
     app.require_subcommand(1);
+    std::string table_reader = "auto";  // TableReader.hpp: where the tables' HDF5 reads run
+    app.add_option("--table-reader", table_reader,
+                   "where tables are read (before the command): auto (default: in this process when the file's "
+                   "checksum block verified, else in a child process, so that a damaged table cannot crash or hang "
+                   "granflow), child, in-process")
+        ->check(CLI::IsMember({"auto", "child", "in-process"}));
 
     auto* coef = app.add_subcommand("coefficients", "A, A_normal, B, D, zeta/mu and (AD)^1/2 at one phi, as JSON");
     std::string phi, source = "table", table;  // empty: the shipped tables, found at run time (DataFiles.hpp)
@@ -566,6 +574,7 @@ int main(int argc, char** argv) {
 
     app.footer(kExitCodes);
     if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
+    set_default_table_isolation(parse_isolation(table_reader, "--table-reader"));  // the program's choice
     return reporting_errors([&] {
         for (auto [sub, t, f] : {std::tuple{coef, &table, &full_table}, {figs, &fig_table, &fig_full}}) {
             refuse_empty_path(sub, "--table", *t, "a coefficient table file");

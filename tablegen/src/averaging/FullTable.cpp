@@ -141,7 +141,7 @@ FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOption
 
 void write_full_table(const std::string& path, const FullTableData& d, const EstimateOptions& o) {
     namespace fs = full_schema;
-    Hdf5File f = Hdf5File::create(path);
+    Hdf5File f = Hdf5File::create(path, Hdf5File::Checksum::Block);  // TableFile.hpp: the checksum block
     const std::vector<std::size_t> dims{d.grid.n_phi, d.grid.n_xi};
     f.write(fs::kPhiDeg, d.phi_deg);
     f.write(fs::kXi, d.xi);
@@ -184,16 +184,15 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
     f.close();
 }
 
-bool is_full_table(const std::string& path) {
+bool is_full_table(const std::string& path, TableIsolation isolation) {
     namespace fs = full_schema;
     check_table_file(path);
-    const std::string kind = read_in_child(path, [&] {
-        const Hdf5File f = Hdf5File::open_read(path);
-        ByteWriter w;
-        w.put(f.has_attribute(fs::attr::kKind) ? f.attribute_string(fs::attr::kKind) : std::string());
-        return w.bytes();
-    });
-    return ByteReader(kind).get_string() == fs::kKind;
+    std::string kind;
+    // A checksum block that does not match is verify's to report: the kind is read all the same.
+    read_table(path, isolation, [&](const TableReader& f) {  // TableReader.hpp
+        kind = f.has_attribute(fs::attr::kKind) ? f.attribute_string(fs::attr::kKind) : std::string();
+    }, OnMismatch::Report);
+    return kind == fs::kKind;
 }
 
 namespace {
@@ -229,12 +228,12 @@ std::pair<double, double> node_mismatch(const FullTableContents& st, std::size_t
 
 }  // namespace
 
-FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads) {
+FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads, TableIsolation isolation) {
     FullVerifyReport rep;
     rep.path = path;
     check_table_file(path);
     rep.shipped = check_shipped_table(path);  // one SHA-256: the check says whether it matched
-    const FullTableContents st = FullAverageTable::read_unchecked(path);
+    const FullTableContents st = FullAverageTable::read_unchecked(path, isolation, &rep.checksum);
     rep.generator_version = st.generator_version, rep.created_utc = st.created_utc;
     rep.n_phi = st.phi.size(), rep.n_xi = st.xi.size(), rep.leave_one_out_tol = st.leave_one_out_tol;
     try {

@@ -62,28 +62,25 @@ struct StoredTable {
 };
 
 // A [n, 3, 3] f64 dataset, its shape checked before the read.
-std::vector<double> read_matrices(const Hdf5File& f, const std::string& name, std::size_t n) {
+std::vector<double> read_matrices(const TableReader& f, const std::string& name, std::size_t n) {
     const auto shape = f.shape(name);
     if (shape != std::vector<std::size_t>{n, 3, 3})
         throw BadTable(f.path(), concat("dataset '", name, "' must have shape [", n, ", 3, 3]"));
     return f.read_double(name);
 }
 
-// Runs in the reading child (read_in_child: libhdf5 can crash or loop on damaged metadata). The
-// checksummed datasets first, then the attributes; a dataset that fails in a table of another
-// kind or schema version is reported as that.
-std::string read_stored(const std::string& path) {
-    const Hdf5File f = Hdf5File::open_read(path);
-    ByteWriter w;
+// The checksummed datasets first, then the attributes; a dataset that fails in a table of
+// another kind or schema version is reported as that. (Read where read_table's isolation says:
+// libhdf5 can crash or loop on damaged metadata that no checksum block protects.)
+StoredTable read_stored(const TableReader& f) {
+    StoredTable t;
     try {
-        const std::vector<double> phi = schema::read_phi(f);
-        w.put(phi);
+        t.phi = schema::read_phi(f);
         for (const auto& d : schema::datasets()) {
             if (d.name == schema::kPhiDeg) continue;
-            w.put(d.name);
-            if (d.type == schema::Type::Int) w.put(schema::read_int_column(f, d.name, phi.size()));
-            else if (d.shape == schema::Shape::PerPhi3x3) w.put(read_matrices(f, d.name, phi.size()));
-            else w.put(schema::read_column(f, d.name, phi.size()));
+            if (d.type == schema::Type::Int) t.ints[d.name] = schema::read_int_column(f, d.name, t.phi.size());
+            else if (d.shape == schema::Shape::PerPhi3x3) t.real[d.name] = read_matrices(f, d.name, t.phi.size());
+            else t.real[d.name] = schema::read_column(f, d.name, t.phi.size());
         }
     } catch (const BadTable&) {
         schema::refuse_full_average_table(f);
@@ -92,32 +89,11 @@ std::string read_stored(const std::string& path) {
     }
     const TableProvenance p = schema::read_provenance(f);
     schema::require_attributes(f, schema::Need::Verify);
-    for (const std::string* x : {&p.generator_version, &p.created_utc, &p.grid}) w.put(*x);
-    w.put(p.rel_tol), w.put(p.abs_tol), w.put(p.mc_samples), w.put(p.mc_seed);
-    w.put(f.attribute_string(attr::kCubatureScheme)), w.put(f.attribute_string(attr::kCubatureAlgorithm));
-    w.put(f.attribute_int(attr::kMaxEvaluations));
-    const schema::GridDescription g = schema::read_grid_description(f);
-    w.put(g.kind), w.put(g.phi_min), w.put(g.phi_max), w.put(g.n_phi), w.put(g.per_octave), w.put(g.step);
-    return w.bytes();
-}
-
-StoredTable unpack_stored(const std::string& bytes) {
-    ByteReader r(bytes);
-    StoredTable t;
-    t.phi = r.get_doubles();
-    for (const auto& d : schema::datasets()) {
-        if (d.name == schema::kPhiDeg) continue;
-        const std::string name = r.get_string();
-        if (d.type == schema::Type::Int) t.ints[name] = r.get_ints();
-        else t.real[name] = r.get_doubles();
-    }
-    for (std::string* x : {&t.prov.generator_version, &t.prov.created_utc, &t.prov.grid}) *x = r.get_string();
-    t.prov.rel_tol = r.get_double(), t.prov.abs_tol = r.get_double();
-    t.prov.mc_samples = r.get_int(), t.prov.mc_seed = r.get_int();
-    t.scheme = r.get_string(), t.algorithm = r.get_string(), t.max_evaluations = r.get_int();
-    schema::GridDescription& g = t.grid;
-    g.kind = r.get_string(), g.phi_min = r.get_double(), g.phi_max = r.get_double(), g.n_phi = r.get_int();
-    g.per_octave = r.get_int(), g.step = r.get_double();
+    t.prov.generator_version = p.generator_version, t.prov.created_utc = p.created_utc, t.prov.grid = p.grid;
+    t.prov.rel_tol = p.rel_tol, t.prov.abs_tol = p.abs_tol, t.prov.mc_samples = p.mc_samples, t.prov.mc_seed = p.mc_seed;
+    t.scheme = f.attribute_string(attr::kCubatureScheme), t.algorithm = f.attribute_string(attr::kCubatureAlgorithm);
+    t.max_evaluations = f.attribute_int(attr::kMaxEvaluations);
+    t.grid = schema::read_grid_description(f);
     return t;
 }
 
@@ -433,7 +409,7 @@ std::vector<std::size_t> spread_rows(std::size_t n, std::size_t count) {
 
 // Every check on what was read; the first that fails is the report's failure.
 void check_all(const std::string& path, const StoredTable& t, VerifyReport& rep) {
-    Checks c{path, t, {}};
+    Checks c{path, t, {}, {}};
     try {
         schema::check_grid(path, t.phi, t.grid);
         c.values[schema::kPhiDeg] = t.phi.size();
@@ -469,13 +445,14 @@ bool VerifyReport::ok() const {
     return true;
 }
 
-VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned threads) {
+VerifyReport verify_table(const std::string& path, std::size_t nrows, unsigned threads, TableIsolation isolation) {
     VerifyReport rep;
     rep.path = path;
     check_table_file(path);     // a device, FIFO or folder: a BadInput (TableFile.hpp)
     // A damaged shipped table: a BadTable before anything else; one SHA-256, which says whether it matched.
     rep.shipped = check_shipped_table(path);
-    const StoredTable t = unpack_stored(read_in_child(path, [&] { return read_stored(path); }));
+    StoredTable t;
+    rep.checksum = read_table(path, isolation, [&](const TableReader& f) { t = read_stored(f); }, OnMismatch::Report);
     rep.generator_version = t.prov.generator_version;
     rep.created_utc = t.prov.created_utc;
     rep.scheme = t.scheme;

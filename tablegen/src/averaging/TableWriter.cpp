@@ -158,7 +158,7 @@ void write_table(const std::string& path, const std::vector<TableRow>& rows, con
 
 void write_table_file(const std::string& path, const std::vector<TableRow>& rows, const TableSettings& s) {
     if (rows.empty()) throw make_error("write_table: no rows to write to '", path, "'");
-    Hdf5File f = Hdf5File::create(path);
+    Hdf5File f = Hdf5File::create(path, Hdf5File::Checksum::Block);  // TableFile.hpp: the checksum block
     write_datasets(f, rows);
     write_attributes(f, rows, s);
     f.close();

@@ -1,21 +1,21 @@
 #pragma once
-// granflow and the process-wide error state of GSL and HDF5 (issue 14: no surprises in a host
-// program).
+// GSL's process-wide error handler (issue 25 §5: no library call changes process-wide state).
 //
 // GSL calls its error handler before a failing function returns; the default handler aborts.
-// HDF5 prints a stack of messages to stderr for every failed call. granflow checks every return
-// code itself and reports failures as its own Errors, so while it works it wants GSL's handler
-// off and HDF5's printing quiet. It does that for as long as it is working and no longer:
-//   - GSL's handler is one process-wide pointer. The first granflow call that needs it (in any
-//     thread) saves the program's handler and turns it off; when the last returns, the program's
-//     is back (or the one the program set meanwhile, if it did).
-//   - HDF5's printing is per thread (Debian's HDF5 is thread-safe): each thread's first open
-//     file saves that thread's function and turns printing off; its last closed file puts it
-//     back. An Hdf5File is opened, used and closed in one thread.
+// The runtime library (granflow::runtime) never touches the handler: it calls only GSL routines
+// whose inputs it has checked so that they cannot fail (R_D on [6e-8, 4]; Brent on a bracket that
+// straddles its root with finite values), and the test
+// ErrorHandlers.TheRuntimeNeverCallsGslsErrorHandler holds it to that. docs/cpp.md says what
+// remains for a host (an allocation failure inside GSL still reaches the handler).
 //
-// Caveats for threaded hosts: while a granflow call runs in one thread, GSL errors raised by the
-// host's own code in another thread return their codes instead of reaching its handler; and
-// setting GSL's handler is an unsynchronised write of that global, as it is in any GSL program.
+// GslErrorsOff is what is left of the old way, for code outside the runtime that has not been
+// moved to checked inputs yet (the chute's ODE sampling and root bracketing in the solvers,
+// tablegen's averaging): it turns the handler off for the scope's life, counted across threads
+// and nesting, and puts the program's back after. While such a scope runs, GSL errors raised by
+// a host's own code in another thread return their codes instead of reaching its handler, and
+// setting the handler is an unsynchronised write of GSL's global. Do not use it in new code.
+//
+// HDF5's automatic error printing is handled per call, inside Hdf5File (io/Hdf5File.cpp).
 namespace granflow {
 
 /// GSL's error handler off for the scope's life (counted across threads and nesting).
@@ -25,16 +25,6 @@ public:
     ~GslErrorsOff();
     GslErrorsOff(const GslErrorsOff&) = delete;
     GslErrorsOff& operator=(const GslErrorsOff&) = delete;
-};
-
-/// HDF5's automatic error printing (H5E_DEFAULT) off for the scope's life in this thread
-/// (counted per thread).
-class Hdf5ErrorsQuiet {
-public:
-    Hdf5ErrorsQuiet();
-    ~Hdf5ErrorsQuiet();
-    Hdf5ErrorsQuiet(const Hdf5ErrorsQuiet&) = delete;
-    Hdf5ErrorsQuiet& operator=(const Hdf5ErrorsQuiet&) = delete;
 };
 
 }  // namespace granflow

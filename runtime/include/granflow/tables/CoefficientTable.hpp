@@ -1,13 +1,15 @@
 #pragma once
 // Loads a coefficient table written by tablegen (schema: TableSchema.hpp, docs/table-format.md),
 // checks it, and interpolates the coefficients it was asked for. Only those datasets are read: a
-// scene that needs A and D never reads B. The file is read in a child process (read_in_child,
-// Hdf5File.hpp): a damaged file is a BadTable, never a crash or a hang of the caller.
+// scene that needs A and D never reads B. The file is read in this process unless the caller asks
+// for a child (TableIsolation, TableReader.hpp); its checksum block is verified before libhdf5
+// reads it, so that a damaged table is a BadTable, not a crash or a hang of the caller.
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
 
+#include "granflow/io/TableReader.hpp"
 #include "granflow/model/Coefficients.hpp"
 #include "granflow/tables/PhiInterpolant.hpp"
 #include "granflow/tables/TableSchema.hpp"
@@ -30,8 +32,9 @@ public:
     /// against the exact value at its angle (ExactCoefficients) within its stored error bound.
     /// Every failure of the file is a BadTable naming the file, the dataset and what was expected.
     /// degree: interpolation degree in [1, 9]; quantities: a non-empty set (a BadInput otherwise).
+    /// isolation: where the HDF5 reads run (TableReader.hpp; the process default: in this one).
     static CoefficientTable load(const std::string& path, unsigned quantities = kAllQuantities,
-                                 int degree = kDefaultDegree);
+                                 int degree = kDefaultDegree, TableIsolation isolation = TableIsolation::Default);
 
     const std::string& path() const { return path_; }
     const TableProvenance& provenance() const { return prov_; }

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/io/TableReader.hpp"
+
 namespace granflow {
 
 struct FullAverageValues {
@@ -40,14 +42,19 @@ struct FullTableContents {
 class FullAverageTable {
 public:
     /// Reads and checks a full-average table (a BadTable names what is wrong); an empty `path`
-    /// is the shipped one, found at run time by find_full_table() (DataFiles.hpp).
-    static FullAverageTable load(const std::string& path = {}, int degree = 9);
+    /// is the shipped one, found at run time by find_full_table() (DataFiles.hpp). The reads run
+    /// where `isolation` says (TableReader.hpp: in this process unless the program chose otherwise).
+    static FullAverageTable load(const std::string& path = {}, int degree = 9,
+                                 TableIsolation isolation = TableIsolation::Default);
     /// The same read and checks, returning the file's contents (for `tablegen verify`).
-    static FullTableContents read_checked(const std::string& path);
-    /// read_checked in its two parts: the read (in a child process: a BadTable means the file
-    /// cannot be read as a full-average table), then every check of the loader on what was read
-    /// (a BadTable names the dataset, the node and what is wrong with it).
-    static FullTableContents read_unchecked(const std::string& path);
+    static FullTableContents read_checked(const std::string& path, TableIsolation isolation = TableIsolation::Default);
+    /// read_checked in its two parts: the read (its checksum block first, then HDF5: a BadTable
+    /// means the file cannot be read as a full-average table), then every check of the loader on
+    /// what was read (a BadTable names the dataset, the node and what is wrong with it).
+    /// With `checksum` given, a checksum block that does not match is reported there, not refused,
+    /// and the file read all the same (OnMismatch::Report: `tablegen verify`).
+    static FullTableContents read_unchecked(const std::string& path, TableIsolation isolation = TableIsolation::Default,
+                                            TableChecksum* checksum = nullptr);
     static void check_contents(const std::string& path, const FullTableContents& contents);
 
     /// From grids and node values (row-major [i_phi * n_xi + j]); for tests and the loader.

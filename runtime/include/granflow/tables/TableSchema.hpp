@@ -13,9 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "granflow/io/TableReader.hpp"
+
 namespace granflow {
 
-class Hdf5File;
 
 /// The one schema version: written by tablegen, required by every reader. A table of another
 /// version is a BadTable (regenerate it with this version's tablegen).
@@ -216,27 +217,27 @@ double uniform_step_count(double phi_min, double phi_max, double step);
 // Readers. Every failure is a BadTable naming the file and the dataset or attribute.
 
 /// Checks that schema_version is present and equal to kTableSchemaVersion.
-void check_version(const Hdf5File& f);
+void check_version(const TableReader& f);
 /// Every attribute of kAttributes with this need present and of its type.
-void require_attributes(const Hdf5File& f, Need need);
+void require_attributes(const TableReader& f, Need need);
 /// The version first, then every Need::Load attribute present with its type, and their values:
 /// rel_tol in [1e-12, 0.1], abs_tol in [0, 1), method "cubature", a known grid kind, mc_samples >= 100,
 /// mc_seed >= 0, created_utc in ISO 8601 UTC, generator_version not empty.
-TableProvenance read_provenance(const Hdf5File& f);
+TableProvenance read_provenance(const TableReader& f);
 /// phi_deg alone (a checksummed dataset, no attribute read): 1-D of 1 to kMaxAngles values, its
 /// shape checked before the read; finite, in [0.01, 90] deg, strictly increasing.
-std::vector<double> read_phi(const Hdf5File& f);
+std::vector<double> read_phi(const TableReader& f);
 /// The grid attributes: grid, phi_min, phi_max, n_phi, and grid_per_octave (per-octave) or
 /// grid_step (uniform).
-GridDescription read_grid_description(const Hdf5File& f);
+GridDescription read_grid_description(const TableReader& f);
 /// phi against its description: n_phi values from phi_min to phi_max, and for a per-octave or
 /// uniform grid exactly the nodes of per_octave_nodes() / uniform_nodes() (a moved node is damage).
 void check_grid(const std::string& path, const std::vector<double>& phi, const GridDescription& g);
 /// read_phi(), then read_grid_description() and check_grid().
-std::vector<double> read_grid(const Hdf5File& f);
+std::vector<double> read_grid(const TableReader& f);
 /// A per-phi f64 or i64 dataset of exactly n values, its shape checked before the read.
-std::vector<double> read_column(const Hdf5File& f, const std::string& name, std::size_t n);
-std::vector<std::int64_t> read_int_column(const Hdf5File& f, const std::string& name, std::size_t n);
+std::vector<double> read_column(const TableReader& f, const std::string& name, std::size_t n);
+std::vector<std::int64_t> read_int_column(const TableReader& f, const std::string& name, std::size_t n);
 
 /// The largest error bound the cubature's stopping rule gives a value v: 2 max(abs_tol,
 /// rel_tol |v|). The rule stops at max(abs_tol, rel_tol |v|) and tablegen adds rounding,
@@ -249,7 +250,7 @@ void check_cubature_bounds(const std::string& path, const std::string& name, con
                            const std::vector<double>& error, const std::vector<double>& phi, const TableProvenance& p);
 /// A full-average table (its `kind`) given where a coefficient table is read: a BadTable that
 /// says so and names the key that takes it. Nothing for any other file.
-void refuse_full_average_table(const Hdf5File& f);
+void refuse_full_average_table(const TableReader& f);
 
 /// One column of a table as stored, beside its cross-checks: the figures' data.
 struct StoredColumns {
@@ -260,10 +261,12 @@ struct StoredColumns {
 };
 /// Reads and checks (provenance, grid, one value per phi in every column) the stored columns of
 /// a per-phi column (not the Jacobian) of the table at `path`. Errors: BadTable; a column that
-/// is not per-phi is a BadInput "column".
-StoredColumns read_stored_columns(const std::string& path, Column column);
+/// is not per-phi is a BadInput "column". Read where `isolation` says (TableReader.hpp).
+StoredColumns read_stored_columns(const std::string& path, Column column,
+                                  TableIsolation isolation = TableIsolation::Default);
 /// The same by column name ("A", "zeta_over_mu", ...); an unknown name is a BadInput "column".
-StoredColumns read_stored_columns(const std::string& path, const std::string& column);
+StoredColumns read_stored_columns(const std::string& path, const std::string& column,
+                                  TableIsolation isolation = TableIsolation::Default);
 
 }  // namespace schema
 

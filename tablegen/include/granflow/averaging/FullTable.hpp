@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "granflow/averaging/GaussianAverage.hpp"
+#include "granflow/io/TableReader.hpp"
 
 namespace granflow::tablegen {
 
@@ -62,8 +63,9 @@ void write_full_table(const std::string& path, const FullTableData& d, const Est
 
 namespace granflow::tablegen {
 
-/// Whether `path` is a full-average table (its `kind` attribute; read in a child process).
-bool is_full_table(const std::string& path);
+/// Whether `path` is a full-average table (its `kind` attribute; read where `isolation` says, and
+/// a checksum block that does not match reported, not refused: that is verify's to report).
+bool is_full_table(const std::string& path, TableIsolation isolation = TableIsolation::Default);
 
 struct FullVerifyReport {
     std::string path, generator_version, created_utc;
@@ -78,6 +80,7 @@ struct FullVerifyReport {
     double worst_montecarlo = 0;
     bool shipped = false;  ///< this build's shipped full-average.h5, bit for bit (SHA-256)
     std::string failure;   ///< the first check of the loader that failed; empty: none
+    TableChecksum checksum;  ///< the checksum block, as VerifyReport::checksum
     bool ok() const { return failure.empty() && worst_mismatch <= 1 && worst_montecarlo <= 1; }
 };
 
@@ -87,7 +90,8 @@ struct FullVerifyReport {
 /// the table's settings and compares every stored value there: what the loader cannot check (the
 /// interior has no closed form; a smooth change of many nodes passes the leave-one-out check).
 /// The nodes are spread over the grid, deterministically.
-FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads);
+FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, unsigned threads,
+                                   TableIsolation isolation = TableIsolation::Default);
 
 /// The leave_one_out_tol a table written from `d` states: 4 times its worst node
 /// (FullAverageTable::leave_one_out over Q, R, P), rounded up to one significant digit, at least

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/io/TableReader.hpp"
 #include "granflow/model/Coefficients.hpp"
 
 namespace granflow::tablegen {
@@ -44,6 +45,10 @@ struct VerifyReport {
     std::size_t values_checked = 0;    ///< the values those checks covered
     bool shipped = false;              ///< the file is this build's shipped table, bit for bit (SHA-256)
     std::string failure;               ///< the first check that failed, naming the dataset and row; empty: none
+    /// The checksum block (TableFile.hpp): verified, none, or a mismatch (its problem), which the
+    /// loaders refuse. Apart from ok(), which is the verdict on the values: a file whose values
+    /// pass and whose block does not is reported as both; `tablegen verify` fails it.
+    TableChecksum checksum;
     std::vector<RegeneratedRow> regenerated;
     std::vector<SummaryRow> summary;  ///< stored rows at kSummaryAngles (first and last if none)
     bool ok() const;
@@ -54,7 +59,11 @@ struct VerifyReport {
 /// verdicts (docs/table-format.md, "What the readers check"); then regenerates `rows` rows spread
 /// over the grid (every row when rows >= n_phi), the only check of the Monte Carlo standard
 /// errors elsewhere. A table that cannot be read is a BadTable; a readable table that fails a
-/// check is a report with `failure` set (ok() false), which names the dataset and the row.
-VerifyReport verify_table(const std::string& path, std::size_t rows, unsigned threads);
+/// check is a report with `failure` set (ok() false), which names the dataset and the row. A
+/// checksum block that does not match is reported (`checksum`), and the values are read and
+/// checked all the same (in a child process unless `isolation` is InProcess).
+/// The file is read where `isolation` says (TableReader.hpp; `tablegen verify --table-reader`).
+VerifyReport verify_table(const std::string& path, std::size_t rows, unsigned threads,
+                          TableIsolation isolation = TableIsolation::Default);
 
 }  // namespace granflow::tablegen
