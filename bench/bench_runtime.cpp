@@ -1,7 +1,9 @@
 // The runtime's hot paths against baselines measured in the same run:
 //   lookup of (A, B, D) by interpolation, per degree and table density, against the exact
 //   Carlson evaluation; the batch closures a, mu, k, gamma against a naive scalar loop and the
-//   bare cost of one log and one sqrt per point.
+//   bare cost of one log and one sqrt per point; a table load in this process (the libraries'
+//   default since issue 25) against the same load in a child process (the only way before), and
+//   the checksum block's verification alone.
 #include <cmath>
 // The same vector log the closure kernel uses (runtime/src/Closures.cpp), so that the bare
 // baseline is vectorised alike and the ratio is fair.
@@ -15,7 +17,10 @@ extern "C" __attribute__((simd("notinbranch"))) double log(double) noexcept;
 #include <vector>
 
 #include "granflow/closures/Closures.hpp"
+#include "granflow/io/TableFile.hpp"
+#include "granflow/io/TableReader.hpp"
 #include "granflow/tables/CoefficientTable.hpp"
+#include "granflow/tables/FullAverageTable.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/tables/PhiInterpolant.hpp"
 #include "grid.hpp"
@@ -220,6 +225,26 @@ void BM_BareLogSqrt(benchmark::State& state) {
     state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_BareLogSqrt)->RangeMultiplier(10)->Range(100, 10'000'000)->Complexity(benchmark::oN);
+
+// A whole load of a shipped table (arg 0: the coefficient table, 1: the full-average table), read
+// in this process (arg 1 = 0) or in a child (1, the baseline: every load forked before issue 25).
+// Wall time: a child's time is the caller's wait.
+void BM_TableLoadWhere(benchmark::State& state) {
+    const TableIsolation how = state.range(1) ? TableIsolation::Child : TableIsolation::InProcess;
+    for (auto _ : state) {
+        if (state.range(0)) benchmark::DoNotOptimize(FullAverageTable::load(GRANFLOW_DEFAULT_FULL_TABLE, 9, how));
+        else benchmark::DoNotOptimize(CoefficientTable::load(GRANFLOW_DEFAULT_TABLE, kAllQuantities, kDefaultDegree, how));
+    }
+}
+BENCHMARK(BM_TableLoadWhere)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The checksum block's verification alone (arg as BM_TableLoadWhere's first): plain reads and the
+// SHA-256 of everything after the block.
+void BM_TableChecksum(benchmark::State& state) {
+    const char* path = state.range(0) ? GRANFLOW_DEFAULT_FULL_TABLE : GRANFLOW_DEFAULT_TABLE;
+    for (auto _ : state) benchmark::DoNotOptimize(verify_table_checksum(path));
+}
+BENCHMARK(BM_TableChecksum)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
