@@ -3,6 +3,7 @@
 #     cmake -S examples/consumer -B build-consumer -DCMAKE_PREFIX_PATH=<prefix>
 # or with granflow's source tree as a subproject (no install):
 #     cmake -S examples/consumer -B build-consumer -DGRANFLOW_SOURCE_DIR=<granflow>
+# -DCONSUMER_SHARED=ON links the shared library (granflow::runtime_shared) instead of the static one.
 cmake_minimum_required(VERSION 3.25)
 project(granflow_consumer LANGUAGES CXX)
 
@@ -14,5 +15,10 @@ else()
   find_package(granflow 0.1 REQUIRED)
 endif()
 
+option(CONSUMER_SHARED "Link libgranflow_runtime.so (granflow::runtime_shared)" OFF)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE granflow::runtime)
+if(CONSUMER_SHARED)
+  target_link_libraries(consumer PRIVATE granflow::runtime_shared)
+else()
+  target_link_libraries(consumer PRIVATE granflow::runtime)
+endif()
