@@ -28,8 +28,8 @@ std::string shown(const py::handle& x);
 // runtime's functions, granflow.Table and the solvers' scenes and sweeps alike, goes through it.
 const std::shared_ptr<solvers::TableCache>& tables();
 // The folder that holds the package's shipped tables (granflow/data, set by __init__.py).
-void set_data_dir(const std::string& dir);
-std::string data_dir();
+void set_package_data_dir(const std::string& dir);
+std::string package_data_dir();
 // The table a call reads: `given` when not empty, else $GRANFLOW_TABLE (or $GRANFLOW_FULL_TABLE)
 // when set, else the package's own copy (checked against the build's SHA-256 of the shipped
 // file), else the library's search (DataFiles.hpp). An absolute path unless `given` is relative.

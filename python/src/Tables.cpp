@@ -41,7 +41,7 @@ std::string package_table(const std::string& dir, const char* name) {
 std::string resolve(const std::string& given, const char* env, const char* name) {
     if (!given.empty()) return given;
     if (const char* v = std::getenv(env); v && *v) return v;  // as explicit as a path (DataFiles.hpp)
-    const std::string dir = data_dir();
+    const std::string dir = package_data_dir();
     return dir.empty() ? find_data_file(name, env) : package_table(dir, name);
 }
 
@@ -52,12 +52,12 @@ const std::shared_ptr<solvers::TableCache>& tables() {
     return cache;
 }
 
-void set_data_dir(const std::string& dir) {
+void set_package_data_dir(const std::string& dir) {
     std::lock_guard held(lock);
     folder = dir.empty() ? std::string() : fs::absolute(dir).lexically_normal().string();
 }
 
-std::string data_dir() {
+std::string package_data_dir() {
     std::lock_guard held(lock);
     return folder;
 }
@@ -69,7 +69,7 @@ std::string full_table_file(const std::string& given) {
 
 bool package_table_is_default(bool full) {
     const char* v = std::getenv(full ? "GRANFLOW_FULL_TABLE" : "GRANFLOW_TABLE");
-    return !(v && *v) && !data_dir().empty();
+    return !(v && *v) && !package_data_dir().empty();
 }
 
 std::string Origins::reword(const std::string& text) const {

@@ -391,8 +391,8 @@ PYBIND11_MODULE(_granflow, m) {
           "the coefficient table that will be read: `path`, $GRANFLOW_TABLE, the package's own copy (granflow/data)");
     m.def("find_full_table", &full_table_file, py::arg("path") = "",
           "the full-average table that will be read, found as find_table finds the coefficient table");
-    m.def("_set_data_dir", &set_data_dir, py::arg("folder"),
+    m.def("_set_data_dir", &set_package_data_dir, py::arg("folder"),
           "where the package's shipped tables are (__init__.py gives granflow/data; empty: the library's search)");
-    m.def("_data_dir", &data_dir, "the folder _set_data_dir gave");
+    m.def("_data_dir", &package_data_dir, "the folder _set_data_dir gave");
     bind_solvers(m);
 }

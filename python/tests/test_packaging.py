@@ -86,6 +86,15 @@ def test_a_damaged_or_missing_package_table_is_refused(no_table_variables, data_
     assert e.value.kind == "BadTable" and "full-average.h5" in str(e.value) and "missing" in str(e.value)
 
 
+def reseal(path):
+    """Rewrites the checksum block of a table edited in place (docs/table-format.md: 512 bytes,
+    "granflow-table-checksum 1", the SHA-256 of the bytes after it), as tablegen would have."""
+    data = path.read_bytes()
+    assert data.startswith(b"granflow-table-checksum 1\n")
+    block = b"granflow-table-checksum 1\nsha256 " + hashlib.sha256(data[512:]).hexdigest().encode() + b"\n"
+    path.write_bytes(block.ljust(512, b"\0") + data[512:])
+
+
 def test_every_route_reads_a_table_through_one_cache(tmp_path):
     """A file rewritten with its size and time kept is the same version to the cache: every route
     then still sees the first read. Two caches would read the second file where the first has not
@@ -95,6 +104,7 @@ def test_every_route_reads_a_table_through_one_cache(tmp_path):
     shutil.copyfile(a, b)
     with h5py.File(b, "r+") as f:
         f["A_error"][...] = f["A_error"][...] * 2
+    reseal(b)
     assert a.stat().st_size == b.stat().st_size
     first = granflow.Table(a).coefficients(20.0)["error"]["A"]
     stat = a.stat()

@@ -1,6 +1,6 @@
-#include "granflow/base/Angles.hpp"
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/closures/ShearClosure.hpp"
+
+#include "granflow/base/Angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -100,7 +100,8 @@ void ShearClosure::at_ratio(std::span<const double> h, std::span<ShearPoint> out
 
 double ShearClosure::simple_shear_m() const {
     if (!full_) return 0.5 * std::sqrt(D_ / A_);
-    // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent.
+    // B(0) = D > 0 and B ~ -2 m sin(phi) for large m: bracket, then Brent (numerics::brent checks
+    // the bracket; B is the checked table's interpolant, finite everywhere inside it).
     double hi = 1;
     while (at_m(hi).B > 0) hi *= 2;
     const double m = numerics::brent([this](double x) { return at_m(x).B; }, hi == 1 ? 0.0 : 0.5 * hi, hi).root;

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "granflow/io/DataFiles.hpp"
+
 extern char** environ;
 
 namespace granflow::cli {
@@ -41,15 +43,15 @@ std::vector<double> parse_list(const std::string& list, const char* option, cons
     return v;
 }
 
-const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, the installed data directory, the source tree";
-const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, the installed data directory, the source tree";
+const std::string kTableSearch = "found at run time: $GRANFLOW_TABLE, else share/granflow beside this program";
+const std::string kFullTableSearch = "found at run time: $GRANFLOW_FULL_TABLE, else share/granflow beside this program";
 
 const char* closure_name(const solvers::Scene& s) {
     return s.average == granflow::solvers::Scene::Average::Full ? "full average (2.32)" : "first order (2.36)-(2.39)";
 }
 
 void plot(const std::string& script, std::vector<std::string> args) {
-    args.insert(args.begin(), {"/usr/bin/python3", GRANFLOW_SOURCE_DIR "/scripts/" + script});
+    args.insert(args.begin(), {"/usr/bin/python3", data_dir() + "/scripts/" + script});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -47,7 +47,8 @@ auto as_option(const char* option, F&& load) {
 // How the summary line names the closure (model.average).
 const char* closure_name(const solvers::Scene& s);
 
-// Runs a plotting script of the source tree with Debian's python, without a shell. It writes
+// Runs a plotting script of the data directory (share/granflow/scripts beside this program, the
+// build tree's or the installed one: DataFiles.hpp) with Debian's python, without a shell. It writes
 // into the output set's staging folder, so a failed plot leaves nothing behind.
 void plot(const std::string& script, std::vector<std::string> args);
 

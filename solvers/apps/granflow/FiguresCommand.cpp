@@ -23,7 +23,7 @@ int run_figures_command(const std::string& out, const std::string& table, const 
         std::fflush(stderr);
     };
     OutputSet files(out);
-    const auto run = solvers::make_figures(files, table, GRANFLOW_SOURCE_DIR "/scenes", !no_plot, progress, full_table);
+    const auto run = solvers::make_figures(files, table, data_dir() + "/scenes", !no_plot, progress, full_table);
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!no_plot) {
         for (const auto& f : run.figures) files.stage(f.png);

@@ -11,6 +11,7 @@
 
 #include "Cli.hpp"
 #include "granflow/Version.hpp"
+#include "granflow/io/TableReader.hpp"
 
 int main(int argc, char** argv) {
     using namespace granflow;
@@ -18,6 +19,12 @@ int main(int argc, char** argv) {
     CLI::App app{"granflow: Savage (1998) slow dense granular flow — coefficients, simple shear, vertical chute"};
     app.set_version_flag("--version", concat("granflow ", kVersion, " (", kGitDescribe, ")"));
     app.require_subcommand(1);
+    std::string table_reader = "auto";  // TableReader.hpp: where the tables' HDF5 reads run
+    app.add_option("--table-reader", table_reader,
+                   "where tables are read (before the command): auto (default: in this process when the file's "
+                   "checksum block verified, else in a child process, so that a damaged table cannot crash or hang "
+                   "granflow), child, in-process")
+        ->check(CLI::IsMember({"auto", "child", "in-process"}));
     // The subcommands, in the order --help lists them: one line each.
     std::vector<std::unique_ptr<cli::Command>> commands;
     for (auto make : {cli::coefficients_command, cli::shear_command, cli::chute_command, cli::figures_command,
@@ -25,6 +32,7 @@ int main(int argc, char** argv) {
         commands.push_back(make(app));
     app.footer(cli::kExitCodes);
     if (const int rc = cli::parse_command_line(app, argc, argv); rc >= 0) return rc;
+    set_default_table_isolation(parse_isolation(table_reader, "--table-reader"));  // the program's choice
     return cli::reporting_errors([&] {
         for (const auto& c : commands)
             if (c->parsed()) return c->run();

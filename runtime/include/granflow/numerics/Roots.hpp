@@ -19,11 +19,12 @@ struct BrentRoot {
     int iterations = 0;
 };
 
-/// A root of f in [lo, hi] by Brent's method: f(lo) and f(hi) must not have the same strict sign
-/// (an Error naming `what` otherwise, "<what> does not change sign on [lo, hi]"). Each f is
-/// evaluated once per point, the two ends included. Stops when the bracket passes GSL's interval
-/// test, when `stop(root)` (if given) says so after an iteration, after max_iterations, or when f
-/// throws or returns a value that is not finite; what f threw is rethrown.
+/// A root of f in [lo, hi] by Brent's method: f(lo) and f(hi) must be finite and not have the same
+/// strict sign (an Error naming `what` otherwise, "<what> does not change sign on [lo, hi]"). Each
+/// f is evaluated once per point, the two ends included. Stops when the bracket passes GSL's
+/// interval test, when `stop(root)` (if given) says so after an iteration, after max_iterations,
+/// or when f throws or returns a value that is not finite (the last root stands); what f threw is
+/// rethrown. GSL's error handler is never reached, so none is switched.
 BrentRoot brent(const std::function<double(double)>& f, double lo, double hi, const BrentOptions& o = {},
                 const std::function<bool(double)>& stop = {}, const char* what = "the function");
 

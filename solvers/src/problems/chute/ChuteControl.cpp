@@ -3,7 +3,6 @@
 // the root is found in L_w = ln((nu_inf - nu0)/(nu_inf - nu_w)) on (0, L_c), where the flux falls
 // from its largest value (a loose wall, nu_w near nu0, or where the solution branch ends) to its
 // smallest (nu_w -> nu_c: T_w -> 0, the wall layer vanishes and only the slip carries the flow).
-#include <gsl/gsl_errno.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +11,6 @@
 #include <optional>
 #include <string>
 
-#include "granflow/base/ErrorHandlers.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/numerics/Roots.hpp"
 #include "granflow/problems/chute/ChuteSolver.hpp"
@@ -154,7 +152,6 @@ FluxRun solve_chute_for_flux(const ChuteProblem& p, double mass_flux, double rel
                        "without a slip law only u - u_s is known, not u, so no nu_w gives a flow rate");
     if (!(mass_flux > 0 && mass_flux <= 1e9)) throw BadInput("chute.mass_flux", mass_flux, "(0, 1e9] kg/(m s)");
     p.validate();
-    const GslErrorsOff gsl_errors_off;  // ErrorHandlers.hpp
     FluxOf F(p, mass_flux, rel_tol, start_points, max_points);
     const double xmax = lw_max(p);
     const double x0 = std::clamp(p.yield_log(p.chute.nu_wall), 1e-3 * xmax, 0.999 * xmax);
