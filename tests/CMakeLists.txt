@@ -72,3 +72,12 @@ add_subdirectory(threads)
 # The module layering (docs/architecture.md): no module includes one above it.
 add_test(NAME layering.includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers ${PROJECT_SOURCE_DIR})
 add_test(NAME layering.detects_upward_includes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check-layers --self-test)
+
+# Docs stay true (issue 25 §7): every command that README.md and docs/*.md show is run, and what it
+# prints is compared with the text (tests/docs/test_docs.py says how). It needs the Python module,
+# so a build without it (sanitizers, fuzz, runtime only) does not run it.
+if(NOT granflow_instrumented AND NOT GRANFLOW_RUNTIME_ONLY AND (NOT DEFINED GRANFLOW_BUILD_PYTHON OR GRANFLOW_BUILD_PYTHON))
+  add_test(NAME docs.commands COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                                      --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/docs ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+  set_tests_properties(docs.commands PROPERTIES ENVIRONMENT "GRANFLOW_BUILD_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 900)
+endif()
