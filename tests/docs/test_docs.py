@@ -80,9 +80,10 @@ CHEAPER = {
         "build/bin/tablegen full-table --phi-min 19 --phi-max 21 --n-phi 3 --n-xi 9 --mc-samples 1000 -o small-full.h5",
 }
 
-# Commands named in running text whose output the page shows as text of its own (a Markdown table
-# that is the command's output): (file, command, anchor). The expected output is the page's
-# block of non-blank lines that starts with the line holding `anchor`.
+# Commands named in running text (pages whose owners keep them inline, or whose output is a
+# Markdown table of the page): (file, command, anchor). With an anchor, the expected output is
+# the page's block of non-blank lines that starts with the line holding it; without, the command
+# must exit 0.
 INLINE = [
     ("docs/chute.md", "scripts/boundary-layers", "| b/d | delta_u/d | delta_nu/d |"),
     ("docs/extremes.md", "scripts/extremes --full-average", "| φ [deg] | m | H_xy (table) |"),
@@ -236,7 +237,9 @@ def steps_of(doc):
             steps.append(Step(doc, line, "file", body, None))
             steps[-1].name = name
     for d, cmd, anchor in INLINE:
-        if d == doc:
+        if d == doc and anchor is None:
+            steps.append(Step(doc, "prose", "sh", cmd))
+        elif d == doc:
             lines = text.splitlines()
             first = next(i for i, l in enumerate(lines) if anchor in l)
             last = next((i for i in range(first, len(lines)) if not lines[i].strip()), len(lines))
