@@ -55,20 +55,11 @@ TIMEOUT = 400  # seconds for one file's commands
 
 # Commands (by the start of their text) that the suite does not run, with the reason.
 EXEMPT = {
-    "scripts/run": "builds the project; test_readme_setup_quote runs its two steps, tablegen verify and granflow figures",
+    "scripts/run": "builds the project first; README.md shows its two steps (tablegen verify, granflow figures) as a console block, which runs",
     "scripts/test": "builds and runs this whole suite, this test among it",
-    "scripts/check-install": "installs and builds examples against the prefix: CI runs it itself (.ci/run)",
-    "scripts/sanitize": "sanitizer builds: CI runs them itself (.ci/run)",
-    "scripts/fuzz": "fuzz builds: CI runs them itself (.ci/run)",
-    "scripts/install-deps": "apt-get installs: not a test's business",
-    "scripts/update-figures": "rewrites the committed docs/figures/ in the source tree",
-    "bench/run": "the benchmarks, minutes on 2 cores: docs/performance.md is its output",
     "cmake ": "configures and builds a second tree: scripts/check-install does it in CI",
     "build-tasks/": "the C++ tasks need the installed package: scripts/check-install builds and runs them in CI",
-    "sbatch ": "Slurm is not installed; the page runs the script with bash instead",
     "parallel ": "GNU parallel is not installed; the page runs the same commands as a shell loop",
-    "ctest ": "runs tests of this suite from within it",
-    "g++ ": "needs the installed package (pkg-config): scripts/check-install does it in CI",
 }
 
 # A command too slow for the suite -> the cheaper form of it that the same page shows (and runs).
@@ -455,14 +446,17 @@ def test_every_command_of_the_page_runs_and_prints_what_the_text_shows(doc):
     if isinstance(seconds, Exception):
         raise seconds
     failures = []
+    previous = None
     for s in ALL_STEPS[doc]:
+        context = f"\n--- the command before it, {previous.cmd[:80]!r}, printed:\n{previous.output[-1500:]}" if previous else ""
+        previous = s
         if s.kind == "file":
             continue
         if s.rc is None:
             failures.append(f"{s.where}: {s.cmd[:120]!r} did not finish (the run took {seconds:.0f} s)")
             continue
         if s.allowed_rc is not None and s.rc not in s.allowed_rc:
-            failures.append(f"{s.where}: {s.cmd[:120]!r} exited {s.rc}:\n{s.output[-1500:]}")
+            failures.append(f"{s.where}: {s.cmd[:120]!r} exited {s.rc}:\n{s.output[-1500:]}{context}")
             continue
         if s.expected is not None:
             diff = compare(s.expected, s.output)
@@ -476,3 +470,11 @@ def test_cheaper_forms_are_on_their_pages():
         pages = [d for d in ALL_STEPS if cmd in all_commands(d)]
         assert pages, f"{cmd!r} is on no page: drop it from CHEAPER"
         assert any(cheaper in all_commands(d) for d in pages), f"no page that shows {cmd!r} shows {cheaper!r}"
+
+
+def test_every_exemption_still_names_a_command_of_a_page():
+    # An exemption whose command left the docs would hide the next command that happens to match.
+    shown = [c for d in DOCS for c in all_commands(_doc_name(d))]
+    bare = [re.sub(r"^(\w+=\S+ )+", "", c) for c in shown]
+    unused = [p for p in EXEMPT if not any(c.startswith(p) for c in bare)]
+    assert not unused, f"no page shows a command that starts with {unused}: drop them from EXEMPT"
