@@ -30,8 +30,10 @@ The convention, for a writer (docs/tasks.md, "Commands in the docs" says the sam
   tables (a table written there stays in the scratch folder), `build/bin` first on PATH (so
   `granflow` is `build/bin/granflow`) and `build/python` on PYTHONPATH.
 - A command quoted inline in prose is not found by the test: turn it into a block, or list it in
-  INLINE below. A command too slow for the suite is listed in CHEAPER with the cheaper form the
-  same page shows (the test checks that page shows it), or in EXEMPT with the reason. Indented
+  INLINE below (there a Markdown table of the page can be the command's expected output). A
+  command too slow for the suite is listed in CHEAPER with the cheaper form a page that shows it
+  also shows (the test checks that), or, if it cannot run here at all, in EXEMPT with the reason
+  (the test fails on an exemption no page needs). Indented
   (four-space) blocks are read as ```sh when their first line starts with a command of this
   project (docs owned by others still use them).
 """
@@ -304,6 +306,7 @@ def run_doc(doc, steps):
 NUMBER = r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?!\w|\.\d)|(?<![\w.])[-+]?(?:nan|inf)(?!\w|\.\d)"
 DURATION = re.compile(r"(?<![\w.])\d+(?:\.\d+)?(?:e[-+]?\d+)?\s?(?:s|ms|µs|us|ns)(?![\w])")
 NOISE = [
+    (re.compile(r"\bv?\d+\.\d+\.\d+-\d+-g[0-9a-f]+(?:-dirty)?\b"), "<hash>"),  # git describe after a tag
     (re.compile(r"\d{4}-\d{2}-\d{2}[T ]\d{2}:\d{2}:\d{2}(?:\.\d+)?Z?"), "<date>"),
     (re.compile(r"(?<![\w.])\d+\.\d+\.\d+(?![\w.])"), "<version>"),
     (re.compile(r"(?<![\w.-])(?=[0-9a-f]*[a-f])(?=[0-9a-f]*\d)[0-9a-f]{7,64}(?:-dirty)?(?![\w.]|[-+]\d)"), "<hash>"),
@@ -438,6 +441,7 @@ def test_self_check_of_the_comparison():
     assert compare(["x = '…/f.toml': 2"], "x = 'a/b/f.toml': 2") is None
     assert normalise("within 1.0946799022804043e-13 of") == "within 1.0946799022804043e-13 of"
     assert normalise("33780955b711 ba507ad-dirty") == "<hash> <hash>"
+    assert normalise("granflow 0.1.0 (v0.1.0-3-gba507ad-dirty)") == "granflow <version> (<hash>)"
 
 
 @pytest.mark.parametrize("doc", sorted(ALL_STEPS))
