@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/tables/FullTableSchema.hpp"
@@ -18,7 +19,6 @@ namespace granflow {
 
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180;
 constexpr int kMaxDegree = 9;
 // How close a slice's re-tabulated grid must stay to the stored grid's interpolant, which is
 // within 3.2e-11 of direct cubature and itself only continuous (local stencils) at 1e-12: the
@@ -114,7 +114,7 @@ double FullAverageTable::interpolate(const std::vector<double>& f, std::size_t i
 }
 
 FullAverageValues FullAverageTable::at(double phi, double m) const {
-    const double s = std::sin(phi * kDegToRad), y = std::asinh(m);
+    const double s = std::sin(radians_by_constant(phi)), y = std::asinh(m);
     if (y >= y_max_) return limit_values(s, m);
     double wi[kMaxDegree + 1], wj[kMaxDegree + 1];
     const std::size_t i0 = stencil((u_of(phi, phi_scale_) - u_lo_) * inv_hu_, n_phi_, degree_, denom_.data(), wi);
@@ -127,7 +127,7 @@ FullAverageTable::Slice FullAverageTable::make_slice(double phi, bool retabulate
     if (!(phi >= phi_min_ && phi <= phi_max_))
         throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
     Slice sl;
-    sl.phi_ = phi, sl.s_ = std::sin(phi * kDegToRad), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_, sl.y_scale_ = y_scale_;
+    sl.phi_ = phi, sl.s_ = std::sin(radians_by_constant(phi)), sl.inv_hy_ = inv_hy_, sl.y_max_ = y_max_, sl.y_scale_ = y_scale_;
     sl.degree_ = degree_, sl.n_xi_ = n_xi_;
     auto data = std::make_shared<Slice::Data>();
     data->denom = denom_;
@@ -345,7 +345,7 @@ void FullAverageTable::evaluate(std::span<const double> phi, std::span<const dou
 }
 
 double FullAverageTable::m_of_deficit(double phi, double deficit) const {
-    const double s = std::sin(phi * kDegToRad);
+    const double s = std::sin(radians_by_constant(phi));
     if (!(phi >= phi_min_ && phi <= phi_max_))
         throw BadInput("phi_deg", phi, concat("[", phi_min_, ", ", phi_max_, "] deg"), "the range of the full-average table");
     if (!(deficit > 0 && deficit <= s))
@@ -525,7 +525,7 @@ void check_full_values(const std::string& path, const StoredFull& s) {
     const std::size_t nx = s.xi.size();
     for (std::size_t i = 0; i < s.phi.size(); ++i) {
         const ExactEstimate e = exact_coefficients(s.phi[i]);
-        const double sn = std::sin(s.phi[i] * kDegToRad), s2 = sn * sn;
+        const double sn = std::sin(radians_by_constant(s.phi[i])), s2 = sn * sn;
         const double want[3] = {2 * e.value.A / s2, 1.0, e.value.D}, tol[3] = {2 * e.error.A / s2, 0, e.error.D};
         for (int q = 0; q < 3; ++q) {
             const double v = s.value[q][i * nx];

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "granflow/io/DataFiles.hpp"
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/model/FrictionAngle.hpp"
 #include "granflow/tables/FullTableSchema.hpp"
@@ -36,7 +37,7 @@ void check_grid(const FullTableGrid& g) {
     if (!(g.y_scale > 0 && g.y_scale <= 1e3)) throw BadInput("y_scale", g.y_scale, "(0, 1e3]");
     // The last column is the rigid-plastic limit, good to (sin(phi) m)^-2 with m = sinh(y_max):
     // y_max must put that below 1e-11 at phi_min, and m within the cubature's range (1e8).
-    const double s = std::sin(g.phi_min * std::numbers::pi / 180), least = std::asinh(std::sqrt(1e11) / s);
+    const double s = sin_deg(g.phi_min), least = std::asinh(std::sqrt(1e11) / s);
     if (!(g.m_scale >= least && g.m_scale <= std::asinh(1e8)))
         throw BadInput("y_max", g.m_scale, concat("[", least, ", ", std::asinh(1e8), "]"),
                        "the last column is the rigid-plastic limit, exact to (sin(phi_min) sinh(y_max))^-2 <= 1e-11");
@@ -104,7 +105,7 @@ FullTableData compute_full_table(const FullTableGrid& grid, const EstimateOption
     std::vector<char> ok(n, 1);
     detail::parallel_for(n, options.threads, options.progress, [&](std::size_t k) {
         const std::size_t i = k / nx, j = k % nx;
-        const double phi = d.phi_deg[i], s = std::sin(phi * std::numbers::pi / 180);
+        const double phi = d.phi_deg[i], s = sin_deg(phi);
         const Coefficients& c = exact[i].value;
         const Coefficients& ce = exact[i].error;
         if (j == 0) {  // m = 0: the first-order coefficients (FullAverage.hpp, the limits)
@@ -251,7 +252,7 @@ FullVerifyReport verify_full_table(const std::string& path, std::size_t rows, un
     o.montecarlo.samples = static_cast<std::size_t>(st.mc_samples), o.montecarlo.seed = static_cast<std::uint64_t>(st.mc_seed);
     detail::parallel_for(picks.size(), std::max(1u, threads), nullptr, [&](std::size_t n) {
         const std::size_t i = picks[n] / (nx - 2), j = picks[n] % (nx - 2) + 1;
-        const double phi = st.phi[i], s = std::sin(phi * std::numbers::pi / 180);
+        const double phi = st.phi[i], s = sin_deg(phi);
         const double m = full_table_m(st.xi[j], st.y_max, st.y_scale);
         const FullAveragePoint pt{phi, {0, 0, m}};
         EstimateOptions one = o;
