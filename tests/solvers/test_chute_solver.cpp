@@ -205,29 +205,19 @@ TEST(GranflowChute, NoPlotWritesTheDataOnly) {
 }
 
 TEST(GranflowChute, BadInputGetsAClearErrorAndNoOutput) {
-    struct Case {
-        const char* set;
-        const char* says;
-    };
-    for (const Case& c :
-         {Case{"chute.nu_wall=0.89", "chute.nu_wall = 0.89 is outside the allowed range (nu0, nu_center) = (0.75, 0.89)"},
-          Case{"chute.nu_wall=0.75", "chute.nu_wall = 0.75 is outside the allowed range (nu0, nu_center)"},
-          Case{"chute.nu_center=0.9", "chute.nu_center = 0.9 is outside the allowed range (nu_wall, nu_inf) = (0.86, 0.9)"},
-          Case{"chute.wall_friction_deg=19", "chute.wall_friction_deg = 19 is outside the allowed range (0, arctan(sin phi)]"},
-          Case{"chute.half_width_d=0", "chute.half_width_d = 0 is outside the allowed range (0, 1e5]"},
-          Case{"material.d=0", "material.d = 0 is outside the allowed range (0, 10] m"},
-          Case{"material.rho_s=-1", "material.rho_s = -1 is outside the allowed range (0, 1e6] kg/m^3"},
-          Case{"material.phi_deg=0", "material.phi_deg = 0 is outside the allowed range [0.01, 90] deg"},
-          Case{"chute.width=3", "unknown key 'chute.width'"},
-          Case{"chute.g=\"strong\"", "chute.g = \"strong\" is not a number"},
-          Case{"chute.nu_center=0.95", "chute.nu_center = 0.95 is outside the allowed range (nu_wall, nu_inf)"},
-          Case{"chute.rel_tol=0", "chute.rel_tol = 0 is outside the allowed range [1e-12, 1e-2]"}}) {
+    // Exit 2, the key named with the value given (the message's "key = value"; its wording is
+    // the library's to change, issue 25 §8), and nothing written.
+    for (const char* set : {"chute.nu_wall=0.89", "chute.nu_wall=0.75", "chute.nu_center=0.9", "chute.wall_friction_deg=19",
+                            "chute.half_width_d=0", "material.d=0", "material.rho_s=-1", "material.phi_deg=0", "chute.width=3",
+                            "chute.g=\"strong\"", "chute.nu_center=0.95", "chute.rel_tol=0"}) {
         test::TempDir d;
         const auto r = test::run_command(std::string(GRANFLOW_EXE) + " chute --scene " + GRANFLOW_SOURCE_DIR +
-                                         "/scenes/paper-fig9.toml --set '" + c.set + "' --out " + d.path.string());
-        EXPECT_NE(r.status, 0) << c.set;
-        EXPECT_NE(r.out.find(c.says), std::string::npos) << c.set << "\n" << r.out;
-        EXPECT_EQ(d.entries(), 0u) << c.set;
+                                         "/scenes/paper-fig9.toml --set '" + set + "' --out " + d.path.string());
+        std::string named = set;
+        named.replace(named.find('='), 1, " = ");
+        EXPECT_EQ(r.status, 2) << set;
+        EXPECT_NE(r.out.find("granflow: error: --set " + std::string(set) + ": " + named), std::string::npos) << set << "\n" << r.out;
+        EXPECT_EQ(d.entries(), 0u) << set;
     }
 }
 

@@ -87,7 +87,9 @@ TEST(ExtremesShear, ClosedFormsAtEveryAngleRateSizeAndDensity) {
 
 TEST(ExtremesChute, EveryExtremeAngle) {
     // First order: below phi = 18.414 deg its simple-shear ratio (AD)^1/2 exceeds sin(phi), so no
-    // wall friction is admissible (docs/chute.md); above, every angle solves.
+    // wall friction is admissible (docs/chute.md), which is phi's doing: the BadInput names
+    // material.phi_deg (issue 25 §8), with the wall friction one no value of could fix. Above,
+    // every angle solves.
     for (double phi : kPhi) {
         const ChuteProblem p = chute(phi);
         if (phi < 18.414) {
@@ -95,8 +97,7 @@ TEST(ExtremesChute, EveryExtremeAngle) {
                 p.validate();
                 ADD_FAILURE() << "phi " << phi << " accepted";
             } catch (const BadInput& e) {
-                EXPECT_EQ(e.key(), "chute.wall_friction_deg");
-                EXPECT_NE(std::string(e.what()).find("is not admissible"), std::string::npos) << e.what();
+                EXPECT_EQ(e.key(), "material.phi_deg") << e.what();
                 EXPECT_GT(std::sqrt(p.coefficients.A * p.coefficients.D), std::sin(phi * std::numbers::pi / 180));
             }
             continue;

@@ -54,7 +54,7 @@ TEST(ChuteProblemValidation, NamesTheFieldOfEveryImpossibleProblem) {
     p.coefficients.D = 0;
     expect_refused(p, "coefficients.D");
     p = paper();
-    p.chute.wall_friction_deg = 19;  // above arctan(sin 20 deg) = 18.8876 deg
+    p.chute.wall_friction_deg = 19;  // above arctan(sin 20 deg) = 18.8817 deg
     expect_refused(p, "chute.wall_friction_deg", "cannot exceed");
     // Below the simple-shear ratio nothing heats the flow; the refusal names the wall that does
     // (issue 25 §8).
@@ -87,5 +87,57 @@ TEST(ChuteProblemValidation, TheScenePutsWhereAValueCameFromInFront) {
     } catch (const BadInput& e) {
         EXPECT_EQ(e.key(), "chute.nu_wall");
         EXPECT_EQ(std::string(e.what()).rfind("scene 's.toml': chute.nu_wall = 0.8", 0), 0u) << e.what();
+    }
+}
+
+TEST(ChuteProblemValidation, AFrictionAngleThatAdmitsNoWallIsNamed) {
+    // Issue 25 §8: at phi = 0.35 deg (0.35 rad meant) the first order's simple-shear ratio
+    // (AD)^1/2 is above sin(phi), so no wall friction is admissible: that is phi's doing, and the
+    // BadInput names material.phi_deg, not chute.wall_friction_deg (which no value could fix).
+    ChuteProblem p = paper();
+    p.material.phi_deg = 0.35;
+    p.coefficients = exact_coefficients(0.35).value;
+    ASSERT_GT(std::sqrt(p.coefficients.A * p.coefficients.D), std::sin(0.35 * M_PI / 180));  // the truth it rests on
+    for (double delta : {18.88, 0.3}) {  // above arctan(sin phi) = 0.35 deg, and below it
+        p.chute.wall_friction_deg = delta;
+        expect_refused(p, "material.phi_deg");
+    }
+    // The same from a scene, where the wall friction is checked against phi's range only once
+    // the coefficients are known; the origin is the --set of phi.
+    const Scene s = parse_scene("[chute]\nhalf_width_d = 10\n", "s.toml", {"material.phi_deg=0.35", "model.coefficients=exact"});
+    try {
+        chute_problem(s);
+        FAIL() << "no error";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.key(), "material.phi_deg") << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind("--set material.phi_deg=0.35: ", 0), 0u) << e.what();
+    }
+    // Above 18.414 deg the first order admits a window, and a Johnson-Jackson wall (heated by its
+    // slip work) is not refused for phi.
+    p = paper();
+    EXPECT_NO_THROW(p.validate());
+    p.material.phi_deg = 0.35, p.coefficients = exact_coefficients(0.35).value, p.chute.wall_friction_deg = 0.3;
+    p.slip.law = WallSlip::Law::JohnsonJackson, p.slip.specularity = 0.1, p.slip.restitution = 0.9;
+    EXPECT_NO_THROW(p.validate());
+}
+
+TEST(ChuteProblemValidation, MessagesAreOneLineWithSixDigitNumbers) {
+    // Issue 25 §8: errors stay one line of reasonable length, computed numbers at %.6g.
+    ChuteProblem p = paper();
+    p.chute.wall_friction_deg = 19;  // above arctan(sin 20 deg)
+    try {
+        p.validate();
+        FAIL() << "no error";
+    } catch (const BadInput& e) {
+        EXPECT_EQ(e.allowed(), "(0, arctan(sin phi)] = (0, 18.8817] deg");  // degrees(atan(sin(20 deg))), by Python
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+    p.chute.wall_friction_deg = 10;
+    try {
+        p.validate();
+        FAIL() << "no error";
+    } catch (const BadInput& e) {
+        EXPECT_LT(std::string(e.what()).size(), 500u) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("0000000"), std::string::npos) << e.what();
     }
 }

@@ -159,7 +159,7 @@ TEST(Reliability, OneTomlValuePerSetAndNoSilentUnderflow) {
     const std::string out = " --no-plot --out " + t.path.string();
     auto r = run_granflow("shear --scene " + kShear + " --set \"$(printf 'shear.nu=0.8\\nmaterial.d = 1')\"" + out);
     EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_NE(r.out.find("the value holds a line break"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("granflow: error: shear.nu = "), std::string::npos) << r.out;  // the key named
     r = run_granflow("shear --scene " + kShear + " --set 'material.a0=1e-400'" + out);
     EXPECT_EQ(r.status, 2) << r.out;
     EXPECT_NE(r.out.find("material.a0 = 1e-400 underflows a double"), std::string::npos) << r.out;
@@ -263,7 +263,7 @@ TEST(Reliability, TablegenRemovesTheTemporaryAKilledRunLeft) {
     test::TempDir t;
     const auto orphan = t.path / (".one.h5.tmp." + std::to_string(dead_pid()) + ".0");
     std::ofstream(orphan) << "half a table";
-    const auto r = test::run_command(std::string(GRANFLOW_TABLEGEN_EXE) + " table --phi 20 --mc-samples 1000 -o " +
+    const auto r = test::run_command(std::string(GRANFLOW_TABLEGEN_EXE) + " table --phi 20,21,22,23,24,25,26,27 --mc-samples 1000 -o " +
                                      (t.path / "one.h5").string());
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_FALSE(fs::exists(orphan));

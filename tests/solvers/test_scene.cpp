@@ -5,12 +5,17 @@
 #include <fstream>
 #include <sstream>
 
+#include <cstdlib>
+
 #include "../common/TestSupport.hpp"
+#include "ExpectBadInput.hpp"
+#include "granflow/app/Chute.hpp"
 #include "granflow/app/Scene.hpp"
 #include "granflow/app/Shear.hpp"
 
 using namespace granflow;
 using namespace granflow::solvers;
+using test::expect_bad_input;
 using test::expect_error;
 
 namespace {
@@ -33,14 +38,100 @@ TEST(Scene, DefaultsAreThePapersMaterial) {
     EXPECT_NO_THROW(validate_shear(s));
 }
 
-TEST(Scene, EveryKeyIsDocumented) {
-    std::ifstream in(std::string(GRANFLOW_SOURCE_DIR) + "/docs/scenes.md");
-    std::stringstream doc;
-    doc << in.rdbuf();
-    for (const auto& k : scene_keys()) {
-        const auto key = k.substr(k.find('.') + 1);
-        EXPECT_NE(doc.str().find("| `" + key + "` |"), std::string::npos) << k << " is not in docs/scenes.md";
+namespace {
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream t;
+    t << in.rdbuf();
+    return t.str();
+}
+
+// The table of docs/scenes.md under "### `[section]`": its lines from the first '|' to the last.
+std::pair<std::size_t, std::size_t> docs_table_at(const std::string& doc, const std::string& section) {
+    const std::size_t h = doc.find("### `[" + section + "]`");
+    if (h == std::string::npos) return {std::string::npos, 0};
+    const std::size_t begin = doc.find("\n|", h) + 1;
+    std::size_t end = begin;
+    while (end < doc.size() && doc[end] == '|') end = doc.find('\n', end) + 1;
+    return {begin, end};
+}
+
+}  // namespace
+
+TEST(Scene, DocsTablesAreTheDeclarations) {
+    // docs/scenes.md is written from the key declarations: GRANFLOW_UPDATE_DOCS=1 rewrites its
+    // tables (then review the diff); otherwise every table must be what the declarations say.
+    const std::string path = std::string(GRANFLOW_SOURCE_DIR) + "/docs/scenes.md";
+    std::string doc = read_file(path);
+    for (const char* section : {"material", "model", "shear", "chute"}) {
+        const auto [begin, end] = docs_table_at(doc, section);
+        ASSERT_NE(begin, std::string::npos) << "docs/scenes.md has no section [" << section << "]";
+        if (std::getenv("GRANFLOW_UPDATE_DOCS")) doc.replace(begin, end - begin, scene_docs_table(section));
+        else EXPECT_EQ(doc.substr(begin, end - begin), scene_docs_table(section)) << "[" << section << "]";
     }
+    if (std::getenv("GRANFLOW_UPDATE_DOCS")) std::ofstream(path) << doc;
+    // Every key has its row, and no row names a key that is not declared.
+    for (const auto& k : scene_keys())
+        EXPECT_NE(doc.find("| `" + k.substr(k.find('.') + 1) + "` |"), std::string::npos) << k;
+}
+
+TEST(Scene, OneRangePerKeyEverywhere) {
+    // Issue 25 §3: chute.g was "(0, inf)" in its type error and "(0, 1e4]" in its range checks. The
+    // parser's type error, the check at load, the problem's validation and the docs row now print
+    // one range, the one the chute allows (independently: Savage's g is 9.81, and 1e4 is the cap).
+    const std::string g = "(0, 1e4] m/s^2";
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.g=\"strong\""}); }, "chute.g").allowed(), g);
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.g=2e4"}); }, "chute.g").allowed(), g);
+    ChuteProblem p;
+    p.coefficients = {0.1, 0.1, 1, 1};
+    p.chute.g = 2e4;
+    EXPECT_EQ(expect_bad_input([&] { p.validate(); }, "chute.g").allowed(), g);
+    EXPECT_NE(scene_docs_table("chute").find("| `g` | number | 9.81 | m/s^2 | " + g + " |"), std::string::npos);
+    // The same for the half-width, b/d in (0, 1e5], and the tolerance.
+    p.chute.g = 9.81, p.chute.half_width_d = 2e5;
+    EXPECT_EQ(expect_bad_input([&] { p.validate(); }, "chute.half_width_d").allowed(), "(0, 1e5]");
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.half_width_d=2e5"}); }, "chute.half_width_d").allowed(), "(0, 1e5]");
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.rel_tol=1"}); }, "chute.rel_tol").allowed(), "[1e-12, 0.01]");
+}
+
+TEST(Scene, TheMaterialRangesAreTheRuntimes) {
+    // The runtime's validate(Material) checks the material on its own (a program without scenes);
+    // the scene's declarations must allow exactly what it allows, at both ends of each range.
+    struct End {
+        const char* key;
+        double Material::*field;
+        double outside, inside;
+    };
+    for (const End& e : {End{"material.phi_deg", &Material::phi_deg, 0.0099, 0.01}, {"material.phi_deg", &Material::phi_deg, 90.0001, 90},
+                         {"material.rho_s", &Material::rho_s, 0, 1e-300}, {"material.rho_s", &Material::rho_s, 1.000001e6, 1e6},
+                         {"material.d", &Material::d, 0, 1e-300}, {"material.d", &Material::d, 10.000001, 10},
+                         {"material.a0", &Material::a0, -1e-300, 0}}) {
+        Material m;
+        m.*(e.field) = e.outside;
+        expect_bad_input([&] { validate(m); }, e.key);
+        expect_bad_input([&] { parse("", {concat(e.key, "=", e.outside)}); }, e.key);
+        m.*(e.field) = e.inside;
+        EXPECT_NO_THROW(validate(m)) << e.key << " " << e.inside;
+        EXPECT_NO_THROW(parse("", {concat(e.key, "=", e.inside)})) << e.key << " " << e.inside;
+    }
+}
+
+TEST(Scene, TheRecordHoldsWhatTheModesUse) {
+    // Each key's record entry is declared with it: the paper's chute records nu_center and no
+    // modes; a given a0 records closure = "a0" and no nu_center; a slip law its parameter only.
+    const Scene paper = parse("[chute]\nhalf_width_d = 10\n");
+    const auto j = scene_inputs(paper, "chute");
+    EXPECT_TRUE(j.contains("nu_center") && !j.contains("closure") && !j.contains("slip") && !j.contains("mass_flux")) << j;
+    const auto a0 = scene_inputs(parse("", {"chute.closure=a0", "material.a0=20", "chute.slip=navier", "chute.slip_length_d=1"}),
+                                 "chute");
+    EXPECT_EQ(a0.value("closure", ""), "a0");
+    EXPECT_FALSE(a0.contains("nu_center"));
+    EXPECT_EQ(a0.value("slip", ""), "navier");
+    EXPECT_EQ(a0.value("slip_length_d", 0.0), 1.0);
+    EXPECT_FALSE(a0.contains("specularity") || a0.contains("slip_velocity"));
+    const auto shear = scene_inputs(parse(""), "shear");
+    EXPECT_EQ(shear.dump(), R"({"nu":0.8,"shear_rate":10.0})");
 }
 
 TEST(Scene, ValuesAndOverrides) {
@@ -68,38 +159,46 @@ sweep_nu = [0.76, 0.89, 14]
 }
 
 TEST(Scene, UnknownKeysAndWrongTypesAreErrors) {
-    expect_error([] { parse("[shear]\nrate = 3\n"); },
-                 "scene 't.toml': unknown key 'shear.rate'; the keys of [shear] are: nu, shear_rate, restitution");
-    expect_error([] { parse("[solver]\nx = 1\n"); }, "unknown section [solver]");
-    expect_error([] { parse("nu = 0.8\n"); }, "'nu' must be a section ([nu]), not a value");
-    expect_error([] { parse("[material]\nrho_s = \"heavy\"\n"); },
-                 "material.rho_s = \"heavy\" is not a number; allowed: (0, 1e6] kg/m^3");
-    expect_error([] { parse("[model]\nbeta = \"big\"\n"); }, "model.beta = \"big\" is not a number in (0, inf) or \"kinetic\"");
-    expect_error([] { parse("[model]\ncoefficients = \"tabel\"\n"); }, "model.coefficients = \"tabel\" is not one of");
-    expect_error([] { parse("[model]\nradial_distribution = 2\n"); }, "model.radial_distribution = 2 is not a string");
-    expect_error([] { parse("[shear]\nsweep_nu = [0.76, 0.89]\n"); }, "shear.sweep_nu = [0.76, 0.89] is not [min, max, points]");
-    expect_error([] { parse("[shear\nnu = 1\n"); }, "scene 't.toml' is not valid TOML");
-    expect_error([] { parse("", {"shear.nu"}); }, "--set 'shear.nu' must be section.key=value");
-    expect_error([] { parse("", {"shear.speed=3"}); }, "--set shear.speed=3: unknown key 'shear.speed'");
-    expect_error([] { load_scene("/nonexistent.toml"); }, "'/nonexistent.toml' cannot be read");
+    // The key named, and where it came from.
+    EXPECT_EQ(expect_bad_input([] { parse("[shear]\nrate = 3\n"); }, "shear.rate").allowed(),
+              "the keys of [shear]: nu, shear_rate, restitution, sweep_nu, sweep_shear_rate, compare_phi_deg, "
+              "compare_restitution");
+    expect_bad_input([] { parse("[solver]\nx = 1\n"); }, "solver.x");
+    expect_bad_input([] { parse("[material]\nrho_s = \"heavy\"\n"); }, "material.rho_s");
+    expect_bad_input([] { parse("[model]\nbeta = \"big\"\n"); }, "model.beta");
+    expect_bad_input([] { parse("[model]\ncoefficients = \"tabel\"\n"); }, "model.coefficients");
+    expect_bad_input([] { parse("[model]\nradial_distribution = 2\n"); }, "model.radial_distribution");
+    expect_bad_input([] { parse("[shear]\nsweep_nu = [0.76, 0.89]\n"); }, "shear.sweep_nu");
+    expect_bad_input([] { parse("", {"shear.speed=3"}); }, "shear.speed");
+    expect_bad_input([] { load_scene("/nonexistent.toml"); }, "scene");
+    // No key to name: the file is not TOML, a value sits outside a section, an override has no '='.
+    expect_bad_input([] { parse("[shear\nnu = 1\n"); }, "scene");
+    expect_bad_input([] { parse("nu = 0.8\n"); }, "nu");
+    expect_bad_input([] { parse("", {"shear.nu"}); }, "--set");
+    // The origin is the message's start (the one text this test reads: it is how a user finds the line).
+    expect_error([] { parse("", {"shear.speed=3"}); }, "--set shear.speed=3: shear.speed = 3 is an unknown key");
 }
 
 TEST(Scene, NumbersTomlCannotHoldAreOutOfRangeNotMalformed) {
-    // toml++ refuses integers beyond 64 bits and floats beyond a double: numbers, out of range.
-    expect_error([] { parse("[chute]\nhalf_width_d = 99999999999999999999\n"); },
-                 "scene 't.toml': chute.half_width_d = 1e+20 is outside the allowed range (0, 1e5]");
-    expect_error([] { parse("", {"chute.half_width_d=-1_000_000_000_000_000_000_000"}); },
-                 "--set chute.half_width_d=-1_000_000_000_000_000_000_000: chute.half_width_d = -1e+21 is outside");
-    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 99999999999999999999]"}); },
-                 "shear.sweep_nu = [0.76, 0.89, 1e+20] is not [min, max, points] with min < max and an integer");
-    expect_error([] { parse("[material]\nd = 0.005\na0 = 1e400 # Pa\n"); },
-                 "scene 't.toml': material.a0 = 1e400 overflows a double; allowed: a number a double can hold");
+    // toml++ refuses integers beyond 64 bits and floats beyond a double: numbers, out of range,
+    // shown as the number they are (the value) or as typed (beyond a double).
+    EXPECT_EQ(expect_bad_input([] { parse("[chute]\nhalf_width_d = 99999999999999999999\n"); }, "chute.half_width_d").value(),
+              "1e+20");
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.half_width_d=-1_000_000_000_000_000_000_000"}); }, "chute.half_width_d")
+                  .value(),
+              "-1e+21");
+    EXPECT_EQ(expect_bad_input([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 99999999999999999999]"}); }, "shear.sweep_nu")
+                  .value(),
+              "[0.76, 0.89, 1e+20]");
+    EXPECT_EQ(expect_bad_input([] { parse("[material]\nd = 0.005\na0 = 1e400 # Pa\n"); }, "material.a0").value(), "1e400");
     // The literal kept is the one at the value's place, also after a rewrite earlier on its line.
-    expect_error([] { parse("[shear]\ncompare_phi_deg = [99999999999999999999, 1e-400]\n"); },
-                 "shear.compare_phi_deg = 1e-400 underflows a double");
+    EXPECT_EQ(expect_bad_input([] { parse("[shear]\ncompare_phi_deg = [99999999999999999999, 1e-400]\n"); },
+                               "shear.compare_phi_deg")
+                  .value(),
+              "1e-400");
     // A large number that fits is taken as it is (model.beta has no upper bound), and words stay words.
     EXPECT_EQ(parse("", {"model.beta=99999999999999999999"}).model.beta, 1e20);
-    expect_error([] { parse("", {"chute.g=12abc"}); }, "chute.g = \"12abc\" is not a number");
+    EXPECT_EQ(expect_bad_input([] { parse("", {"chute.g=12abc"}); }, "chute.g").value(), "\"12abc\"");
 }
 
 TEST(Scene, AnEmptySceneFileIsRefusedAndACommentRunsTheDefaults) {
@@ -107,9 +206,8 @@ TEST(Scene, AnEmptySceneFileIsRefusedAndACommentRunsTheDefaults) {
     std::ofstream(t.path / "empty.toml").close();
     std::ofstream(t.path / "blank.toml") << "\n  \r\n";
     std::ofstream(t.path / "comment.toml") << "# every key at its default\n";
-    expect_error([&] { load_scene((t.path / "empty.toml").string()); },
-                 "is empty (zero bytes); to run every key at its default on purpose, give a scene with a comment only");
-    expect_error([&] { load_scene((t.path / "blank.toml").string()); }, "holds only white space");
+    expect_bad_input([&] { load_scene((t.path / "empty.toml").string()); }, "scene");
+    expect_bad_input([&] { load_scene((t.path / "blank.toml").string()); }, "scene");
     const Scene s = load_scene((t.path / "comment.toml").string());
     EXPECT_EQ(s.material.phi_deg, Scene().material.phi_deg);
     EXPECT_EQ(s.chute.half_width_d, Scene().chute.half_width_d);
@@ -117,55 +215,38 @@ TEST(Scene, AnEmptySceneFileIsRefusedAndACommentRunsTheDefaults) {
 }
 
 TEST(Scene, RangesAreCheckedForTheProblemRun) {
-    // Errors name where the value came from: the --set, or the scene file.
-    auto bad = [](const std::string& set, const std::string& says) {
-        expect_error([&] { validate_shear(parse("", {set})); }, "--set " + set + ": " + says);
+    // Each value outside its key's range is a BadInput naming the key, with the --set as context.
+    auto bad = [](const std::string& set, const std::string& key = "") {
+        const std::string k = key.empty() ? set.substr(0, set.find('=')) : key;
+        const BadInput e = expect_bad_input([&] { validate_shear(parse("", {set})); }, k);
+        EXPECT_EQ(std::string(e.what()).rfind("--set " + set + ": ", 0), 0u) << e.what();
     };
-    bad("material.rho_s=0", "material.rho_s = 0 is outside the allowed range (0, 1e6] kg/m^3");
-    bad("material.d=-1", "material.d = -1 is outside the allowed range (0, 10] m");
-    bad("material.d=1e300", "material.d = 1e+300 is outside");
-    bad("material.phi_deg=95", "material.phi_deg = 95 is outside the allowed range [0.01, 90] deg");
-    bad("material.nu0=0.95", "material.nu0 = 0.95 is outside the allowed range [0, nu_inf = 0.9)");
-    bad("material.nu_inf=1.5", "material.nu_inf = 1.5 is outside the allowed range (0, 1]");
-    bad("material.a0=-2", "material.a0 = -2 is outside the allowed range [0, inf) Pa");
-    bad("model.beta=-1", "model.beta = -1 is outside the allowed range (0, inf)");
-    bad("model.conductivity_ratio=0", "model.conductivity_ratio = 0 is outside the allowed range (0, inf)");
-    bad("shear.nu=0.95", "shear.nu = 0.95 is outside the allowed range [nu0, nu_inf) = [0.75, 0.9)");
-    bad("shear.shear_rate=0", "shear.shear_rate = 0 is outside the allowed range [1e-9, 1e8] 1/s");
-    bad("shear.shear_rate=1e-300", "shear.shear_rate = 1e-300 is outside the allowed range [1e-9, 1e8] 1/s");
-    bad("shear.restitution=1.5", "shear.restitution = 1.5 is outside the allowed range (0, 1]");
-    bad("shear.sweep_nu=[0.7, 0.8, 10]", "shear.sweep_nu = [0.7, 0.8, 10] must lie in [nu0, nu_inf) = [0.75, 0.9)");
-    bad("shear.sweep_nu=[0.8, 0.9, 10]", "shear.sweep_nu = [0.8, 0.9, 10] must lie in");
-    bad("shear.sweep_shear_rate=[1e-12, 10, 5]", "shear.sweep_shear_rate = [1e-12, 10, 5] must lie in [1e-9, 1e8] 1/s");
-    bad("shear.sweep_shear_rate=[1, 1e9, 5]", "shear.sweep_shear_rate = [1, 1e+09, 5] must lie in [1e-9, 1e8] 1/s");
-    bad("shear.compare_phi_deg=[20, 100]", "shear.compare_phi_deg = 100 is outside the allowed range [0.01, 90] deg");
-    bad("shear.compare_restitution=[0.8]", "shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu");
-    bad("chute.g=-5", "chute.g = -5 is outside the allowed range (0, 1e4] m/s^2");
-    bad("chute.nu_wall=2", "chute.nu_wall = 2 is outside the allowed range (0, 1)");
-    bad("chute.half_width_d=0", "chute.half_width_d = 0 is outside the allowed range (0, 1e5]");
-    expect_error([] { validate_shear(parse("", {"shear.sweep_nu=[0.8, 0.85, 10]", "shear.compare_restitution=[0, 0.8]"})); },
-                 "shear.compare_restitution = 0 is outside the allowed range (0, 1]");
+    for (const char* set : {"material.rho_s=0", "material.d=-1", "material.d=1e300", "material.phi_deg=95",
+                            "material.nu0=0.95", "material.nu_inf=1.5", "material.a0=-2", "model.beta=-1",
+                            "model.conductivity_ratio=0", "shear.nu=0.95", "shear.shear_rate=0", "shear.shear_rate=1e-300",
+                            "shear.restitution=1.5", "shear.sweep_nu=[0.7, 0.8, 10]", "shear.sweep_nu=[0.8, 0.9, 10]",
+                            "shear.sweep_shear_rate=[1e-12, 10, 5]", "shear.sweep_shear_rate=[1, 1e9, 5]",
+                            "shear.compare_phi_deg=[20, 100]", "chute.g=-5", "chute.nu_wall=2", "chute.half_width_d=0"})
+        bad(set);
+    bad("shear.compare_restitution=[0.8]");  // without shear.sweep_nu
+    // The range stated is the one checked: nu in [nu0, nu_inf) at this material.
+    EXPECT_EQ(expect_bad_input([] { validate_shear(parse("", {"shear.nu=0.95"})); }, "shear.nu").allowed(),
+              "[nu0, nu_inf) = [0.75, 0.9)");
+    expect_bad_input([] { validate_shear(parse("", {"shear.sweep_nu=[0.8, 0.85, 10]", "shear.compare_restitution=[0, 0.8]"})); },
+                     "shear.compare_restitution");
     // A point count that is not a whole number in [2, 10000], or a sweep the wrong way round.
-    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 1e20]"}); }, "an integer number of points in [2, 10000]");
-    expect_error([] { parse("", {"shear.sweep_nu=[0.76, 0.89, 2.5]"}); }, "an integer number of points");
-    expect_error([] { parse("", {"shear.sweep_nu=[0.89, 0.76, 10]"}); }, "with min < max");
+    for (const char* set : {"shear.sweep_nu=[0.76, 0.89, 1e20]", "shear.sweep_nu=[0.76, 0.89, 2.5]", "shear.sweep_nu=[0.89, 0.76, 10]"})
+        expect_bad_input([&] { parse("", {set}); }, "shear.sweep_nu");
     // From a file, the file is named.
-    expect_error([] { validate_shear(parse("[shear]\nnu = 0.95\n")); }, "scene 't.toml': shear.nu = 0.95 is outside");
+    expect_error([] { validate_shear(parse("[shear]\nnu = 0.95\n")); }, "scene 't.toml': shear.nu = 0.95");
     // The chute's cross-checks are the chute's business: a wall friction above arctan(sin phi) is fine here.
     EXPECT_NO_THROW(validate_shear(parse("", {"chute.wall_friction_deg=80"})));
 }
 
-TEST(Scene, EachNumberIsRefusedWithTheRangeItsCheckUses) {
-    // chute.g said "(0, inf)" when it was not a number and "(0, 1e4]" when out of range.
-    expect_error([] { parse("", {"chute.g=\"strong\""}); }, "(0, 1e4] m/s^2");
-    expect_error([] { parse("", {"chute.g=2e4"}); }, "chute.g = 20000 is outside the allowed range (0, 1e4] m/s^2");
-}
-
 TEST(Scene, TableProblemsNameTheKey) {
-    expect_error([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); },
-                 "--set model.table=/nonexistent.h5: model.table = '/nonexistent.h5' does not exist; allowed: a regular, "
-                 "non-empty HDF5 file");
-    expect_error([] { shear_closures(parse("", {"material.phi_deg=0.005"})); }, "material.phi_deg = 0.005 is outside");
+    const BadInput e = expect_bad_input([] { shear_closures(parse("", {"model.table=/nonexistent.h5"})); }, "model.table");
+    EXPECT_EQ(std::string(e.what()).rfind("--set model.table=/nonexistent.h5: ", 0), 0u) << e.what();
+    expect_bad_input([] { shear_closures(parse("", {"material.phi_deg=0.005"})); }, "material.phi_deg");
     // A relative table path in a scene file is relative to the file's folder.
     const Scene s = parse_scene("[model]\ntable = \"t.h5\"\n", "/some/where/scene.toml");
     EXPECT_EQ(s.table, "/some/where/t.h5");
@@ -187,8 +268,7 @@ TEST(Scene, AScenesProblemIsTheOneItsSectionsName) {
         EXPECT_NE(std::string(e.what()).find("run granflow shear --scene t.toml"), std::string::npos) << e.what();
     }
     EXPECT_NO_THROW(check_scene_problem(shear, "shear"));
-    expect_error([] { check_scene_problem(parse("[chute]\nhalf_width_d = 10\n"), "shear"); },
-                 "has no [shear] section: it is a chute scene (it sets chute.half_width_d)");
+    expect_bad_input([] { check_scene_problem(parse("[chute]\nhalf_width_d = 10\n"), "shear"); }, "scene");
     // A key of the problem's own, from a --set or the file, makes it that problem's; a scene with
     // neither section (the defaults, a [material] only) is any problem's.
     EXPECT_NO_THROW(check_scene_problem(parse("[shear]\nnu = 0.8\n", {"chute.half_width_d=10"}), "chute"));
@@ -205,4 +285,21 @@ TEST(Scene, AScenesProblemIsTheOneItsSectionsName) {
         EXPECT_NE(r.out.find(std::string("has no [") + cmd + "] section"), std::string::npos) << r.out;
         EXPECT_FALSE(std::filesystem::exists(out)) << r.out;
     }
+}
+
+TEST(Scene, UnitSlipsAreWarnedNotRefused) {
+    // Issue 25 §8: --set material.d=5 (mm meant) solved 5 m grains without a word, and phi = 0.35
+    // (radians meant) too. Values no granular material has are a warning naming the key, the
+    // value and the likely slip; the scene is still valid (a warning, not an error).
+    EXPECT_TRUE(scene_warnings(parse("")).empty());  // the paper's 5 mm grains at 20 deg
+    EXPECT_TRUE(scene_warnings(parse("", {"material.d=0.1", "material.phi_deg=1"})).empty());  // at the edges
+    const auto d = scene_warnings(parse("", {"material.d=5"}));
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_EQ(d[0].rfind("--set material.d=5: material.d = 5 m", 0), 0u) << d[0];
+    EXPECT_NE(d[0].find("mm would be material.d = 0.005"), std::string::npos) << d[0];
+    const auto phi = scene_warnings(parse("[material]\nphi_deg = 0.35\n"));
+    ASSERT_EQ(phi.size(), 1u);
+    EXPECT_EQ(phi[0].rfind("scene 't.toml': material.phi_deg = 0.35 deg", 0), 0u) << phi[0];
+    EXPECT_NE(phi[0].find("rad would be material.phi_deg = 20.0535"), std::string::npos) << phi[0];  // 0.35 * 180/pi
+    EXPECT_EQ(scene_warnings(parse("", {"material.d=5", "material.phi_deg=0.35"})).size(), 2u);
 }

@@ -52,7 +52,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
                     r.flux_solves);
     if (!std::isnan(sol.slip_velocity))
         std::printf("  slip \"%s\": u_s = %.6g m/s   mass flux = %.6g kg/(m s)   mean velocity = %.6g m/s\n",
-                    solvers::slip_law_name(s.chute.slip.law), sol.slip_velocity, sol.mass_flux, sol.mean_velocity);
+                    solvers::slip_law_name(s.slip.law), sol.slip_velocity, sol.mass_flux, sol.mean_velocity);
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),

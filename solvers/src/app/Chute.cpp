@@ -38,9 +38,9 @@ void check_mode_keys(const Scene& s) {
                   "leave chute.mass_flux out, or set chute.control = \"mass_flux\"",
                   "nu_w is given, so the flux follows; set chute.control = \"mass_flux\" to give the flux and find nu_w");
     if (c.control == ChuteControl::MassFlux && !set("chute.mass_flux"))
-        key_error(s, "chute.mass_flux", "(not set)", "is missing", "(0, 1e9] kg/(m s)",
+        key_error(s, "chute.mass_flux", "(not set)", "is missing", chute_range::mass_flux.text(),
                   "chute.control = \"mass_flux\" needs the flux over the whole width 2b");
-    if (c.control == ChuteControl::MassFlux && c.slip.law == WallSlip::Law::None)
+    if (c.control == ChuteControl::MassFlux && s.slip.law == WallSlip::Law::None)
         key_error(s, "chute.slip", "\"none\"", "cannot be used with chute.control = \"mass_flux\"",
                   "\"given\", \"navier\" or \"johnson-jackson\"",
                   "without a slip law only u - u_s is known, not u, so no nu_w gives a flow rate");
@@ -48,19 +48,19 @@ void check_mode_keys(const Scene& s) {
     struct Param {
         const char* key;
         L law;
-        const char* allowed;
+        const KeyRange& range;
         double value;
     };
-    const Param params[] = {{"chute.slip_velocity", L::Given, "[0, 1e6] m/s", c.slip.velocity},
-                            {"chute.slip_length_d", L::Navier, "[0, 1e6]", c.slip.length_d},
-                            {"chute.specularity", L::JohnsonJackson, "(0, 1]", c.slip.specularity},
-                            {"chute.wall_restitution", L::JohnsonJackson, "[0, 1]", c.slip.restitution}};
+    const Param params[] = {{"chute.slip_velocity", L::Given, chute_range::slip_velocity, s.slip.velocity},
+                            {"chute.slip_length_d", L::Navier, chute_range::slip_length_d, s.slip.length_d},
+                            {"chute.specularity", L::JohnsonJackson, chute_range::specularity, s.slip.specularity},
+                            {"chute.wall_restitution", L::JohnsonJackson, chute_range::wall_restitution, s.slip.restitution}};
     for (const Param& q : params) {
-        if (set(q.key) && c.slip.law != q.law)
-            key_error(s, q.key, concat(q.value), concat("cannot be used with chute.slip = \"", slip_law_name(c.slip.law), "\""),
+        if (set(q.key) && s.slip.law != q.law)
+            key_error(s, q.key, concat(q.value), concat("cannot be used with chute.slip = \"", slip_law_name(s.slip.law), "\""),
                       concat("only with chute.slip = \"", slip_law_name(q.law), "\""), "the slip law set does not use it");
-        if (!set(q.key) && c.slip.law == q.law)
-            key_error(s, q.key, "(not set)", "is missing", q.allowed,
+        if (!set(q.key) && s.slip.law == q.law)
+            key_error(s, q.key, "(not set)", "is missing", q.range.text(),
                       concat("chute.slip = \"", slip_law_name(q.law), "\" needs it"));
     }
 }
@@ -83,13 +83,15 @@ ChuteProblem chute_problem(const Scene& s) {
     ChuteProblem p;
     p.material = s.material;
     p.model = s.model;
-    p.chute = {s.chute.half_width_d, s.chute.wall_friction_deg, s.chute.nu_wall, s.chute.nu_center, s.chute.g,
-               s.chute.closure};
-    p.slip = s.chute.slip;
+    p.chute = s.chute;
+    p.slip = s.slip;
     try {
-        p.validate();  // coefficients are not loaded yet: only their check can fail
+        // Before the table is read: the coefficients are not loaded, so their check fails, and the
+        // wall friction's is left to the check with them, which names material.phi_deg when no
+        // wall friction is admissible at this phi.
+        p.validate();
     } catch (BadInput& e) {
-        if (e.key().rfind("coefficients.", 0) != 0) {
+        if (e.key().rfind("coefficients.", 0) != 0 && e.key() != "chute.wall_friction_deg") {
             e.add_context(s.where(e.key()));
             throw;
         }
@@ -119,7 +121,7 @@ ChuteResult run_chute(const Scene& s, const std::vector<double>& sample_eta_d, i
         if (!(e >= 0 && e <= p.chute.half_width_d))
             throw BadInput("sample_eta_d", e, concat("[0, b/d = ", p.chute.half_width_d, "]"),
                            "a distance from the wall (0) to the centre, in particle diameters");
-    r.rel_tol = s.chute.rel_tol;
+    r.rel_tol = p.chute.rel_tol;
     if (s.chute.control == ChuteControl::MassFlux) {
         try {
             FluxRun f = solve_chute_for_flux(p, s.chute.mass_flux, r.rel_tol, points, max_points);

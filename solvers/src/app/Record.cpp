@@ -30,40 +30,11 @@ std::string now_utc() {
     return buf;
 }
 
-nlohmann::ordered_json number_or_kinetic(bool kinetic, double v) {
-    return kinetic ? nlohmann::ordered_json("kinetic") : nlohmann::ordered_json(v);
-}
-
-nlohmann::ordered_json section_inputs(const Scene& s, const std::string& section) {
-    if (section == "chute") {
-        const auto& c = s.chute;
-        nlohmann::ordered_json j = {{"half_width_d", c.half_width_d}, {"wall_friction_deg", c.wall_friction_deg},
-                                    {"nu_wall", c.nu_wall},           {"nu_center", c.nu_center},
-                                    {"g", c.g},                       {"rel_tol", c.rel_tol}};
-        // The modes only where they leave the paper's, so that its runs record what they did before.
-        if (c.closure == ChuteClosure::A0) j["closure"] = "a0", j.erase("nu_center");
-        if (c.control == ChuteControl::MassFlux) j["control"] = "mass_flux", j["mass_flux"] = c.mass_flux;
-        if (c.slip.law != WallSlip::Law::None) {
-            j["slip"] = slip_law_name(c.slip.law);
-            if (c.slip.law == WallSlip::Law::Given) j["slip_velocity"] = c.slip.velocity;
-            if (c.slip.law == WallSlip::Law::Navier) j["slip_length_d"] = c.slip.length_d;
-            if (c.slip.law == WallSlip::Law::JohnsonJackson)
-                j["specularity"] = c.slip.specularity, j["wall_restitution"] = c.slip.restitution;
-        }
-        return j;
-    }
-    if (section == "shear") {
-        const auto& h = s.shear;
-        nlohmann::ordered_json j = {{"nu", h.nu}, {"shear_rate", h.shear_rate}};
-        if (h.restitution) j["restitution"] = *h.restitution;
-        auto sweep = [](const Sweep& w) { return nlohmann::ordered_json::array({w.min, w.max, w.points}); };
-        if (h.sweep_nu) j["sweep_nu"] = sweep(*h.sweep_nu);
-        if (h.sweep_shear_rate) j["sweep_shear_rate"] = sweep(*h.sweep_shear_rate);
-        if (!h.compare_phi_deg.empty()) j["compare_phi_deg"] = h.compare_phi_deg;
-        if (!h.compare_restitution.empty()) j["compare_restitution"] = h.compare_restitution;
-        return j;
-    }
-    return nullptr;
+// The SI echo of the inputs a unit slip would change most (d, rho_s, b).
+nlohmann::ordered_json inputs_si(const Scene& s, const std::string& section) {
+    nlohmann::ordered_json j = {{"d_m", s.material.d}, {"rho_s_kg_m3", s.material.rho_s}};
+    if (section == "chute") j["half_width_m"] = s.chute.half_width_d * s.material.d;
+    return j;
 }
 
 }  // namespace
@@ -123,28 +94,23 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
     const bool named = s.source.size() > 1 && s.source.front() == '<' && s.source.back() == '>';
     r.scene = named ? s.source : fs::absolute(s.source).lexically_normal().string();
     r.overrides = s.overrides;
-    const auto& m = s.material;
-    const auto& o = s.model;
-    r.inputs["material"] = {{"phi_deg", m.phi_deg}, {"rho_s", m.rho_s},   {"d", m.d},
-                            {"nu0", m.nu0},         {"nu_inf", m.nu_inf}, {"a0", m.a0}};
-    r.inputs["model"] = {
-        {"coefficients", s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table"},
-        {"beta", number_or_kinetic(o.beta_mode == ModelOptions::Beta::Kinetic, o.beta)},
-        {"conductivity_ratio", number_or_kinetic(o.conductivity_mode == ModelOptions::Conductivity::Kinetic, o.kappa)},
-        {"radial_distribution", o.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"}};
-    r.inputs["model"]["average"] = s.average == Scene::Average::Full ? "full" : "first-order";
+    // Each key's entry is declared with the key (scene_inputs, Scene.cpp); the tables are
+    // recorded by their absolute path.
+    r.inputs["material"] = scene_inputs(s, "material");
+    r.inputs["model"] = scene_inputs(s, "model");
     if (s.average == Scene::Average::Full) {
         r.full_table = fs::absolute(find_full_table(s.full_table)).lexically_normal().string();
         r.inputs["model"]["full_table"] = r.full_table;
         r.full_table_sha256 = table_checksum(r.full_table);
     }
-    if (auto j = section_inputs(s, section); !j.is_null()) r.inputs[section] = std::move(j);  // "coefficients": none
-    r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     if (s.coefficients == CoefficientSource::Kind::Table) {
         r.table = fs::absolute(find_table(s.table)).lexically_normal().string();
         r.inputs["model"]["table"] = r.table;
         r.table_sha256 = table_checksum(r.table);
     }
+    if (section == "chute" || section == "shear") r.inputs[section] = scene_inputs(s, section);
+    r.inputs_si = inputs_si(s, section);
+    r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     r.version = kGitDescribe;
     r.dirty = r.version.ends_with("-dirty");
     r.date_utc = now_utc();
@@ -157,6 +123,7 @@ nlohmann::ordered_json to_json(const RunRecord& r) {
     j["scene"] = r.scene;
     j["overrides"] = r.overrides;
     j["inputs"] = r.inputs;
+    if (!r.inputs_si.is_null()) j["inputs_si"] = r.inputs_si;
     j["coefficients"] = r.coefficients;
     if (!r.table.empty()) j["table"] = {{"path", r.table}, {"sha256", r.table_sha256}};
     if (!r.full_table.empty()) j["full_table"] = {{"path", r.full_table}, {"sha256", r.full_table_sha256}};

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <cmath>
@@ -12,13 +13,17 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <regex>
 #include <charconv>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 #include <toml++/toml.h>
 
+#include "granflow/app/Chute.hpp"
 #include "granflow/io/DataFiles.hpp"
+#include "granflow/problems/shear/SimpleShear.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/app/Record.hpp"
 #include "granflow/model/FrictionAngle.hpp"
@@ -65,22 +70,6 @@ std::vector<double> numbers(const std::string& key, const toml::node& n, const s
     return v;
 }
 
-// A number, or "kinetic" (none) for the kinetic-theory form `equation`.
-std::optional<double> number_or_kinetic(const std::string& key, const toml::node& n, const std::string& equation) {
-    if (auto w = n.as_string()) {
-        if (w->get() != "kinetic") wrong(key, n, "a number in (0, inf) or \"kinetic\"", "(0, inf) or \"kinetic\" " + equation);
-        return std::nullopt;
-    }
-    return number(key, n, "(0, inf) or \"kinetic\" " + equation);
-}
-
-Sweep sweep(const std::string& key, const toml::node& n, const std::string& range) {
-    const auto v = numbers(key, n, range);
-    if (v.size() != 3 || v[2] != std::floor(v[2]) || !(v[2] >= 2 && v[2] <= 10000) || !(v[0] < v[1]))
-        wrong(key, n, "[min, max, points] with min < max and an integer number of points in [2, 10000]", range);
-    return {v[0], v[1], static_cast<int>(v[2])};
-}
-
 // A path a scene file gives, relative to that file's folder (origin "scene 'file'"); one from
 // --set stays relative to the working directory.
 std::string scene_path(const std::string& origin, std::string path) {
@@ -91,125 +80,258 @@ std::string scene_path(const std::string& origin, std::string path) {
     return path;
 }
 
-// The scene's keys: section, name, and how a TOML value sets it (type checked here; ranges are
-// checked once the whole scene is known, because some depend on others).
+using Json = nlohmann::ordered_json;
+
+// What a key holds, which decides how its TOML value is read and what docs/scenes.md calls it.
+enum class Type { Number, NumberOrKinetic, Choice, Path, Sweep, Numbers };
+
+// A TOML value read as its key's type: the number (NaN for "kinetic"), the choice's index, the
+// path, the sweep or the numbers.
+struct Read {
+    double x = 0;
+    std::size_t choice = 0;
+    std::string path;
+    Sweep sweep;
+    std::vector<double> list;
+};
+
+// One scene key, declared once (issue 25 §3): its type, its own range (a number's, an array's
+// elements', a sweep's ends') with the unit, the ranges tied to other keys (`also`, checked by
+// the problem), its default (`value` of a default Scene; null: none), what the record holds
+// (`value`, where `recorded` says), and the meaning in its docs/scenes.md row, which
+// scene_docs_table() writes from these. The parser's type errors, the checks at load
+// (check_key_ranges) and the docs all print allowed_text().
 struct Key {
     const char* section;
     const char* name;
-    std::function<void(Scene&, const std::string&, const toml::node&)> set;
+    Type type;
+    std::optional<KeyRange> range;
+    const char* also;                  // "" none; with no range, the whole allowed range
+    std::vector<const char*> choices;  // Type::Choice
+    const char* unit;                  // a key without a range's unit ("" none)
+    const char* meaning;
+    std::function<void(Scene&, const Read&)> set;
+    std::function<Json(const Scene&)> value;
+    std::function<bool(const Scene&)> recorded = {};  // empty: whenever value is not null
+    const char* default_text = "";                    // the docs' default when value's would mislead
 };
 
-// The [chute] keys (keys() appends them): the geometry, the tolerance, and the closure, control
-// and slip modes of issue 15 with their parameters.
-std::vector<Key> chute_keys() {
+std::string allowed_text(const Key& k) {
+    std::string out;
+    if (k.type == Type::Choice)
+        for (const char* c : k.choices) out += concat(out.empty() ? "" : ", ", '"', c, '"');
+    if (k.range) out = k.range->text();
+    // "(0, inf) or \"kinetic\"", "(0, 1), and in (nu0, nu_center)".
+    const bool alternative = std::string_view(k.also).starts_with("or ");
+    if (*k.also) out += out.empty() ? std::string(k.also) : concat(alternative ? " " : ", and ", k.also);
+    return out;
+}
+
+Read read_value(const Key& k, const std::string& key, const toml::node& n) {
+    const std::string allowed = allowed_text(k);
+    Read r;
+    switch (k.type) {
+        case Type::Number: r.x = number(key, n, allowed); break;
+        case Type::NumberOrKinetic:
+            if (n.as_string() && n.as_string()->get() != "kinetic") wrong(key, n, "a number or \"kinetic\"", allowed);
+            r.x = n.as_string() ? std::nan("") : number(key, n, allowed);
+            break;
+        case Type::Choice: {
+            const std::string w = word(key, n, allowed);
+            r.choice = std::find(k.choices.begin(), k.choices.end(), w) - k.choices.begin();
+            if (r.choice == k.choices.size()) wrong(key, n, "one of the choices", allowed);
+            break;
+        }
+        case Type::Path:
+            r.path = word(key, n, allowed);
+            if (r.path.empty()) wrong(key, n, "a path", allowed);
+            break;
+        case Type::Sweep: {
+            const auto v = numbers(key, n, allowed);
+            if (v.size() != 3 || v[2] != std::floor(v[2]) || !(v[2] >= 2 && v[2] <= 10000) || !(v[0] < v[1]))
+                wrong(key, n, "[min, max, points] with min < max and an integer number of points in [2, 10000]", allowed);
+            r.sweep = {v[0], v[1], static_cast<int>(v[2])};
+            break;
+        }
+        case Type::Numbers: r.list = numbers(key, n, allowed); break;
+    }
+    return r;
+}
+
+Json sweep_json(const std::optional<Sweep>& w) {
+    return w ? Json::array({w->min, w->max, w->points}) : Json(nullptr);
+}
+Json kinetic_or(bool kinetic, double v) { return kinetic ? Json("kinetic") : Json(v); }
+// A parameter whose default is a placeholder: its value only where the scene sets it.
+Json if_set(const Scene& s, const char* key, double v) { return s.origin.count(key) ? Json(v) : Json(nullptr); }
+
+using Beta = ModelOptions::Beta;
+using Conductivity = ModelOptions::Conductivity;
+using L = WallSlip::Law;
+constexpr KeyRange kUnit01{0, 1, true, false};
+
+// The [material] and [model] keys.
+std::vector<Key> material_model_keys() {
     return {
-        {"chute", "half_width_d", [](Scene& s, auto& key, auto& n) { s.chute.half_width_d = number(key, n, "(0, 1e5]"); }},
-        {"chute", "wall_friction_deg",
-         [](Scene& s, auto& key, auto& n) { s.chute.wall_friction_deg = number(key, n, "(0, arctan(sin phi)] deg"); }},
-        {"chute", "nu_wall", [](Scene& s, auto& key, auto& n) { s.chute.nu_wall = number(key, n, "(nu0, nu_center)"); }},
-        {"chute", "nu_center", [](Scene& s, auto& key, auto& n) { s.chute.nu_center = number(key, n, "(nu_wall, nu_inf)"); }},
-        {"chute", "g", [](Scene& s, auto& key, auto& n) { s.chute.g = number(key, n, "(0, 1e4] m/s^2"); }},
-        {"chute", "rel_tol", [](Scene& s, auto& key, auto& n) { s.chute.rel_tol = number(key, n, "[1e-12, 1e-2]"); }},
-        {"chute", "closure",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "\"nu_center\" or \"a0\"");
-             if (w == "nu_center") s.chute.closure = ChuteClosure::NuCenter;
-             else if (w == "a0") s.chute.closure = ChuteClosure::A0;
-             else wrong(key, n, "one of the closures", "\"nu_center\" (nu_c given, the paper's), \"a0\" (material.a0 given)");
-         }},
-        {"chute", "control",
-         [](Scene& s, auto& key, auto& n) {
-             const auto w = word(key, n, "\"nu_wall\" or \"mass_flux\"");
-             if (w == "nu_wall") s.chute.control = ChuteControl::NuWall;
-             else if (w == "mass_flux") s.chute.control = ChuteControl::MassFlux;
-             else wrong(key, n, "one of the controls", "\"nu_wall\" (nu_w given, the paper's), \"mass_flux\" (chute.mass_flux given)");
-         }},
-        {"chute", "mass_flux", [](Scene& s, auto& key, auto& n) { s.chute.mass_flux = number(key, n, "(0, 1e9] kg/(m s)"); }},
-        {"chute", "slip",
-         [](Scene& s, auto& key, auto& n) {
-             using L = WallSlip::Law;
-             const auto w = word(key, n, "a slip law");
-             if (w == "none") s.chute.slip.law = L::None;
-             else if (w == "given") s.chute.slip.law = L::Given;
-             else if (w == "navier") s.chute.slip.law = L::Navier;
-             else if (w == "johnson-jackson") s.chute.slip.law = L::JohnsonJackson;
-             else wrong(key, n, "one of the slip laws", "\"none\", \"given\", \"navier\", \"johnson-jackson\"");
-         }},
-        {"chute", "slip_velocity", [](Scene& s, auto& key, auto& n) { s.chute.slip.velocity = number(key, n, "[0, 1e6] m/s"); }},
-        {"chute", "slip_length_d", [](Scene& s, auto& key, auto& n) { s.chute.slip.length_d = number(key, n, "[0, 1e6]"); }},
-        {"chute", "specularity", [](Scene& s, auto& key, auto& n) { s.chute.slip.specularity = number(key, n, "(0, 1]"); }},
-        {"chute", "wall_restitution",
-         [](Scene& s, auto& key, auto& n) { s.chute.slip.restitution = number(key, n, "[0, 1]"); }},
+        {"material", "phi_deg", Type::Number, KeyRange{kPhiMinDeg, kPhiMaxDeg, false, false, "deg"}, "", {}, "",
+         "critical-state friction angle φ (2.24)", [](Scene& s, const Read& r) { s.material.phi_deg = r.x; },
+         [](const Scene& s) { return Json(s.material.phi_deg); }},
+        {"material", "rho_s", Type::Number, KeyRange{0, 1e6, true, false, "kg/m^3"}, "", {}, "", "particle density ρ_s",
+         [](Scene& s, const Read& r) { s.material.rho_s = r.x; }, [](const Scene& s) { return Json(s.material.rho_s); }},
+        {"material", "d", Type::Number, KeyRange{0, 10, true, false, "m"}, "", {}, "", "particle diameter (in metres)",
+         [](Scene& s, const Read& r) { s.material.d = r.x; }, [](const Scene& s) { return Json(s.material.d); }},
+        {"material", "nu0", Type::Number, KeyRange{0, 1, false, true}, "below nu_inf", {}, "",
+         "minimum solids fraction ν₀ (2.43)", [](Scene& s, const Read& r) { s.material.nu0 = r.x; },
+         [](const Scene& s) { return Json(s.material.nu0); }},
+        {"material", "nu_inf", Type::Number, KeyRange{0, 1, true, false}, "above nu0", {}, "",
+         "closest-packing solids fraction ν∞ (2.43), (2.46)", [](Scene& s, const Read& r) { s.material.nu_inf = r.x; },
+         [](const Scene& s) { return Json(s.material.nu_inf); }},
+        {"material", "a0", Type::Number, KeyRange{0, kInf, false, true, "Pa"}, "", {}, "",
+         "reference yield size a₀ (2.43); used by the chute only with chute.closure = \"a0\"",
+         [](Scene& s, const Read& r) { s.material.a0 = r.x; }, [](const Scene& s) { return Json(s.material.a0); }},
+        {"model", "coefficients", Type::Choice, {}, "", {"table", "exact"}, "",
+         "A, B, D from the interpolated table or the exact Carlson evaluation",
+         [](Scene& s, const Read& r) { s.coefficients = r.choice ? CoefficientSource::Kind::Exact : CoefficientSource::Kind::Table; },
+         [](const Scene& s) { return Json(s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table"); }},
+        {"model", "beta", Type::NumberOrKinetic, KeyRange{0, kInf, true, true}, "or \"kinetic\" (2.52)", {}, "",
+         "β of (2.48); \"kinetic\" is (2.52)",
+         [](Scene& s, const Read& r) {
+             s.model.beta_mode = std::isnan(r.x) ? Beta::Kinetic : Beta::Constant;
+             if (!std::isnan(r.x)) s.model.beta = r.x;
+         },
+         [](const Scene& s) { return kinetic_or(s.model.beta_mode == Beta::Kinetic, s.model.beta); }},
+        {"model", "conductivity_ratio", Type::NumberOrKinetic, KeyRange{0, kInf, true, true}, "or \"kinetic\" (2.53)", {}, "",
+         "κ = k/μ; \"kinetic\" is (2.53)",
+         [](Scene& s, const Read& r) {
+             s.model.conductivity_mode = std::isnan(r.x) ? Conductivity::Kinetic : Conductivity::Constant;
+             if (!std::isnan(r.x)) s.model.kappa = r.x;
+         },
+         [](const Scene& s) { return kinetic_or(s.model.conductivity_mode == Conductivity::Kinetic, s.model.kappa); }},
+        {"model", "radial_distribution", Type::Choice, {}, "", {"savage", "jenkins"}, "", "G per (2.46) or (2.45)",
+         [](Scene& s, const Read& r) { s.model.radial = r.choice ? ModelOptions::Radial::Jenkins : ModelOptions::Radial::Savage; },
+         [](const Scene& s) { return Json(s.model.radial == ModelOptions::Radial::Savage ? "savage" : "jenkins"); }},
+        {"model", "average", Type::Choice, {}, "", {"first-order", "full"}, "",
+         "the closure along e_xy: the paper's first order (2.36)–(2.39), or the full Gaussian average (2.32) at the "
+         "flow's own ⟨e_xy⟩/ε, from the full-average table (`docs/full-average.md`)",
+         [](Scene& s, const Read& r) { s.average = r.choice ? Scene::Average::Full : Scene::Average::FirstOrder; },
+         [](const Scene& s) { return Json(s.average == Scene::Average::Full ? "full" : "first-order"); }},
+        {"model", "full_table", Type::Path, {}, "a non-empty path", {}, "",
+         "the full-average table (`docs/table-format.md`), opened only when `average = \"full\"`; relative paths as for "
+         "`table`; left out, found as `table` is (`$GRANFLOW_FULL_TABLE`)",
+         [](Scene& s, const Read& r) { s.full_table = scene_path(s.origin["model.full_table"], r.path); },
+         [](const Scene& s) { return Json(s.full_table); }, [](const Scene& s) { return s.average == Scene::Average::Full; },
+         "the shipped full-average table"},
+        {"model", "table", Type::Path, {}, "a non-empty path", {}, "",
+         "the coefficient table (`docs/table-format.md`); a relative path in a scene file is relative to the file's "
+         "folder, in `--set` to the working directory. Left out: the shipped table, found at run time "
+         "(`$GRANFLOW_TABLE`, the installed `share/granflow`, the source tree; `docs/cpp.md`)",
+         [](Scene& s, const Read& r) { s.table = scene_path(s.origin["model.table"], r.path); },
+         [](const Scene& s) { return Json(s.table); },
+         [](const Scene& s) { return s.coefficients == CoefficientSource::Kind::Table; }, "the shipped table"},
+    };
+}
+
+// The [shear] keys: checked by the simple shear only (validate_shear), never at load.
+std::vector<Key> shear_keys() {
+    const KeyRange rate{kMinShearRate, kMaxShearRate, false, false, "1/s"};
+    return {
+        {"shear", "nu", Type::Number, {}, "[nu0, nu_inf)", {}, "", "solids fraction of the state",
+         [](Scene& s, const Read& r) { s.shear.nu = r.x; }, [](const Scene& s) { return Json(s.shear.nu); }},
+        {"shear", "shear_rate", Type::Number, rate, "", {}, "", "du/dy of the state",
+         [](Scene& s, const Read& r) { s.shear.shear_rate = r.x; }, [](const Scene& s) { return Json(s.shear.shear_rate); }},
+        {"shear", "restitution", Type::Number, kUnit01, "", {}, "", "e_r for the kinetic-theory ratio in `summary.json`",
+         [](Scene& s, const Read& r) { s.shear.restitution = r.x; },
+         [](const Scene& s) { return s.shear.restitution ? Json(*s.shear.restitution) : Json(nullptr); }},
+        {"shear", "sweep_nu", Type::Sweep, {}, "min < max in [nu0, nu_inf), 2–10000 points", {}, "",
+         "linear sweep of ν at `shear_rate`", [](Scene& s, const Read& r) { s.shear.sweep_nu = r.sweep; },
+         [](const Scene& s) { return sweep_json(s.shear.sweep_nu); }},
+        {"shear", "sweep_shear_rate", Type::Sweep, rate, "min < max, 2–10000 points", {}, "",
+         "log-spaced sweep of du/dy at `nu`", [](Scene& s, const Read& r) { s.shear.sweep_shear_rate = r.sweep; },
+         [](const Scene& s) { return sweep_json(s.shear.sweep_shear_rate); }},
+        {"shear", "compare_phi_deg", Type::Numbers, KeyRange{kPhiMinDeg, kPhiMaxDeg, false, false, "deg"}, "", {}, "",
+         "Figure 7: (3.5) at these φ over `sweep_nu`", [](Scene& s, const Read& r) { s.shear.compare_phi_deg = r.list; },
+         [](const Scene& s) { return Json(s.shear.compare_phi_deg); },
+         [](const Scene& s) { return !s.shear.compare_phi_deg.empty(); }},
+        {"shear", "compare_restitution", Type::Numbers, kUnit01, "", {}, "",
+         "Figure 7: kinetic theory at these e_r over `sweep_nu`",
+         [](Scene& s, const Read& r) { s.shear.compare_restitution = r.list; },
+         [](const Scene& s) { return Json(s.shear.compare_restitution); },
+         [](const Scene& s) { return !s.shear.compare_restitution.empty(); }},
+    };
+}
+
+// The [chute] keys, with the problem's ranges (chute_range, ChuteSolver.hpp).
+std::vector<Key> chute_keys() {
+    namespace R = chute_range;
+    auto a0 = [](const Scene& s) { return s.chute.closure == ChuteClosure::A0; };
+    auto flux = [](const Scene& s) { return s.chute.control == ChuteControl::MassFlux; };
+    return {
+        {"chute", "half_width_d", Type::Number, R::half_width_d, "", {}, "", "half-width b in particle diameters, b/d",
+         [](Scene& s, const Read& r) { s.chute.half_width_d = r.x; }, [](const Scene& s) { return Json(s.chute.half_width_d); }},
+        {"chute", "wall_friction_deg", Type::Number, R::wall_friction_deg,
+         "at most arctan(sin phi), with tan(delta) above the closure's simple-shear stress ratio (docs/chute.md)", {}, "",
+         "wall friction angle δ (4.9); the admissible range is in `docs/chute.md` (first order: none below φ = 18.414°)",
+         [](Scene& s, const Read& r) { s.chute.wall_friction_deg = r.x; },
+         [](const Scene& s) { return Json(s.chute.wall_friction_deg); }},
+        {"chute", "nu_wall", Type::Number, R::nu_wall, "in (nu0, nu_center)", {}, "", "solids fraction at the wall ν_w",
+         [](Scene& s, const Read& r) { s.chute.nu_wall = r.x; }, [](const Scene& s) { return Json(s.chute.nu_wall); }},
+        {"chute", "nu_center", Type::Number, R::nu_center, "in (nu_wall, nu_inf)", {}, "",
+         "solids fraction at the centreline ν_c", [](Scene& s, const Read& r) { s.chute.nu_center = r.x; },
+         [](const Scene& s) { return Json(s.chute.nu_center); }, [a0](const Scene& s) { return !a0(s); }},
+        {"chute", "g", Type::Number, R::g, "", {}, "", "gravity", [](Scene& s, const Read& r) { s.chute.g = r.x; },
+         [](const Scene& s) { return Json(s.chute.g); }},
+        {"chute", "rel_tol", Type::Number, R::rel_tol, "", {}, "",
+         "the estimated relative error the chute solve must reach; the grid is refined until it does (docs/chute.md)",
+         [](Scene& s, const Read& r) { s.chute.rel_tol = r.x; }, [](const Scene& s) { return Json(s.chute.rel_tol); }},
+        {"chute", "closure", Type::Choice, {}, "", {"nu_center", "a0"}, "",
+         "how a₀ of (2.47) is fixed: `\"nu_center\"` (the paper's) gives ν_c and derives a₀; `\"a0\"` takes "
+         "`material.a0` and derives ν_c (reported as `nu_center`). Setting `material.a0` with `\"nu_center\"`, or "
+         "`nu_center` with `\"a0\"`, is an error",
+         [](Scene& s, const Read& r) { s.chute.closure = r.choice ? ChuteClosure::A0 : ChuteClosure::NuCenter; },
+         [](const Scene& s) { return Json(s.chute.closure == ChuteClosure::A0 ? "a0" : "nu_center"); }, a0},
+        {"chute", "control", Type::Choice, {}, "", {"nu_wall", "mass_flux"}, "",
+         "what fixes the wall: ν_w given (the paper's), or the flow rate `mass_flux`, which ν_w adjusts to (needs a "
+         "`slip` law other than \"none\")",
+         [](Scene& s, const Read& r) { s.chute.control = r.choice ? ChuteControl::MassFlux : ChuteControl::NuWall; },
+         [](const Scene& s) { return Json(s.chute.control == ChuteControl::MassFlux ? "mass_flux" : "nu_wall"); }, flux},
+        {"chute", "mass_flux", Type::Number, R::mass_flux, "", {}, "",
+         "the mass flow rate per unit depth over the whole width 2b, with `control = \"mass_flux\"` only; `nu_wall` is "
+         "then the root-find's first guess",
+         [](Scene& s, const Read& r) { s.chute.mass_flux = r.x; },
+         [](const Scene& s) { return if_set(s, "chute.mass_flux", s.chute.mass_flux); }, flux},
+        {"chute", "slip", Type::Choice, {}, "", {"none", "given", "navier", "johnson-jackson"}, "",
+         "the wall slip u_s: left open (the paper's: only u − u_s), given, u_s = ℓ\\|du/dy\\|_w, or the Johnson–Jackson "
+         "wall of disks (`docs/chute.md`, \"Wall slip\")",
+         [](Scene& s, const Read& r) { s.slip.law = static_cast<L>(r.choice); },
+         [](const Scene& s) { return Json(slip_law_name(s.slip.law)); },
+         [](const Scene& s) { return s.slip.law != L::None; }},
+        {"chute", "slip_velocity", Type::Number, R::slip_velocity, "", {}, "",
+         "u_s, with `slip = \"given\"` only (and then required)", [](Scene& s, const Read& r) { s.slip.velocity = r.x; },
+         [](const Scene& s) { return if_set(s, "chute.slip_velocity", s.slip.velocity); },
+         [](const Scene& s) { return s.slip.law == L::Given; }},
+        {"chute", "slip_length_d", Type::Number, R::slip_length_d, "", {}, "",
+         "the Navier slip length ℓ/d, with `slip = \"navier\"` only (and then required)",
+         [](Scene& s, const Read& r) { s.slip.length_d = r.x; },
+         [](const Scene& s) { return if_set(s, "chute.slip_length_d", s.slip.length_d); },
+         [](const Scene& s) { return s.slip.law == L::Navier; }},
+        {"chute", "specularity", Type::Number, R::specularity, "", {}, "",
+         "the fraction φ′ of diffuse wall collisions, with `slip = \"johnson-jackson\"` only (and then required)",
+         [](Scene& s, const Read& r) { s.slip.specularity = r.x; },
+         [](const Scene& s) { return if_set(s, "chute.specularity", s.slip.specularity); },
+         [](const Scene& s) { return s.slip.law == L::JohnsonJackson; }},
+        {"chute", "wall_restitution", Type::Number, R::wall_restitution, "", {}, "",
+         "the particle–wall restitution e_w, with `slip = \"johnson-jackson\"` only (and then required)",
+         [](Scene& s, const Read& r) { s.slip.restitution = r.x; },
+         [](const Scene& s) { return if_set(s, "chute.wall_restitution", s.slip.restitution); },
+         [](const Scene& s) { return s.slip.law == L::JohnsonJackson; }},
     };
 }
 
 const std::vector<Key>& keys() {  // declarative table: one row per scene key
     static const std::vector<Key> k = [] {
-        std::vector<Key> v = {
-            {"material", "phi_deg", [](Scene& s, auto& key, auto& n) { s.material.phi_deg = number(key, n, "[0.01, 90] deg"); }},
-            {"material", "rho_s", [](Scene& s, auto& key, auto& n) { s.material.rho_s = number(key, n, "(0, 1e6] kg/m^3"); }},
-            {"material", "d", [](Scene& s, auto& key, auto& n) { s.material.d = number(key, n, "(0, 10] m"); }},
-            {"material", "nu0", [](Scene& s, auto& key, auto& n) { s.material.nu0 = number(key, n, "[0, nu_inf)"); }},
-            {"material", "nu_inf", [](Scene& s, auto& key, auto& n) { s.material.nu_inf = number(key, n, "(nu0, 1]"); }},
-            {"material", "a0", [](Scene& s, auto& key, auto& n) { s.material.a0 = number(key, n, "[0, inf) Pa"); }},
-            {"model", "coefficients",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto w = word(key, n, "\"table\" or \"exact\"");
-                 if (w != "table" && w != "exact") wrong(key, n, "one of the sources", "\"table\", \"exact\"");
-                 s.coefficients = CoefficientSource::parse_kind(w);
-             }},
-            {"model", "table",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto w = word(key, n, "a path to a coefficient table");
-                 if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.table out for the shipped table)");
-                 s.table = scene_path(s.origin[key], w);
-             }},
-            {"model", "average",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto w = word(key, n, "\"first-order\" or \"full\"");
-                 if (w == "first-order") s.average = Scene::Average::FirstOrder;
-                 else if (w == "full") s.average = Scene::Average::Full;
-                 else wrong(key, n, "one of the closures", "\"first-order\" (2.36)-(2.39), \"full\" (2.32)");
-             }},
-            {"model", "full_table",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto w = word(key, n, "a path to a full-average table");
-                 if (w.empty()) wrong(key, n, "a path", "a non-empty path (leave model.full_table out for the shipped table)");
-                 s.full_table = scene_path(s.origin[key], w);
-             }},
-            {"model", "beta",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto v = number_or_kinetic(key, n, "(2.52)");
-                 s.model.beta_mode = v ? ModelOptions::Beta::Constant : ModelOptions::Beta::Kinetic;
-                 if (v) s.model.beta = *v;
-             }},
-            {"model", "conductivity_ratio",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto v = number_or_kinetic(key, n, "(2.53)");
-                 s.model.conductivity_mode = v ? ModelOptions::Conductivity::Constant : ModelOptions::Conductivity::Kinetic;
-                 if (v) s.model.kappa = *v;
-             }},
-            {"model", "radial_distribution",
-             [](Scene& s, auto& key, auto& n) {
-                 const auto w = word(key, n, "\"savage\" (2.46) or \"jenkins\" (2.45)");
-                 if (w == "savage") s.model.radial = ModelOptions::Radial::Savage;
-                 else if (w == "jenkins") s.model.radial = ModelOptions::Radial::Jenkins;
-                 else wrong(key, n, "one of the radial distributions", "\"savage\" (2.46), \"jenkins\" (2.45)");
-             }},
-            {"shear", "nu", [](Scene& s, auto& key, auto& n) { s.shear.nu = number(key, n, "[nu0, nu_inf)"); }},
-            {"shear", "shear_rate", [](Scene& s, auto& key, auto& n) { s.shear.shear_rate = number(key, n, "[1e-9, 1e8] 1/s"); }},
-            {"shear", "restitution", [](Scene& s, auto& key, auto& n) { s.shear.restitution = number(key, n, "(0, 1]"); }},
-            {"shear", "sweep_nu", [](Scene& s, auto& key, auto& n) { s.shear.sweep_nu = sweep(key, n, "nu in [nu0, nu_inf), 2 to 10000 points"); }},
-            {"shear", "sweep_shear_rate",
-             [](Scene& s, auto& key, auto& n) {
-                 s.shear.sweep_shear_rate = sweep(key, n, "rates in [1e-9, 1e8] 1/s, 2 to 10000 points");
-             }},
-            {"shear", "compare_phi_deg",
-             [](Scene& s, auto& key, auto& n) { s.shear.compare_phi_deg = numbers(key, n, "angles in [0.01, 90] deg"); }},
-            {"shear", "compare_restitution",
-             [](Scene& s, auto& key, auto& n) { s.shear.compare_restitution = numbers(key, n, "values in (0, 1]"); }},
-        };
-        for (Key& c : chute_keys()) v.push_back(std::move(c));
+        std::vector<Key> v = material_model_keys();
+        for (auto* more : {&shear_keys, &chute_keys})
+            for (Key& c : (*more)()) v.push_back(std::move(c));
         return v;
     }();
     return k;
@@ -230,7 +352,7 @@ void set_key(Scene& s, const std::string& section, const std::string& name, cons
             const std::string key = section + "." + name;
             s.origin[key] = origin;
             try {
-                k.set(s, key, value);
+                k.set(s, read_value(k, key, value));
             } catch (Error& e) {
                 e.add_context(origin);
                 throw;
@@ -238,11 +360,13 @@ void set_key(Scene& s, const std::string& section, const std::string& name, cons
             return;
         }
     const std::string known = known_keys(section);
-    if (known.empty())
-        throw Error(concat(origin, ": unknown section [", section, "]; the sections are [material], [model], [shear], [chute]"),
-                    Error::Kind::BadInput);
-    throw Error(concat(origin, ": unknown key '", section, ".", name, "'; the keys of [", section, "] are: ", known),
-                Error::Kind::BadInput);
+    BadInput e = known.empty()
+                     ? BadInput(section + "." + name, text_of(value), "the sections [material], [model], [shear], [chute]",
+                                "docs/scenes.md lists every key", concat("is in an unknown section [", section, "]"))
+                     : BadInput(section + "." + name, text_of(value), concat("the keys of [", section, "]: ", known), {},
+                                "is an unknown key");
+    e.add_context(origin);
+    throw e;
 }
 
 // TOML text as toml++ parsed it. toml++ refuses a number literal that TOML's types cannot hold:
@@ -349,8 +473,8 @@ void apply_table(Scene& s, const toml::table& root, const std::string& where) {
         const std::string sec(section.str());
         auto t = node.as_table();
         if (!t)
-            throw Error(concat("scene '", where, "': '", sec, "' must be a section ([", sec, "]), not a value"),
-                        Error::Kind::BadInput);
+            throw BadInput(sec, text_of(node), concat("a section [", sec, "] with its keys (docs/scenes.md)"), {},
+                           concat("is a value outside any section: in scene '", where, "'"));
         for (const auto& [key, value] : *t) set_key(s, sec, std::string(key.str()), value, "scene '" + where + "'");
     }
 }
@@ -358,15 +482,14 @@ void apply_table(Scene& s, const toml::table& root, const std::string& where) {
 void apply_override(Scene& s, const std::string& o, const std::string& via = "--set") {
     const auto eq = o.find('='), dot = o.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-        throw Error(concat("--set '", o, "' must be section.key=value, for example --set shear.nu=0.85"),
-                    Error::Kind::BadInput);
+        throw BadInput(via, "'" + o + "'", "section.key=value, for example --set shear.nu=0.85", {},
+                       "is not section.key=value");
     const std::string section = o.substr(0, dot), name = o.substr(dot + 1, eq - dot - 1), value = o.substr(eq + 1);
     // Exactly one TOML value (a number, an array, a quoted string), else a bare word as a string;
     // a newline would let "0.8\nx = 1" set more than the key named, so it is refused.
     if (value.find_first_of("\r\n") != std::string::npos || value.find('\0') != std::string::npos)
-        throw Error(concat("--set '", section, ".", name, "=...': the value holds a line break or a NUL; a --set value is "
-                           "one TOML value on one line"),
-                    Error::Kind::BadInput);
+        throw BadInput(section + "." + name, "'...'", "one TOML value on one line", {},
+                       concat("holds a line break or a NUL: in ", via, " ", section, ".", name, "=..."));
     Toml parsed;
     try {
         parsed = parse_toml("v = " + value, "--set");
@@ -381,18 +504,16 @@ void apply_override(Scene& s, const std::string& o, const std::string& via = "--
         throw;
     }
     if (parsed.root.size() != 1 || !parsed.root.contains("v"))
-        throw Error(concat("--set '", o, "': the value must be exactly one TOML value"), Error::Kind::BadInput);
+        throw BadInput(section + "." + name, "'" + value + "'", "exactly one TOML value", {},
+                       concat("is not one TOML value: in ", via, " ", o));
     set_key(s, section, name, *parsed.root.get("v"), via + " " + o);
 }
 
-[[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
-    BadInput e(key, v, range);
-    e.add_context(s.where(key));
-    throw e;
-}
-
-// The ranges each key has on its own; ranges that depend on other keys are the problem's.
+// The ranges each key has on its own, at load: [material], [model] and [chute] for every scene
+// ([shear] is checked by the simple shear, validate_shear); then the material's and the model's
+// cross-key checks. The ranges that depend on other keys are the problem's.
 void validate_intrinsic(const Scene& s) {
+    for (const char* section : {"material", "model", "chute"}) check_key_ranges(s, section);
     try {
         validate(s.material);
         validate(s.model);
@@ -400,27 +521,16 @@ void validate_intrinsic(const Scene& s) {
         e.add_context(s.where(e.key()));
         throw;
     }
-    const auto& c = s.chute;
-    if (!(c.half_width_d > 0 && c.half_width_d <= 1e5)) out_of_range(s, "chute.half_width_d", c.half_width_d, "(0, 1e5]");
-    if (!(c.wall_friction_deg > 0 && c.wall_friction_deg < 90))
-        out_of_range(s, "chute.wall_friction_deg", c.wall_friction_deg, "(0, 90) deg (and at most arctan(sin phi))");
-    if (!(c.nu_wall > 0 && c.nu_wall < 1)) out_of_range(s, "chute.nu_wall", c.nu_wall, "(0, 1) (and (nu0, nu_center))");
-    if (!(c.nu_center > 0 && c.nu_center < 1))
-        out_of_range(s, "chute.nu_center", c.nu_center, "(0, 1) (and (nu_wall, nu_inf))");
-    if (!(c.g > 0 && c.g <= 1e4)) out_of_range(s, "chute.g", c.g, "(0, 1e4] m/s^2");
-    if (!(c.rel_tol >= 1e-12 && c.rel_tol <= 1e-2)) out_of_range(s, "chute.rel_tol", c.rel_tol, "[1e-12, 1e-2]");
-    // The slip and flux keys, where set (their defaults are placeholders the cross-key checks refuse).
-    auto set = [&](const char* key) { return s.origin.count(key) > 0; };
-    if (set("chute.mass_flux") && !(c.mass_flux > 0 && c.mass_flux <= 1e9))
-        out_of_range(s, "chute.mass_flux", c.mass_flux, "(0, 1e9] kg/(m s)");
-    if (set("chute.slip_velocity") && !(c.slip.velocity >= 0 && c.slip.velocity <= 1e6))
-        out_of_range(s, "chute.slip_velocity", c.slip.velocity, "[0, 1e6] m/s");
-    if (set("chute.slip_length_d") && !(c.slip.length_d >= 0 && c.slip.length_d <= 1e6))
-        out_of_range(s, "chute.slip_length_d", c.slip.length_d, "[0, 1e6]");
-    if (set("chute.specularity") && !(c.slip.specularity > 0 && c.slip.specularity <= 1))
-        out_of_range(s, "chute.specularity", c.slip.specularity, "(0, 1]");
-    if (set("chute.wall_restitution") && !(c.slip.restitution >= 0 && c.slip.restitution <= 1))
-        out_of_range(s, "chute.wall_restitution", c.slip.restitution, "[0, 1]");
+}
+
+// The numbers of a key's value its range applies to: a number, each element of an array, a
+// sweep's two ends; none for a word ("kinetic") or an unset key.
+std::vector<double> ranged_numbers(const Key& k, const Json& v) {
+    if (v.is_number()) return {v.get<double>()};
+    if (!v.is_array()) return {};
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v.size() && !(k.type == Type::Sweep && i == 2); ++i) out.push_back(v[i].get<double>());
+    return out;
 }
 
 }  // namespace
@@ -444,7 +554,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     } catch (const toml::parse_error& e) {
         std::ostringstream os;
         os << e.description() << " (line " << e.source().begin.line << ", column " << e.source().begin.column << ")";
-        throw Error(concat("scene '", source, "' is not valid TOML: ", os.str()), Error::Kind::BadInput);
+        throw BadInput("scene", "'" + source + "'", "a scene file in TOML (docs/scenes.md)", {},
+                       "is not valid TOML: " + os.str());
     }
     try {
         check_floats(parsed.root, "", parsed);
@@ -615,6 +726,65 @@ ShearClosure scene_shear_closure(const Scene& s, double A, double D) {
 std::vector<std::string> scene_keys() {
     std::vector<std::string> out;
     for (const auto& k : keys()) out.push_back(std::string(k.section) + "." + k.name);
+    return out;
+}
+
+void check_key_ranges(const Scene& s, const std::string& section) {
+    for (const auto& k : keys()) {
+        if (section != k.section || !k.range) continue;
+        const std::string key = concat(k.section, ".", k.name);
+        for (double v : ranged_numbers(k, k.value(s)))
+            if (!k.range->contains(v)) {
+                BadInput e(key, v, allowed_text(k));
+                e.add_context(s.where(key));
+                throw e;
+            }
+    }
+}
+
+nlohmann::ordered_json scene_inputs(const Scene& s, const std::string& section) {
+    Json j = Json::object();
+    for (const auto& k : keys()) {
+        if (section != k.section) continue;
+        Json v = k.value(s);
+        if (!v.is_null() && (!k.recorded || k.recorded(s))) j[k.name] = std::move(v);
+    }
+    return j;
+}
+
+std::string scene_docs_table(const std::string& section) {
+    static const std::map<Type, const char*> type_name = {
+        {Type::Number, "number"}, {Type::NumberOrKinetic, "number or \"kinetic\""}, {Type::Choice, "string"},
+        {Type::Path, "path"},     {Type::Sweep, "[min, max, points]"},               {Type::Numbers, "array of numbers"}};
+    const Scene defaults;
+    std::string out = "| key | type | default | unit | allowed | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& k : keys()) {
+        if (section != k.section) continue;
+        const Json v = k.value(defaults);
+        std::string dflt = *k.default_text ? k.default_text : v.is_null() ? "none" : v.dump();
+        if (v.is_number() && !*k.default_text) dflt = KeyRange::number(v.get<double>());
+        const char* unit = k.range && *k.range->unit ? k.range->unit : *k.unit ? k.unit : "–";
+        out += concat("| `", k.name, "` | ", type_name.at(k.type), " | ", dflt, " | ", unit, " | ", allowed_text(k), " | ",
+                      k.meaning, " |\n");
+    }
+    return out;
+}
+
+std::vector<std::string> scene_warnings(const Scene& s) {
+    std::vector<std::string> out;
+    const auto& m = s.material;
+    // The largest grains studied as granular flows are boulders of a few decimetres; 0.1 m is
+    // well beyond the paper's (5 mm) and any laboratory chute.
+    if (m.d > 0.1)
+        out.push_back(concat(s.where("material.d"), ": material.d = ", g6(m.d), " m is a grain larger than any granular "
+                             "material's (above 0.1 m); material.d is in metres: ", g6(m.d), " mm would be material.d = ",
+                             g6(m.d * 1e-3)));
+    // The friction angles of granular materials lie between about 15 and 50 degrees; below 1 deg
+    // is most likely an angle in radians.
+    if (m.phi_deg < 1)
+        out.push_back(concat(s.where("material.phi_deg"), ": material.phi_deg = ", g6(m.phi_deg), " deg is below any "
+                             "granular material's friction angle (below 1 deg); material.phi_deg is in degrees: ",
+                             g6(m.phi_deg), " rad would be material.phi_deg = ", g6(m.phi_deg * 180 / std::numbers::pi)));
     return out;
 }
 

@@ -5,47 +5,35 @@
 
 #include "granflow/base/Error.hpp"
 #include "granflow/model/FrictionAngle.hpp"
+#include "granflow/problems/KeyRange.hpp"
 
 namespace granflow::solvers {
 
 namespace {
 
-constexpr double kMinRate = kMinShearRate, kMaxRate = kMaxShearRate;
-
-[[noreturn]] void out_of_range(const Scene& s, const std::string& key, double v, const std::string& range) {
-    BadInput e(key, v, range);
-    e.add_context(s.where(key));
+[[noreturn]] void refuse(const Scene& s, BadInput e) {
+    e.add_context(s.where(e.key()));
     throw e;
 }
 
-std::string interval(double lo, double hi) { return concat("[", lo, ", ", hi, ")"); }
-
-void check_sweep(const Scene& s, const char* key, const Sweep& w, double lo, double hi, const std::string& range) {
-    if (!(w.min >= lo && w.max < hi) && !(hi == kMaxRate && w.min >= lo && w.max <= hi))
-        throw Error(concat(s.where(key), ": ", key, " = [", w.min, ", ", w.max, ", ", w.points, "] must lie in ", range),
-                    Error::Kind::BadInput);
-}
+std::string interval(double lo, double hi) { return concat("[", g6(lo), ", ", g6(hi), ")"); }
 
 }  // namespace
 
 void validate_shear(const Scene& s) {
+    // Each key's own range, as declared (Scene.cpp); then the ranges tied to the material.
+    check_key_ranges(s, "shear");
     const double lo = s.material.nu0, hi = s.material.nu_inf;
-    if (!(s.shear.nu >= lo && s.shear.nu < hi)) out_of_range(s, "shear.nu", s.shear.nu, "[nu0, nu_inf) = " + interval(lo, hi));
-    if (!(s.shear.shear_rate >= kMinRate && s.shear.shear_rate <= kMaxRate))
-        out_of_range(s, "shear.shear_rate", s.shear.shear_rate, "[1e-9, 1e8] 1/s");
-    if (s.shear.restitution && !(*s.shear.restitution > 0 && *s.shear.restitution <= 1))
-        out_of_range(s, "shear.restitution", *s.shear.restitution, "(0, 1]");
-    if (s.shear.sweep_nu) check_sweep(s, "shear.sweep_nu", *s.shear.sweep_nu, lo, hi, "[nu0, nu_inf) = " + interval(lo, hi));
-    if (s.shear.sweep_shear_rate)
-        check_sweep(s, "shear.sweep_shear_rate", *s.shear.sweep_shear_rate, kMinRate, kMaxRate, "[1e-9, 1e8] 1/s");
-    for (double p : s.shear.compare_phi_deg)
-        if (!(p >= kPhiMinDeg && p <= kPhiMaxDeg)) out_of_range(s, "shear.compare_phi_deg", p, "[0.01, 90] deg");
-    for (double e : s.shear.compare_restitution)
-        if (!(e > 0 && e <= 1)) out_of_range(s, "shear.compare_restitution", e, "(0, 1]");
-    if ((!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) && !s.shear.sweep_nu)
-        throw Error(concat(s.where(s.shear.compare_phi_deg.empty() ? "shear.compare_restitution" : "shear.compare_phi_deg"),
-                           ": shear.compare_phi_deg and shear.compare_restitution need shear.sweep_nu"),
-                    Error::Kind::BadInput);
+    const std::string nu_range = "[nu0, nu_inf) = " + interval(lo, hi);
+    if (!(s.shear.nu >= lo && s.shear.nu < hi)) refuse(s, BadInput("shear.nu", s.shear.nu, nu_range));
+    if (const auto& w = s.shear.sweep_nu; w && !(w->min >= lo && w->max < hi))
+        refuse(s, BadInput("shear.sweep_nu", concat("[", w->min, ", ", w->max, ", ", w->points, "]"), nu_range, {},
+                           "does not lie in the allowed range"));
+    if ((!s.shear.compare_phi_deg.empty() || !s.shear.compare_restitution.empty()) && !s.shear.sweep_nu) {
+        const char* key = s.shear.compare_phi_deg.empty() ? "shear.compare_restitution" : "shear.compare_phi_deg";
+        refuse(s, BadInput(key, "(set)", "only with shear.sweep_nu", "Figure 7 compares over shear.sweep_nu",
+                           "cannot be used without shear.sweep_nu"));
+    }
 }
 
 namespace {

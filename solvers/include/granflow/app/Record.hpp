@@ -15,6 +15,9 @@ struct RunRecord {
     std::string scene;                   ///< the scene file, absolute ("<text>" for a string)
     std::vector<std::string> overrides;  ///< the --set overrides, as given, in order
     nlohmann::ordered_json inputs;       ///< every resolved input: material, model, and the problem's section
+    /// The lengths and the density in SI units, echoed (issue 25 §8: a d of 5 meant in mm shows as
+    /// d_m = 5): d_m, rho_s_kg_m3, and for a chute half_width_m = b = (b/d) d. "inputs_si" in JSON.
+    nlohmann::ordered_json inputs_si;
     std::string coefficients;            ///< "table" or "exact"
     std::string table, table_sha256;     ///< absolute path and checksum of the table (empty for exact)
     std::string full_table, full_table_sha256;  ///< the full-average table (model.average = "full" only)

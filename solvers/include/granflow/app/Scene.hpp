@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "granflow/closures/Closures.hpp"
 #include "granflow/tables/CoefficientSource.hpp"
 #include "granflow/tables/FullAverageTable.hpp"
@@ -26,25 +28,12 @@ struct Sweep {
 
 struct ShearScene {
     double nu = 0.8;                         ///< solids fraction [-], [nu0, nu_inf)
-    double shear_rate = 10.0;                ///< du/dy [1/s], (0, 1e8]
+    double shear_rate = 10.0;                ///< du/dy [1/s], [1e-9, 1e8]
     std::optional<double> restitution;       ///< e_r for the kinetic-theory comparison, (0, 1]
     std::optional<Sweep> sweep_nu;           ///< [min, max, points] of nu at shear_rate
     std::optional<Sweep> sweep_shear_rate;   ///< [min, max, points] of du/dy at nu, log-spaced
     std::vector<double> compare_phi_deg;     ///< Figure 7: (3.5) at these phi over sweep_nu
     std::vector<double> compare_restitution; ///< Figure 7: kinetic theory at these e_r over sweep_nu
-};
-
-struct ChuteScene {
-    double half_width_d = 10.0;        ///< b/d [-]
-    double wall_friction_deg = 18.88;  ///< delta [deg]
-    double nu_wall = 0.86;             ///< [-]
-    double nu_center = 0.89;           ///< nu_c [-]
-    double g = 9.81;                   ///< [m/s^2]
-    double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, [1e-12, 1e-2]
-    ChuteClosure closure = ChuteClosure::NuCenter;  ///< "nu_center" (the paper's) or "a0" (material.a0 given)
-    ChuteControl control = ChuteControl::NuWall;    ///< "nu_wall" (given) or "mass_flux" (nu_w adjusts)
-    double mass_flux = 0;              ///< the given flux over the width 2b [kg/(m s)], (0, 1e9]
-    WallSlip slip;                     ///< "none", "given", "navier", "johnson-jackson" and their parameters
 };
 
 /// The tables a group of runs reads, each loaded once and shared: a sweep's cases and threads
@@ -87,7 +76,8 @@ struct Scene {
     /// shipped one, find_full_table()).
     std::string full_table;
     ShearScene shear;
-    ChuteScene chute;
+    ChuteSetup chute;  ///< [chute]: the problem's own struct (ChuteSolver.hpp), defaults and ranges there
+    WallSlip slip;     ///< [chute] slip, slip_velocity, slip_length_d, specularity, wall_restitution
     /// Where its runs get their tables: null, loaded at each use; set, from the cache (sweeps,
     /// the Python module).
     std::shared_ptr<TableCache> tables;
@@ -128,7 +118,27 @@ FullAverageTable::Slice scene_full_average(const Scene& s);
 /// coefficients A and D already read.
 ShearClosure scene_shear_closure(const Scene& s, double A, double D);
 
-/// Every key a scene accepts, "section.key", for documentation and tests.
+/// Every key a scene accepts, "section.key", for documentation and tests. Each is declared once,
+/// in the key table of Scene.cpp (type, own range, default, unit, record entry, docs row); the
+/// chute's ranges come from the problem (chute_range, ChuteSolver.hpp).
 std::vector<std::string> scene_keys();
+
+/// Checks each key of `section` against its own declared range (a BadInput naming the key, with
+/// its origin). parse_scene does this for [material], [model] and [chute]; validate_shear for [shear].
+void check_key_ranges(const Scene& s, const std::string& section);
+
+/// The record's entry of each key of `section` (Record.cpp): its value, for the keys the scene's
+/// modes use (chute.nu_center not with chute.closure = "a0", an unset shear.restitution not at all).
+nlohmann::ordered_json scene_inputs(const Scene& s, const std::string& section);
+
+/// The docs/scenes.md table of `section`'s keys, written from the declarations
+/// (Scene.DocsTablesAreTheDeclarations checks the page against it).
+std::string scene_docs_table(const std::string& section);
+
+/// Values no granular material has, most likely a slip of units (issue 25 §8): a grain larger
+/// than 0.1 m (material.d is in metres: 5 is 5 m, not 5 mm), a friction angle below 1 deg
+/// (material.phi_deg is in degrees: 0.35 is not 0.35 rad). One line each, naming the key, the
+/// value and the likely slip; a warning, not an error (the run goes on).
+std::vector<std::string> scene_warnings(const Scene& s);
 
 }  // namespace granflow::solvers

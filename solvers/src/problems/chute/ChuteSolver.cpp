@@ -234,19 +234,22 @@ ChuteSolution chute::solve_chute_step(const ChuteProblem& p, int points, const C
 
 namespace {
 
+// A number outside its declared range (chute_range): a BadInput with the range's own text.
+void in_range(const KeyRange& r, const char* key, double v, const std::string& why = {}) {
+    if (!r.contains(v)) throw BadInput(key, v, r.text(), why);
+}
+
 void validate_slip(const WallSlip& w) {
     using L = WallSlip::Law;
-    if (w.law == L::Given && !(w.velocity >= 0 && w.velocity <= 1e6))
-        throw BadInput("chute.slip_velocity", w.velocity, "[0, 1e6] m/s", "the wall slip u_s, downward along the flow");
-    if (w.law == L::Navier && !(w.length_d >= 0 && w.length_d <= 1e6))
-        throw BadInput("chute.slip_length_d", w.length_d, "[0, 1e6]", "the slip length l/d of u_s = l |du/dy|_w");
+    if (w.law == L::Given)
+        in_range(chute_range::slip_velocity, "chute.slip_velocity", w.velocity, "the wall slip u_s, downward along the flow");
+    if (w.law == L::Navier)
+        in_range(chute_range::slip_length_d, "chute.slip_length_d", w.length_d, "the slip length l/d of u_s = l |du/dy|_w");
     if (w.law == L::JohnsonJackson) {
-        if (!(w.specularity > 0 && w.specularity <= 1))
-            throw BadInput("chute.specularity", w.specularity, "(0, 1]",
-                           "the fraction phi' of wall collisions that are diffuse; at 0 (a specular wall) no wall "
-                           "shear balances the slip work and no steady slip exists (docs/chute.md)");
-        if (!(w.restitution >= 0 && w.restitution <= 1))
-            throw BadInput("chute.wall_restitution", w.restitution, "[0, 1]", "a coefficient of restitution e_w");
+        in_range(chute_range::specularity, "chute.specularity", w.specularity,
+                 "the fraction phi' of wall collisions that are diffuse; at 0 (a specular wall) no wall shear balances "
+                 "the slip work and no steady slip exists (docs/chute.md)");
+        in_range(chute_range::wall_restitution, "chute.wall_restitution", w.restitution, "a coefficient of restitution e_w");
     }
 }
 
@@ -254,36 +257,81 @@ void validate_slip(const WallSlip& w) {
 
 namespace {
 
+constexpr double kDeg = 180 / std::numbers::pi;
+
+// The first order's admissible wall friction is empty below phi = 18.414 deg: its simple-shear
+// ratio (AD)^1/2 is then at or above sin(phi), the yield ratio. That is phi's doing, so the
+// BadInput names material.phi_deg (issue 25 §8: it named chute.wall_friction_deg, which no value
+// could fix). Only with the coefficients loaded and a wall that needs shear heating (not
+// Johnson-Jackson, whose slip work heats the flow).
+void check_phi_admits_a_wall(const ChuteProblem& p) {
+    if (p.slip.law == WallSlip::Law::JohnsonJackson || !(p.coefficients.A > 0 && p.coefficients.D > 0)) return;
+    const ChuteProblem::DeltaRange r = p.delta_range();
+    if (r.lower_deg < r.upper_deg) return;
+    const double phi = p.material.phi_deg;
+    throw BadInput("material.phi_deg", phi, "(18.414, 90] deg with model.average = \"first-order\"",
+                   concat("at phi = ", g6(phi), " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
+                          g6(std::tan(r.lower_deg / kDeg)), " is at or above the yield ratio sin(phi) = ",
+                          g6(std::sin(phi / kDeg)), ", so no chute.wall_friction_deg makes shear heating beat "
+                          "dissipation; model.average = \"full\" admits every phi (docs/chute.md, 'The admissible wall "
+                          "friction')",
+                          phi < 1 ? concat("; phi is in degrees: ", g6(phi), " rad would be ", g6(phi * kDeg), " deg") : ""),
+                   "admits no wall friction");
+}
+
 // The lower bound of delta: the wall's stress ratio below which nothing heats the flow. A
 // Johnson-Jackson wall heats it by its slip work, and adds tau_c/a to the ratio: there the
 // solution's wall ratio decides (solve_chute checks it against yield).
 void check_wall_heats(const ChuteProblem& p) {
     const auto& c = p.chute;
-    const auto& m = p.material;
-    const bool full_average = p.full_average.has_value();
     if (p.slip.law == WallSlip::Law::JohnsonJackson) return;
     const ChuteProblem::DeltaRange r = p.delta_range();
-    if (!(r.lower_deg < r.upper_deg))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
-                       "no value at this phi with the first-order closure (it needs phi > 18.414 deg)",
-                       concat("at phi = ", m.phi_deg, " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
-                              std::tan(r.lower_deg * std::numbers::pi / 180), " is at or above the yield ratio sin(phi) = ",
-                              std::sin(m.phi_deg * std::numbers::pi / 180),
-                              " (it is below phi = 18.414 deg), so no wall with tan(delta) <= sin(phi) makes shear heating "
-                              "beat dissipation anywhere; model.average = \"full\" stays below sin(phi) at every phi "
-                              "(docs/chute.md, 'The admissible wall friction')"),
-                       "is not admissible");
-    if (!(c.wall_friction_deg > r.lower_deg))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
-                       concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
-                       concat("tan(delta) = ", std::tan(c.wall_friction_deg * std::numbers::pi / 180),
-                              " is at or below the simple-shear stress ratio ",
-                              std::tan(r.lower_deg * std::numbers::pi / 180), " of the ",
-                              full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
-                              ": shear heating would then nowhere beat dissipation, and all the fluctuation energy would "
-                              "have to enter through the wall condition (4.9), which supplies none in this model; "
-                              "chute.slip = \"johnson-jackson\" is the wall that supplies it, by its slip work "
-                              "(docs/chute.md, 'The admissible wall friction')"));
+    if (c.wall_friction_deg > r.lower_deg) return;
+    throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
+                   concat("(", g6(r.lower_deg), ", ", g6(r.upper_deg), r.upper_open ? ") deg" : "] deg"),
+                   concat("tan(delta) = ", g6(std::tan(c.wall_friction_deg / kDeg)),
+                          " is at or below the simple-shear stress ratio ", g6(std::tan(r.lower_deg / kDeg)), " of the ",
+                          p.full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
+                          ": shear heating would then nowhere beat dissipation, and the wall condition (4.9) supplies no "
+                          "fluctuation energy; chute.slip = \"johnson-jackson\" is the wall that supplies it, by its "
+                          "slip work (docs/chute.md, 'The admissible wall friction')"));
+}
+
+// delta in (0, arctan(sin phi)]: the wall's shear a tan(delta) at most the yield ellipse's a sin(phi)
+// (with the full average strictly below).
+void check_wall_friction(const ChuteProblem& p) {
+    const auto& c = p.chute;
+    in_range(chute_range::wall_friction_deg, "chute.wall_friction_deg", c.wall_friction_deg);
+    check_phi_admits_a_wall(p);
+    const double dmax = std::atan(std::sin(p.material.phi_deg / kDeg)) * kDeg;
+    if (!(c.wall_friction_deg <= dmax + 1e-12))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", g6(dmax), "] deg"),
+                       "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
+    if (p.full_average && !(c.wall_friction_deg < dmax))
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", g6(dmax), ") deg"),
+                       "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
+                       "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
+}
+
+// nu0 < nu_w < nu_c < nu_inf, or with a given a0 (a0 > 0) nu0 < nu_w < nu_inf.
+void check_solids_fractions(const ChuteProblem& p) {
+    const auto& c = p.chute;
+    const auto& m = p.material;
+    in_range(chute_range::nu_wall, "chute.nu_wall", c.nu_wall);
+    if (p.a0_given()) {
+        if (!(m.a0 > 0 && std::isfinite(m.a0)))
+            throw BadInput("material.a0", m.a0, "(0, inf) Pa",
+                           "with chute.closure = \"a0\" the yield constant a0 of (2.47) fixes nu_c; at a0 = 0 the "
+                           "material has no yield part");
+        if (!(c.nu_wall > m.nu0 && c.nu_wall < m.nu_inf))
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", g6(m.nu0), ", ", g6(m.nu_inf), ")"));
+        return;
+    }
+    in_range(chute_range::nu_center, "chute.nu_center", c.nu_center);
+    if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
+        throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", g6(m.nu0), ", ", g6(c.nu_center), ")"));
+    if (!(c.nu_center < m.nu_inf))
+        throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", g6(c.nu_wall), ", ", g6(m.nu_inf), ")"));
 }
 
 }  // namespace
@@ -292,37 +340,19 @@ void ChuteProblem::validate() const {
     granflow::validate(material);
     granflow::validate(model);
     const auto& c = chute;
-    const auto& m = material;
-    if (!(c.half_width_d > 0 && c.half_width_d <= 1e5)) throw BadInput("chute.half_width_d", c.half_width_d, "(0, 1e5]");
-    const double dmax = std::atan(std::sin(m.phi_deg * std::numbers::pi / 180)) * 180 / std::numbers::pi;
-    if (!(c.wall_friction_deg > 0 && c.wall_friction_deg <= dmax + 1e-12))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"),
-                       "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
-    if (full_average && !(c.wall_friction_deg < dmax))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", dmax, ") deg"),
-                       "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
-                       "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
-    if (a0_given()) {
-        if (!(m.a0 > 0 && std::isfinite(m.a0)))
-            throw BadInput("material.a0", m.a0, "(0, inf) Pa",
-                           "with chute.closure = \"a0\" the yield constant a0 of (2.47) fixes nu_c; at a0 = 0 the "
-                           "material has no yield part");
-        if (!(c.nu_wall > m.nu0 && c.nu_wall < m.nu_inf))
-            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", m.nu0, ", ", m.nu_inf, ")"));
-    } else {
-        if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
-            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
-        if (!(c.nu_center < m.nu_inf))
-            throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
-    }
+    in_range(chute_range::half_width_d, "chute.half_width_d", c.half_width_d);
+    check_wall_friction(*this);
+    check_solids_fractions(*this);
     validate_slip(slip);
-    if (!(c.g > 0 && c.g <= 1e4)) throw BadInput("chute.g", c.g, "(0, 1e4] m/s^2");
+    in_range(chute_range::g, "chute.g", c.g);
+    in_range(chute_range::rel_tol, "chute.rel_tol", c.rel_tol);
+    if (c.control == ChuteControl::MassFlux) in_range(chute_range::mass_flux, "chute.mass_flux", c.mass_flux);
     for (auto [v, key] : {std::pair{coefficients.A, "coefficients.A"}, {coefficients.D, "coefficients.D"}})
         if (!(v > 0 && std::isfinite(v)))
             throw BadInput(key, v, "(0, inf)", "the chute needs A and D at the material's phi (NaN: not loaded)");
-    if (full_average && std::fabs(full_average->phi_deg() - m.phi_deg) > 1e-12 * m.phi_deg)
+    if (full_average && std::fabs(full_average->phi_deg() - material.phi_deg) > 1e-12 * material.phi_deg)
         throw make_error("chute: the full-average slice is at phi = ", full_average->phi_deg(), " deg, the material's phi is ",
-                         m.phi_deg, " deg");
+                         material.phi_deg, " deg");
     check_wall_heats(*this);
 }
 

@@ -23,6 +23,7 @@
 #include "granflow/tables/FullAverageTable.hpp"
 #include "granflow/closures/ShearClosure.hpp"
 #include "granflow/model/Model.hpp"
+#include "granflow/problems/KeyRange.hpp"
 
 namespace granflow::solvers {
 
@@ -36,24 +37,46 @@ enum class ChuteClosure {
 /// nu_w adjusts to (solve_chute_for_flux).
 enum class ChuteControl { NuWall, MassFlux };
 
-/// The channel and its wall, §4.
-struct ChuteGeometry {
-    double half_width_d = 10;          ///< b/d [-], (0, 1e5]
+/// The [chute] keys' own ranges, declared once (issue 25 §3): the scene's parser and its checks at
+/// load (app/Scene.cpp), ChuteProblem::validate, and docs/scenes.md (generated from the scene's key
+/// table, which takes these) print the same text. The ranges that tie keys together (delta below
+/// arctan(sin phi), nu0 < nu_w < nu_c < nu_inf) are validate()'s.
+namespace chute_range {
+inline constexpr KeyRange half_width_d{0, 1e5, true, false};
+inline constexpr KeyRange wall_friction_deg{0, 90, true, true, "deg"};
+inline constexpr KeyRange nu_wall{0, 1, true, true};
+inline constexpr KeyRange nu_center{0, 1, true, true};
+inline constexpr KeyRange g{0, 1e4, true, false, "m/s^2"};
+inline constexpr KeyRange rel_tol{1e-12, 1e-2, false, false};
+inline constexpr KeyRange mass_flux{0, 1e9, true, false, "kg/(m s)"};
+inline constexpr KeyRange slip_velocity{0, 1e6, false, false, "m/s"};
+inline constexpr KeyRange slip_length_d{0, 1e6, false, false};
+inline constexpr KeyRange specularity{0, 1, true, false};
+inline constexpr KeyRange wall_restitution{0, 1, false, false};
+}  // namespace chute_range
+
+/// The channel, its wall and how the chute is solved: every [chute] key of a scene but the slip
+/// law's (WallSlip), with its default (one struct for the scene and the problem, issue 25 §3).
+struct ChuteSetup {
+    double half_width_d = 10.0;        ///< b/d [-], chute_range::half_width_d
     double wall_friction_deg = 18.88;  ///< delta [deg], ChuteProblem::delta_range()
     double nu_wall = 0.86;             ///< nu_w [-], (nu0, nu_center)
     double nu_center = 0.89;           ///< nu_c [-], (nu_wall, nu_inf); not used with ChuteClosure::A0
-    double g = 9.81;                   ///< [m/s^2], (0, 1e4]
-    ChuteClosure closure = ChuteClosure::NuCenter;
+    double g = 9.81;                   ///< [m/s^2], chute_range::g
+    double rel_tol = 1e-8;             ///< estimated relative error the solve must reach, chute_range::rel_tol
+    ChuteClosure closure = ChuteClosure::NuCenter;  ///< "nu_center" (the paper's) or "a0" (material.a0 given)
+    ChuteControl control = ChuteControl::NuWall;    ///< "nu_wall" (given) or "mass_flux" (nu_w adjusts)
+    double mass_flux = 0;              ///< with ChuteControl::MassFlux: the flux over the width 2b [kg/(m s)]
 };
 
 /// The wall slip u_s (docs/chute.md, "Wall slip"). None leaves it open, as the paper does: only
 /// u - u_s is computed.
 struct WallSlip {
     enum class Law { None, Given, Navier, JohnsonJackson } law = Law::None;
-    double velocity = 0;     ///< Given: u_s [m/s], [0, inf)
-    double length_d = 0;     ///< Navier: u_s = l |du/dy|_w, l/d [-], [0, inf)
-    double specularity = 0;  ///< Johnson-Jackson: phi' [-], (0, 1]
-    double restitution = 0;  ///< Johnson-Jackson: e_w [-], [0, 1]
+    double velocity = 0;     ///< Given: u_s [m/s], chute_range::slip_velocity
+    double length_d = 0;     ///< Navier: u_s = l |du/dy|_w, l/d [-], chute_range::slip_length_d
+    double specularity = 0;  ///< Johnson-Jackson: phi' [-], chute_range::specularity
+    double restitution = 0;  ///< Johnson-Jackson: e_w [-], chute_range::wall_restitution
 };
 
 /// The Johnson-Jackson wall of disks (docs/chute.md derives it from a Maxwellian at contact):
@@ -67,7 +90,7 @@ struct ChuteProblem {
     Material material;
     ModelOptions model;
     Coefficients coefficients;  ///< A and D are needed (NaN: not loaded)
-    ChuteGeometry chute;
+    ChuteSetup chute;
     WallSlip slip;
     /// model.average = "full": the full-average table at the material's phi. Then
     /// S/a = H_xy(m) gives m, and the energy equation's bracket is E_Delta - 4 H_xy m
