@@ -14,8 +14,12 @@
 
 #include "../common/TestSupport.hpp"
 #include "full_disk.hpp"
+#include "granflow/averaging/GaussianAverage.hpp"
+#include "granflow/averaging/TableWriter.hpp"
 
-using namespace granflow;
+// Not `using namespace granflow`: its namespace tablegen would make the helper tablegen() ambiguous.
+namespace test = granflow::test;
+namespace tg = granflow::tablegen;
 
 namespace {
 
@@ -74,10 +78,10 @@ TEST(TablegenCli, BadInputGetsAClearError) {
           Case{"table --phi-min 1 --phi-max 2 --step 0.3 -o /tmp/x.h5", "--step = 0.3 does not divide [1, 2]"},
           Case{"table --phi-min 1 --phi-max 2 --per-octave 0 -o /tmp/x.h5", "--per-octave = 0 is outside"},
           Case{"table --phi '' -o /tmp/x.h5", "--phi = '' holds no angle"},
-          Case{"table --phi 1,2 --mc-samples 5 -o /tmp/x.h5", "--mc-samples = 5 is outside the allowed range"},
-          Case{"table --phi 1,2 --threads -1 -o /tmp/x.h5", "--threads = -1 is outside the allowed range [0, 1024]"},
-          Case{"table --phi 1,2 -o /nonexistent/dir/x.h5", "does not exist"},
-          Case{"table --phi 1,2 -o /proc/x.h5", "cannot create"}}) {
+          Case{"table --phi 1,2,3,4,5,6,7,8 --mc-samples 5 -o /tmp/x.h5", "--mc-samples = 5 is outside the allowed range"},
+          Case{"table --phi 1,2,3,4,5,6,7,8 --threads -1 -o /tmp/x.h5", "--threads = -1 is outside the allowed range [0, 1024]"},
+          Case{"table --phi 1,2,3,4,5,6,7,8 -o /nonexistent/dir/x.h5", "does not exist"},
+          Case{"table --phi 1,2,3,4,5,6,7,8 -o /proc/x.h5", "cannot create"}}) {
         const auto r = tablegen(c.args);
         EXPECT_NE(r.status, 0) << c.args;
         EXPECT_NE(r.out.find(c.says), std::string::npos) << c.args << "\n" << r.out;
@@ -116,7 +120,7 @@ TEST(TablegenCli, LibraryErrorsNameTheOptionAsTyped) {
     for (const Case& c :
          {Case{"point --phi 20 --method sobol --samples 500", "--samples = 500 is outside the allowed range [1600, 1e10]",
                "tablegen: error: samples ="},
-          Case{"table --phi 1,2 --rel-tol 0.5 -o /tmp/x.h5", "--rel-tol = 0.5 is outside the allowed range [1e-12, 0.1]",
+          Case{"table --phi 1,2,3,4,5,6,7,8 --rel-tol 0.5 -o /tmp/x.h5", "--rel-tol = 0.5 is outside the allowed range [1e-12, 0.1]",
                "rel_tol ="},
           Case{"table --phi-min 1 --phi-max 95 --per-octave 3 -o /tmp/x.h5",
                "--phi-max = 95 is outside the allowed range [0.01, 90] deg", "phi_max ="},
@@ -163,7 +167,7 @@ TEST(TablegenCli, HelpStatesTheExitCodesAndEveryNumericRange) {
 
 TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
     const std::string out = "/tmp/granflow-cli-progress.h5";
-    const std::string args = "table --phi 1,20,90 --rel-tol 1e-8 --mc-samples 10000 -o " + out;
+    const std::string args = "table --phi 1,10,20,30,45,60,75,90 --rel-tol 1e-8 --mc-samples 10000 -o " + out;
     const auto quiet = tablegen(args);
     ASSERT_EQ(quiet.status, 0) << quiet.out;
     EXPECT_EQ(quiet.out, "");
@@ -172,7 +176,8 @@ TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
     const auto tty =
         run_command("script -qec '" + std::string(GRANFLOW_TABLEGEN_EXE) + " " + args + "' /dev/null </dev/null");
     ASSERT_EQ(tty.status, 0) << tty.out;
-    EXPECT_NE(tty.out.find("[========================================] 6/6"), std::string::npos) << tty.out;
+    // Two costly methods (cubature, Monte Carlo) at each of the 8 angles.
+    EXPECT_NE(tty.out.find("[========================================] 16/16"), std::string::npos) << tty.out;
     std::remove(out.c_str());
 }
 
@@ -180,7 +185,7 @@ TEST(TablegenCli, AFailedRunWritesNoTable) {
     // A budget too small to converge: the cross-check fails, the exit status says so, no file.
     const std::string out = "/tmp/granflow-cli-failed.h5";
     std::remove(out.c_str());
-    const auto r = tablegen("table --phi 1,2,3 --max-evaluations 1000 --mc-samples 1000 -o " + out);
+    const auto r = tablegen("table --phi 1,2,3,4,5,6,7,8 --max-evaluations 1000 --mc-samples 1000 -o " + out);
     EXPECT_EQ(r.status, 3) << r.out;
     EXPECT_NE(r.out.find("no table written"), std::string::npos) << r.out;
     EXPECT_NE(access(out.c_str(), F_OK), 0);
@@ -223,12 +228,44 @@ TEST(TablegenCli, AverageAtFiniteMeanStrainRate) {
     EXPECT_NE(wrong.out.find("--samples does not apply to --method cubature"), std::string::npos) << wrong.out;
 }
 
+TEST(TablegenCli, ATableGranflowCannotReadIsNotWritten) {
+    // Issue 25 §8: `tablegen table --phi 1,2,5` wrote a table that verify passed and granflow
+    // refused (its interpolation of degree 7 needs 8 angles). The writer refuses it now, naming
+    // the option and writing nothing; 8 angles are a table granflow reads.
+    test::TempDir d;
+    const std::string three = (d.path / "three.h5").string(), eight = (d.path / "eight.h5").string();
+    for (const std::string grid : {"--phi 1,2,5", "--phi 20", "--phi-min 1 --phi-max 2 --step 0.5",
+                                   "--phi-min 20 --phi-max 21 --per-octave 1"}) {
+        const auto r = tablegen("table " + grid + " --mc-samples 1000 -o " + three);
+        EXPECT_EQ(r.status, 2) << grid << ": " << r.out;
+        EXPECT_NE(r.out.find("at least 8 angles"), std::string::npos) << grid << ": " << r.out;
+        EXPECT_FALSE(std::filesystem::exists(three)) << grid;
+    }
+    EXPECT_NE(tablegen("table --phi 1,2,5 -o " + three).out.find("tablegen: error: --phi = "), std::string::npos);
+    EXPECT_NE(tablegen("table --phi-min 1 --phi-max 2 --step 0.5 -o " + three).out.find("error: --step = "), std::string::npos);
+    const auto made = tablegen("table --phi 1,2,3,4,5,6,7,8 --mc-samples 1000 -o " + eight);
+    ASSERT_EQ(made.status, 0) << made.out;
+    const std::string granflow = std::string(GRANFLOW_TABLEGEN_EXE).replace(std::string(GRANFLOW_TABLEGEN_EXE).rfind("tablegen"), 8,
+                                                                            "granflow");
+    const auto read = run_command(granflow + " coefficients --phi 4.5 --table " + eight);
+    EXPECT_EQ(read.status, 0) << read.out;
+}
+
 TEST(TablegenCli, VerifyOfATableOfOneAngle) {
     // The issue's command: --rows defaults to 7, the table has one angle (it was SIGFPE, 136).
+    // `tablegen table` no longer writes such a table, but one written otherwise (here by the
+    // writer's library, as `table` did) must still be verified, not crash.
     test::TempDir d;
     const std::string one = (d.path / "one.h5").string();
-    const auto made = tablegen("table --phi 20 --mc-samples 100000 -o " + one);
-    ASSERT_EQ(made.status, 0) << made.out;
+    tg::EstimateOptions o;
+    o.montecarlo.samples = 100000;
+    const std::vector<double> phi = {20};
+    const auto cub = tg::estimate(phi, tg::Method::Cubature, o);
+    const auto mc = tg::estimate(phi, tg::Method::MonteCarlo, o);
+    const auto ex = tg::estimate(phi, tg::Method::Exact, o);
+    tg::TableSettings settings;
+    settings.cubature = o.cubature, settings.montecarlo = o.montecarlo;
+    tg::write_table_file(one, {{cub[0], mc[0], ex[0]}}, settings);
     const auto r = tablegen("verify " + one);
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("1 angles in [20, 20] deg"), std::string::npos) << r.out;
@@ -242,7 +279,7 @@ TEST(TablegenCli, AFullDiskIsOneLineNamingTheTableAndNoCrash) {
     const int tried = test::for_each_full_disk([&](const test::FullDisk& disk) {
         const std::string out = (disk.dir.path / "one.h5").string();
         const auto [status, said] = disk.run_full([&] {
-            const auto r = tablegen("table --phi 20 --mc-samples 1000 -o " + out);
+            const auto r = tablegen("table --phi 20,21,22,23,24,25,26,27 --mc-samples 1000 -o " + out);
             return std::to_string(r.status) + "\n" + r.out;
         });
         ASSERT_TRUE(WIFEXITED(status)) << disk.name() << ": " << test::describe_status(status);

@@ -27,6 +27,7 @@
 #include "granflow/io/AtomicFile.hpp"
 #include "granflow/averaging/CoefficientsJson.hpp"
 #include "granflow/base/Error.hpp"
+#include "granflow/tables/CoefficientTable.hpp"
 #include "granflow/model/FrictionAngle.hpp"
 #include "granflow/Version.hpp"
 #include "granflow/averaging/FullAverage.hpp"
@@ -287,9 +288,23 @@ std::vector<double> table_grid(const Args& a, const CLI::App* cmd, TableSettings
     return uniform_grid(a.phi_min, a.phi_max, a.step);
 }
 
+// granflow interpolates a coefficient table with degree kDefaultDegree = 7, which needs 8 angles:
+// a table with fewer passed `tablegen verify` and was refused by every granflow run (issue 25 §8),
+// so the writer refuses it, naming the option that made the grid.
+void check_table_size(const std::vector<double>& phi, const TableSettings& s) {
+    const std::size_t need = static_cast<std::size_t>(kDefaultDegree) + 1;
+    if (phi.size() >= need) return;
+    const char* key = s.grid == schema::kGridKindList ? "--phi" : s.grid == schema::kGridKindUniform ? "--step" : "--per-octave";
+    throw BadInput(key, concat("a grid of ", phi.size(), phi.size() == 1 ? " angle" : " angles"), concat("at least ", need, " angles"),
+                   concat("granflow interpolates the table in phi with degree ", kDefaultDegree, ", which needs ", need,
+                          " angles (docs/table-format.md)"),
+                   "has too few");
+}
+
 int run_table(const Args& a, const CLI::App* cmd) {
     TableSettings s;
     const std::vector<double> phi = table_grid(a, cmd, s);
+    check_table_size(phi, s);
     EstimateOptions o = options_from(a);
     validate(o.montecarlo, Method::MonteCarlo);
     // The temporary exists from here on: an unwritable destination fails now, and an interrupted
