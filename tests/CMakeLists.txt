@@ -50,21 +50,30 @@ gtest_discover_tests(test_tablegen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 add_test(NAME h5py.reads_shipped_table
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-table-h5py ${GRANFLOW_DEFAULT_TABLE})
 
-add_executable(test_solvers solvers/test_granflow_cli.cpp)
-target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_runtime GTest::gtest_main nlohmann_json::nlohmann_json)
+# The solvers' library: problems and app, run in-process.
+add_executable(test_solvers
+  solvers/test_chute_continuation.cpp solvers/test_chute_grid.cpp solvers/test_chute_newton.cpp
+  solvers/test_chute_residual.cpp solvers/test_chute_sampling.cpp solvers/test_chute_solver.cpp
+  solvers/test_extremes.cpp solvers/test_figures.cpp solvers/test_full_closure.cpp solvers/test_scene.cpp
+  solvers/test_simple_shear.cpp solvers/test_record.cpp solvers/test_problem_validation.cpp
+  solvers/test_reliability.cpp solvers/test_sweeps.cpp solvers/test_chute_experiment.cpp solvers/test_problems.cpp)
+target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_solvers GTest::gtest_main
+                                           nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen)
 target_compile_definitions(test_solvers PRIVATE GRANFLOW_EXE="$<TARGET_FILE:granflow>"
-                                                GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>")
+                                                GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>"
+                                                GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_solvers granflow tablegen)
 gtest_discover_tests(test_solvers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
-target_sources(test_solvers PRIVATE solvers/test_chute_continuation.cpp solvers/test_chute_grid.cpp
-                                    solvers/test_chute_newton.cpp solvers/test_chute_residual.cpp solvers/test_chute_sampling.cpp
-                                    solvers/test_chute_solver.cpp solvers/test_extremes.cpp solvers/test_figures.cpp
-                                    solvers/test_full_closure.cpp solvers/test_scene.cpp
-                                    solvers/test_simple_shear.cpp solvers/test_record.cpp
-                                    solvers/test_problem_validation.cpp solvers/test_reliability.cpp solvers/test_sweeps.cpp
-                                    solvers/test_sweep_cli.cpp solvers/test_chute_experiment.cpp solvers/test_problems.cpp)
-target_link_libraries(test_solvers PRIVATE granflow_test_paths granflow_solvers GSL::gsl Eigen3::Eigen)
-target_compile_definitions(test_solvers PRIVATE GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The `granflow` command as a user runs it (issue 25 §8): its own binary, so that the library's
+# tests build and run without the executables' link.
+add_executable(test_cli solvers/test_granflow_cli.cpp solvers/test_sweep_cli.cpp)
+target_link_libraries(test_cli PRIVATE granflow_test_paths granflow_solvers GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE GRANFLOW_EXE="$<TARGET_FILE:granflow>"
+                                            GRANFLOW_TABLEGEN_EXE="$<TARGET_FILE:tablegen>"
+                                            GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli granflow tablegen)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Thread safety (issue 12): run in every build, and under ThreadSanitizer by scripts/sanitize thread.
 add_subdirectory(threads)
