@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
@@ -199,4 +200,35 @@ TEST(GranflowCli, CoefficientsAtAFiniteMeanFromTheTableAndByCubatureAgree) {
     const auto negative = run_granflow("coefficients --phi 20 --mean-xy -1");
     EXPECT_EQ(negative.status, 2);
     EXPECT_NE(negative.out.find("[0, 1e6]"), std::string::npos) << negative.out;
+}
+
+TEST(GranflowCli, AUnitSlipIsWarnedAndTheInputsAreEchoedInSI) {
+    // Issue 25 §8: --set material.d=5 (mm meant) solved 5 m grains with exit 0 and no word. It
+    // still runs (a warning, not an error), and the terminal and summary.json say what d and b are
+    // in metres: b = (b/d) d = 10 x 5 m = 50 m for the paper's Figure 9 channel.
+    test::TempDir t;
+    const auto r = run_granflow("chute --scene " + std::string(GRANFLOW_SOURCE_DIR) +
+                                "/scenes/paper-fig9.toml --set material.d=5 --no-plot --out " + t.path.string() + " 2>&1");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("granflow: warning: --set material.d=5: material.d = 5 m"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  in SI: d = 5 m, b = 50 m, rho_s = "), std::string::npos) << r.out;
+    std::ifstream in(t.path / "summary.json");
+    const auto j = nlohmann::json::parse(in)["record"]["inputs_si"];
+    EXPECT_EQ(j["d_m"].get<double>(), 5.0);
+    EXPECT_EQ(j["half_width_m"].get<double>(), 50.0);
+    // phi in radians: warned, and the chute's refusal names phi, not the wall friction.
+    const auto phi = run_granflow("chute --scene " + std::string(GRANFLOW_SOURCE_DIR) +
+                                  "/scenes/paper-fig9.toml --set material.phi_deg=0.35 --no-plot --out " +
+                                  (t.path / "phi").string() + " 2>&1");
+    EXPECT_EQ(phi.status, 2) << phi.out;
+    EXPECT_NE(phi.out.find("granflow: warning: --set material.phi_deg=0.35: material.phi_deg = 0.35 deg"), std::string::npos)
+        << phi.out;
+    EXPECT_NE(phi.out.find("granflow: error: --set material.phi_deg=0.35: material.phi_deg = 0.35 "), std::string::npos)
+        << phi.out;
+    // The paper's own material: no warning.
+    const auto paper = run_granflow("shear --scene " + std::string(GRANFLOW_SOURCE_DIR) + "/scenes/simple-shear.toml --no-plot --out " +
+                                    (t.path / "shear").string() + " 2>&1");
+    ASSERT_EQ(paper.status, 0) << paper.out;
+    EXPECT_EQ(paper.out.find("warning"), std::string::npos) << paper.out;
+    EXPECT_NE(paper.out.find("  in SI: d = 0.005 m, rho_s = "), std::string::npos) << paper.out;
 }

@@ -56,6 +56,22 @@ namespace {
 
 // Starts `command` in a process group of its own, sends `sig` to the whole group after `ms`, as
 // a terminal's Ctrl-C does; returns the exit status (-1: it finished first, or died of a signal).
+// The wait status of `command` sent `sig` after `ms` milliseconds.
+int status_after_signal(const std::string& command, int sig, int ms) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0);
+        execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null").c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    setpgid(pid, pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    kill(-pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+}
+
 int signalled(const std::string& command, int sig, int ms) {
     const pid_t pid = fork();
     if (pid == 0) {
@@ -98,6 +114,25 @@ TEST(SweepCli, CtrlCLeavesTheFinishedCasesAndResumeCompletesThem) {
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(whole.rows[i].values, part.rows[i].values);
     // The kept rows are the first lines of the finished CSV, unchanged.
     EXPECT_EQ(text_of(dir.path / "sweep.csv").substr(0, csv_part.size()), csv_part);
+}
+
+// Issue 25 §8: a Ctrl-C while a large sweep is still being planned (each case's scene checked,
+// before the first case runs) ended it without a word. It says what happened and writes nothing.
+TEST(SweepCli, CtrlCBeforeTheFirstCaseSaysSoAndWritesNothing) {
+    test::TempDir dir;
+    const auto out = dir.path / "out", said = dir.path / "said.txt";
+    // 100000 full-average cases take seconds to plan on any machine; the signal comes at 0.5 s.
+    const int status = status_after_signal(std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
+                                               " --set model.average=full --vary chute.half_width_d=5:200:100000 "
+                                               "--threads 1 --out " + out.string() + " 2>" + said.string(),
+                                           SIGINT, 500);
+    // Killed by the signal is what it did before: no word at all.
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0) << ", saying '"
+                                   << text_of(said) << "'";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_NE(text_of(said).find("granflow: stopped by Ctrl-C (SIGINT) before the sweep's first case"), std::string::npos)
+        << text_of(said);
+    EXPECT_FALSE(std::filesystem::exists(out / "sweep.h5"));
 }
 
 // A batch system's time limit (SIGTERM) stops a sweep as Ctrl-C does, with 128 + 15.

@@ -22,6 +22,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     if (max_points < points || max_points > 1000001)
         throw BadInput("--max-points", static_cast<double>(max_points), concat("[--points = ", points, ", 1000001]"));
     const auto s = solvers::load_scene(scene, sets);
+    for (const auto& w : solvers::scene_warnings(s)) std::fprintf(stderr, "granflow: warning: %s\n", w.c_str());
     const std::vector<double> eta_d =
         eta.empty() ? std::vector<double>{} : parse_list(eta, "--sample-eta", "a comma-separated list of eta/d in [0, b/d]");
     const auto r = solvers::run_chute(s, eta_d, static_cast<int>(points), static_cast<int>(max_points));
@@ -44,6 +45,8 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %.10g, nu_c = %.10g (%s)\n",
                 s.material.phi_deg, s.chute.half_width_d, s.chute.wall_friction_deg, r.problem.chute.nu_wall,
                 sol.nu_center, closure_name(s));
+    // The inputs a slip of units changes most, echoed in SI (issue 25 §8; summary.json: record.inputs_si).
+    std::printf("  in SI: d = %g m, b = %g m, rho_s = %g kg/m^3\n", d, s.chute.half_width_d * d, s.material.rho_s);
     if (s.chute.closure == solvers::ChuteClosure::A0)
         std::printf("  closure \"a0\": a0 = %g Pa given, nu_c follows (nu_inf - nu_c = %.3g)\n", s.material.a0,
                     s.material.nu_inf - sol.nu_center);

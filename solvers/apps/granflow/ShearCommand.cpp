@@ -14,6 +14,7 @@ namespace {
 int run_shear_command(const std::string& scene, const std::vector<std::string>& sets, const std::string& out,
                       bool no_plot) {
     const auto s = solvers::load_scene(scene, sets);
+    for (const auto& w : solvers::scene_warnings(s)) std::fprintf(stderr, "granflow: warning: %s\n", w.c_str());
     const auto r = solvers::run_shear(s);
     OutputSet files(out);
     solvers::write_shear(files, r, solvers::make_record(s, "granflow shear", "shear"));
@@ -34,6 +35,8 @@ int run_shear_command(const std::string& scene, const std::vector<std::string>& 
     std::printf("simple shear, phi = %g deg, nu = %g, du/dy = %g 1/s (%s coefficients, %s)\n", s.material.phi_deg, st.nu,
                 st.shear_rate, s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table",
                 closure_name(s));
+    // The inputs a slip of units changes most, echoed in SI (issue 25 §8; summary.json: record.inputs_si).
+    std::printf("  in SI: d = %g m, rho_s = %g kg/m^3\n", s.material.d, s.material.rho_s);
     std::printf("  T = %.6g m^2/s^2   |sigma_xy| = %.6g Pa   a = -sigma_yy = %.6g Pa   ratio = %.6f   <e_xy>/eps = %.4f\n",
                 st.T, st.shear_stress, st.a, st.stress_ratio, st.exy_over_eps);
     if (s.shear.restitution)

@@ -137,8 +137,18 @@ void checkpoint(SweepOutput& out, const SweepFile& head, const std::vector<Sweep
 
 }  // namespace
 
+// A Ctrl-C (SIGTERM) while the sweep was still being planned, before its first case: say so,
+// write nothing (issue 25 §8: it ended without a word), and exit as a stopped sweep does.
+int stopped_before_first_case() {
+    const int sig = g_signal ? g_signal.load() : SIGINT;
+    std::fprintf(stderr, "granflow: stopped by %s before the sweep's first case: no case ran and nothing was written\n",
+                 sig == SIGTERM ? "SIGTERM" : "Ctrl-C (SIGINT)");
+    return 128 + sig;
+}
+
 int run_sweep_command(const SweepArgs& a) {
     check_sweep_args(a);
+    StopOnSignal guard;  // from the start: planning a large sweep takes a while
     const std::string text = read_scene_file(a.scene);
     std::vector<SweepAxis> axes;
     for (const auto& v : a.vary) axes.push_back(parse_vary(v));
@@ -147,6 +157,7 @@ int run_sweep_command(const SweepArgs& a) {
     o.threads = a.threads;
     const SweepPlan plan = plan_sweep(a.problem, text, std::filesystem::absolute(a.scene).lexically_normal().string(),
                                       a.sets, axes);
+    if (g_stop) return stopped_before_first_case();
     const std::string file = (std::filesystem::path(a.out) / "sweep.h5").string();
     SweepFile head = sweep_header(plan, o.shard);
     const FileVersion there = version_of(file);  // before it is read: a later change is another run's
@@ -164,7 +175,7 @@ int run_sweep_command(const SweepArgs& a) {
     if (tty) o.on_progress = draw_progress;
     o.checkpoint_s = 10;
     o.on_checkpoint = [&](const std::vector<SweepRow>& rows) { checkpoint(out, head, rows, tty); };
-    StopOnSignal guard;
+    if (g_stop) return stopped_before_first_case();
     o.stop = &g_stop;
     const SweepOutcome r = run_sweep(plan, o);
     if (tty) std::fprintf(stderr, "\n");

@@ -171,7 +171,7 @@ using L = WallSlip::Law;
 constexpr KeyRange kUnit01{0, 1, true, false};
 
 // The [material] and [model] keys.
-std::vector<Key> material_model_keys() {
+std::vector<Key> material_model_keys() {  // declarative table
     return {
         {"material", "phi_deg", Type::Number, KeyRange{kPhiMinDeg, kPhiMaxDeg, false, false, "deg"}, "", {}, "",
          "critical-state friction angle φ (2.24)", [](Scene& s, const Read& r) { s.material.phi_deg = r.x; },
@@ -232,7 +232,7 @@ std::vector<Key> material_model_keys() {
 }
 
 // The [shear] keys: checked by the simple shear only (validate_shear), never at load.
-std::vector<Key> shear_keys() {
+std::vector<Key> shear_keys() {  // declarative table
     const KeyRange rate{kMinShearRate, kMaxShearRate, false, false, "1/s"};
     return {
         {"shear", "nu", Type::Number, {}, "[nu0, nu_inf)", {}, "", "solids fraction of the state",
@@ -261,7 +261,7 @@ std::vector<Key> shear_keys() {
 }
 
 // The [chute] keys, with the problem's ranges (chute_range, ChuteSolver.hpp).
-std::vector<Key> chute_keys() {
+std::vector<Key> chute_keys() {  // declarative table
     namespace R = chute_range;
     auto a0 = [](const Scene& s) { return s.chute.closure == ChuteClosure::A0; };
     auto flux = [](const Scene& s) { return s.chute.control == ChuteControl::MassFlux; };
@@ -327,7 +327,7 @@ std::vector<Key> chute_keys() {
     };
 }
 
-const std::vector<Key>& keys() {  // declarative table: one row per scene key
+const std::vector<Key>& keys() {
     static const std::vector<Key> k = [] {
         std::vector<Key> v = material_model_keys();
         for (auto* more : {&shear_keys, &chute_keys})
