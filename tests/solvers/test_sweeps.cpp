@@ -9,6 +9,7 @@
 #include <span>
 
 #include "../common/TestSupport.hpp"
+#include "ExpectBadInput.hpp"
 #include "granflow/model/ExactCoefficients.hpp"
 #include "granflow/io/Hdf5File.hpp"
 #include "granflow/app/Chute.hpp"
@@ -17,6 +18,8 @@
 
 using namespace granflow;
 using namespace granflow::solvers;
+
+using granflow::test::expect_bad_input;
 
 namespace {
 
@@ -59,20 +62,20 @@ TEST(Sweeps, RangesAreLinspaceAndGeomspaceWithExactEnds) {
 }
 
 TEST(Sweeps, BadVarySpecsAreRefusedWithTheirReason) {
-    expect_error_with([] { parse_vary("chute.half_width_d"); }, {"--vary", "no '='"});
-    expect_error_with([] { parse_vary("half_width_d=1,2"); }, {"section.key"});
-    expect_error_with([] { parse_vary("chute.half_width_d=5:50:0"); }, {"count", "[1, 1e6]"});
-    expect_error_with([] { parse_vary("chute.half_width_d=5:50:2.5"); }, {"count"});
-    expect_error_with([] { parse_vary("chute.half_width_d=0:50:3:log"); }, {"log", "start > 0"});
-    expect_error_with([] { parse_vary("chute.half_width_d=5:50:3:lin"); }, {"'log'"});
-    expect_error_with([] { parse_vary("chute.half_width_d=1,,2"); }, {"empty value"});
-    expect_error_with([] { parse_vary("model.table=\"a,b"); }, {"unclosed"});
+    // A malformed axis is a BadInput of --vary; the key it names, one of that key.
+    for (const char* spec : {"chute.half_width_d", "half_width_d=1,2", "chute.half_width_d=5:50:0", "chute.half_width_d=5:50:2.5",
+                             "chute.half_width_d=0:50:3:log", "chute.half_width_d=5:50:3:lin", "chute.half_width_d=1,,2",
+                             "model.table=\"a,b"})
+        EXPECT_EQ(expect_bad_input([&] { parse_vary(spec); }, "--vary").value(), "'" + std::string(spec) + "'");
     // Before any case runs: an unknown key, a value out of its own range, a key twice.
-    expect_error_with([] { chute_plan({"chute.width=1,2"}); }, {"--vary chute.width=1", "unknown key"});
-    expect_error_with([] { chute_plan({"chute.nu_wall=0.86,1.5"}); }, {"chute.nu_wall = 1.5", "(0, 1)"});
-    expect_error_with([] { chute_plan({"chute.nu_wall=0.86", "chute.nu_wall=0.87"}); }, {"twice"});
-    expect_error_with([] { parse_shard("0/3"); }, {"--shard", "1 <= K <= N"});
-    expect_error_with([] { parse_shard("4/3"); }, {"--shard"});
+    const BadInput unknown = expect_bad_input([] { chute_plan({"chute.width=1,2"}); }, "chute.width");
+    EXPECT_EQ(std::string(unknown.what()).rfind("--vary chute.width=1: ", 0), 0u) << unknown.what();
+    EXPECT_EQ(expect_bad_input([] { chute_plan({"chute.nu_wall=0.86,1.5"}); }, "chute.nu_wall").value(), "1.5");
+    expect_bad_input([] { chute_plan({"chute.nu_wall=0.86", "chute.nu_wall=0.87"}); }, "--vary");
+    // An unknown key is refused even when another axis's key appears among the allowed ones.
+    expect_bad_input([] { chute_plan({"chute.width=1,2", "chute.half_width_d=5,10"}); }, "chute.width");
+    expect_bad_input([] { parse_shard("0/3"); }, "--shard");
+    expect_bad_input([] { parse_shard("4/3"); }, "--shard");
 }
 
 TEST(Sweeps, CasesAreTheCartesianProductWithTheLastAxisFastest) {

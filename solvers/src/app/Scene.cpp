@@ -781,10 +781,11 @@ std::vector<std::string> scene_warnings(const Scene& s) {
                              g6(m.d * 1e-3)));
     // The friction angles of granular materials lie between about 15 and 50 degrees; below 1 deg
     // is most likely an angle in radians.
+    const double as_rad = m.phi_deg * 180 / std::numbers::pi;  // the angle if phi_deg was radians
     if (m.phi_deg < 1)
         out.push_back(concat(s.where("material.phi_deg"), ": material.phi_deg = ", g6(m.phi_deg), " deg is below any "
-                             "granular material's friction angle (below 1 deg); material.phi_deg is in degrees: ",
-                             g6(m.phi_deg), " rad would be material.phi_deg = ", g6(m.phi_deg * 180 / std::numbers::pi)));
+                             "granular material's friction angle (below 1 deg); material.phi_deg is in degrees",
+                             as_rad >= 10 ? concat(": ", g6(m.phi_deg), " rad would be material.phi_deg = ", g6(as_rad)) : ""));
     return out;
 }
 

@@ -23,10 +23,9 @@ namespace granflow::solvers {
 namespace {
 
 
-Error vary_error(const std::string& spec, const std::string& what) {
-    return Error(concat("--vary '", spec, "': ", what,
-                        "; allowed: KEY=a,b,c or KEY=start:stop:count[:log], KEY a scene key (docs/scenes.md)"),
-                 Error::Kind::BadInput);
+BadInput vary_error(const std::string& spec, const std::string& what) {
+    return BadInput("--vary", "'" + spec + "'", "KEY=a,b,c or KEY=start:stop:count[:log], KEY a scene key (docs/scenes.md)",
+                    {}, "is not a sweep axis: " + what);
 }
 
 }  // namespace
@@ -241,7 +240,10 @@ nlohmann::ordered_json load_tables(const Scene& t, const std::string& problem) {
 // nu_inf varied), or a range that names another varied key.
 bool range_of_others(const Error& e, const std::vector<SweepAxis>& axes, const std::string& key) {
     const auto* b = dynamic_cast<const BadInput*>(&e);
-    if (!b) return false;  // an unknown key, a malformed value
+    if (!b) return false;  // a malformed value
+    // An unknown key is a BadInput of that key now (issue 25 §8), whose allowed keys name the others.
+    const auto known = scene_keys();
+    if (std::find(known.begin(), known.end(), key) == known.end()) return false;
     if (b->key() != key) return true;
     const std::string text = e.what();
     for (const auto& a : axes)
@@ -282,8 +284,8 @@ void check_axes(const SweepPlan& p) {
     for (std::size_t k = 0; k < p.axes.size(); ++k) {
         for (std::size_t j = 0; j < k; ++j)
             if (p.axes[j].key == p.axes[k].key)
-                throw Error(concat("--vary ", p.axes[k].key, " is given twice; give all its values in one --vary"),
-                            Error::Kind::BadInput);
+                throw BadInput("--vary", p.axes[k].key, "each key in one --vary, with all its values", {},
+                               "is given twice");
         for (const auto& v : p.axes[k].values) {
             Scene t = p.base;
             try {
@@ -314,12 +316,12 @@ SweepPlan make_sweep_plan(const std::string& problem, const std::string& scene_t
                           const std::vector<std::string>& overrides, const std::vector<SweepAxis>& axes,
                           std::shared_ptr<TableCache> tables) {
     find_problem(problem, "problem", true);
-    if (axes.empty()) throw Error("a sweep needs at least one --vary KEY=LIST", Error::Kind::BadInput);
+    if (axes.empty()) throw BadInput("--vary", "(none)", "at least one --vary KEY=LIST", {}, "is missing");
     double n = 1;
     for (const auto& a : axes) n *= static_cast<double>(a.values.size());
     if (n > static_cast<double>(kMaxSweepCases))
-        throw Error(concat("the sweep has ", n, " cases, more than the ", kMaxSweepCases, " a sweep can hold; vary fewer values"),
-                    Error::Kind::BadInput);
+        throw BadInput("--vary", concat("a sweep of ", n, " cases"), concat("at most ", kMaxSweepCases, " cases"),
+                       "vary fewer values", "has more cases than a sweep can hold");
     SweepPlan p;
     p.problem = problem;
     p.scene_text = scene_text;
@@ -348,9 +350,10 @@ std::string sweep_problem(const Scene& s, const std::string& given) {
         for (int k = 0; k < 2; ++k) sections[k] += concat(sections[k].empty() ? "" : k ? " or " : " and ", "[", p.section, "]");
         for (const auto& [key, where] : s.origin) any |= key.starts_with(concat(p.section, "."));
     }
-    throw Error(concat("scene '", s.source, "' sets ", any ? "both " + sections[0] + " keys" : "no " + sections[1] + " key",
-                       "; say which problem to sweep with --problem ", problem_names(false, " or ")),
-                Error::Kind::BadInput);
+    throw BadInput("--problem", "(not given)", problem_names(false, ", "),
+                   concat("scene '", s.source, "' sets ", any ? "both " + sections[0] + " keys" : "no " + sections[1] + " key",
+                          ": say which problem to sweep with --problem ", problem_names(false, " or ")),
+                   "is needed");
 }
 
 SweepRow run_case(const SweepPlan& plan, std::size_t i) {

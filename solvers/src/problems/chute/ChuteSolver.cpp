@@ -275,7 +275,10 @@ void check_phi_admits_a_wall(const ChuteProblem& p) {
                           g6(std::sin(phi / kDeg)), ", so no chute.wall_friction_deg makes shear heating beat "
                           "dissipation; model.average = \"full\" admits every phi (docs/chute.md, 'The admissible wall "
                           "friction')",
-                          phi < 1 ? concat("; phi is in degrees: ", g6(phi), " rad would be ", g6(phi * kDeg), " deg") : ""),
+                          // An angle in radians (0.35 for 20 deg) is the likely slip where it would be a material's.
+                          phi * kDeg >= 10 && phi * kDeg <= 90
+                              ? concat("; phi is in degrees: ", g6(phi), " rad would be ", g6(phi * kDeg), " deg")
+                              : ""),
                    "admits no wall friction");
 }
 
