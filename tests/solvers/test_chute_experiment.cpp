@@ -317,8 +317,9 @@ TEST(ChuteExperiment, AGivenA0HasANarrowestChannelToo) {
         EXPECT_EQ(e.key(), "chute.nu_wall");
         // a0 L_w = 466.5235 ln(0.15/0.04) = 616.6302 Pa, rho_s g nu_inf b/tan(delta) = 516.34 Pa.
         EXPECT_NEAR(kPaperA0 * std::log(0.15 / (0.9 - 0.86)), 616.6302, 1e-4);
-        EXPECT_NE(std::string(e.what()).find("= 616.6302"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("= 516.336"), std::string::npos) << e.what();
+        // The message prints them to six digits (issue 25 §8).
+        EXPECT_NE(std::string(e.what()).find("= 616.63 Pa"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("= 516.336 Pa"), std::string::npos) << e.what();
     }
     q.chute.half_width_d = 5.2;
     const ChuteRun r = solve_chute_to_tolerance(q, 1e-8);

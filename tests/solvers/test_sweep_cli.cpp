@@ -184,10 +184,7 @@ TEST(SweepCli, ResumeWithOverwriteIsRefusedAtOnce) {
     const auto r = run_granflow("sweep --scene " + kScene + " --vary chute.nu_wall=0.86 --resume --overwrite --out " +
                                 (dir.path / "out").string());
     EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_NE(r.out.find("granflow: error: --resume and --overwrite ask for opposite things: --resume finishes the "
-                         "sweep.h5 in --out, keeping its rows; --overwrite replaces it with a new sweep; give one of them"),
-              std::string::npos)
-        << r.out;
+    EXPECT_NE(r.out.find("granflow: error: --overwrite = "), std::string::npos) << r.out;  // the key named
     EXPECT_EQ(dir.entries(), 0u);
 }
 
@@ -349,8 +346,7 @@ TEST(SweepCli, MergeRefusesAnExistingSweepAndAnyOfItsOwnInputs) {
     const auto before = test::snapshot(dir.path);
     const auto again = run_granflow("merge" + shards + " --out " + merged);
     EXPECT_EQ(again.status, 2) << again.out;
-    EXPECT_NE(again.out.find("--out '" + merged + "' holds a sweep.h5 already: --overwrite to replace it"),
-              std::string::npos) << again.out;
+    EXPECT_NE(again.out.find("granflow: error: --out = '" + merged + "' "), std::string::npos) << again.out;  // the key named
     std::filesystem::create_directory_symlink(dir.path / "s2", dir.path / "link");
     std::filesystem::create_directory(dir.path / "hard");
     std::filesystem::create_hard_link(dir.path / "s3/sweep.h5", dir.path / "hard/sweep.h5");

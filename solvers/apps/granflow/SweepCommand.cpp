@@ -96,9 +96,9 @@ SweepFile resumed(const std::string& file, const SweepPlan& plan, const Shard& s
                        concat("'", old.shard.shard, "/", old.shard.shards, "', the shard of '", file, "'"),
                        "--resume finishes the shard the file holds; run with --overwrite to start another there");
     if (old.fingerprint != plan.fingerprint)
-        throw Error(concat("--resume: '", file, "' is from another sweep (not the same: ", difference(old, plan),
-                           "); run with --overwrite to start again, or choose another --out"),
-                    Error::Kind::BadInput);
+        throw BadInput("--resume", "'" + file + "'", "a sweep.h5 of this same sweep",
+                       "run with --overwrite to start again, or choose another --out",
+                       concat("is from another sweep (not the same: ", difference(old, plan), ")"));
     return old;
 }
 
@@ -109,9 +109,9 @@ namespace {
 // The options checked before the scene is read.
 void check_sweep_args(const SweepArgs& a) {
     if (a.resume && a.overwrite)
-        throw Error("--resume and --overwrite ask for opposite things: --resume finishes the sweep.h5 in --out, "
-                    "keeping its rows; --overwrite replaces it with a new sweep; give one of them",
-                    Error::Kind::BadInput);
+        throw BadInput("--overwrite", "(given with --resume)", "one of --resume and --overwrite",
+                       "--resume finishes the sweep.h5 in --out, keeping its rows; --overwrite replaces it with a new sweep",
+                       "asks the opposite of --resume");
     if (a.threads < 0 || a.threads > 1024)
         throw BadInput("--threads", static_cast<double>(a.threads), "[0, 1024]", "0 is every core");
 }
@@ -162,8 +162,8 @@ int run_sweep_command(const SweepArgs& a) {
     SweepFile head = sweep_header(plan, o.shard);
     const FileVersion there = version_of(file);  // before it is read: a later change is another run's
     if (there.exists && !a.resume && !a.overwrite)
-        throw Error(concat("--out '", a.out, "' holds a sweep.h5 already: --resume to finish it, --overwrite to replace it"),
-                    Error::Kind::BadInput);
+        throw BadInput("--out", "'" + a.out + "'", "a folder without a sweep.h5; --resume to finish it, --overwrite to replace it",
+                       {}, "holds a sweep.h5 already");
     if (a.resume && there.exists) {
         SweepFile old = resumed(file, plan, o.shard);
         o.done = std::move(old.rows);
@@ -281,8 +281,8 @@ int run_merge_command(const MergeArgs& a) {
     for (std::size_t k = 0; k < a.dirs.size(); ++k) inputs.push_back(merge_input(a.dirs[k], k));
     refuse_own_input(a, inputs);
     if (version_of((std::filesystem::path(a.out) / "sweep.h5").string()).exists && !a.overwrite)
-        throw Error(concat("--out '", a.out, "' holds a sweep.h5 already: --overwrite to replace it, or choose another --out"),
-                    Error::Kind::BadInput);
+        throw BadInput("--out", "'" + a.out + "'", "a folder without a sweep.h5; --overwrite to replace it, or another --out",
+                       {}, "holds a sweep.h5 already");
     std::vector<SweepFile> parts;
     for (const auto& f : inputs) parts.push_back(read_sweep(f));
     const SweepFile m = merge_sweeps(parts);

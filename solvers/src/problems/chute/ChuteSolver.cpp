@@ -20,8 +20,8 @@
 namespace granflow::solvers {
 
 std::string heating_threshold(const ChuteProblem& p) {
-    if (!p.full_average) return concat("(AD)^1/2 = ", std::sqrt(p.coefficients.A * p.coefficients.D));
-    return concat("the full closure's simple-shear ratio ", p.shear_closure().simple_shear_ratio());
+    if (!p.full_average) return concat("(AD)^1/2 = ", g6(std::sqrt(p.coefficients.A * p.coefficients.D)));
+    return concat("the full closure's simple-shear ratio ", g6(p.shear_closure().simple_shear_ratio()));
 }
 
 namespace {
@@ -33,22 +33,20 @@ NoConvergence newton_failure(const ChuteProblem& p, const chute::ChuteEquations&
     const int N = eq.intervals();
     if (!r.left_domain)
         return NoConvergence(concat("chute: Newton did not converge in ", r.iterations, " iterations (scaled residual ",
-                                    r.residual, ") at b/d = ", p.chute.half_width_d, ", nu_wall = ", p.chute.nu_wall,
-                                    "; no profile returned"),
+                                    g6(r.residual), ") at b/d = ", g6(p.chute.half_width_d), ", nu_wall = ",
+                                    g6(p.chute.nu_wall), "; no profile returned"),
                              r.iterations, r.residual);
     double Tmax = 0, numin = 1;
     for (int i = 0; i <= N; ++i) Tmax = std::max(Tmax, X[i] * X[i]), numin = std::min(numin, eq.nu()[i].nu);
     const double tand = p.tan_delta();
     return NoConvergence(
-        concat("chute: no solution with nu >= nu0 found at b/d = ", p.chute.half_width_d, ", nu_wall = ", p.chute.nu_wall,
-               ", phi = ", p.material.phi_deg, " deg, delta = ", p.chute.wall_friction_deg,
-               " deg: Newton stalled at scaled residual ", r.residual, " after ", r.iterations, " iterations, with T up to ",
-               Tmax, " m^2/s^2 against T_w = ", X[N] * X[N], " and nu down to ", numin,
-               ", and its steps needed nu below nu0 = ", p.material.nu0,
-               ", where the collisional pressure alone exceeds a. This is most likely the model's limit, not the grid's: "
-               "shear heating near the wall (tan(delta) = ", tand, " against ", heating_threshold(p),
-               ") raises T above its wall value inside the layer, more so the wider the channel, and nu must fall "
-               "below nu_wall there (docs/extremes.md). No profile returned."),
+        concat("chute: no solution with nu >= nu0 found at b/d = ", g6(p.chute.half_width_d), ", nu_wall = ",
+               g6(p.chute.nu_wall), ", phi = ", g6(p.material.phi_deg), " deg, delta = ", g6(p.chute.wall_friction_deg),
+               " deg: Newton stalled at scaled residual ", g6(r.residual), " after ", r.iterations,
+               " iterations, with T up to ", g6(Tmax), " m^2/s^2 against T_w = ", g6(X[N] * X[N]), " and nu down to ",
+               g6(numin), " (nu0 = ", g6(p.material.nu0), "): most likely the model's limit, shear heating near the wall "
+               "(tan(delta) = ", g6(tand), " against ", heating_threshold(p),
+               ") lifting T above its wall value (docs/extremes.md); no profile returned"),
         r.iterations, r.residual);
 }
 
@@ -100,14 +98,12 @@ void check_center_gap(const ChuteProblem& p, double a) {
     const double Lmax = std::log((p.material.nu_inf - p.material.nu0) / ChuteProblem::kMinCenterGap);
     const double Lc = a / p.material.a0;
     throw BadInput("chute.half_width_d", p.chute.half_width_d,
-                   concat("(0, about ", p.chute.half_width_d * Lmax / Lc, "] with chute.closure = \"a0\" and material.a0 = ",
-                          p.material.a0, " Pa"),
-                   concat("with the material's a0 the centre's solids fraction follows from T(0) = 0, nu_c = nu_inf - "
-                          "(nu_inf - nu0) e^(-a/a0), and a = rho_bar g b/tan(delta) grows with b: here a = ", a,
-                          " Pa puts nu_c within ", gap, " of nu_inf = ", p.material.nu_inf, ", below ",
-                          ChuteProblem::kMinCenterGap, " (2^-43), where G(nu) diverges and nu_c is lost in the rounding of "
-                          "a double. A larger material.a0 (at least ", a / Lmax, " Pa at this width) or a narrower channel "
-                          "keeps nu_c representable (docs/chute.md, 'Wide channels with a given a0')"));
+                   concat("(0, about ", g6(p.chute.half_width_d * Lmax / Lc), "] with chute.closure = \"a0\" and material.a0 = ",
+                          g6(p.material.a0), " Pa"),
+                   concat("with the material's a0, nu_c = nu_inf - (nu_inf - nu0) e^(-a/a0) and a grows with b: here a = ",
+                          g6(a), " Pa puts nu_c within ", g6(gap), " of nu_inf, below 2^-43, where G(nu) diverges; a "
+                          "material.a0 of at least ", g6(a / Lmax), " Pa or a narrower channel keeps nu_c representable "
+                          "(docs/chute.md, 'Wide channels with a given a0')"));
 }
 
 // With a given a0 the wall's nu_w must lie below nu_c(a): a > a0 L_w. Where even the largest a
@@ -118,12 +114,12 @@ void check_a0_wall(const ChuteProblem& p) {
     const double Lw = p.yield_log(p.chute.nu_wall), amax = p.a_max();
     if (m.a0 * Lw < amax) return;
     throw BadInput("chute.nu_wall", p.chute.nu_wall,
-                   concat("(nu0, ", p.nu_of_yield_log(amax / m.a0), ") at b/d = ",
-                          p.chute.half_width_d, " with material.a0 = ", m.a0, " Pa"),
+                   concat("(nu0, ", g6(p.nu_of_yield_log(amax / m.a0)), ") at b/d = ", g6(p.chute.half_width_d),
+                          " with material.a0 = ", g6(m.a0), " Pa"),
                    concat("with chute.closure = \"a0\" the wall must be looser than the centre, a(nu_w, T_w) = a with "
-                          "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", m.a0 * Lw,
-                          " Pa, and a channel this narrow carries at most a = rho_s g nu_inf b/tan(delta) = ", amax,
-                          " Pa; a half-width above about ", p.narrowest_a0_width_d(), " d or a smaller material.a0 admits it"));
+                          "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", g6(m.a0 * Lw),
+                          " Pa, and a channel this narrow carries at most a = rho_s g nu_inf b/tan(delta) = ", g6(amax),
+                          " Pa; a half-width above about ", g6(p.narrowest_a0_width_d()), " d or a smaller material.a0 admits it"));
 }
 
 // The Johnson-Jackson wall's total shear ratio S_w/a = tan(delta) + tau_c/a is the material's
@@ -136,11 +132,11 @@ void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int 
     const double ratio = x.S.back() / x.a, sphi = std::sin(p.material.phi_deg * std::numbers::pi / 180);
     if (ratio <= sphi) return;
     throw NoConvergence(
-        concat("chute: the Johnson-Jackson wall's shear ratio S_w/a = tan(delta) + tau_c/a = ", ratio, " at b/d = ",
-               p.chute.half_width_d, " on ", points, " points is beyond yield, sin(phi) = ", sphi,
+        concat("chute: the Johnson-Jackson wall's shear ratio S_w/a = tan(delta) + tau_c/a = ", g6(ratio), " at b/d = ",
+               g6(p.chute.half_width_d), " on ", points, " points is beyond yield, sin(phi) = ", g6(sphi),
                ": the collisional wall shear tau_c = phi' rho_s G_w T_w^1/2 u_s/sqrt(2 pi) (chute.specularity = ",
-               p.slip.specularity, ") is too large for the room tan(delta) = ",
-               p.tan_delta(),
+               g6(p.slip.specularity), ") is too large for the room tan(delta) = ",
+               g6(p.tan_delta()),
                " leaves below sin(phi). A smaller chute.specularity or chute.wall_friction_deg gives a wall within "
                "yield (docs/chute.md, 'Where the Johnson-Jackson wall has a solution'); no profile returned"),
         0, ratio - sphi);
@@ -216,7 +212,7 @@ ChuteSolution solve_chute_impl(const ChuteProblem& p, int points, const ChuteSol
     out.iterations = r.iterations + coarse.iterations;  // with the continuation's, if one was made
     out.residual = r.residual;
     if (const std::string why = unphysical(p, out, p.shear_closure().yield_ratio()); !why.empty())
-        throw NoConvergence(concat("chute: Newton converged at b/d = ", p.chute.half_width_d, " on ", points,
+        throw NoConvergence(concat("chute: Newton converged at b/d = ", g6(p.chute.half_width_d), " on ", points,
                                    " points to a profile that is not physical: ", why, "; no profile returned"),
                             r.iterations, r.residual);
     return out;
