@@ -40,9 +40,10 @@ TEST(SweepCli, BadInputWritesNothingAndExitsTwo) {
     const auto before = test::snapshot(dir.path);
     const std::string out = " --out " + dir.path.string();
     for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
-             {"--vary chute.nu_wall=0.86,1.5", "chute.nu_wall = 1.5 is outside the allowed range (0, 1)"},
-             {"--vary chute.nu_wal=0.86", "unknown key 'chute.nu_wal'"},
-             {"--vary chute.nu_wall=0.8:0.9:0", "count must be an integer in [1, 1e6]"},
+             // The key named with its value (the message's wording is the library's, issue 25 §8).
+             {"--vary chute.nu_wall=0.86,1.5", "chute.nu_wall = 1.5 "},
+             {"--vary chute.nu_wal=0.86", "chute.nu_wal = 0.86 "},
+             {"--vary chute.nu_wall=0.8:0.9:0", "--vary = 'chute.nu_wall=0.8:0.9:0' "},
              {"--vary chute.nu_wall=0.86 --shard 3/2", "--shard = '3/2'"},
              {"--vary chute.nu_wall=0.86 --threads -1", "--threads = -1"}}) {
         const auto r = run_granflow("sweep --scene " + kScene + " " + args + out);
