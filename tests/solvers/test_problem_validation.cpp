@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <regex>
 #include <string>
 
 #include "granflow/base/Error.hpp"
@@ -129,7 +130,9 @@ TEST(ChuteProblemValidation, MessagesAreOneLineWithSixDigitNumbers) {
         p.validate();
         FAIL() << "no error";
     } catch (const BadInput& e) {
-        EXPECT_EQ(e.allowed(), "(0, arctan(sin phi)] = (0, 18.8817] deg");  // degrees(atan(sin(20 deg))), by Python
+        // The bound prints exactly, for a program to use: degrees(atan(sin(20 deg))) by Python.
+        EXPECT_EQ(e.allowed().rfind("(0, arctan(sin phi)] = (0, ", 0), 0u) << e.allowed();
+        EXPECT_NEAR(std::stod(e.allowed().substr(27)), 18.88172123090687, 1e-12 * 18.9) << e.allowed();
         EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
     }
     p.chute.wall_friction_deg = 10;
@@ -138,6 +141,7 @@ TEST(ChuteProblemValidation, MessagesAreOneLineWithSixDigitNumbers) {
         FAIL() << "no error";
     } catch (const BadInput& e) {
         EXPECT_LT(std::string(e.what()).size(), 500u) << e.what();
-        EXPECT_EQ(std::string(e.what()).find("0000000"), std::string::npos) << e.what();
+        // The reason's computed numbers at six digits: no run of more than 6 digits in it.
+        EXPECT_FALSE(std::regex_search(e.why(), std::regex("[0-9]{7}"))) << e.why();
     }
 }

@@ -350,10 +350,11 @@ std::string sweep_problem(const Scene& s, const std::string& given) {
         for (int k = 0; k < 2; ++k) sections[k] += concat(sections[k].empty() ? "" : k ? " or " : " and ", "[", p.section, "]");
         for (const auto& [key, where] : s.origin) any |= key.starts_with(concat(p.section, "."));
     }
-    throw BadInput("--problem", "(not given)", problem_names(false, ", "),
-                   concat("scene '", s.source, "' sets ", any ? "both " + sections[0] + " keys" : "no " + sections[1] + " key",
-                          ": say which problem to sweep with --problem ", problem_names(false, " or ")),
-                   "is needed");
+    // Keyless on purpose, for now: the Python module turns this Error (by its kind) into its own
+    // BadInput "problem" in Python's words (python/src/solvers.cpp, problem_of).
+    throw Error(concat("scene '", s.source, "' sets ", any ? "both " + sections[0] + " keys" : "no " + sections[1] + " key",
+                       "; say which problem to sweep with --problem ", problem_names(false, " or ")),
+                Error::Kind::BadInput);
 }
 
 SweepRow run_case(const SweepPlan& plan, std::size_t i) {

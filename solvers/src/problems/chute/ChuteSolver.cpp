@@ -114,7 +114,7 @@ void check_a0_wall(const ChuteProblem& p) {
     const double Lw = p.yield_log(p.chute.nu_wall), amax = p.a_max();
     if (m.a0 * Lw < amax) return;
     throw BadInput("chute.nu_wall", p.chute.nu_wall,
-                   concat("(nu0, ", g6(p.nu_of_yield_log(amax / m.a0)), ") at b/d = ", g6(p.chute.half_width_d),
+                   concat("(nu0, ", p.nu_of_yield_log(amax / m.a0), ") at b/d = ", p.chute.half_width_d,
                           " with material.a0 = ", g6(m.a0), " Pa"),
                    concat("with chute.closure = \"a0\" the wall must be looser than the centre, a(nu_w, T_w) = a with "
                           "T_w > 0 needs a > a0 ln((nu_inf - nu0)/(nu_inf - nu_w)) = ", g6(m.a0 * Lw),
@@ -287,7 +287,7 @@ void check_wall_heats(const ChuteProblem& p) {
     const ChuteProblem::DeltaRange r = p.delta_range();
     if (c.wall_friction_deg > r.lower_deg) return;
     throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
-                   concat("(", g6(r.lower_deg), ", ", g6(r.upper_deg), r.upper_open ? ") deg" : "] deg"),
+                   concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
                    concat("tan(delta) = ", g6(std::tan(c.wall_friction_deg / kDeg)),
                           " is at or below the simple-shear stress ratio ", g6(std::tan(r.lower_deg / kDeg)), " of the ",
                           p.full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
@@ -296,6 +296,7 @@ void check_wall_heats(const ChuteProblem& p) {
                           "slip work (docs/chute.md, 'The admissible wall friction')"));
 }
 
+// (A range's bounds in `allowed` print exactly, for a program to use; the numbers of a `why` at %.6g.)
 // delta in (0, arctan(sin phi)]: the wall's shear a tan(delta) at most the yield ellipse's a sin(phi)
 // (with the full average strictly below).
 void check_wall_friction(const ChuteProblem& p) {
@@ -304,10 +305,10 @@ void check_wall_friction(const ChuteProblem& p) {
     check_phi_admits_a_wall(p);
     const double dmax = std::atan(std::sin(p.material.phi_deg / kDeg)) * kDeg;
     if (!(c.wall_friction_deg <= dmax + 1e-12))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", g6(dmax), "] deg"),
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"),
                        "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
     if (p.full_average && !(c.wall_friction_deg < dmax))
-        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", g6(dmax), ") deg"),
+        throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)) = (0, ", dmax, ") deg"),
                        "with model.average = \"full\" the wall's stress ratio tan(delta) must stay below sin(phi): at "
                        "sin(phi) the mean strain rate <e_xy>/eps at the wall is infinite (the rigid-plastic limit)");
 }
@@ -323,14 +324,14 @@ void check_solids_fractions(const ChuteProblem& p) {
                            "with chute.closure = \"a0\" the yield constant a0 of (2.47) fixes nu_c; at a0 = 0 the "
                            "material has no yield part");
         if (!(c.nu_wall > m.nu0 && c.nu_wall < m.nu_inf))
-            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", g6(m.nu0), ", ", g6(m.nu_inf), ")"));
+            throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_inf) = (", m.nu0, ", ", m.nu_inf, ")"));
         return;
     }
     in_range(chute_range::nu_center, "chute.nu_center", c.nu_center);
     if (!(c.nu_wall > m.nu0 && c.nu_wall < c.nu_center))
-        throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", g6(m.nu0), ", ", g6(c.nu_center), ")"));
+        throw BadInput("chute.nu_wall", c.nu_wall, concat("(nu0, nu_center) = (", m.nu0, ", ", c.nu_center, ")"));
     if (!(c.nu_center < m.nu_inf))
-        throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", g6(c.nu_wall), ", ", g6(m.nu_inf), ")"));
+        throw BadInput("chute.nu_center", c.nu_center, concat("(nu_wall, nu_inf) = (", c.nu_wall, ", ", m.nu_inf, ")"));
 }
 
 }  // namespace
