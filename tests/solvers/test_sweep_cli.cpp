@@ -40,9 +40,10 @@ TEST(SweepCli, BadInputWritesNothingAndExitsTwo) {
     const auto before = test::snapshot(dir.path);
     const std::string out = " --out " + dir.path.string();
     for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
-             {"--vary chute.nu_wall=0.86,1.5", "chute.nu_wall = 1.5 is outside the allowed range (0, 1)"},
-             {"--vary chute.nu_wal=0.86", "unknown key 'chute.nu_wal'"},
-             {"--vary chute.nu_wall=0.8:0.9:0", "count must be an integer in [1, 1e6]"},
+             // The key named with its value (the message's wording is the library's, issue 25 §8).
+             {"--vary chute.nu_wall=0.86,1.5", "chute.nu_wall = 1.5 "},
+             {"--vary chute.nu_wal=0.86", "chute.nu_wal = 0.86 "},
+             {"--vary chute.nu_wall=0.8:0.9:0", "--vary = 'chute.nu_wall=0.8:0.9:0' "},
              {"--vary chute.nu_wall=0.86 --shard 3/2", "--shard = '3/2'"},
              {"--vary chute.nu_wall=0.86 --threads -1", "--threads = -1"}}) {
         const auto r = run_granflow("sweep --scene " + kScene + " " + args + out);
@@ -56,6 +57,22 @@ namespace {
 
 // Starts `command` in a process group of its own, sends `sig` to the whole group after `ms`, as
 // a terminal's Ctrl-C does; returns the exit status (-1: it finished first, or died of a signal).
+// The wait status of `command` sent `sig` after `ms` milliseconds.
+int status_after_signal(const std::string& command, int sig, int ms) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0);
+        execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null").c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    setpgid(pid, pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    kill(-pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return status;
+}
+
 int signalled(const std::string& command, int sig, int ms) {
     const pid_t pid = fork();
     if (pid == 0) {
@@ -98,6 +115,25 @@ TEST(SweepCli, CtrlCLeavesTheFinishedCasesAndResumeCompletesThem) {
     for (std::size_t i = 0; i < part.rows.size(); ++i) EXPECT_EQ(whole.rows[i].values, part.rows[i].values);
     // The kept rows are the first lines of the finished CSV, unchanged.
     EXPECT_EQ(text_of(dir.path / "sweep.csv").substr(0, csv_part.size()), csv_part);
+}
+
+// Issue 25 §8: a Ctrl-C while a large sweep is still being planned (each case's scene checked,
+// before the first case runs) ended it without a word. It says what happened and writes nothing.
+TEST(SweepCli, CtrlCBeforeTheFirstCaseSaysSoAndWritesNothing) {
+    test::TempDir dir;
+    const auto out = dir.path / "out", said = dir.path / "said.txt";
+    // 100000 full-average cases take seconds to plan on any machine; the signal comes at 0.5 s.
+    const int status = status_after_signal(std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
+                                               " --set model.average=full --vary chute.half_width_d=5:200:100000 "
+                                               "--threads 1 --out " + out.string() + " 2>" + said.string(),
+                                           SIGINT, 500);
+    // Killed by the signal is what it did before: no word at all.
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0) << ", saying '"
+                                   << text_of(said) << "'";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_NE(text_of(said).find("granflow: stopped by Ctrl-C (SIGINT) before the sweep's first case"), std::string::npos)
+        << text_of(said);
+    EXPECT_FALSE(std::filesystem::exists(out / "sweep.h5"));
 }
 
 // A batch system's time limit (SIGTERM) stops a sweep as Ctrl-C does, with 128 + 15.
@@ -149,10 +185,7 @@ TEST(SweepCli, ResumeWithOverwriteIsRefusedAtOnce) {
     const auto r = run_granflow("sweep --scene " + kScene + " --vary chute.nu_wall=0.86 --resume --overwrite --out " +
                                 (dir.path / "out").string());
     EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_NE(r.out.find("granflow: error: --resume and --overwrite ask for opposite things: --resume finishes the "
-                         "sweep.h5 in --out, keeping its rows; --overwrite replaces it with a new sweep; give one of them"),
-              std::string::npos)
-        << r.out;
+    EXPECT_NE(r.out.find("granflow: error: --overwrite = "), std::string::npos) << r.out;  // the key named
     EXPECT_EQ(dir.entries(), 0u);
 }
 
@@ -314,8 +347,7 @@ TEST(SweepCli, MergeRefusesAnExistingSweepAndAnyOfItsOwnInputs) {
     const auto before = test::snapshot(dir.path);
     const auto again = run_granflow("merge" + shards + " --out " + merged);
     EXPECT_EQ(again.status, 2) << again.out;
-    EXPECT_NE(again.out.find("--out '" + merged + "' holds a sweep.h5 already: --overwrite to replace it"),
-              std::string::npos) << again.out;
+    EXPECT_NE(again.out.find("granflow: error: --out = '" + merged + "' "), std::string::npos) << again.out;  // the key named
     std::filesystem::create_directory_symlink(dir.path / "s2", dir.path / "link");
     std::filesystem::create_directory(dir.path / "hard");
     std::filesystem::create_hard_link(dir.path / "s3/sweep.h5", dir.path / "hard/sweep.h5");

@@ -22,6 +22,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     if (max_points < points || max_points > 1000001)
         throw BadInput("--max-points", static_cast<double>(max_points), concat("[--points = ", points, ", 1000001]"));
     const auto s = solvers::load_scene(scene, sets);
+    for (const auto& w : solvers::scene_warnings(s)) std::fprintf(stderr, "granflow: warning: %s\n", w.c_str());
     const std::vector<double> eta_d =
         eta.empty() ? std::vector<double>{} : parse_list(eta, "--sample-eta", "a comma-separated list of eta/d in [0, b/d]");
     const auto r = solvers::run_chute(s, eta_d, static_cast<int>(points), static_cast<int>(max_points));
@@ -44,6 +45,8 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
     std::printf("vertical chute, phi = %g deg, b = %g d, delta = %g deg, nu_w = %.10g, nu_c = %.10g (%s)\n",
                 s.material.phi_deg, s.chute.half_width_d, s.chute.wall_friction_deg, r.problem.chute.nu_wall,
                 sol.nu_center, closure_name(s));
+    // The inputs a slip of units changes most, echoed in SI (issue 25 §8; summary.json: record.inputs_si).
+    std::printf("  in SI: d = %g m, b = %g m, rho_s = %g kg/m^3\n", d, s.chute.half_width_d * d, s.material.rho_s);
     if (s.chute.closure == solvers::ChuteClosure::A0)
         std::printf("  closure \"a0\": a0 = %g Pa given, nu_c follows (nu_inf - nu_c = %.3g)\n", s.material.a0,
                     s.material.nu_inf - sol.nu_center);
@@ -52,7 +55,7 @@ int run_chute_command(const std::string& scene, const std::vector<std::string>& 
                     r.flux_solves);
     if (!std::isnan(sol.slip_velocity))
         std::printf("  slip \"%s\": u_s = %.6g m/s   mass flux = %.6g kg/(m s)   mean velocity = %.6g m/s\n",
-                    solvers::slip_law_name(s.chute.slip.law), sol.slip_velocity, sol.mass_flux, sol.mean_velocity);
+                    solvers::slip_law_name(s.slip.law), sol.slip_velocity, sol.mass_flux, sol.mean_velocity);
     std::printf("  a = %.6g Pa   a0 = %.6g Pa   nu_mean = %.6f   T_w = %.6g m^2/s^2   du/dy_w = %.6g 1/s\n", sol.a, sol.a0,
                 sol.nu_mean, sol.T_wall, sol.dudy_wall);
     std::printf("  u_c - u_s = %.6g m/s   layers: u %.3g d, nu %.3g d, T %.3g d\n", sol.u_minus_us.front(),
