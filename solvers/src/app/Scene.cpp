@@ -24,6 +24,7 @@
 #include "granflow/app/Chute.hpp"
 #include "granflow/io/DataFiles.hpp"
 #include "granflow/problems/shear/SimpleShear.hpp"
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/Error.hpp"
 #include "granflow/app/Record.hpp"
 #include "granflow/model/FrictionAngle.hpp"
@@ -781,7 +782,7 @@ std::vector<std::string> scene_warnings(const Scene& s) {
                              g6(m.d * 1e-3)));
     // The friction angles of granular materials lie between about 15 and 50 degrees; below 1 deg
     // is most likely an angle in radians.
-    const double as_rad = m.phi_deg * 180 / std::numbers::pi;  // the angle if phi_deg was radians
+    const double as_rad = degrees(m.phi_deg);  // the angle if phi_deg was radians
     if (m.phi_deg < 1)
         out.push_back(concat(s.where("material.phi_deg"), ": material.phi_deg = ", g6(m.phi_deg), " deg is below any "
                              "granular material's friction angle (below 1 deg); material.phi_deg is in degrees",

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "granflow/base/Error.hpp"
+#include "granflow/problems/KeyRange.hpp"
 
 namespace granflow::solvers::chute {
 
@@ -39,22 +40,20 @@ ChuteSolution widen(const ChuteSolution& x, double b) {
 
 namespace {
 
-// The branch of solutions ends near b/d = `b_end`; x is the last solution on it.
-NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolution& x, const std::string& last_error) {
+// The branch of solutions ends near b/d = `b_end`; x is the last solution on it. One line, six
+// digits; the last solver message (the failed step's own reason) is left out: its
+// mechanism is the one named here (docs/extremes.md, "The wide-channel limit").
+NoConvergence branch_end(const ChuteProblem& p, double b_end, const ChuteSolution& x) {
     double Tmax = 0, numin = 1;
     for (std::size_t i = 0; i < x.T.size(); ++i) Tmax = std::max(Tmax, x.T[i]), numin = std::min(numin, x.nu[i]);
-    const double tand = p.tan_delta();
     return NoConvergence(
-        concat("chute: no steady solution at b/d = ", p.chute.half_width_d, " (phi = ", p.material.phi_deg,
-               " deg, delta = ", p.chute.wall_friction_deg, " deg, nu_wall = ", p.chute.nu_wall,
-               p.a0_given() ? concat(", a0 = ", p.material.a0, " Pa") : concat(", nu_center = ", p.chute.nu_center),
-               "): continuation in the width finds the solution branch ending near b/d = ", b_end,
-               ". There T peaks at ", Tmax / x.T_wall, " T_w inside the wall layer and nu falls to ", numin,
-               " (nu0 = ", p.material.nu0, "): shear heating near the wall (tan(delta) = ", tand,
-               " against ", heating_threshold(p),
-               ") lifts T above its wall value inside the layer, so nu falls below nu_wall there; the branch ends "
-               "as nu reaches nu0, and wider channels have no steady state with nu >= nu0 for these parameters "
-               "(docs/extremes.md). Last solver message: ", last_error),
+        concat("chute: no steady solution at b/d = ", g6(p.chute.half_width_d), " (phi = ", g6(p.material.phi_deg),
+               " deg, delta = ", g6(p.chute.wall_friction_deg), " deg, nu_wall = ", g6(p.chute.nu_wall),
+               p.a0_given() ? concat(", a0 = ", g6(p.material.a0), " Pa") : concat(", nu_center = ", g6(p.chute.nu_center)),
+               "): continuation in the width finds the solution branch ending near b/d = ", g6(b_end),
+               ", where nu falls to ", g6(numin), " (nu0 = ", g6(p.material.nu0), ") as shear heating near the wall (tan(delta) = ",
+               g6(p.tan_delta()), " against ", heating_threshold(p), ") lifts T to ", g6(Tmax / x.T_wall),
+               " T_w inside the layer; wider channels have no steady state with nu >= nu0 (docs/extremes.md)"),
         x.iterations, x.residual);
 }
 
@@ -77,9 +76,9 @@ ChuteSolution continue_in_width(const ChuteProblem& p, int points, double b_star
             x = solve_chute_step(q, points, &w);
             b = next;
             step = std::min(2 * step, max_step);
-        } catch (const Error& e) {
+        } catch (const Error&) {
             step *= 0.5;
-            if (step < 1e-3) throw branch_end(p, b, x, e.what());
+            if (step < 1e-3) throw branch_end(p, b, x);
         }
     }
     return x;

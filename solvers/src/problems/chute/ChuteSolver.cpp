@@ -15,6 +15,7 @@
 #include "ChuteGrid.hpp"
 #include "ChuteNewton.hpp"
 #include "ChuteResidual.hpp"
+#include "granflow/base/Angles.hpp"
 #include "granflow/base/Error.hpp"
 
 namespace granflow::solvers {
@@ -129,7 +130,7 @@ void check_a0_wall(const ChuteProblem& p) {
 
 void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int points) {
     if (p.slip.law != WallSlip::Law::JohnsonJackson) return;
-    const double ratio = x.S.back() / x.a, sphi = std::sin(p.material.phi_deg * std::numbers::pi / 180);
+    const double ratio = x.S.back() / x.a, sphi = sin_deg(p.material.phi_deg);
     if (ratio <= sphi) return;
     throw NoConvergence(
         concat("chute: the Johnson-Jackson wall's shear ratio S_w/a = tan(delta) + tau_c/a = ", g6(ratio), " at b/d = ",
@@ -142,7 +143,7 @@ void chute::check_wall_yield(const ChuteProblem& p, const ChuteSolution& x, int 
         0, ratio - sphi);
 }
 
-double ChuteProblem::tan_delta() const { return std::tan(chute.wall_friction_deg * std::numbers::pi / 180); }
+double ChuteProblem::tan_delta() const { return tan_deg(chute.wall_friction_deg); }
 
 double ChuteProblem::yield_log(double nu) const {
     return std::log((material.nu_inf - material.nu0) / (material.nu_inf - nu));
@@ -158,7 +159,7 @@ double ChuteProblem::narrowest_a0_width_d() const {
     // a(nu_w, T_w) = a with T_w > 0 needs a > a0 L_w, and a = S_b/h_w > rho_s g nu_w b/sin(phi)
     // (S_b = rho_bar g b > rho_s g nu_w b, the wall ratio h_w at most sin(phi)).
     const auto& m = material;
-    return m.a0 * yield_log(chute.nu_wall) * std::sin(m.phi_deg * std::numbers::pi / 180) / (m.rho_s * chute.g * chute.nu_wall * m.d);
+    return m.a0 * yield_log(chute.nu_wall) * sin_deg(m.phi_deg) / (m.rho_s * chute.g * chute.nu_wall * m.d);
 }
 
 double ChuteProblem::nu_center_estimate() const {
@@ -253,7 +254,6 @@ void validate_slip(const WallSlip& w) {
 
 namespace {
 
-constexpr double kDeg = 180 / std::numbers::pi;
 
 // The first order's admissible wall friction is empty below phi = 18.414 deg: its simple-shear
 // ratio (AD)^1/2 is then at or above sin(phi), the yield ratio. That is phi's doing, so the
@@ -267,13 +267,13 @@ void check_phi_admits_a_wall(const ChuteProblem& p) {
     const double phi = p.material.phi_deg;
     throw BadInput("material.phi_deg", phi, "(18.414, 90] deg with model.average = \"first-order\"",
                    concat("at phi = ", g6(phi), " deg the first-order closure's simple-shear stress ratio (AD)^1/2 = ",
-                          g6(std::tan(r.lower_deg / kDeg)), " is at or above the yield ratio sin(phi) = ",
-                          g6(std::sin(phi / kDeg)), ", so no chute.wall_friction_deg makes shear heating beat "
+                          g6(std::tan(radians_by_division(r.lower_deg))), " is at or above the yield ratio sin(phi) = ",
+                          g6(std::sin(radians_by_division(phi))), ", so no chute.wall_friction_deg makes shear heating beat "
                           "dissipation; model.average = \"full\" admits every phi (docs/chute.md, 'The admissible wall "
                           "friction')",
                           // An angle in radians (0.35 for 20 deg) is the likely slip where it would be a material's.
-                          phi * kDeg >= 10 && phi * kDeg <= 90
-                              ? concat("; phi is in degrees: ", g6(phi), " rad would be ", g6(phi * kDeg), " deg")
+                          degrees_by_constant(phi) >= 10 && degrees_by_constant(phi) <= 90
+                              ? concat("; phi is in degrees: ", g6(phi), " rad would be ", g6(degrees_by_constant(phi)), " deg")
                               : ""),
                    "admits no wall friction");
 }
@@ -288,8 +288,8 @@ void check_wall_heats(const ChuteProblem& p) {
     if (c.wall_friction_deg > r.lower_deg) return;
     throw BadInput("chute.wall_friction_deg", c.wall_friction_deg,
                    concat("(", r.lower_deg, ", ", r.upper_deg, r.upper_open ? ") deg" : "] deg"),
-                   concat("tan(delta) = ", g6(std::tan(c.wall_friction_deg / kDeg)),
-                          " is at or below the simple-shear stress ratio ", g6(std::tan(r.lower_deg / kDeg)), " of the ",
+                   concat("tan(delta) = ", g6(std::tan(radians_by_division(c.wall_friction_deg))),
+                          " is at or below the simple-shear stress ratio ", g6(std::tan(radians_by_division(r.lower_deg))), " of the ",
                           p.full_average ? "full-average closure (4 H_xy m = E_Delta)" : "first-order closure, (AD)^1/2",
                           ": shear heating would then nowhere beat dissipation, and the wall condition (4.9) supplies no "
                           "fluctuation energy; chute.slip = \"johnson-jackson\" is the wall that supplies it, by its "
@@ -303,7 +303,7 @@ void check_wall_friction(const ChuteProblem& p) {
     const auto& c = p.chute;
     in_range(chute_range::wall_friction_deg, "chute.wall_friction_deg", c.wall_friction_deg);
     check_phi_admits_a_wall(p);
-    const double dmax = std::atan(std::sin(p.material.phi_deg / kDeg)) * kDeg;
+    const double dmax = degrees_by_constant(std::atan(std::sin(radians_by_division(p.material.phi_deg))));
     if (!(c.wall_friction_deg <= dmax + 1e-12))
         throw BadInput("chute.wall_friction_deg", c.wall_friction_deg, concat("(0, arctan(sin phi)] = (0, ", dmax, "] deg"),
                        "the wall shear stress a tan(delta) cannot exceed the largest the yield ellipse allows, a sin(phi)");
@@ -362,9 +362,8 @@ ShearClosure ChuteProblem::shear_closure() const {
 }
 
 ChuteProblem::DeltaRange ChuteProblem::delta_range() const {
-    constexpr double kDeg = 180 / std::numbers::pi;
-    const double upper = std::atan(std::sin(material.phi_deg / kDeg)) * kDeg;
-    return {std::atan(shear_closure().simple_shear_ratio()) * kDeg, upper, full_average.has_value()};
+        const double upper = degrees_by_constant(std::atan(std::sin(radians_by_division(material.phi_deg))));
+    return {degrees_by_constant(std::atan(shear_closure().simple_shear_ratio())), upper, full_average.has_value()};
 }
 
 Model ChuteProblem::closure_model() const {
