@@ -1,5 +1,7 @@
 #include "granflow/io/DataFiles.hpp"
 #include "granflow/app/Record.hpp"
+
+#include "granflow/app/Problems.hpp"
 #include "granflow/app/Chute.hpp"
 
 #include <nettle/sha2.h>
@@ -108,7 +110,8 @@ RunRecord make_record(const Scene& s, const std::string& command, const std::str
         r.inputs["model"]["table"] = r.table;
         r.table_sha256 = table_checksum(r.table);
     }
-    if (section == "chute" || section == "shear") r.inputs[section] = scene_inputs(s, section);
+    for (const auto& p : problems())  // a problem with a scene section of its own records it
+        if (!p.section.empty() && p.section == section) r.inputs[section] = scene_inputs(s, section);
     r.inputs_si = inputs_si(s, section);
     r.coefficients = s.coefficients == CoefficientSource::Kind::Exact ? "exact" : "table";
     r.version = kGitDescribe;

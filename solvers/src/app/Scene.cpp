@@ -1,5 +1,7 @@
 #include "granflow/app/Scene.hpp"
 
+#include "granflow/app/Problems.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -670,17 +672,19 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 }
 
 void check_scene_problem(const Scene& s, const std::string& problem) {
-    const std::string other = problem == "chute" ? "shear" : "chute";
-    std::string mine, theirs;  // the first key of each section the scene sets
+    const ProblemEntry& own = find_problem(problem, "problem");
+    const ProblemEntry* other = nullptr;
+    std::string mine, theirs;  // the first key of the problem's own section, and of another problem's
     for (const auto& [key, from] : s.origin) {
-        if (mine.empty() && key.rfind(problem + ".", 0) == 0) mine = key;
-        if (theirs.empty() && key.rfind(other + ".", 0) == 0) theirs = key;
+        if (mine.empty() && key.rfind(concat(own.section, "."), 0) == 0) mine = key;
+        for (const auto& p : problems())
+            if (theirs.empty() && &p != &own && !p.section.empty() && key.rfind(concat(p.section, "."), 0) == 0)
+                theirs = key, other = &p;
     }
-    if (!mine.empty() || theirs.empty()) return;
-    throw BadInput("scene", "'" + s.source + "'", concat("a scene with a [", problem, "] section (docs/scenes.md)"),
-                   concat("run granflow ", other, " --scene ", s.source, ", or give it a [", problem, "] section"),
-                   concat("has no [", problem, "] section: it is a ", other == "shear" ? "simple-shear" : "chute",
-                          " scene (it sets ", theirs, ")"));
+    if (!mine.empty() || !other) return;
+    throw BadInput("scene", "'" + s.source + "'", concat("a scene with a [", own.section, "] section (docs/scenes.md)"),
+                   concat("run granflow ", other->name, " --scene ", s.source, ", or give it a [", own.section, "] section"),
+                   concat("has no [", own.section, "] section: it is a ", other->scene_kind, " scene (it sets ", theirs, ")"));
 }
 
 namespace {
