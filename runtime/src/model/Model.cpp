@@ -53,8 +53,8 @@ NuOfA Model::nu_of_a(double a, double T, double a0, double nu_hi, double guess) 
     const double L0 = std::log(m_.nu_inf - m_.nu0);
     auto F = [&](double x, double& dF) {
         const double Gx = G(x), dG = dG_dnu(x);
-        dF = a0 / (m_.nu_inf - x) + m_.rho_s * T * (1 + 2 * Gx + 2 * x * dG);
-        return a0 * (L0 - std::log(m_.nu_inf - x)) + m_.rho_s * x * (1 + 2 * Gx) * T - a;
+        dF = closures::da_v_dnu(x, m_.nu_inf, a0) + closures::da_T_dnu(x, T, m_.rho_s, Gx, dG);
+        return closures::a(a0 * (L0 - std::log(m_.nu_inf - x)), closures::a_T(x, T, m_.rho_s, Gx)) - a;
     };
     double lo = m_.nu0, hi = nu_hi, d;
     if (F(lo, d) > 0)

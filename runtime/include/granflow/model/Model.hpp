@@ -41,8 +41,16 @@ inline double G_jenkins(double nu) { return G_savage(nu, 1.0); }
 inline double a_v(double nu, double nu0, double nu_inf, double a0) {
     return a0 * (std::log(nu_inf - nu0) - std::log(nu_inf - nu));  // the first log is loop-invariant
 }
+/// d a_T/dT of (2.44) at fixed nu: rho_s nu (1 + 2G) [Pa s^2/m^2].
+inline double da_T_dT(double nu, double rho_s, double G) { return rho_s * nu * (1.0 + 2.0 * G); }
 /// (2.44): a_T = rho_s nu (1 + 2G) T [Pa].
-inline double a_T(double nu, double T, double rho_s, double G) { return rho_s * nu * (1.0 + 2.0 * G) * T; }
+inline double a_T(double nu, double T, double rho_s, double G) { return da_T_dT(nu, rho_s, G) * T; }
+/// d a_v/dnu of (2.43): a0/(nu_inf - nu) [Pa].
+inline double da_v_dnu(double nu, double nu_inf, double a0) { return a0 / (nu_inf - nu); }
+/// d a_T/dnu of (2.44) at fixed T: rho_s T (1 + 2G + 2 nu dG/dnu) [Pa].
+inline double da_T_dnu(double nu, double T, double rho_s, double G, double dG) {
+    return rho_s * T * (1.0 + 2.0 * G + 2.0 * nu * dG);
+}
 /// (2.47): a = a_v + a_T [Pa].
 inline double a(double a_v, double a_T) { return a_v + a_T; }
 
@@ -176,9 +184,9 @@ public:
     double a(double nu, double T) const { return closures::a(a_v(nu), a_T(nu, T)); }
     /// da/dnu at fixed T and a0 [Pa]; da/dT at fixed nu [Pa s^2/m^2].
     double da_dnu(double nu, double T, double a0) const {
-        return a0 / (m_.nu_inf - nu) + m_.rho_s * T * (1.0 + 2.0 * G(nu) + 2.0 * nu * dG_dnu(nu));
+        return closures::da_v_dnu(nu, m_.nu_inf, a0) + closures::da_T_dnu(nu, T, m_.rho_s, G(nu), dG_dnu(nu));
     }
-    double da_dT(double nu) const { return m_.rho_s * nu * (1.0 + 2.0 * G(nu)); }
+    double da_dT(double nu) const { return closures::da_T_dT(nu, m_.rho_s, G(nu)); }
     /// The inverse of (2.47): nu in [nu0, nu_hi] with a(nu, T) = a at a0, by safeguarded Newton
     /// from `guess`. A BadInput when even nu0 gives more than a (T alone exceeds it).
     NuOfA nu_of_a(double a, double T, double a0, double nu_hi, double guess) const;
@@ -227,9 +235,9 @@ inline ClosurePoint Model::point(double nu, double T) const {
     const double s = std::sqrt(T);
     const double inv_s = 1.0 / s;  // independent of the log: off the critical path
     // (2.43)-(2.47); the log of nu_inf - nu0 is the model's.
-    p.da_dT = m_.rho_s * nu * (1.0 + 2.0 * p.G);
-    p.a = m_.a0 * (L0_ - lg) + p.da_dT * T;
-    p.da_dnu = m_.a0 * irm + m_.rho_s * T * (1.0 + 2.0 * p.G + 2.0 * nu * dG);
+    p.da_dT = closures::da_T_dT(nu, m_.rho_s, p.G);
+    p.a = closures::a(m_.a0 * (L0_ - lg), p.da_dT * T);
+    p.da_dnu = m_.a0 * irm + closures::da_T_dnu(nu, T, m_.rho_s, p.G, dG);
     // (2.49), (2.37): mu = a A d/(beta s) = a m, m = A d/(beta s); dmu = m da - mu (dbeta/beta + ds/s),
     // which needs no 1/a.
     const double visc = d * inv_beta * inv_s, mA = A * visc, mB = B * visc;
@@ -253,7 +261,7 @@ inline ClosureValues Model::values(double nu, double T) const {
     const double ng = savage() ? m_.nu_inf : 1.0, r = ng - nu;
     const double G = nu * (16.0 - 7.0 * nu) * (ng * ng) / (16.0 * r * r);  // (2.46)/(2.45)
     const double beta = beta_of_G(G), s = std::sqrt(T);
-    const double a = m_.a0 * (L0_ - lg) + m_.rho_s * nu * (1.0 + 2.0 * G) * T;  // (2.47)
+    const double a = closures::a(m_.a0 * (L0_ - lg), closures::a_T(nu, T, m_.rho_s, G));  // (2.47)
     const double mu = a * (c_.A * m_.d) / (beta * s);                                                   // (2.49)
     return {a, mu, kappa_of_G(G) * mu, a * beta * s * (c_.D / m_.d)};                                 // (2.54)
 }

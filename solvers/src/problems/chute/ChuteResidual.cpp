@@ -55,7 +55,7 @@ ChuteEquations::ChuteEquations(const ChuteProblem& p, const Model& m, Grid grid)
 
 double ChuteEquations::s_wall(double a, double& ds_da) const {
     // a(nu_w, T_w) = a: a_T = a - a0 L_w (2.43)-(2.44); at a0 = a/L_c, a_T = a (1 - L_w/L_c).
-    const double rho_nu = p_.material.rho_s * p_.chute.nu_wall * (1 + 2 * Gw_);
+    const double rho_nu = closures::da_T_dT(p_.chute.nu_wall, p_.material.rho_s, Gw_);  // (2.44) over T
     if (!a0_given_) {
         const double sw = std::sqrt(a * (1 - Lw_ / Lc_) / rho_nu);
         ds_da = sw / (2 * a);
