@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "granflow/base/Error.hpp"
 #include "granflow/io/Hdf5File.hpp"
+#include "granflow/io/TableReader.hpp"
 #include "granflow/app/Writers.hpp"
 
 namespace granflow::solvers {
@@ -63,10 +65,22 @@ std::vector<std::pair<std::string, bool>> declared_columns(const std::string& te
     return out;
 }
 
-// The child's side of read_sweep: the attributes and every column, as bytes. Every length is
-// checked before its data is read, so a damaged count costs no memory here or in the parent.
-std::string read_raw(const std::string& path) {
-    const Hdf5File f = Hdf5File::open_read(path);
+// declared_columns inside the reads: what the JSON library throws becomes the Error a reading
+// child made of it (its text), so a file reads to the same message in this process or a child.
+std::vector<std::pair<std::string, bool>> columns_read(const std::string& text) {
+    try {
+        return declared_columns(text);
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(e.what());
+    }
+}
+
+// The reads of read_sweep (read_table: here, or recorded in a child and replayed): the attributes
+// and every column, as bytes. Every length is checked before its data is read, so a damaged count
+// costs no memory. The same calls given the same answers, as read_table requires.
+std::string read_raw(const TableReader& f) {
     ByteWriter w;
     for (const char* a : {"sweep.problem", "sweep.fingerprint", "sweep.axes", "sweep.columns", "record_json"})
         w.put(f.attribute_string(a));
@@ -78,7 +92,7 @@ std::string read_raw(const std::string& path) {
     if (n.size() != 1 || n[0] > static_cast<std::size_t>(cases))
         throw Error(concat("dataset 'case' is not one list of at most ", cases, " rows"));
     w.put(std::span<const std::int64_t>(f.read_int("case")));
-    for (const auto& [name, text] : declared_columns(f.attribute_string("sweep.columns"))) {
+    for (const auto& [name, text] : columns_read(f.attribute_string("sweep.columns"))) {
         if (name == "case") continue;  // read first, as integers
         if (f.shape(name) != n) throw Error(concat("column '", name, "' is not as long as 'case' (", n[0], " rows)"));
         if (text) {
@@ -138,6 +152,29 @@ void check_rows(const SweepFile& f) {
     }
 }
 
+// The two refusals of Hdf5File::open_read, in its words and before read_table's own checks of the
+// path, so that a sweep file that is missing, not a file or not HDF5 is refused as it always was.
+// A sweep.h5 has no checksum block: its HDF5 signature is at byte 0.
+void check_sweep_path(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw BadTable(path, "does not exist or is not a regular file");
+    char head[8] = {};
+    std::ifstream in(path, std::ios::binary);
+    in.read(head, sizeof head);
+    if (in.gcount() != sizeof head || std::memcmp(head, "\x89HDF\r\n\x1a\n", sizeof head) != 0)
+        throw BadTable(path, "not an HDF5 file (no HDF5 signature: wrong format or corrupted)");
+}
+
+// A BadInput of `key` (the input it is about) whose message is `text`, worded as it was before
+// these refusals had a key: the CLI and docs/sweeps.md quote it.
+class SweepInputError final : public BadInput {
+public:
+    SweepInputError(std::string key, std::string value, std::string allowed, const std::string& text)
+        : BadInput(std::move(key), std::move(value), std::move(allowed)) {
+        set_body(text);
+    }
+};
+
 }  // namespace
 
 SweepFile sweep_header(const SweepPlan& plan, const Shard& shard) {
@@ -195,11 +232,16 @@ void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepR
     });
 }
 
-SweepFile read_sweep(const std::string& path) {
+SweepFile read_sweep(const std::string& path, TableIsolation isolation, const std::string& key) {
+    const auto refuse = [&](const std::string& text) {
+        return SweepInputError(key, "'" + path + "'", "a sweep.h5 that granflow sweep or merge wrote", text);
+    };
     SweepFile f;
     f.path = path;
     try {
-        const std::string bytes = read_in_child(path, [&] { return read_raw(path); });
+        check_sweep_path(path);
+        std::string bytes;
+        read_table(path, isolation, [&](const TableReader& t) { bytes = read_raw(t); });
         ByteReader r(bytes);
         f.problem = r.get_string();
         f.fingerprint = r.get_string();
@@ -220,11 +262,11 @@ SweepFile read_sweep(const std::string& path) {
         check_rows(f);
         f.complete = f.rows.size() == f.shard.count(static_cast<std::size_t>(f.cases));
     } catch (const BadTable& e) {
-        throw Error(concat("sweep file '", path, "': ", e.problem()), Error::Kind::BadInput);
+        throw refuse(concat("sweep file '", path, "': ", e.problem()));
     } catch (const Error& e) {
-        throw Error(concat("sweep file '", path, "': ", e.what()), Error::Kind::BadInput);
+        throw refuse(concat("sweep file '", path, "': ", e.what()));
     } catch (const std::exception& e) {  // JSON that does not parse or has the wrong shape
-        throw Error(concat("sweep file '", path, "' is not a granflow sweep file: ", e.what()), Error::Kind::BadInput);
+        throw refuse(concat("sweep file '", path, "' is not a granflow sweep file: ", e.what()));
     }
     return f;
 }
@@ -293,26 +335,32 @@ void SweepOutput::write(const SweepFile& head, const std::vector<SweepRow>& rows
 }
 
 SweepFile merge_sweeps(const std::vector<SweepFile>& parts) {
-    if (parts.empty()) throw Error("merge needs at least one sweep folder", Error::Kind::BadInput);
+    const char* allowed = "the sweep.h5 files of one sweep's shards, every case in exactly one";
+    if (parts.empty())
+        throw SweepInputError("merge inputs", "(none)", allowed, "merge needs at least one sweep folder");
     SweepFile m = parts.front();
     m.path.clear();
     m.shard = {1, 1};
     m.rows.clear();
     std::vector<const SweepFile*> owner(static_cast<std::size_t>(m.cases), nullptr);
-    for (const auto& p : parts) {
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const SweepFile& p = parts[k];
+        const std::string key = concat("merge input ", k + 1), value = "'" + p.path + "'";
         for (const auto& c : p.columns)
             if (std::find(m.columns.begin(), m.columns.end(), c) == m.columns.end()) m.columns.push_back(c);
         if (p.fingerprint != m.fingerprint || p.cases != m.cases)
-            throw Error(concat("'", p.path, "' is from another sweep than '", parts.front().path,
-                               "' (scene, --set, --vary or tables differ: fingerprints ", p.fingerprint.substr(0, 12), " and ",
-                               m.fingerprint.substr(0, 12), ")"),
-                        Error::Kind::BadInput);
+            throw SweepInputError(key, value, allowed,
+                                  concat("'", p.path, "' is from another sweep than '", parts.front().path,
+                                         "' (scene, --set, --vary or tables differ: fingerprints ",
+                                         p.fingerprint.substr(0, 12), " and ", m.fingerprint.substr(0, 12), ")"));
         for (const auto& row : p.rows) {
             if (row.index < 0 || row.index >= m.cases)
-                throw Error(concat("'", p.path, "' holds case ", row.index, ", outside [0, ", m.cases, ")"), Error::Kind::BadInput);
+                throw SweepInputError(key, value, allowed,
+                                      concat("'", p.path, "' holds case ", row.index, ", outside [0, ", m.cases, ")"));
             auto& o = owner[static_cast<std::size_t>(row.index)];
             if (o)
-                throw Error(concat("case ", row.index, " is in both '", o->path, "' and '", p.path, "'"), Error::Kind::BadInput);
+                throw SweepInputError(key, value, allowed,
+                                      concat("case ", row.index, " is in both '", o->path, "' and '", p.path, "'"));
             o = &p;
             m.rows.push_back(row);
         }
@@ -323,9 +371,10 @@ SweepFile merge_sweeps(const std::vector<SweepFile>& parts) {
     if (!missing.empty()) {
         std::string list;
         for (std::size_t i = 0; i < std::min<std::size_t>(missing.size(), 10); ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
-        throw Error(concat(missing.size(), " of ", m.cases, " cases are in none of the folders (", list,
-                           missing.size() > 10 ? ", ..." : "", "); run the shards that hold them, or --resume the unfinished ones"),
-                    Error::Kind::BadInput);
+        throw SweepInputError("merge inputs", concat(parts.size(), " folders"), allowed,
+                              concat(missing.size(), " of ", m.cases, " cases are in none of the folders (", list,
+                                     missing.size() > 10 ? ", ..." : "",
+                                     "); run the shards that hold them, or --resume the unfinished ones"));
     }
     std::sort(m.rows.begin(), m.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
     m.complete = true;

@@ -2,12 +2,15 @@
 // A sweep's files (docs/sweeps.md): sweep.csv and sweep.h5 hold one row per finished case, the
 // columns of sweep_columns(). sweep.h5 also holds what a resume or a merge needs to check that
 // rows belong together: the fingerprint, the axes, the case count and the shard, and the run's
-// record as in the single runs. Reading is in a child process (read_in_child): a damaged file is
-// an Error naming it, never a crash.
+// record as in the single runs. Reading is read_table's (io/TableReader.hpp): in this process
+// by default, in a child where the program chose so (the granflow CLI's --table-reader auto, its
+// default, reads a sweep.h5, which has no checksum block, in a child); a damaged file is a
+// BadInput naming it.
 #include <string>
 #include <vector>
 
 #include "granflow/io/AtomicFile.hpp"
+#include "granflow/io/TableReader.hpp"
 #include "granflow/app/Sweeps.hpp"
 
 namespace granflow::solvers {
@@ -39,9 +42,12 @@ void write_sweep(OutputSet& out, const SweepFile& head, const std::vector<SweepR
 std::string sweep_csv(const std::vector<SweepColumn>& columns);
 
 /// Reads a sweep.h5 and checks it: its attributes, every column's length (before it is read),
-/// each case in [0, cases) and in its shard, no case twice. An Error names the file and what
-/// is wrong; the read runs in a child process, bounded in time and CPU.
-SweepFile read_sweep(const std::string& path);
+/// each case in [0, cases) and in its shard, no case twice. A BadInput of `key` (the input the
+/// file is: "--resume", "merge input 2") names the file and what is wrong. The reads run where
+/// `isolation` says (read_table): Default is the program's choice, in-process unless it set
+/// another; Child (and Auto, a sweep.h5 having no checksum block) bounds them in time and CPU.
+SweepFile read_sweep(const std::string& path, TableIsolation isolation = TableIsolation::Default,
+                     const std::string& key = "sweep file");
 
 /// Where one run writes its sweep.csv and sweep.h5, and which sweep.h5 it may replace there: the
 /// one it started from (`start`: the file it resumed, or none), or the one it wrote last; with
@@ -68,8 +74,9 @@ private:
 };
 
 /// Joins the shards of one sweep: one fingerprint, the same case count, every case exactly once.
-/// An Error names the files that disagree, the cases missing (the first ones and how many) or
-/// the case held twice and by which files.
+/// A BadInput of "merge input K" (K from 1: the part at fault) or "merge inputs" names the files
+/// that disagree, the cases missing (the first ones and how many) or the case held twice and by
+/// which files.
 SweepFile merge_sweeps(const std::vector<SweepFile>& parts);
 
 }  // namespace granflow::solvers
