@@ -17,9 +17,10 @@ namespace {
 int run_figures_command(const std::string& out, const std::string& table, const std::string& full_table, bool no_plot) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool tty = ::isatty(2);
-    auto progress = [&](int done, int total, const std::string& what) {
+    auto progress = [&](const Progress& p) {
         if (!tty) return;
-        std::fprintf(stderr, "\r\033[Kgranflow figures: [%d/%d] %s", done + (done < total ? 1 : 0), total, what.c_str());
+        std::fprintf(stderr, "\r\033[Kgranflow figures: [%zu/%zu] %s", p.done + (p.done < p.total ? 1 : 0), p.total,
+                     p.what.c_str());
         std::fflush(stderr);
     };
     OutputSet files(out);

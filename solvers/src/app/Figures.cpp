@@ -496,7 +496,7 @@ void delta_map_figure(FiguresRun& run, OutputSet& out, const std::vector<PaperCh
 }  // namespace
 
 FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std::string& scenes_dir, bool plots,
-                        const std::function<void(int, int, const std::string&)>& progress,
+                        const ProgressCallback& progress,
                         const std::string& full_table_path) {
     const std::string table = find_table(table_path), full_table = find_full_table(full_table_path);
     const std::pair<int, const char*> chutes[] = {{9, "fig09-chute-b10"},
@@ -506,7 +506,7 @@ FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std
     const int total = 3 + 1 + 4 + 4 + 3;
     int done = 0;
     const Step step = [&](const std::string& what) {
-        if (progress) progress(done, total, what);
+        if (progress) progress({static_cast<std::size_t>(done), static_cast<std::size_t>(total), 0, 0, what});
         ++done;
     };
     // The tables and the scenes are checked before anything is computed.
@@ -551,7 +551,7 @@ FiguresRun make_figures(OutputSet& out, const std::string& table_path, const std
     }
     out.write_text("figures.json", m.dump(2) + "\n");
     run.manifest = "figures.json";
-    if (progress) progress(done, total, "data computed");
+    if (progress) progress({static_cast<std::size_t>(done), static_cast<std::size_t>(total), 0, 0, "data computed"});
     return run;
 }
 

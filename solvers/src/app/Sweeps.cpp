@@ -519,7 +519,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const SweepOptions& o) {
                 std::unique_lock lock(p.m);
                 p.cv.wait_for(lock, std::chrono::milliseconds(100));
                 running = p.active > 0;
-                now = {p.finished, p.todo.size(), p.failed, seconds()};
+                now = {p.finished, p.todo.size(), p.failed, seconds(), {}};
                 if (due && running) rows = collect(o.done, p.ran, p.ready);
             }
             if (o.on_progress) o.on_progress(now);

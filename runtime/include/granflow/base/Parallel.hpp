@@ -10,13 +10,15 @@
 #include <thread>
 #include <vector>
 
+#include "granflow/base/Progress.hpp"
+
 namespace granflow {
 
 /// Calls one(i) for every i in [0, n) on `threads` threads (this one included), each i once.
-/// progress(done, n), if set, is called after each item, from one thread at a time. The first
+/// progress({done, n}), if set, is called after each item, from one thread at a time. The first
 /// exception stops the remaining items and is rethrown here.
 template <class One>
-void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t, std::size_t)>& progress,
+void parallel_for(std::size_t n, unsigned threads, const ProgressCallback& progress,
                   One&& one) {
     std::atomic<std::size_t> next{0};
     std::size_t done = 0;
@@ -34,7 +36,7 @@ void parallel_for(std::size_t n, unsigned threads, const std::function<void(std:
             }
             std::lock_guard lock(mtx);
             ++done;
-            if (progress) progress(done, n);
+            if (progress) progress({done, n, 0, 0, {}});
         }
     };
     const unsigned k = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(std::min<std::size_t>(n, 1u << 20))));

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/base/Progress.hpp"
 #include "granflow/io/AtomicFile.hpp"
 
 namespace granflow::solvers {
@@ -44,7 +45,7 @@ struct FiguresRun {
 /// With `plots` false (--no-plot) the manifest's "png" entries are null: nothing will draw them.
 /// `progress(done, total, what)` is called before each step.
 FiguresRun make_figures(OutputSet& out, const std::string& table, const std::string& scenes_dir, bool plots = true,
-                        const std::function<void(int, int, const std::string&)>& progress = {},
+                        const ProgressCallback& progress = {},
                         const std::string& full_table = {});
 
 }  // namespace granflow::solvers

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/base/Progress.hpp"
 #include "granflow/app/Record.hpp"
 #include "granflow/app/Scene.hpp"
 
@@ -121,10 +122,8 @@ struct Shard {
 /// Parses "K/N" with 1 <= K <= N <= 1e6; an Error names --shard.
 Shard parse_shard(const std::string& text);
 
-struct SweepProgress {
-    std::size_t done = 0, total = 0, failed = 0;  ///< of this run's cases (the skipped ones not counted)
-    double elapsed_s = 0;
-};
+/// A sweep's progress: done, total and failed count this run's cases (the skipped ones not counted).
+using SweepProgress = Progress;
 
 struct SweepOptions {
     int threads = 0;                  ///< 0: every core
@@ -132,7 +131,7 @@ struct SweepOptions {
     std::vector<SweepRow> done;       ///< rows already finished (--resume): kept, not rerun
     const std::atomic<bool>* stop = nullptr;  ///< once true, no new case starts (Ctrl-C)
     /// Called in the calling thread about ten times a second, and once at the end.
-    std::function<void(const SweepProgress&)> on_progress;
+    ProgressCallback on_progress;
     /// Called in the calling thread every `checkpoint_s` seconds with every finished row so far
     /// (sorted by case); an exception from it stops the sweep and is rethrown.
     double checkpoint_s = 0;

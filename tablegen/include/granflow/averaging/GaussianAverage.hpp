@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/base/Progress.hpp"
 #include "granflow/model/Coefficients.hpp"
 
 namespace granflow::tablegen {
@@ -72,7 +73,7 @@ struct EstimateOptions {
     MonteCarloOptions montecarlo;
     unsigned threads = 1;  ///< worker threads over phi
     /// Called after each phi finishes, with (done, total), from one thread at a time.
-    std::function<void(std::size_t, std::size_t)> progress;
+    ProgressCallback progress;
 };
 
 /// Batch: one estimate per phi [deg] in [0.01, 90], in the order given. Runs in parallel over phi.
