@@ -258,8 +258,7 @@ inline ClosurePoint Model::point(double nu, double T) const {
 
 inline ClosureValues Model::values(double nu, double T) const {
     const double lg = std::log(m_.nu_inf - nu);  // first, as in point()
-    const double ng = savage() ? m_.nu_inf : 1.0, r = ng - nu;
-    const double G = nu * (16.0 - 7.0 * nu) * (ng * ng) / (16.0 * r * r);  // (2.46)/(2.45)
+    const double G = closures::G_savage(nu, savage() ? m_.nu_inf : 1.0);  // (2.46)/(2.45)
     const double beta = beta_of_G(G), s = std::sqrt(T);
     const double a = closures::a(m_.a0 * (L0_ - lg), closures::a_T(nu, T, m_.rho_s, G));  // (2.47)
     const double mu = a * (c_.A * m_.d) / (beta * s);                                                   // (2.49)
