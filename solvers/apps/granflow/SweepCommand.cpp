@@ -90,7 +90,7 @@ std::string difference(const SweepFile& old, const SweepPlan& plan) {
 
 // The rows of DIR/sweep.h5 to keep, and its columns; a file of another sweep is refused.
 SweepFile resumed(const std::string& file, const SweepPlan& plan, const Shard& shard) {
-    SweepFile old = read_sweep(file);
+    SweepFile old = read_sweep(file, TableIsolation::Default, "--resume");
     if (old.shard.shard != shard.shard || old.shard.shards != shard.shards)
         throw BadInput("--shard", concat("'", shard.shard, "/", shard.shards, "'"),
                        concat("'", old.shard.shard, "/", old.shard.shards, "', the shard of '", file, "'"),
@@ -284,7 +284,8 @@ int run_merge_command(const MergeArgs& a) {
         throw BadInput("--out", "'" + a.out + "'", "a folder without a sweep.h5; --overwrite to replace it, or another --out",
                        {}, "holds a sweep.h5 already");
     std::vector<SweepFile> parts;
-    for (const auto& f : inputs) parts.push_back(read_sweep(f));
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+        parts.push_back(read_sweep(inputs[k], TableIsolation::Default, concat("merge input ", k + 1)));
     const SweepFile m = merge_sweeps(parts);
     SweepOutput out(a.out, FileVersion{}, a.overwrite);  // none there when it started, or --overwrite
     out.write(m, m.rows);

@@ -229,7 +229,7 @@ std::vector<TableRow> compute_rows(const std::vector<double>& phi, EstimateOptio
     const std::size_t n = phi.size();
     // One progress count over the two costly methods.
     std::size_t offset = 0;
-    o.progress = [&](const Progress& p) { bar(offset + p.done, 2 * n); };
+    o.progress = [&](const granflow::Progress& p) { bar(offset + p.done, 2 * n); };
     auto cub = estimate(phi, Method::Cubature, o);
     offset = n;
     auto mc = estimate(phi, Method::MonteCarlo, o);
@@ -428,7 +428,7 @@ int run_full_table(const Args& a) {
     install_signal_cleanup();
     AtomicFile out(a.out);
     Progress bar("tablegen");
-    o.progress = [&](const Progress& p) { bar(p.done, p.total); };
+    o.progress = [&](const granflow::Progress& p) { bar(p.done, p.total); };
     const FullTableData d = compute_full_table(g, o);
     if (!d.converged) {
         std::cerr << "tablegen: error: the cubature did not converge at some nodes (raise --max-evaluations); "
