@@ -54,7 +54,7 @@ NuOfA Model::nu_of_a(double a, double T, double a0, double nu_hi, double guess) 
     auto F = [&](double x, double& dF) {
         const double Gx = G(x), dG = dG_dnu(x);
         dF = closures::da_v_dnu(x, m_.nu_inf, a0) + closures::da_T_dnu(x, T, m_.rho_s, Gx, dG);
-        return closures::a(a0 * (L0 - std::log(m_.nu_inf - x)), closures::a_T(x, T, m_.rho_s, Gx)) - a;
+        return closures::a(a0 * closures::yield_log(L0, x, m_.nu_inf), closures::a_T(x, T, m_.rho_s, Gx)) - a;
     };
     double lo = m_.nu0, hi = nu_hi, d;
     if (F(lo, d) > 0)
@@ -76,7 +76,7 @@ NuOfA Model::nu_of_a(double a, double T, double a0, double nu_hi, double guess) 
         last = small;
     }
     F(x, d);
-    const double L = L0 - std::log(m_.nu_inf - x);
+    const double L = closures::yield_log(L0, x, m_.nu_inf);
     return {x, -da_dT(x) / d, 1.0 / d, -L / d};
 }
 

@@ -37,9 +37,11 @@ inline double dG_savage_dnu(double nu, double nu_inf) {
 /// (2.45) Jenkins 1987a: G = nu (16 - 7 nu) / (16 (1 - nu)^2) [-].
 inline double G_jenkins(double nu) { return G_savage(nu, 1.0); }
 
+/// The yield log of (2.43), log(nu_inf - nu0) - log(nu_inf - nu) [-], given L0 = log(nu_inf - nu0).
+inline double yield_log(double L0, double nu, double nu_inf) { return L0 - std::log(nu_inf - nu); }
 /// (2.43): a_v = a0 log((nu_inf - nu0)/(nu_inf - nu)) [Pa].
 inline double a_v(double nu, double nu0, double nu_inf, double a0) {
-    return a0 * (std::log(nu_inf - nu0) - std::log(nu_inf - nu));  // the first log is loop-invariant
+    return a0 * yield_log(std::log(nu_inf - nu0), nu, nu_inf);  // the first log is loop-invariant
 }
 /// d a_T/dT of (2.44) at fixed nu: rho_s nu (1 + 2G) [Pa s^2/m^2].
 inline double da_T_dT(double nu, double rho_s, double G) { return rho_s * nu * (1.0 + 2.0 * G); }
