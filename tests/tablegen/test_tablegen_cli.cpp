@@ -162,7 +162,9 @@ TEST(TablegenCli, HelpStatesTheExitCodesAndEveryNumericRange) {
     EXPECT_TRUE(std::regex_search(v.out, std::regex(R"(^granflow 0\.1\.0 \(\S+\)\n$)"))) << v.out;
     const auto g = run_command(std::string(GRANFLOW_TABLEGEN_EXE).replace(std::string(GRANFLOW_TABLEGEN_EXE).rfind("tablegen"), 8,
                                                                           "granflow") + " --version");
-    EXPECT_EQ(g.out, v.out);
+    // The same package version; the git describe may differ between two binaries linked at
+    // different commits of a working tree (a clean build links both at one).
+    EXPECT_EQ(g.out.substr(0, g.out.find(" (")), v.out.substr(0, v.out.find(" (")));
 }
 
 TEST(TablegenCli, TableShowsProgressOnATerminalAndIsQuietOtherwise) {
