@@ -138,14 +138,24 @@ TEST(SweepCli, CtrlCBeforeTheFirstCaseSaysSoAndWritesNothing) {
 
 // A batch system's time limit (SIGTERM) stops a sweep as Ctrl-C does, with 128 + 15.
 TEST(SweepCli, SigtermStopsASweepWithItsFinishedCases) {
-    test::TempDir dir;
-    const int rc = signalled(std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
-                                 " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:1500 --threads 2 --out " +
-                                 dir.path.string(),
-                             SIGTERM, 500);
-    if (rc == -1) GTEST_SKIP() << "the sweep finished within 0.5 s";
-    EXPECT_EQ(rc, 143);
-    EXPECT_FALSE(solvers::read_sweep((dir.path / "sweep.h5").string()).complete);
+    // A SIGTERM while the sweep is still planned (a slow machine, a sanitizer build) ends it with
+    // 143 and nothing written; then it is sent later, until some cases have finished.
+    for (int ms : {500, 2000, 8000}) {
+        test::TempDir dir;
+        const int rc = signalled(std::string(GRANFLOW_EXE) + " sweep --scene " + kScene +
+                                     " --set chute.rel_tol=1e-11 --vary chute.half_width_d=500:2000:1500 --threads 2 --out " +
+                                     dir.path.string(),
+                                 SIGTERM, ms);
+        if (rc == -1) GTEST_SKIP() << "the sweep finished within " << ms << " ms";
+        EXPECT_EQ(rc, 143);
+        if (!std::filesystem::exists(dir.path / "sweep.h5")) {
+            EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << "stopped before its first case, it writes nothing";
+            continue;
+        }
+        EXPECT_FALSE(solvers::read_sweep((dir.path / "sweep.h5").string()).complete);
+        return;
+    }
+    ADD_FAILURE() << "no case finished within 8 s";
 }
 
 TEST(SweepCli, ShardsMergeIntoWhatOneProcessWrites) {
