@@ -56,13 +56,14 @@ TEST(SweepCli, BadInputWritesNothingAndExitsTwo) {
 namespace {
 
 // Starts `command` in a process group of its own, sends `sig` to the whole group after `ms`, as
-// a terminal's Ctrl-C does; returns the exit status (-1: it finished first, or died of a signal).
-// The wait status of `command` sent `sig` after `ms` milliseconds.
-int status_after_signal(const std::string& command, int sig, int ms) {
+// a terminal's Ctrl-C does; returns its wait status. Its stdout (and stderr, if `quiet`) go to
+// /dev/null.
+int status_after_signal(const std::string& command, int sig, int ms, bool quiet = false) {
     const pid_t pid = fork();
     if (pid == 0) {
         setpgid(0, 0);
-        execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null").c_str(), static_cast<char*>(nullptr));
+        const std::string shell = "exec " + command + (quiet ? " >/dev/null 2>&1" : " >/dev/null");
+        execl("/bin/sh", "sh", "-c", shell.c_str(), static_cast<char*>(nullptr));
         _exit(127);
     }
     setpgid(pid, pid);
@@ -73,18 +74,9 @@ int status_after_signal(const std::string& command, int sig, int ms) {
     return status;
 }
 
+// The exit status of status_after_signal's quiet run (-1: it finished first, or died of a signal).
 int signalled(const std::string& command, int sig, int ms) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-        setpgid(0, 0);
-        execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    setpgid(pid, pid);
-    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-    kill(-pid, sig);
-    int status = 0;
-    waitpid(pid, &status, 0);
+    const int status = status_after_signal(command, sig, ms, true);
     return WIFEXITED(status) && WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : -1;
 }
 

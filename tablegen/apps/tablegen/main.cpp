@@ -584,7 +584,7 @@ CLI::App* add_table(CLI::App& app, Args& a) {
 CLI::App* add_verify(CLI::App& app, Args& a) {
     auto* c = app.add_subcommand("verify", "check a table and regenerate some of its rows; prints a summary");
     c->add_option("table", a.table,
-                  "table file (default: the shipped one: $GRANFLOW_TABLE, the installed data directory, the source tree)");
+                  "table file (default: the shipped one: $GRANFLOW_TABLE, else share/granflow beside this program)");
     add_count(c, "--rows", a.rows, "rows (full-average table: interior nodes) to regenerate and compare; at least the "
               "table's count regenerates every one", 0, 100000, "[0, 100000]");
     add_count(c, "--threads", a.threads, "worker threads", 0, 1024, "[0, 1024] (0: all cores)");
